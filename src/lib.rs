@@ -1,0 +1,15 @@
+//! slewsway: a payload swinging on its cable while a crane boom slews.
+//!
+//! The library is layered so that data flows one way:
+//! parameters → simulation → (scene → pixels).
+//!
+//! * [`physics`]: the paper's linear solution and the exact nonlinear model;
+//!   nothing graphical.
+//! * [`sim`]: runs a model over an exact time grid.
+//! * [`scenario`]: presets and scenario files (TOML), with overrides.
+//! * [`cli`]: the command line.
+
+pub mod cli;
+pub mod physics;
+pub mod scenario;
+pub mod sim;

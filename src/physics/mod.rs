@@ -1,0 +1,116 @@
+//! The mechanics of a payload on a cable under a slewing boom, after Perig,
+//! Stadnik & Deriglazov (2014). Nothing graphical lives here.
+//!
+//! * [`params`]: the crane, the slewing motion and their validation.
+//! * [`motion`]: the prescribed slew φ_e(t).
+//! * [`frames`]: boom and inertial frames (eq 22), tension, Jacobi integral.
+//! * [`linear`]: the paper's analytic solution (eqs 15–23).
+//! * [`nonlinear`]: the exact spherical pendulum with a moving pivot (eqs 12–13).
+//! * [`sweep`]: the amplitude–frequency characteristic.
+
+pub mod frames;
+pub mod linear;
+pub mod motion;
+pub mod nonlinear;
+pub mod params;
+pub mod sweep;
+
+pub use linear::{LinearConstants, LinearModel};
+pub use motion::{SlewProfile, SlewState};
+pub use nonlinear::{IntegrationError, NonlinearModel};
+pub use params::{ParamError, Params, SlewMotion};
+
+use glam::DVec3;
+
+/// The state of the payload at one instant, as either model reports it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Slew angle φ_e, rad.
+    pub slew_angle: f64,
+    /// Slew rate φ̇_e, rad/s.
+    pub slew_rate: f64,
+    /// Payload (x1, y1, z1) in the boom frame, origin A_st, m.
+    pub payload_in_boom: DVec3,
+    /// Payload velocity relative to the boom, in boom axes, m/s.
+    pub velocity_in_boom: DVec3,
+    /// Payload (x2, y2, z2) in the inertial frame, origin O2, z2 from the pivot height, m.
+    pub payload_in_world: DVec3,
+    /// Cable tension over payload weight, N/(m g).
+    pub tension_ratio: f64,
+    /// Jacobi integral E_J with the current slew rate, m²/s² (conserved for a uniform slew).
+    pub jacobi: f64,
+}
+
+impl Sample {
+    /// True when every number in the sample is finite.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.t,
+            self.slew_angle,
+            self.slew_rate,
+            self.tension_ratio,
+            self.jacobi,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+            && self.payload_in_boom.is_finite()
+            && self.velocity_in_boom.is_finite()
+            && self.payload_in_world.is_finite()
+    }
+}
+
+/// Which model computes the motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelKind {
+    /// The paper's analytic linear solution (uniform slew, ω < k).
+    Linear,
+    /// The exact spherical pendulum.
+    Nonlinear,
+}
+
+impl ModelKind {
+    /// Lower-case name, as on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Linear => "linear",
+            ModelKind::Nonlinear => "nonlinear",
+        }
+    }
+}
+
+/// The exact relative equilibrium of the payload under a uniform slew at rate
+/// ω: the cable at angle α from the vertical with tan α = ω²(R + l sin α)/g
+/// (the conical pendulum about the slewing axis). Returns (α, l sin α), the
+/// exact counterparts of α_dyn and y_dyn; valid for every ω, also ω ≥ k.
+pub fn exact_equilibrium(params: &Params) -> (f64, f64) {
+    let (r, l, g) = (params.radius, params.length, params.gravity);
+    let w2 = params.omega * params.omega;
+    // f(α) = g sin α − ω² (R + l sin α) cos α, increasing on [0, π/2): Newton from the
+    // linear estimate, bisection-safeguarded.
+    let f = |a: f64| g * a.sin() - w2 * (r + l * a.sin()) * a.cos();
+    let df = |a: f64| g * a.cos() + w2 * r * a.sin() - w2 * l * (2.0 * a).cos();
+    let (mut lo, mut hi) = (0.0_f64, std::f64::consts::FRAC_PI_2);
+    let mut a = (w2 * r / g).atan().min(1.5);
+    for _ in 0..100 {
+        let fa = f(a);
+        if fa > 0.0 {
+            hi = a;
+        } else {
+            lo = a;
+        }
+        let d = df(a);
+        let mut next = a - fa / d;
+        if !(next > lo && next < hi && d.is_finite()) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - a).abs() <= 1e-16 * a.max(1e-300) {
+            a = next;
+            break;
+        }
+        a = next;
+    }
+    (a, l * a.sin())
+}

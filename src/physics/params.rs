@@ -1,0 +1,300 @@
+//! Parameters of the crane and of its slewing motion, and their validation.
+//!
+//! Everything is SI: metres, seconds, radians, kilograms. The allowed ranges
+//! below are the ones every entry point (command line, scenario files, the
+//! sidebar) checks against, so that a user is told, in one sentence, which
+//! parameter is wrong, what value it had and what it may be.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The allowed range and the human-readable name of one scalar parameter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Name as a user reads it, e.g. "cable length".
+    pub name: &'static str,
+    /// The paper's symbol, e.g. "l".
+    pub symbol: &'static str,
+    /// SI unit, e.g. "m".
+    pub unit: &'static str,
+    /// Smallest allowed value (inclusive).
+    pub min: f64,
+    /// Largest allowed value (inclusive).
+    pub max: f64,
+}
+
+impl Limits {
+    /// Checks `value` against the range; the error names the parameter.
+    pub fn check(&self, value: f64) -> Result<f64, ParamError> {
+        if value.is_finite() && value >= self.min && value <= self.max {
+            Ok(value)
+        } else {
+            Err(ParamError::OutOfRange {
+                limits: *self,
+                value,
+            })
+        }
+    }
+}
+
+/// Boom radius R: horizontal distance from the slewing axis O2 to the boom tip B, m.
+pub const RADIUS: Limits = Limits {
+    name: "boom radius",
+    symbol: "R",
+    unit: "m",
+    min: 0.01,
+    max: 100.0,
+};
+/// Cable length l from the boom tip B to the payload M, m.
+pub const LENGTH: Limits = Limits {
+    name: "cable length",
+    symbol: "l",
+    unit: "m",
+    min: 0.01,
+    max: 100.0,
+};
+/// Slewing rate ω of the boom (the cruise rate of a start–stop motion), rad/s.
+pub const OMEGA: Limits = Limits {
+    name: "slewing rate",
+    symbol: "ω",
+    unit: "rad/s",
+    min: 1e-4,
+    max: 10.0,
+};
+/// Slewing period T = 2π/ω, s (the same range as [`OMEGA`], seen as a period).
+pub const PERIOD: Limits = Limits {
+    name: "slewing period",
+    symbol: "T",
+    unit: "s",
+    min: std::f64::consts::TAU / OMEGA.max,
+    max: std::f64::consts::TAU / OMEGA.min,
+};
+/// Gravitational acceleration g, m/s².
+pub const GRAVITY: Limits = Limits {
+    name: "gravity",
+    symbol: "g",
+    unit: "m/s²",
+    min: 0.1,
+    max: 100.0,
+};
+/// Payload mass m, kg (only scales the tension N in newtons).
+pub const MASS: Limits = Limits {
+    name: "payload mass",
+    symbol: "m",
+    unit: "kg",
+    min: 1e-3,
+    max: 1e6,
+};
+/// Target slew angle of a start–stop motion, rad (up to ten turns).
+pub const TARGET_ANGLE: Limits = Limits {
+    name: "stop angle",
+    symbol: "φ_stop",
+    unit: "rad",
+    min: 1e-3,
+    max: 20.0 * std::f64::consts::PI,
+};
+/// Bound on the boom's angular acceleration in a start–stop motion, rad/s².
+pub const MAX_ACCEL: Limits = Limits {
+    name: "slewing acceleration",
+    symbol: "ε",
+    unit: "rad/s²",
+    min: 1e-3,
+    max: 100.0,
+};
+
+/// How the boom slews: the prescribed angle φ_e(t). Data, so that further
+/// motions (input shaping, a torque-driven boom) slot in as new variants.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum SlewMotion {
+    /// The paper's motion: φ_e = ωt from t = 0, the boom already turning at ω.
+    #[default]
+    Uniform,
+    /// Start from rest, accelerate at `max_accel` up to ω, cruise, brake at
+    /// `max_accel` and come to rest exactly at `target_angle`, then stay.
+    StartStop {
+        /// Angle at which the boom stops, rad.
+        target_angle: f64,
+        /// Bounded angular acceleration (and deceleration), rad/s².
+        max_accel: f64,
+    },
+}
+
+impl SlewMotion {
+    /// The paper's experiment: stop at 180° (Section 7, Fig. 5).
+    pub const STOP_AT_180: SlewMotion = SlewMotion::StartStop {
+        target_angle: std::f64::consts::PI,
+        max_accel: 0.1,
+    };
+
+    /// Short name, as used on the command line and in scenario files.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SlewMotion::Uniform => "uniform",
+            SlewMotion::StartStop { .. } => "start-stop",
+        }
+    }
+}
+
+/// Everything that defines one run: the crane, gravity, the payload and the slewing motion.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    /// Boom radius R, m.
+    pub radius: f64,
+    /// Cable length l, m.
+    pub length: f64,
+    /// Slewing rate ω (cruise rate for a start–stop motion), rad/s.
+    pub omega: f64,
+    /// Gravitational acceleration g, m/s².
+    pub gravity: f64,
+    /// Payload mass m, kg.
+    pub mass: f64,
+    /// The prescribed slewing motion φ_e(t).
+    pub motion: SlewMotion,
+}
+
+impl Params {
+    /// The paper's Section 5 experiment: R = 0.492 m, l = 0.825 m, T = 30 s, g = 9.81 m/s².
+    pub fn paper() -> Self {
+        Params {
+            radius: 0.492,
+            length: 0.825,
+            omega: std::f64::consts::TAU / 30.0,
+            gravity: 9.81,
+            mass: 1.0,
+            motion: SlewMotion::Uniform,
+        }
+    }
+
+    /// Slewing period T = 2π/ω, s.
+    pub fn period(&self) -> f64 {
+        std::f64::consts::TAU / self.omega
+    }
+
+    /// Checks every parameter against its range; the first bad one is reported.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        RADIUS.check(self.radius)?;
+        LENGTH.check(self.length)?;
+        OMEGA.check(self.omega)?;
+        GRAVITY.check(self.gravity)?;
+        MASS.check(self.mass)?;
+        if let SlewMotion::StartStop {
+            target_angle,
+            max_accel,
+        } = self.motion
+        {
+            TARGET_ANGLE.check(target_angle)?;
+            MAX_ACCEL.check(max_accel)?;
+        }
+        Ok(())
+    }
+
+    /// Validated copy: `Ok(self)` when every parameter is in range.
+    pub fn validated(self) -> Result<Self, ParamError> {
+        self.validate().map(|()| self)
+    }
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params::paper()
+    }
+}
+
+/// Why a set of parameters cannot be used (by a model, or at all).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamError {
+    /// A parameter is not finite or outside its allowed range.
+    OutOfRange { limits: Limits, value: f64 },
+    /// The linear model needs ω < k = √(g/l) (eq 18); it has no meaning otherwise.
+    LinearNeedsSlowSlew { omega: f64, k: f64 },
+    /// The linear model predicts a sway that reaches the cable length: it is not small.
+    LinearSwayNotSmall { sway: f64, length: f64 },
+    /// The analytic solution is for the paper's uniform slew only.
+    LinearNeedsUniform,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ParamError::OutOfRange { limits: l, value } => {
+                let what = if value.is_finite() {
+                    "is out of range"
+                } else {
+                    "is not a finite number"
+                };
+                write!(
+                    f,
+                    "{} {} = {} {} {what}: it must be between {} and {} {}",
+                    l.name,
+                    l.symbol,
+                    value,
+                    l.unit,
+                    fmt_limit(l.min),
+                    fmt_limit(l.max),
+                    l.unit
+                )
+            }
+            ParamError::LinearNeedsSlowSlew { omega, k } => write!(
+                f,
+                "the linear model needs a slewing rate ω below the pendulum frequency k = √(g/l) = {k:.6} rad/s \
+                 (eqs 18, 21: at ω ≥ k the dynamic deflection y_dyn = ω²Rl/(g − ω²l) has no meaning), \
+                 but ω = {omega:.6} rad/s; use the nonlinear model, a shorter cable or a slower slew"
+            ),
+            ParamError::LinearSwayNotSmall { sway, length } => write!(
+                f,
+                "the linear model predicts a sway of up to {sway:.4} m on a {length:.4} m cable, which is not a small \
+                 oscillation; use the nonlinear model, a longer cable or a slower slew"
+            ),
+            ParamError::LinearNeedsUniform => write!(
+                f,
+                "the linear model (the paper's analytic solution, eqs 18–23) is for a uniform slew only; \
+                 use the nonlinear model for a start–stop motion"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Limits printed without float noise (0.000628… stays readable, 1e-4 too).
+fn fmt_limit(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e5) {
+        format!("{v:e}")
+    } else {
+        let s = format!("{v:.6}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_is_valid() {
+        assert!(Params::paper().validate().is_ok());
+    }
+
+    #[test]
+    fn error_names_parameter_value_and_range() {
+        let p = Params {
+            length: -1.0,
+            ..Params::paper()
+        };
+        let msg = p.validate().unwrap_err().to_string();
+        assert_eq!(
+            msg,
+            "cable length l = -1 m is out of range: it must be between 0.01 and 100 m"
+        );
+        let p = Params {
+            omega: f64::NAN,
+            ..Params::paper()
+        };
+        let msg = p.validate().unwrap_err().to_string();
+        assert!(
+            msg.starts_with("slewing rate ω = NaN rad/s is not a finite number"),
+            "{msg}"
+        );
+    }
+}
