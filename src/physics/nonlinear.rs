@@ -31,7 +31,7 @@
 //! (the Coriolis term does no work: it is perpendicular to u̇). So the cable
 //! length and E_J are kept to round-off at any step size, with no projection
 //! or clamping; the step only sets the phase accuracy, which at order 6 and
-//! ~32 steps per natural period is about 1e-6 rad after 1000 s. The implicit
+//! 24 steps per natural period is about 1e-6 rad after 1000 s (4e-8 m of a 3 cm sway). The implicit
 //! stage equations are solved by fixed-point iteration to round-off.
 //!
 //! Steps never straddle a jump of φ̈_e (the corners of a start–stop motion),
@@ -46,7 +46,7 @@ use glam::DVec3;
 use std::fmt;
 
 /// Steps per period of the fastest natural motion when choosing the default step.
-const STEPS_PER_PERIOD: f64 = 32.0;
+const STEPS_PER_PERIOD: f64 = 24.0;
 /// Most fixed-point iterations of one step before it is split in two.
 const MAX_ITERATIONS: usize = 40;
 /// Most halvings of a step that does not converge.
@@ -93,12 +93,6 @@ impl fmt::Display for IntegrationError {
 
 impl std::error::Error for IntegrationError {}
 
-#[derive(Clone, Copy, Default)]
-struct Deriv {
-    cable: DVec3,
-    spin: DVec3,
-}
-
 /// The exact spherical pendulum with a moving pivot, stepped in fixed steps.
 #[derive(Debug, Clone)]
 pub struct NonlinearModel {
@@ -112,6 +106,8 @@ pub struct NonlinearModel {
     steps: u64,
     /// Stage derivatives of the last step, the first guess for the next one.
     last_stages: Option<(f64, [DVec3; 6])>,
+    /// See [`extrapolation_weights`].
+    extrapolate: [[f64; 3]; 3],
 }
 
 impl NonlinearModel {
@@ -136,6 +132,7 @@ impl NonlinearModel {
             spin,
             steps: 0,
             last_stages: None,
+            extrapolate: extrapolation_weights(),
         })
     }
 
@@ -191,7 +188,10 @@ impl NonlinearModel {
                 .copied()
                 .find(|&b| b > t0 * (1.0 + 1e-15) + 1e-300)
                 .map_or(t_end, |b| b.min(t_end));
-            let n = ((segment_end - t0) / self.max_step).ceil().max(1.0);
+            // Equal steps of at most max_step (a hair over is still one step).
+            let n = ((segment_end - t0) / self.max_step * (1.0 - 1e-12))
+                .ceil()
+                .max(1.0);
             let h = (segment_end - t0) / n;
             let n = n as u64;
             for i in 1..=n {
@@ -248,60 +248,86 @@ impl NonlinearModel {
 
     /// One Gauss–Legendre step of size `h` from time `t`; false if the stage
     /// equations did not converge (the state is then left unchanged).
+    ///
+    /// The stage equations Z_i = h Σ_j a_ij f(y0 + Z_j) are solved by a block
+    /// Gauss–Seidel iteration: the cable stages are updated first and their new
+    /// values used at once for the spin stages. The coupling is nearly two-block
+    /// (u̇ depends mainly on Ω, Ω̇ mainly on u), so each sweep shrinks the error
+    /// about as much as two plain fixed-point sweeps would.
     fn step(&mut self, t: f64, h: f64) -> bool {
         let p = &self.params;
-        let (l, g, r) = (p.length, p.gravity, p.radius);
-        let slew = [0, 1, 2].map(|i| self.profile.state(t + C[i] * h));
+        let inv_l = 1.0 / p.length;
+        let (g_over_l, r_over_l) = (p.gravity * inv_l, p.radius * inv_l);
+        // Per stage: φ̇², 2φ̇, φ̈.
+        let slew = [0, 1, 2].map(|i| {
+            let s = self.profile.state(t + C[i] * h);
+            (s.rate * s.rate, 2.0 * s.rate, s.accel)
+        });
+        let ha = A.map(|row| row.map(|a| a * h));
         let (u0, w0) = (self.cable, self.spin);
-        let rhs = |i: usize, u: DVec3, w: DVec3| -> Deriv {
-            let velocity = l * w.cross(u);
-            let from_axis = DVec3::new(l * u.x, r + l * u.y, l * u.z);
-            let a =
-                frames::applied_acceleration(g, slew[i].rate, slew[i].accel, from_axis, velocity);
-            Deriv {
-                cable: w.cross(u),
-                spin: u.cross(a) / l,
-            }
+
+        // Spin derivative u × a / l, with the applied acceleration a of
+        // frames::applied_acceleration divided by l (positions per unit length).
+        let spin_rate = |i: usize, u: DVec3, w: DVec3| -> DVec3 {
+            let (rate2, two_rate, accel) = slew[i];
+            let v = w.cross(u); // velocity / l
+            let radial = r_over_l + u.y;
+            let a = DVec3::new(
+                rate2 * u.x + accel * radial + two_rate * v.y,
+                rate2 * radial - accel * u.x - two_rate * v.x,
+                -g_over_l,
+            );
+            u.cross(a)
         };
 
-        // First guess: the previous step's stage derivatives (same step size), else f(y0).
-        let mut f = match self.last_stages {
-            Some((h_prev, s)) if (h_prev - h).abs() <= 1e-12 * h => [
-                Deriv {
-                    cable: s[0],
-                    spin: s[1],
-                },
-                Deriv {
-                    cable: s[2],
-                    spin: s[3],
-                },
-                Deriv {
-                    cable: s[4],
-                    spin: s[5],
-                },
-            ],
-            _ => {
-                let d = rhs(1, u0, w0);
-                [d; 3]
+        // First guess: the previous step's stage derivatives extrapolated along
+        // their collocation polynomial (same step size), else f(y0) at every stage.
+        let (mut fu, mut fw) = match self.last_stages {
+            Some((h_prev, s)) if (h_prev - h).abs() <= 1e-12 * h => {
+                let e = &self.extrapolate;
+                let pick = |k: usize| {
+                    [0, 1, 2].map(|i| e[i][0] * s[k] + e[i][1] * s[k + 2] + e[i][2] * s[k + 4])
+                };
+                (pick(0), pick(1))
             }
+            _ => ([w0.cross(u0); 3], [spin_rate(1, u0, w0); 3]),
         };
-        let scale = 1.0 + h * w0.abs().max_element();
-        let tol = 4.0 * f64::EPSILON * scale;
+        let combine =
+            |f: &[DVec3; 3], i: usize| ha[i][0] * f[0] + ha[i][1] * f[1] + ha[i][2] * f[2];
+        let mut zw = [0, 1, 2].map(|i| combine(&fw, i));
+        let mut zu = [0, 1, 2].map(|i| combine(&fu, i));
+
+        let tol = 4.0 * f64::EPSILON * (1.0 + h * w0.abs().max_element());
         let mut prev_change = f64::INFINITY;
         let mut converged = false;
         for _ in 0..MAX_ITERATIONS {
             let mut change: f64 = 0.0;
-            let mut next = [Deriv::default(); 3];
+            // Cable stages from the current spin stages.
             for i in 0..3 {
-                let dz_u = h * (A[i][0] * f[0].cable + A[i][1] * f[1].cable + A[i][2] * f[2].cable);
-                let dz_w = h * (A[i][0] * f[0].spin + A[i][1] * f[1].spin + A[i][2] * f[2].spin);
-                next[i] = rhs(i, u0 + dz_u, w0 + dz_w);
-                change = change
-                    .max(h * (next[i].cable - f[i].cable).abs().max_element())
-                    .max(h * (next[i].spin - f[i].spin).abs().max_element());
+                fu[i] = (w0 + zw[i]).cross(u0 + zu[i]);
             }
-            f = next;
-            if change <= tol || (change >= prev_change && change < 1e3 * tol) {
+            for i in 0..3 {
+                let z = combine(&fu, i);
+                change = change.max((z - zu[i]).abs().max_element());
+                zu[i] = z;
+            }
+            // Spin stages from the new cable stages.
+            for i in 0..3 {
+                fw[i] = spin_rate(i, u0 + zu[i], w0 + zw[i]);
+            }
+            for i in 0..3 {
+                let z = combine(&fw, i);
+                change = change.max(h * (z - zw[i]).abs().max_element());
+                zw[i] = z;
+            }
+            // Stop when this sweep's change, shrunk by the observed rate of
+            // convergence, is below round-off (the next sweep would change
+            // nothing), or when round-off stops further progress.
+            let rate = change / prev_change; // 0 on the first sweep: no estimate yet
+            if change <= tol
+                || (rate > 0.0 && rate < 0.5 && change * rate <= 0.1 * tol)
+                || (rate >= 1.0 && change < 1e3 * tol)
+            {
                 converged = true;
                 break;
             }
@@ -310,31 +336,42 @@ impl NonlinearModel {
         if !converged {
             return false;
         }
-        let u1 = u0 + h * (B[0] * f[0].cable + B[1] * f[1].cable + B[2] * f[2].cable);
-        let w1 = w0 + h * (B[0] * f[0].spin + B[1] * f[1].spin + B[2] * f[2].spin);
+        let u1 = u0 + h * (B[0] * fu[0] + B[1] * fu[1] + B[2] * fu[2]);
+        let w1 = w0 + h * (B[0] * fw[0] + B[1] * fw[1] + B[2] * fw[2]);
         if !(u1.is_finite() && w1.is_finite()) {
             return false;
         }
         self.cable = u1;
         self.spin = w1;
         self.steps += 1;
-        self.last_stages = Some((
-            h,
-            [
-                f[0].cable, f[0].spin, f[1].cable, f[1].spin, f[2].cable, f[2].spin,
-            ],
-        ));
+        self.last_stages = Some((h, [fu[0], fw[0], fu[1], fw[1], fu[2], fw[2]]));
         true
     }
 }
 
+/// Weights that extrapolate values at the nodes c_j of one step to the nodes
+/// 1 + c_i of the next (the Lagrange basis of the collocation polynomial's
+/// derivative, degree 2): `w[i][j] = L_j(1 + c_i)`.
+fn extrapolation_weights() -> [[f64; 3]; 3] {
+    let basis = |j: usize, x: f64| {
+        (0..3)
+            .filter(|&m| m != j)
+            .map(|m| (x - C[m]) / (C[j] - C[m]))
+            .product::<f64>()
+    };
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| basis(j, 1.0 + C[i])))
+}
+
 /// The default largest step, s: [`STEPS_PER_PERIOD`] steps per period of the
-/// fastest motion the pendulum can have, √(a_max / l) + 2 φ̇_max, with a_max
-/// bounding gravity plus the centrifugal and Euler accelerations at the payload.
+/// fastest motion the pendulum can have: √(a_max / l) + 2 φ̇_max + v_max / l,
+/// with a_max bounding gravity plus the centrifugal and Euler accelerations at
+/// the payload, and v_max = φ̇_max (R + l) bounding its speed relative to the
+/// boom (for a uniform slew this follows from the Jacobi integral, E_J(0) = −g l).
 pub fn default_step(params: &Params, profile: &SlewProfile) -> f64 {
     let w = profile.peak_rate();
     let reach = params.radius + params.length;
     let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach;
-    let fastest = (a_max / params.length).sqrt() + 2.0 * w;
+    let v_max = w * reach;
+    let fastest = (a_max / params.length).sqrt() + 2.0 * w + v_max / params.length;
     std::f64::consts::TAU / (STEPS_PER_PERIOD * fastest)
 }

@@ -1,0 +1,386 @@
+//! The command line: outputs and bad-input behaviour.
+
+use assert_cmd::Command;
+use std::io::Write;
+
+fn slewsway() -> Command {
+    Command::cargo_bin("slewsway").unwrap()
+}
+
+fn stdout_of(args: &[&str]) -> String {
+    let out = slewsway().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// Runs with bad input: exit code 2, one line on stderr that contains `needle`, nothing on stdout.
+fn refused(args: &[&str], needle: &str) {
+    let out = slewsway().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: stderr {err:?} lacks {needle:?}"
+    );
+    assert!(!err.contains("panicked"), "{args:?} panicked: {err}");
+    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+}
+
+#[test]
+fn info_json_has_the_constants() {
+    let text = stdout_of(&["info", "--json"]);
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let get = |k: &str| {
+        v[k].as_f64()
+            .unwrap_or_else(|| panic!("key {k} missing in {text}"))
+    };
+    for k in [
+        "k",
+        "omega",
+        "nu1",
+        "nu2",
+        "y_dyn",
+        "alpha_dyn",
+        "v_b",
+        "a1",
+        "a2",
+        "x_max",
+        "t_k",
+        "t_nu1",
+        "t_nu2",
+        "t_beat",
+    ] {
+        assert!(get(k).is_finite());
+    }
+    assert!((get("k") - 3.448320).abs() < 5e-7);
+    assert!((get("nu1") - 3.657759).abs() < 5e-7);
+    assert!((get("x_max") - 0.0299931).abs() < 5e-8);
+    assert!((get("t_beat") - 15.0).abs() < 1e-12);
+    assert_eq!(text.trim().lines().count(), 1, "one JSON object");
+}
+
+#[test]
+fn info_flags_override_presets_and_ranges_are_reported() {
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["info", "--preset", "fig2-a", "--json"])).unwrap();
+    assert_eq!(v["length"].as_f64(), Some(0.206));
+    let v: serde_json::Value = serde_json::from_str(&stdout_of(&[
+        "info", "--preset", "fig2-a", "--length", "2", "--period", "60", "--json",
+    ]))
+    .unwrap();
+    assert_eq!(v["length"].as_f64(), Some(2.0));
+    assert!((v["omega"].as_f64().unwrap() - std::f64::consts::TAU / 60.0).abs() < 1e-15);
+    // ω ≥ k: the linear constants are null and the reason is given.
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["info", "--omega", "5", "--json"])).unwrap();
+    assert!(v["nu2"].is_null());
+    assert_eq!(v["linear_available"].as_bool(), Some(false));
+    assert!(v["linear_unavailable_because"]
+        .as_str()
+        .unwrap()
+        .contains("ω below"));
+    let table = stdout_of(&["info"]);
+    assert!(
+        table.contains("3.4483197") && table.contains("x_max"),
+        "{table}"
+    );
+}
+
+#[test]
+fn simulate_writes_exact_time_grid_at_full_precision() {
+    let text = stdout_of(&["simulate", "--duration", "2", "--dt", "0.01"]);
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t,phi,x1,y1,z1,x2,y2,z2,tension_ratio,vx1,vy1,vz1"));
+    let cols = header.split(',').count();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| {
+            let r: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            assert_eq!(r.len(), cols);
+            r
+        })
+        .collect();
+    assert_eq!(rows.len(), 201);
+    for (i, r) in rows.iter().enumerate() {
+        // Exact multiples of dt, the double nearest to i/100.
+        assert_eq!(r[0], i as f64 / 100.0, "row {i}");
+        assert!(r.iter().all(|v| v.is_finite()));
+    }
+    // Row 0: at A_st, inertial (R, 0, -l), N/mg = 1 + (ωR)²/(gl), relative velocity ωR along x1.
+    let r0 = &rows[0];
+    assert_eq!(&r0[2..5], &[0.0, 0.0, 0.0]);
+    assert_eq!(&r0[5..8], &[0.492, 0.0, -0.825]);
+    let w = std::f64::consts::TAU / 30.0;
+    assert!((r0[8] - (1.0 + (w * 0.492_f64).powi(2) / (9.81 * 0.825))).abs() < 1e-15);
+    assert!((r0[9] - w * 0.492).abs() < 1e-16);
+    // Full precision: numbers are printed in shortest round-trip form, not rounded.
+    assert!(text
+        .lines()
+        .nth(50)
+        .unwrap()
+        .split(',')
+        .any(|c| c.len() > 12));
+}
+
+#[test]
+fn simulate_linear_and_nonlinear_agree_and_files_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let lin = dir.path().join("lin.csv");
+    let nl = dir.path().join("nl.csv");
+    for (model, path) in [("linear", &lin), ("nonlinear", &nl)] {
+        let out = slewsway()
+            .args([
+                "simulate",
+                "--model",
+                model,
+                "--duration",
+                "30",
+                "--dt",
+                "0.05",
+                "--out",
+            ])
+            .arg(path)
+            .output()
+            .unwrap();
+        assert!(out.status.success());
+        assert!(out.stdout.is_empty());
+    }
+    let read = |p: &std::path::Path| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let (a, b) = (read(&lin), read(&nl));
+    assert_eq!(a.len(), 601);
+    let gap = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| ((x[2] - y[2]).powi(2) + (x[3] - y[3]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    assert!(gap < 0.01 * 0.0299931, "gap {gap}");
+}
+
+#[test]
+fn scenario_file_and_start_stop_flags() {
+    let mut f = tempfile::NamedTempFile::new().unwrap();
+    writeln!(
+        f,
+        "length = 0.5\nperiod = 20.0\n[motion]\nkind = \"start-stop\"\nstop_angle_deg = 90.0"
+    )
+    .unwrap();
+    let path = f.path().to_str().unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["info", "--scenario", path, "--json"])).unwrap();
+    assert_eq!(v["length"].as_f64(), Some(0.5));
+    assert_eq!(v["motion"].as_str(), Some("start-stop"));
+    assert_eq!(
+        v["radius"].as_f64(),
+        Some(0.492),
+        "unset values are the paper's"
+    );
+    // The boom stops at 90°: the last row's phi is exactly π/2 and its slew rate 0.
+    let text = stdout_of(&[
+        "simulate",
+        "--scenario",
+        path,
+        "--duration",
+        "25",
+        "--dt",
+        "0.1",
+    ]);
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(last[1], std::f64::consts::FRAC_PI_2);
+    assert_eq!(last[12], 0.0);
+    // Flags alone make a start–stop motion.
+    let text = stdout_of(&[
+        "simulate",
+        "--stop-angle",
+        "45",
+        "--accel",
+        "0.2",
+        "--duration",
+        "20",
+        "--dt",
+        "1",
+    ]);
+    let last: Vec<f64> = text
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(last[1], std::f64::consts::FRAC_PI_4);
+}
+
+#[test]
+fn sweep_writes_the_characteristic() {
+    let text = stdout_of(&[
+        "sweep",
+        "--omega-from",
+        "0.1",
+        "--omega-to",
+        "0.4",
+        "--points",
+        "4",
+        "--duration",
+        "30",
+    ]);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(
+        &header[..6],
+        &[
+            "omega",
+            "period",
+            "length",
+            "k",
+            "x_max_eq23",
+            "x_max_linear"
+        ]
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 4);
+    assert_eq!(rows[0][0], 0.1);
+    assert_eq!(rows[3][0], 0.4);
+    let nl = header.iter().position(|h| *h == "x_max_nonlinear").unwrap();
+    assert!(
+        rows.windows(2).all(|w| w[1][nl] > w[0][nl]),
+        "sway grows with ω"
+    );
+    // Past k the linear cells are empty, never NaN.
+    let text = stdout_of(&[
+        "sweep",
+        "--omega-from",
+        "3",
+        "--omega-to",
+        "4",
+        "--points",
+        "2",
+        "--duration",
+        "5",
+    ]);
+    let last = text.lines().last().unwrap();
+    assert!(last.contains(",,"), "{last}");
+    assert!(!text.to_lowercase().contains("nan") && !text.contains("inf"));
+    // Length sweeps too.
+    let text = stdout_of(&[
+        "sweep",
+        "--length-from",
+        "0.2",
+        "--length-to",
+        "1",
+        "--points",
+        "3",
+        "--model",
+        "linear",
+    ]);
+    assert_eq!(text.lines().count(), 4);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_clear_message() {
+    refused(&["info", "--preset", "nope"], "unknown preset 'nope'");
+    refused(
+        &["info", "--scenario", "/nonexistent/x.toml"],
+        "cannot read scenario file",
+    );
+    refused(
+        &["info", "--length", "-1"],
+        "cable length l = -1 m is out of range",
+    );
+    refused(&["info", "--length", "0"], "must be between 0.01 and 100 m");
+    refused(
+        &["info", "--radius", "nan"],
+        "boom radius R = NaN m is not a finite number",
+    );
+    refused(&["info", "--omega", "inf"], "slewing rate ω = inf");
+    refused(
+        &["info", "--omega", "0.1", "--period", "30"],
+        "cannot be used with",
+    );
+    refused(
+        &["info", "--preset", "paper", "--scenario", "x.toml"],
+        "cannot be used with",
+    );
+    refused(&["info", "--length", "abc"], "invalid value 'abc'");
+    refused(
+        &["info", "--motion", "uniform", "--stop-angle", "90"],
+        "start-stop motion",
+    );
+    refused(&["info", "--stop-angle", "0"], "stop angle");
+    refused(
+        &["simulate", "--model", "linear", "--omega", "5"],
+        "ω below",
+    );
+    refused(
+        &["simulate", "--model", "linear", "--preset", "stop-at-180"],
+        "uniform slew only",
+    );
+    refused(
+        &["simulate", "--dt", "0"],
+        "time step dt = 0 s is out of range",
+    );
+    refused(
+        &["simulate", "--duration", "-3"],
+        "duration = -3 s is out of range",
+    );
+    refused(&["sweep", "--points", "3"], "--omega-from A --omega-to B");
+    refused(
+        &[
+            "sweep",
+            "--omega-from",
+            "0.1",
+            "--omega-to",
+            "20",
+            "--points",
+            "3",
+        ],
+        "slewing rate ω = 20",
+    );
+    refused(
+        &[
+            "sweep",
+            "--omega-from",
+            "0.1",
+            "--omega-to",
+            "0.2",
+            "--points",
+            "0",
+        ],
+        "--points = 0",
+    );
+    let mut bad = tempfile::NamedTempFile::new().unwrap();
+    writeln!(bad, "lenght = 0.5").unwrap();
+    refused(
+        &["info", "--scenario", bad.path().to_str().unwrap()],
+        "lenght",
+    );
+    let mut both = tempfile::NamedTempFile::new().unwrap();
+    writeln!(both, "omega = 0.5\nperiod = 3").unwrap();
+    refused(
+        &["info", "--scenario", both.path().to_str().unwrap()],
+        "both the slewing rate",
+    );
+    let mut broken = tempfile::NamedTempFile::new().unwrap();
+    writeln!(broken, "length = [").unwrap();
+    refused(
+        &["info", "--scenario", broken.path().to_str().unwrap()],
+        "is not valid",
+    );
+}
