@@ -73,5 +73,31 @@ fn nonlinear(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, nonlinear);
+/// The amplitude–frequency characteristic: 256 sweep points of 60 s each,
+/// exact and linear, on all cores.
+fn sweep_256(c: &mut Criterion) {
+    use slewsway::physics::sweep::{linspace, sweep, SweepModels, SweepVariable};
+    let omegas = linspace(0.02, 3.0, 256);
+    let models = SweepModels {
+        linear: true,
+        nonlinear: true,
+    };
+    let mut g = c.benchmark_group("sweep");
+    g.sample_size(10);
+    g.bench_function("omega_256_points_60s", |b| {
+        b.iter(|| {
+            sweep(
+                &Params::paper(),
+                SweepVariable::Omega,
+                &omegas,
+                60.0,
+                models,
+            )
+            .expect("valid sweep")
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, nonlinear, sweep_256);
 criterion_main!(benches);
