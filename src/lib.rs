@@ -7,9 +7,13 @@
 //!   nothing graphical.
 //! * [`sim`]: runs a model over an exact time grid.
 //! * [`scenario`]: presets and scenario files (TOML), with overrides.
+//! * [`scene`]: the simulation as a plain scene description for the renderer.
+//! * [`render`]: the wgpu renderer (scene description → pixels), headless or in a window.
 //! * [`cli`]: the command line.
 
 pub mod cli;
 pub mod physics;
+pub mod render;
 pub mod scenario;
+pub mod scene;
 pub mod sim;

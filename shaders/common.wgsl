@@ -1,0 +1,63 @@
+// Shared by every slewsway shader: the per-frame uniforms, colour encoding
+// and the lighting model. The renderer prepends this file to each shader.
+//
+// Colours arrive in linear RGB. The render target is `Rgba8Unorm` (what
+// egui-wgpu samples as-is), so the fragment shaders encode sRGB themselves
+// when `globals.flags.x` is 1; for an `*Srgb` target the hardware encodes
+// and the flag is 0.
+
+struct Globals {
+    clip_from_world: mat4x4<f32>,
+    // xyz: camera position (world, m); w: 1 for a perspective camera, 0 for orthographic.
+    eye: vec4<f32>,
+    // xyz: unit vector along the camera's line of sight (world).
+    forward: vec4<f32>,
+    // xyz: unit vector from the scene toward the directional light (world); w: its intensity.
+    light_dir: vec4<f32>,
+    // Hemisphere light: colour from above (sky) and from below (ground bounce), linear RGB.
+    sky: vec4<f32>,
+    ground_bounce: vec4<f32>,
+    // Background, linear RGB.
+    background: vec4<f32>,
+    // x, y: target size in pixels; z, w: 1/x, 1/y.
+    viewport: vec4<f32>,
+    // x: 1 = encode sRGB in the shader.
+    flags: vec4<f32>,
+};
+
+@group(0) @binding(0) var<uniform> globals: Globals;
+
+fn srgb_from_linear(c: vec3<f32>) -> vec3<f32> {
+    let x = clamp(c, vec3<f32>(0.0), vec3<f32>(1.0));
+    let lo = x * 12.92;
+    let hi = 1.055 * pow(x, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(hi, lo, x <= vec3<f32>(0.0031308));
+}
+
+// The value to write to the target for a linear colour.
+fn encode_output(c: vec4<f32>) -> vec4<f32> {
+    if (globals.flags.x > 0.5) {
+        return vec4<f32>(srgb_from_linear(c.rgb), c.a);
+    }
+    return vec4<f32>(clamp(c.rgb, vec3<f32>(0.0), vec3<f32>(1.0)), c.a);
+}
+
+// Unit vector from a world point toward the viewer.
+fn to_viewer(world: vec3<f32>) -> vec3<f32> {
+    if (globals.eye.w > 0.5) {
+        return normalize(globals.eye.xyz - world);
+    }
+    return -globals.forward.xyz;
+}
+
+// Hemisphere ambient + one directional light + a soft Blinn–Phong highlight.
+fn shade(albedo: vec3<f32>, normal: vec3<f32>, world: vec3<f32>, shininess: f32, specular: f32) -> vec3<f32> {
+    let n = normalize(normal);
+    let l = globals.light_dir.xyz;
+    let hemi = mix(globals.ground_bounce.rgb, globals.sky.rgb, 0.5 + 0.5 * n.z);
+    let diffuse = max(dot(n, l), 0.0) * globals.light_dir.w;
+    let v = to_viewer(world);
+    let h = normalize(l + v);
+    let spec = specular * pow(max(dot(n, h), 0.0), shininess) * step(0.0, dot(n, l));
+    return albedo * (hemi + vec3<f32>(diffuse)) + vec3<f32>(spec);
+}

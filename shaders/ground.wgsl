@@ -1,0 +1,80 @@
+// The ground: a disc at height z, a grid drawn from the world position
+// (minor lines every `spacing` m, major every 5th), soft blob shadows under
+// the payloads, and a fade into the background at the edge.
+
+struct Ground {
+    // xy: centre (world, m); z: height z2 (m); w: half the side (m).
+    square: vec4<f32>,
+    // x: grid spacing (m); y: 1 = draw the grid; z: number of shadows.
+    grid: vec4<f32>,
+    // The ground, its grid lines (both already lit: the ground is flat, so
+    // its lighting is one number) and the background, as written to the
+    // target (sRGB-encoded for an Rgba8Unorm target): this shader covers most
+    // of the image, so it mixes encoded colours instead of encoding each pixel.
+    color: vec4<f32>,
+    line_color: vec4<f32>,
+    background: vec4<f32>,
+    // Up to 4 shadows: xy centre (world, m), z radius (m), w darkness (0–1).
+    shadows: array<vec4<f32>, 4>,
+};
+
+@group(0) @binding(1) var<uniform> ground: Ground;
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+};
+
+// A 16-gon around the square's centre whose inscribed circle has radius
+// `square.w` (the fade reaches the background there): 16 triangles from the
+// centre, `vertex_index` 0..48. Cheaper to fill than the square's corners.
+const SIDES: u32 = 16u;
+
+@vertex
+fn vs_main(@builtin(vertex_index) vertex: u32) -> VertexOut {
+    let tri = vertex / 3u;
+    let k = vertex % 3u;
+    let step = 6.28318530718 / f32(SIDES);
+    let a = f32(tri + select(0u, 1u, k == 2u)) * step;
+    let r = select(ground.square.w / cos(0.5 * step), 0.0, k == 0u);
+    let world = vec3<f32>(ground.square.xy + r * vec2<f32>(cos(a), sin(a)), ground.square.z);
+    var out: VertexOut;
+    out.clip = globals.clip_from_world * vec4<f32>(world, 1.0);
+    out.world = world;
+    return out;
+}
+
+// Kept cheap: it covers most of the image, and a software rasteriser with
+// MSAA runs it for every sample.
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    let p = in.world.xy;
+    var rgb = ground.color.rgb;
+    if (ground.grid.y > 0.5) {
+        // Grid coordinates and their change per pixel.
+        let c = p / ground.grid.x;
+        let w = max(fwidth(c), vec2<f32>(1e-6));
+        // Distance to the nearest minor line and to the nearest major (every 5th) line, px.
+        let minor = abs(fract(c - 0.5) - 0.5) / w;
+        let major = abs(fract(0.2 * c - 0.5) - 0.5) / (0.2 * w);
+        let on_minor = 1.0 - clamp(min(minor.x, minor.y), 0.0, 1.0);
+        let on_major = 1.0 - clamp(min(major.x, major.y) - 0.3, 0.0, 1.0);
+        // Fade out lines closer than ~3 px to each other (far away, grazing angles).
+        let spread = max(w.x, w.y);
+        let minor_density = clamp(1.5 - 3.0 * spread, 0.0, 1.0);
+        let major_density = clamp(1.5 - 0.6 * spread, 0.0, 1.0);
+        let on = max(0.55 * on_minor * minor_density, on_major * major_density);
+        rgb = mix(rgb, ground.line_color.rgb, on);
+    }
+    let count = i32(ground.grid.z);
+    for (var i = 0; i < count; i = i + 1) {
+        let s = ground.shadows[i];
+        let d = p - s.xy;
+        let r2 = dot(d, d) / (s.z * s.z);
+        rgb = rgb * (1.0 - s.w * (1.0 - smoothstep(0.0, 1.0, r2)));
+    }
+    // Fade into the background toward the edge of the square (on the squared radius: no sqrt).
+    let e = (p - ground.square.xy) / ground.square.w;
+    let fade = smoothstep(0.3, 1.0, dot(e, e));
+    return vec4<f32>(mix(rgb, ground.background.rgb, fade), 1.0);
+}

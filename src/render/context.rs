@@ -1,0 +1,223 @@
+//! The GPU: instance, adapter, device and queue for headless use, an
+//! off-screen target, and reading a frame back to memory.
+//!
+//! The device's limits start from `Limits::downlevel_webgl2_defaults()` (the
+//! renderer must also run in a browser on WebGL2), raised only to the
+//! adapter's texture size so that large images can be rendered.
+//!
+//! Which backend and adapter: wgpu's environment variables are honoured
+//! (`WGPU_BACKEND=vulkan|gl|…`, `WGPU_ADAPTER_NAME`, `WGPU_POWER_PREF`); without
+//! them every backend is tried. On Linux without a GPU, Mesa's lavapipe
+//! (Debian: `apt-get install mesa-vulkan-drivers`) gives a Vulkan CPU adapter.
+
+use super::image::RgbaImage;
+use std::fmt;
+
+/// The colour format the renderer draws into by default: what egui-wgpu
+/// samples as-is. The shaders encode sRGB themselves.
+pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+/// Why no GPU could be had.
+#[derive(Debug, Clone)]
+pub enum GpuError {
+    /// No graphics adapter at all (no driver installed, or all backends excluded).
+    NoAdapter(String),
+    /// The adapter request failed otherwise.
+    Adapter(String),
+    /// An adapter exists but refused to give a device.
+    Device(String),
+}
+
+impl fmt::Display for GpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            GpuError::NoAdapter(detail) => write!(
+                f,
+                "no graphics adapter found ({detail}); install a GPU driver, or for software \
+                 rendering Mesa's Vulkan drivers (Debian/Ubuntu: apt-get install mesa-vulkan-drivers)"
+            ),
+            GpuError::Adapter(detail) => write!(f, "no graphics adapter could be opened: {detail}"),
+            GpuError::Device(detail) => write!(f, "the graphics adapter gave no device: {detail}"),
+        }
+    }
+}
+
+impl std::error::Error for GpuError {}
+
+/// An adapter, its device and queue: what rendering off-screen needs.
+#[derive(Debug)]
+pub struct GpuContext {
+    pub instance: wgpu::Instance,
+    pub adapter: wgpu::Adapter,
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+}
+
+impl GpuContext {
+    /// Finds an adapter (honouring wgpu's environment variables) and opens a
+    /// device with WebGL2-level limits.
+    pub fn headless() -> Result<Self, GpuError> {
+        let desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+        let instance = wgpu::Instance::new(desc);
+        let options = wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::from_env().unwrap_or_default(),
+            force_fallback_adapter: false,
+            compatible_surface: None,
+            apply_limit_buckets: false,
+        };
+        let adapter =
+            pollster::block_on(instance.request_adapter(&options)).map_err(|e| match e {
+                wgpu::RequestAdapterError::NotFound { .. } => GpuError::NoAdapter(e.to_string()),
+                other => GpuError::Adapter(other.to_string()),
+            })?;
+        let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("slewsway"),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .map_err(|e| GpuError::Device(e.to_string()))?;
+        Ok(GpuContext {
+            instance,
+            adapter,
+            device,
+            queue,
+        })
+    }
+
+    /// One line naming the adapter, e.g. "llvmpipe (LLVM 19.1.7, 256 bits) (Vulkan, Cpu)".
+    pub fn adapter_description(&self) -> String {
+        let info = self.adapter.get_info();
+        format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
+    }
+
+    /// 4 when the adapter can multisample `format` and the depth buffer 4×, else 1.
+    pub fn msaa_sample_count(&self, format: wgpu::TextureFormat) -> u32 {
+        let ok = |f| {
+            self.adapter
+                .get_texture_format_features(f)
+                .flags
+                .sample_count_supported(4)
+        };
+        if ok(format) && ok(super::DEPTH_FORMAT) {
+            4
+        } else {
+            1
+        }
+    }
+
+    /// The largest image side the device takes, px.
+    pub fn max_image_side(&self) -> u32 {
+        self.device.limits().max_texture_dimension_2d
+    }
+}
+
+/// An off-screen colour texture to render into, and a buffer to read it back.
+#[derive(Debug)]
+pub struct HeadlessTarget {
+    pub texture: wgpu::Texture,
+    pub view: wgpu::TextureView,
+    readback: wgpu::Buffer,
+    size: [u32; 2],
+    padded_row: u32,
+}
+
+impl HeadlessTarget {
+    /// A `width` × `height` [`TARGET_FORMAT`] texture (both at least 1).
+    pub fn new(device: &wgpu::Device, size: [u32; 2]) -> Self {
+        let size = [size[0].max(1), size[1].max(1)];
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("headless target"),
+            size: wgpu::Extent3d {
+                width: size[0],
+                height: size[1],
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: TARGET_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (size[0] * 4).div_ceil(align) * align;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("headless readback"),
+            size: u64::from(padded_row) * u64::from(size[1]),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        HeadlessTarget {
+            texture,
+            view,
+            readback,
+            size,
+            padded_row,
+        }
+    }
+
+    /// Width and height, px.
+    pub fn size(&self) -> [u32; 2] {
+        self.size
+    }
+
+    /// Records the copy of the texture into the readback buffer; submit the
+    /// encoder, then call [`HeadlessTarget::read`].
+    pub fn copy_to_readback(&self, encoder: &mut wgpu::CommandEncoder) {
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &self.texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(self.size[1]),
+                },
+            },
+            wgpu::Extent3d {
+                width: self.size[0],
+                height: self.size[1],
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// Waits for the GPU and returns the pixels copied by
+    /// [`HeadlessTarget::copy_to_readback`]: RGBA, 8 bits, sRGB-encoded, rows top to bottom.
+    pub fn read(&self, device: &wgpu::Device) -> Result<RgbaImage, String> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        self.readback.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| format!("waiting for the GPU failed: {e}"))?;
+        rx.recv()
+            .map_err(|e| format!("reading the frame back failed: {e}"))?
+            .map_err(|e| format!("reading the frame back failed: {e}"))?;
+        let [w, h] = self.size;
+        let mut rgba = Vec::with_capacity(w as usize * h as usize * 4);
+        {
+            let mapped = self
+                .readback
+                .get_mapped_range(..)
+                .map_err(|e| format!("reading the frame back failed: {e}"))?;
+            for row in mapped.chunks(self.padded_row as usize).take(h as usize) {
+                rgba.extend_from_slice(&row[..w as usize * 4]);
+            }
+        }
+        self.readback.unmap();
+        Ok(RgbaImage {
+            width: w,
+            height: h,
+            rgba,
+        })
+    }
+}

@@ -1,0 +1,135 @@
+//! The ground disc with its grid and the payloads' shadows (`shaders/ground.wgsl`).
+
+use super::scene::{srgb_from_linear, Color, Ground, Lighting};
+use super::{depth_state, shader_module, PipelineShared};
+use bytemuck::{Pod, Zeroable};
+
+/// As `Ground` in `shaders/ground.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+pub(super) struct GroundUniform {
+    square: [f32; 4],
+    grid: [f32; 4],
+    color: [f32; 4],
+    line_color: [f32; 4],
+    background: [f32; 4],
+    shadows: [[f32; 4]; Ground::MAX_SHADOWS],
+}
+
+impl GroundUniform {
+    /// The uniform of `ground` lit by `lighting` (a flat ground facing +z is
+    /// lit the same everywhere: hemisphere sky term plus the light's z share).
+    /// `encode_srgb`: the colours are given sRGB-encoded (for a non-sRGB target).
+    pub(super) fn new(
+        ground: Option<&Ground>,
+        lighting: &Lighting,
+        background: Color,
+        encode_srgb: bool,
+    ) -> Self {
+        let Some(g) = ground else {
+            return GroundUniform::zeroed();
+        };
+        let out = |c: [f32; 4]| {
+            if encode_srgb {
+                [
+                    srgb_from_linear(c[0]),
+                    srgb_from_linear(c[1]),
+                    srgb_from_linear(c[2]),
+                    c[3],
+                ]
+            } else {
+                c
+            }
+        };
+        let l = lighting.toward_light.normalize_or(glam::Vec3::Z);
+        let light = lighting.intensity * l.z.max(0.0);
+        let lit = |c: Color| {
+            [
+                c.r * (lighting.sky.r + light),
+                c.g * (lighting.sky.g + light),
+                c.b * (lighting.sky.b + light),
+                c.a,
+            ]
+        };
+        let mut shadows = [[0.0; 4]; Ground::MAX_SHADOWS];
+        let mut count = 0;
+        let finite = g.shadows.iter().filter(|s| {
+            s.center.iter().all(|c| c.is_finite()) && s.radius.is_finite() && s.radius > 0.0
+        });
+        for (slot, s) in shadows.iter_mut().zip(finite) {
+            count += 1;
+            *slot = [
+                s.center[0],
+                s.center[1],
+                s.radius,
+                s.darkness.clamp(0.0, 1.0),
+            ];
+        }
+        let spacing = g.grid_spacing.filter(|s| s.is_finite() && *s > 0.0);
+        GroundUniform {
+            square: [g.center.x, g.center.y, g.center.z, g.half_extent],
+            grid: [
+                spacing.unwrap_or(1.0),
+                if spacing.is_some() { 1.0 } else { 0.0 },
+                count as f32,
+                0.0,
+            ],
+            color: out(lit(g.color)),
+            line_color: out(lit(g.line_color)),
+            background: out(background.to_array()),
+            shadows,
+        }
+    }
+}
+
+pub(super) struct GroundPass {
+    pipeline: wgpu::RenderPipeline,
+}
+
+impl GroundPass {
+    pub(super) fn new(device: &wgpu::Device, shared: &PipelineShared<'_>) -> Self {
+        let module = shader_module(
+            device,
+            "ground.wgsl",
+            include_str!("../../shaders/ground.wgsl"),
+        );
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("ground"),
+            bind_group_layouts: &[Some(shared.globals_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("ground"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                cull_mode: None,
+                ..Default::default()
+            },
+            // Drawn first, under everything: no depth test or write (cheaper, and
+            // it covers most of the image).
+            depth_stencil: Some(depth_state(false, wgpu::CompareFunction::Always)),
+            multisample: shared.multisample(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &shared.color_target(None),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        GroundPass { pipeline }
+    }
+
+    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        pass.set_pipeline(&self.pipeline);
+        pass.draw(0..48, 0..1);
+    }
+}

@@ -1,0 +1,349 @@
+//! Lit meshes: a unit sphere and a unit cylinder, drawn instanced with one
+//! model matrix per sphere or cylinder of the scene (`shaders/mesh.wgsl`).
+
+use super::scene::{Color, Cylinder, Scene, Sphere};
+use super::{depth_state, shader_module, GrowBuffer, PipelineShared};
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat3, Mat4, Vec3};
+use wgpu::util::DeviceExt;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+/// One sphere or cylinder: `world_from_mesh`, its normal matrix, its colour.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct MeshInstance {
+    world_from_mesh: [[f32; 4]; 4],
+    normal_from_mesh: [[f32; 3]; 3],
+    color: [f32; 4],
+}
+
+/// Unit sphere about the origin: `stacks` rings from pole to pole, `slices` around.
+fn unit_sphere(stacks: u32, slices: u32) -> (Vec<MeshVertex>, Vec<u32>) {
+    let mut v = Vec::new();
+    for i in 0..=stacks {
+        let theta = std::f32::consts::PI * i as f32 / stacks as f32;
+        for j in 0..=slices {
+            let phi = std::f32::consts::TAU * j as f32 / slices as f32;
+            let p = [
+                theta.sin() * phi.cos(),
+                theta.sin() * phi.sin(),
+                theta.cos(),
+            ];
+            v.push(MeshVertex {
+                position: p,
+                normal: p,
+            });
+        }
+    }
+    let mut idx = Vec::new();
+    let row = slices + 1;
+    for i in 0..stacks {
+        for j in 0..slices {
+            let (a, b) = (i * row + j, (i + 1) * row + j);
+            // Counter-clockwise seen from outside.
+            idx.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    (v, idx)
+}
+
+/// Unit cylinder: radius 1 about the z axis, from z = 0 to z = 1, with caps.
+fn unit_cylinder(slices: u32) -> (Vec<MeshVertex>, Vec<u32>) {
+    let mut v = Vec::new();
+    let mut idx = Vec::new();
+    for j in 0..=slices {
+        let phi = std::f32::consts::TAU * j as f32 / slices as f32;
+        let (s, c) = phi.sin_cos();
+        for z in [0.0, 1.0] {
+            v.push(MeshVertex {
+                position: [c, s, z],
+                normal: [c, s, 0.0],
+            });
+        }
+    }
+    for j in 0..slices {
+        let (a, b) = (2 * j, 2 * j + 2);
+        idx.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
+    }
+    for (z, nz) in [(0.0_f32, -1.0_f32), (1.0, 1.0)] {
+        let center = v.len() as u32;
+        v.push(MeshVertex {
+            position: [0.0, 0.0, z],
+            normal: [0.0, 0.0, nz],
+        });
+        for j in 0..=slices {
+            let phi = std::f32::consts::TAU * j as f32 / slices as f32;
+            v.push(MeshVertex {
+                position: [phi.cos(), phi.sin(), z],
+                normal: [0.0, 0.0, nz],
+            });
+        }
+        for j in 0..slices {
+            let (a, b) = (center + 1 + j, center + 2 + j);
+            if nz > 0.0 {
+                idx.extend_from_slice(&[center, a, b]);
+            } else {
+                idx.extend_from_slice(&[center, b, a]);
+            }
+        }
+    }
+    (v, idx)
+}
+
+fn instance(world_from_mesh: Mat4, normal_from_mesh: Mat3, color: Color) -> MeshInstance {
+    MeshInstance {
+        world_from_mesh: world_from_mesh.to_cols_array_2d(),
+        normal_from_mesh: normal_from_mesh.to_cols_array_2d(),
+        color: color.to_array(),
+    }
+}
+
+fn sphere_instance(s: &Sphere) -> Option<MeshInstance> {
+    (s.center.is_finite() && s.radius.is_finite() && s.radius > 0.0).then(|| {
+        instance(
+            Mat4::from_translation(s.center) * Mat4::from_scale(Vec3::splat(s.radius)),
+            Mat3::IDENTITY,
+            s.color,
+        )
+    })
+}
+
+fn cylinder_instance(c: &Cylinder) -> Option<MeshInstance> {
+    let axis = c.end - c.start;
+    let len = axis.length();
+    if !(c.start.is_finite()
+        && len.is_finite()
+        && len > 0.0
+        && c.radius.is_finite()
+        && c.radius > 0.0)
+    {
+        return None;
+    }
+    let u = axis / len;
+    let (e1, e2) = u.any_orthonormal_pair();
+    let linear = Mat3::from_cols(e1 * c.radius, e2 * c.radius, axis);
+    let normal = Mat3::from_cols(e1 / c.radius, e2 / c.radius, u / len);
+    Some(instance(
+        Mat4::from_translation(c.start) * Mat4::from_mat3(linear),
+        normal,
+        c.color,
+    ))
+}
+
+/// The mesh buffers and the instances of this frame.
+struct Mesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl Mesh {
+    fn new(device: &wgpu::Device, label: &str, (v, idx): (Vec<MeshVertex>, Vec<u32>)) -> Self {
+        Mesh {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&v),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(&idx),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: idx.len() as u32,
+        }
+    }
+}
+
+/// How many instances of each mesh this frame draws.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct MeshDraws {
+    small_spheres: u32,
+    spheres: u32,
+    cylinders: u32,
+}
+
+/// Spheres under this radius on screen (px) use the coarser mesh.
+const SMALL_SPHERE_PX: f32 = 24.0;
+
+pub(super) struct MeshPass {
+    pipeline: wgpu::RenderPipeline,
+    small_sphere: Mesh,
+    sphere: Mesh,
+    cylinder: Mesh,
+    instances: GrowBuffer,
+}
+
+impl MeshPass {
+    pub(super) fn new(device: &wgpu::Device, shared: &PipelineShared<'_>) -> Self {
+        let module = shader_module(device, "mesh.wgsl", include_str!("../../shaders/mesh.wgsl"));
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("mesh"),
+            bind_group_layouts: &[Some(shared.globals_layout)],
+            immediate_size: 0,
+        });
+        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attrs = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
+        ];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("mesh"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &vertex_attrs,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<MeshInstance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &instance_attrs,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleList,
+                front_face: wgpu::FrontFace::Ccw,
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Less)),
+            multisample: shared.multisample(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &shared.color_target(None),
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        MeshPass {
+            pipeline,
+            small_sphere: Mesh::new(device, "unit sphere, coarse", unit_sphere(10, 20)),
+            sphere: Mesh::new(device, "unit sphere", unit_sphere(24, 48)),
+            cylinder: Mesh::new(device, "unit cylinder", unit_cylinder(40)),
+            instances: GrowBuffer::new(
+                device,
+                "mesh instances",
+                wgpu::BufferUsages::VERTEX,
+                64 * std::mem::size_of::<MeshInstance>() as u64,
+            ),
+        }
+    }
+
+    /// Uploads this frame's instances: small spheres, spheres, cylinders (an
+    /// image `size` px large decides which spheres are small).
+    pub(super) fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene<'_>,
+        size: [u32; 2],
+    ) -> MeshDraws {
+        let small = |s: &&Sphere| {
+            s.radius < SMALL_SPHERE_PX * scene.camera.metres_per_pixel(size[1], s.center)
+        };
+        let (small_spheres, spheres): (Vec<&Sphere>, Vec<&Sphere>) =
+            scene.spheres.iter().partition(small);
+        let mut all: Vec<MeshInstance> = small_spheres
+            .into_iter()
+            .filter_map(sphere_instance)
+            .collect();
+        let small_spheres = all.len() as u32;
+        all.extend(spheres.into_iter().filter_map(sphere_instance));
+        let spheres = all.len() as u32 - small_spheres;
+        all.extend(scene.cylinders.iter().filter_map(cylinder_instance));
+        let cylinders = all.len() as u32 - small_spheres - spheres;
+        self.instances
+            .write(device, queue, bytemuck::cast_slice(&all));
+        MeshDraws {
+            small_spheres,
+            spheres,
+            cylinders,
+        }
+    }
+
+    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
+        if draws.small_spheres + draws.spheres + draws.cylinders == 0 {
+            return;
+        }
+        pass.set_pipeline(&self.pipeline);
+        let stride = std::mem::size_of::<MeshInstance>() as u64;
+        let instances = &self.instances.buffer;
+        for (mesh, first, count) in [
+            (&self.small_sphere, 0, draws.small_spheres),
+            (&self.sphere, draws.small_spheres, draws.spheres),
+            (
+                &self.cylinder,
+                draws.small_spheres + draws.spheres,
+                draws.cylinders,
+            ),
+        ] {
+            if count == 0 {
+                continue;
+            }
+            // An offset slice instead of a first instance: WebGL2 has no base instance.
+            let start = u64::from(first) * stride;
+            let end = start + u64::from(count) * stride;
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instances.slice(start..end));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.index_count, 0, 0..count);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinder_maps_the_unit_cylinder_onto_its_ends() {
+        let c = Cylinder {
+            start: Vec3::new(1.0, 2.0, 3.0),
+            end: Vec3::new(1.0, 5.0, 3.0),
+            radius: 0.5,
+            color: Color::srgb(0, 0, 0),
+        };
+        let inst = cylinder_instance(&c).unwrap();
+        let m = Mat4::from_cols_array_2d(&inst.world_from_mesh);
+        assert!((m.transform_point3(Vec3::ZERO) - c.start).length() < 1e-6);
+        assert!((m.transform_point3(Vec3::Z) - c.end).length() < 1e-6);
+        let rim = m.transform_point3(Vec3::X);
+        assert!(((rim - c.start).length() - 0.5).abs() < 1e-6);
+        // The normal matrix keeps normals perpendicular to the surface.
+        let n = Mat3::from_cols_array_2d(&inst.normal_from_mesh) * Vec3::X;
+        assert!(n.normalize().dot((rim - c.start).normalize()) > 0.9999);
+    }
+
+    #[test]
+    fn degenerate_or_non_finite_shapes_are_dropped() {
+        let color = Color::srgb(1, 2, 3);
+        assert!(cylinder_instance(&Cylinder {
+            start: Vec3::ONE,
+            end: Vec3::ONE,
+            radius: 1.0,
+            color
+        })
+        .is_none());
+        assert!(sphere_instance(&Sphere {
+            center: Vec3::new(f32::NAN, 0.0, 0.0),
+            radius: 1.0,
+            color
+        })
+        .is_none());
+    }
+}

@@ -1,0 +1,472 @@
+//! The 3D renderer, on wgpu: it draws a plain [`Scene`] description into any
+//! `wgpu::TextureView`, in a window or off-screen. No UI and no physics here:
+//! the scene is built elsewhere (`crate::scene`), and this module only knows
+//! spheres, cylinders, lines with a width in pixels, growing trails, a ground
+//! with a grid, and text labels.
+//!
+//! * [`context`]: adapter and device for headless use, an off-screen target, readback.
+//! * [`camera`]: cameras and their transforms (`view_from_world`, `clip_from_world`).
+//! * [`scene`]: the description types.
+//! * `mesh`, `lines`, `ground`, `overlay`: the four pipelines (shaders in `shaders/*.wgsl`).
+//!
+//! All GPU state lives in one [`Renderer`]. It targets WebGL2-level limits: no
+//! storage buffers, no compute, vertex buffer strides under 256 bytes, no base
+//! vertex or base instance in draws.
+//!
+//! **Colour.** Render into an `Rgba8Unorm` texture ([`TARGET_FORMAT`]): the
+//! fragment shaders encode sRGB themselves, so the bytes are right both for
+//! egui-wgpu (which samples native textures as non-sRGB) and for a PNG. An
+//! `*Srgb` target also works; the shaders then leave the encoding to it.
+//!
+//! **Deterministic mode.** With `sample_count` 1 (no MSAA) and a CPU adapter
+//! (lavapipe) a frame is the same bytes on every run; the screenshot tests use it.
+
+pub mod camera;
+pub mod context;
+mod ground;
+pub mod image;
+mod lines;
+mod mesh;
+mod overlay;
+pub mod scene;
+
+pub use camera::{Camera, Orbit, Projection};
+pub use context::{GpuContext, GpuError, HeadlessTarget, TARGET_FORMAT};
+pub use image::RgbaImage;
+pub use scene::{
+    Color, Corner, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline, Scene,
+    Shadow, Sphere, Trail, TrailKey, TrailPoint,
+};
+
+use bytemuck::{Pod, Zeroable};
+
+/// The depth buffer's format.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+const COMMON_WGSL: &str = include_str!("../../shaders/common.wgsl");
+
+/// A shader module from `body` with `shaders/common.wgsl` before it.
+fn shader_module(device: &wgpu::Device, label: &str, body: &str) -> wgpu::ShaderModule {
+    let source = [COMMON_WGSL, body].concat();
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
+/// The per-frame uniforms, as `Globals` in `shaders/common.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct GlobalsUniform {
+    clip_from_world: [[f32; 4]; 4],
+    eye: [f32; 4],
+    forward: [f32; 4],
+    light_dir: [f32; 4],
+    sky: [f32; 4],
+    ground_bounce: [f32; 4],
+    background: [f32; 4],
+    viewport: [f32; 4],
+    flags: [f32; 4],
+}
+
+/// What one frame cost in uploads (for tests and benchmarks).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct FrameStats {
+    /// Trail points written to the GPU this frame.
+    pub trail_points_uploaded: usize,
+    /// Trail buffers created or rebuilt from scratch this frame.
+    pub trail_rebuilds: usize,
+    /// Line segments drawn (trails and polylines).
+    pub segments_drawn: usize,
+}
+
+/// A vertex/uniform buffer that is replaced by a larger one when it must grow.
+#[derive(Debug)]
+struct GrowBuffer {
+    buffer: wgpu::Buffer,
+    label: &'static str,
+    usage: wgpu::BufferUsages,
+}
+
+impl GrowBuffer {
+    fn new(
+        device: &wgpu::Device,
+        label: &'static str,
+        usage: wgpu::BufferUsages,
+        size: u64,
+    ) -> Self {
+        let usage = usage | wgpu::BufferUsages::COPY_DST;
+        GrowBuffer {
+            buffer: Self::create(device, label, usage, size),
+            label,
+            usage,
+        }
+    }
+
+    fn create(
+        device: &wgpu::Device,
+        label: &str,
+        usage: wgpu::BufferUsages,
+        size: u64,
+    ) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: size.max(256).next_power_of_two(),
+            usage,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// Writes `data` at the start, growing first if needed; true when the buffer was replaced.
+    fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, data: &[u8]) -> bool {
+        let grew = data.len() as u64 > self.buffer.size();
+        if grew {
+            self.buffer = Self::create(device, self.label, self.usage, data.len() as u64);
+        }
+        if !data.is_empty() {
+            queue.write_buffer(&self.buffer, 0, data);
+        }
+        grew
+    }
+}
+
+fn depth_state(write: bool, compare: wgpu::CompareFunction) -> wgpu::DepthStencilState {
+    wgpu::DepthStencilState {
+        format: DEPTH_FORMAT,
+        depth_write_enabled: Some(write),
+        depth_compare: Some(compare),
+        stencil: wgpu::StencilState::default(),
+        bias: wgpu::DepthBiasState::default(),
+    }
+}
+
+/// What every pipeline shares: the target's format and sample count, and the
+/// layout of bind group 0 (globals + ground).
+struct PipelineShared<'a> {
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    globals_layout: &'a wgpu::BindGroupLayout,
+}
+
+impl PipelineShared<'_> {
+    fn multisample(&self) -> wgpu::MultisampleState {
+        wgpu::MultisampleState {
+            count: self.sample_count,
+            mask: !0,
+            alpha_to_coverage_enabled: false,
+        }
+    }
+
+    fn color_target(&self, blend: Option<wgpu::BlendState>) -> [Option<wgpu::ColorTargetState>; 1] {
+        [Some(wgpu::ColorTargetState {
+            format: self.format,
+            blend,
+            write_mask: wgpu::ColorWrites::ALL,
+        })]
+    }
+}
+
+/// Multisampled colour (when MSAA is on) and depth textures of the target's size.
+#[derive(Debug)]
+struct Targets {
+    size: [u32; 2],
+    msaa: Option<wgpu::TextureView>,
+    depth: wgpu::TextureView,
+}
+
+impl Targets {
+    fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+        size: [u32; 2],
+    ) -> Self {
+        let texture = |label, format, sample_count| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width: size[0],
+                        height: size[1],
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        Targets {
+            size,
+            msaa: (sample_count > 1).then(|| texture("msaa colour", format, sample_count)),
+            depth: texture("depth", DEPTH_FORMAT, sample_count),
+        }
+    }
+}
+
+/// All GPU state for drawing scenes: pipelines, buffers, cached trails, and
+/// the depth (and MSAA) textures for the current target size.
+///
+/// Use: create once for a target format (normally [`TARGET_FORMAT`]) and a
+/// sample count (4 for MSAA where [`GpuContext::msaa_sample_count`] allows,
+/// 1 for deterministic output); then each frame build a [`Scene`] and call
+/// [`Renderer::render`] with the encoder, the target view and its size.
+pub struct Renderer {
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+    globals: wgpu::Buffer,
+    ground_uniform: wgpu::Buffer,
+    globals_bind_group: wgpu::BindGroup,
+    mesh: mesh::MeshPass,
+    ground: ground::GroundPass,
+    lines: lines::LinePass,
+    overlay: overlay::OverlayPass,
+    targets: Option<Targets>,
+    stats: FrameStats,
+}
+
+impl Renderer {
+    /// Pipelines for targets of `format`, multisampled `sample_count` times (1 or 4).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        let sample_count = if sample_count > 1 { 4 } else { 1 };
+        let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[uniform_entry(0), uniform_entry(1)],
+        });
+        let uniform = |label, size: usize| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        let globals = uniform("globals", std::mem::size_of::<GlobalsUniform>());
+        let ground_uniform = uniform("ground", std::mem::size_of::<ground::GroundUniform>());
+        let globals_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &globals_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: globals.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: ground_uniform.as_entire_binding(),
+                },
+            ],
+        });
+        let shared = PipelineShared {
+            format,
+            sample_count,
+            globals_layout: &globals_layout,
+        };
+        Renderer {
+            format,
+            sample_count,
+            globals,
+            ground_uniform,
+            globals_bind_group,
+            mesh: mesh::MeshPass::new(device, &shared),
+            ground: ground::GroundPass::new(device, &shared),
+            lines: lines::LinePass::new(device, &shared),
+            overlay: overlay::OverlayPass::new(device, &shared),
+            targets: None,
+            stats: FrameStats::default(),
+        }
+    }
+
+    /// 1 (no MSAA) or 4.
+    pub fn sample_count(&self) -> u32 {
+        self.sample_count
+    }
+
+    /// The target format the pipelines were built for.
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
+    }
+
+    /// Uploads of the last [`Renderer::render`].
+    pub fn stats(&self) -> FrameStats {
+        self.stats
+    }
+
+    /// Records the drawing of `scene` into `target` (a view of a texture of
+    /// the renderer's format, `size` pixels, usable as a render attachment).
+    /// Buffer uploads go through `queue` and take effect at the next submit;
+    /// submit `encoder` after this.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::TextureView,
+        size: [u32; 2],
+        scene: &Scene<'_>,
+    ) {
+        let size = [size[0].max(1), size[1].max(1)];
+        if self.targets.as_ref().is_none_or(|t| t.size != size) {
+            self.targets = Some(Targets::new(device, self.format, self.sample_count, size));
+        }
+        let encode_srgb = !self.format.is_srgb();
+        queue.write_buffer(
+            &self.globals,
+            0,
+            bytemuck::bytes_of(&self.globals_uniform(scene, size, encode_srgb)),
+        );
+        queue.write_buffer(
+            &self.ground_uniform,
+            0,
+            bytemuck::bytes_of(&ground::GroundUniform::new(
+                scene.ground.as_ref(),
+                &scene.lighting,
+                scene.background,
+                encode_srgb,
+            )),
+        );
+        let mut stats = FrameStats::default();
+        let meshes = self.mesh.prepare(device, queue, scene, size);
+        let line_draws = self.lines.prepare(device, queue, scene, size, &mut stats);
+        let text_scale = scene
+            .text_scale
+            .unwrap_or_else(|| overlay::default_text_scale(size[1]));
+        let rects = self.overlay.prepare(device, queue, scene, size, text_scale);
+        self.stats = stats;
+
+        let bg = scene.background;
+        let clear = if encode_srgb {
+            let e = |c: f32| f64::from(scene::srgb_from_linear(c));
+            wgpu::Color {
+                r: e(bg.r),
+                g: e(bg.g),
+                b: e(bg.b),
+                a: 1.0,
+            }
+        } else {
+            wgpu::Color {
+                r: f64::from(bg.r),
+                g: f64::from(bg.g),
+                b: f64::from(bg.b),
+                a: 1.0,
+            }
+        };
+        let Some(targets) = self.targets.as_ref() else {
+            return;
+        };
+        let (view, resolve_target, store) = match &targets.msaa {
+            Some(msaa) => (msaa, Some(target), wgpu::StoreOp::Discard),
+            None => (target, None, wgpu::StoreOp::Store),
+        };
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &targets.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_bind_group(0, &self.globals_bind_group, &[]);
+        if scene.ground.is_some() {
+            self.ground.draw(&mut pass);
+        }
+        self.mesh.draw(&mut pass, meshes);
+        self.lines.draw(&mut pass, &line_draws);
+        self.overlay.draw(&mut pass, rects);
+    }
+
+    /// Renders `scene` into `target`, waits, and returns the pixels.
+    pub fn render_to_image(
+        &mut self,
+        ctx: &GpuContext,
+        target: &HeadlessTarget,
+        scene: &Scene<'_>,
+    ) -> Result<RgbaImage, String> {
+        let mut encoder = ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("headless frame"),
+            });
+        self.render(
+            &ctx.device,
+            &ctx.queue,
+            &mut encoder,
+            &target.view,
+            target.size(),
+            scene,
+        );
+        target.copy_to_readback(&mut encoder);
+        ctx.queue.submit([encoder.finish()]);
+        target.read(&ctx.device)
+    }
+
+    fn globals_uniform(
+        &self,
+        scene: &Scene<'_>,
+        size: [u32; 2],
+        encode_srgb: bool,
+    ) -> GlobalsUniform {
+        let cam = &scene.camera;
+        let (w, h) = (size[0] as f32, size[1] as f32);
+        let perspective = matches!(cam.projection, Projection::Perspective { .. });
+        let l = &scene.lighting;
+        let rgb = |c: Color| [c.r, c.g, c.b, c.a];
+        GlobalsUniform {
+            clip_from_world: cam.clip_from_world(w / h).to_cols_array_2d(),
+            eye: cam
+                .eye
+                .extend(if perspective { 1.0 } else { 0.0 })
+                .to_array(),
+            forward: cam.forward().extend(0.0).to_array(),
+            light_dir: l
+                .toward_light
+                .normalize_or(glam::Vec3::Z)
+                .extend(l.intensity)
+                .to_array(),
+            sky: rgb(l.sky),
+            ground_bounce: rgb(l.ground_bounce),
+            background: rgb(scene.background),
+            viewport: [w, h, 1.0 / w, 1.0 / h],
+            flags: [if encode_srgb { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn renderer_can_live_in_egui_callback_resources() {
+        // egui-wgpu keeps paint-callback state in a type map that needs Send + Sync + 'static.
+        fn send_sync<T: Send + Sync + 'static>() {}
+        send_sync::<super::Renderer>();
+        send_sync::<super::GpuContext>();
+    }
+}
