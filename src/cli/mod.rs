@@ -3,6 +3,8 @@
 //! Every failure a user can cause ends with exit code 2 and one sentence on
 //! stderr; nothing here panics on input, and no NaN or infinity is printed.
 
+pub mod render;
+
 use crate::physics::sweep::{self, SweepModels, SweepPoint, SweepVariable};
 use crate::physics::{
     exact_equilibrium, LinearConstants, LinearModel, ModelKind, ParamError, Params, SlewMotion,
@@ -36,6 +38,8 @@ pub enum Command {
     Simulate(SimulateArgs),
     /// The amplitude–frequency characteristic: largest sway against ω (or l), as CSV.
     Sweep(SweepArgs),
+    /// Render the 3D scene off-screen to a PNG (or a numbered frame sequence).
+    Render(render::RenderArgs),
 }
 
 /// Which crane: a preset or a scenario file, then single-parameter overrides.
@@ -268,6 +272,7 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Info(a)) => info(&a),
         Some(Command::Simulate(a)) => simulate(&a),
         Some(Command::Sweep(a)) => sweep_cmd(&a),
+        Some(Command::Render(a)) => render::render(&a),
     };
     match result {
         Ok(()) => 0,
