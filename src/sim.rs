@@ -156,7 +156,7 @@ pub enum Simulation {
     /// The analytic solution: any time, in any order.
     Linear(LinearModel),
     /// The exact model: stepped forward; going back restarts it.
-    Nonlinear(NonlinearModel),
+    Nonlinear(Box<NonlinearModel>),
 }
 
 impl Simulation {
@@ -164,7 +164,7 @@ impl Simulation {
     pub fn new(kind: ModelKind, params: &Params) -> Result<Self, ParamError> {
         Ok(match kind {
             ModelKind::Linear => Simulation::Linear(LinearModel::new(params)?),
-            ModelKind::Nonlinear => Simulation::Nonlinear(NonlinearModel::new(params)?),
+            ModelKind::Nonlinear => Simulation::Nonlinear(Box::new(NonlinearModel::new(params)?)),
         })
     }
 
@@ -184,7 +184,7 @@ impl Simulation {
                 if t < m.time() {
                     let params = *m.params();
                     let step = m.max_step();
-                    *m = NonlinearModel::new(&params)
+                    **m = NonlinearModel::new(&params)
                         .map_err(|_| IntegrationError { t })?
                         .with_max_step(step);
                 }

@@ -1,4 +1,5 @@
 //! The command line: outputs and bad-input behaviour.
+#![allow(clippy::unwrap_used)] // a test crate: an unwrap that fails is a failing test
 
 use assert_cmd::Command;
 use std::io::Write;

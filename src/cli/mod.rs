@@ -33,12 +33,16 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Print the derived constants (k, ν1, ν2, y_dyn, x_max, periods, …).
+    #[command(allow_negative_numbers = true)]
     Info(InfoArgs),
     /// Simulate and write the motion as CSV.
+    #[command(allow_negative_numbers = true)]
     Simulate(SimulateArgs),
     /// The amplitude–frequency characteristic: largest sway against ω (or l), as CSV.
+    #[command(allow_negative_numbers = true)]
     Sweep(SweepArgs),
     /// Render the 3D scene off-screen to a PNG (or a numbered frame sequence).
+    #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
 }
 
@@ -569,7 +573,13 @@ impl Info {
         let row = |s: &mut String, name: &str, v: f64, unit: &str, note: &str| {
             let _ = writeln!(s, "  {name:<22} {v:>14.7} {unit:<7} {note}");
         };
-        let _ = writeln!(s, "Linear model (eqs 18–23)");
+        let _ = match p.motion {
+            SlewMotion::Uniform => writeln!(s, "Linear model (eqs 18–23)"),
+            SlewMotion::StartStop { .. } => writeln!(
+                s,
+                "Linear model (eqs 18–23), for the cruise at ω (its analytic solution is for a uniform slew only)"
+            ),
+        };
         row(
             &mut s,
             "k = √(g/l)",

@@ -303,22 +303,18 @@ impl NonlinearModel {
         for _ in 0..MAX_ITERATIONS {
             let mut change: f64 = 0.0;
             // Cable stages from the current spin stages.
-            for i in 0..3 {
-                fu[i] = (w0 + zw[i]).cross(u0 + zu[i]);
-            }
-            for i in 0..3 {
+            fu = [0, 1, 2].map(|i| (w0 + zw[i]).cross(u0 + zu[i]));
+            for (i, zu) in zu.iter_mut().enumerate() {
                 let z = combine(&fu, i);
-                change = change.max((z - zu[i]).abs().max_element());
-                zu[i] = z;
+                change = change.max((z - *zu).abs().max_element());
+                *zu = z;
             }
             // Spin stages from the new cable stages.
-            for i in 0..3 {
-                fw[i] = spin_rate(i, u0 + zu[i], w0 + zw[i]);
-            }
-            for i in 0..3 {
+            fw = [0, 1, 2].map(|i| spin_rate(i, u0 + zu[i], w0 + zw[i]));
+            for (i, zw) in zw.iter_mut().enumerate() {
                 let z = combine(&fw, i);
-                change = change.max(h * (z - zw[i]).abs().max_element());
-                zw[i] = z;
+                change = change.max(h * (z - *zw).abs().max_element());
+                *zw = z;
             }
             // Stop when this sweep's change, shrunk by the observed rate of
             // convergence, is below round-off (the next sweep would change
