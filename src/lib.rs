@@ -10,10 +10,14 @@
 //! * [`scene`]: the simulation as a plain scene description for the renderer.
 //! * [`render`]: the wgpu renderer (scene description → pixels), headless or in a window.
 //! * [`cli`]: the command line.
+//! * [`app`]: the desktop app (eframe), wiring the simulation, the renderer and [`ui`].
+//! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport widget.
 
+pub mod app;
 pub mod cli;
 pub mod physics;
 pub mod render;
 pub mod scenario;
 pub mod scene;
 pub mod sim;
+pub mod ui;

@@ -3,12 +3,13 @@
 //! Every failure a user can cause ends with exit code 2 and one sentence on
 //! stderr; nothing here panics on input, and no NaN or infinity is printed.
 
+pub mod app;
 pub mod render;
 
 use crate::physics::sweep::{self, SweepModels, SweepPoint, SweepVariable};
 use crate::physics::{
-    exact_equilibrium, LinearConstants, LinearModel, ModelKind, ParamError, Params, SlewMotion,
-    SlewProfile,
+    exact_equilibrium, LinearConstants, LinearModel, ModelKind, ParamError, Params, Sample,
+    SlewMotion, SlewProfile,
 };
 use crate::scenario::{self, MotionSpec, Scenario, ScenarioError};
 use crate::sim::{self, TimeGrid};
@@ -24,7 +25,7 @@ pub const EXIT_BAD_INPUT: i32 = 2;
 #[derive(Debug, Parser)]
 #[command(name = "slewsway", version, about, allow_negative_numbers = true)]
 pub struct Cli {
-    /// What to do; without one, prints the paper's constants and how to go on.
+    /// What to do; without one, opens the app (as `slewsway app`).
     #[command(subcommand)]
     pub command: Option<Command>,
 }
@@ -32,6 +33,9 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Open the window: the experiment in 3D, the sidebar, the plots (the default).
+    #[command(allow_negative_numbers = true)]
+    App(app::AppArgs),
     /// Print the derived constants (k, ν1, ν2, y_dyn, x_max, periods, …).
     #[command(allow_negative_numbers = true)]
     Info(InfoArgs),
@@ -272,7 +276,9 @@ impl ScenarioArgs {
 /// Runs the command line; returns the exit code.
 pub fn run(cli: Cli) -> i32 {
     let result = match cli.command {
-        None => welcome(),
+        // Without a display, the window cannot open: print the constants and the usage instead.
+        None => app::run(&app::AppArgs::default()).or_else(|e| welcome().and(Err(e))),
+        Some(Command::App(a)) => app::run(&a),
         Some(Command::Info(a)) => info(&a),
         Some(Command::Simulate(a)) => simulate(&a),
         Some(Command::Sweep(a)) => sweep_cmd(&a),
@@ -341,37 +347,43 @@ fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
             return;
         }
         line.clear();
-        let b = s.payload_in_boom;
-        let w = s.payload_in_world;
-        let v = s.velocity_in_boom;
-        let values = [
-            s.t,
-            s.slew_angle,
-            b.x,
-            b.y,
-            b.z,
-            w.x,
-            w.y,
-            w.z,
-            s.tension_ratio,
-            v.x,
-            v.y,
-            v.z,
-            s.slew_rate,
-            s.jacobi,
-            s.tension_ratio * weight,
-        ];
-        for (i, &x) in values.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            num(&mut line, x);
-        }
-        line.push('\n');
+        simulate_row(&mut line, s, weight);
         io_result = out.write_all(line.as_bytes());
     });
     run?;
     finish(io_result.and_then(|()| out.flush()), &a.out)
+}
+
+/// Appends one CSV row of `simulate` (the columns of [`SIMULATE_HEADER`], and
+/// a newline) for sample `s`; `weight` = m g, N. The app's CSV export uses it too.
+pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
+    let b = s.payload_in_boom;
+    let w = s.payload_in_world;
+    let v = s.velocity_in_boom;
+    let values = [
+        s.t,
+        s.slew_angle,
+        b.x,
+        b.y,
+        b.z,
+        w.x,
+        w.y,
+        w.z,
+        s.tension_ratio,
+        v.x,
+        v.y,
+        v.z,
+        s.slew_rate,
+        s.jacobi,
+        s.tension_ratio * weight,
+    ];
+    for (i, &x) in values.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        num(line, x);
+    }
+    line.push('\n');
 }
 
 fn sweep_cmd(a: &SweepArgs) -> Result<(), CliError> {

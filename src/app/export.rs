@@ -1,0 +1,123 @@
+//! What the app writes and reads: the run so far as CSV (the columns of
+//! `slewsway simulate`), scenario TOML files, and (in `app::viewport`) a PNG
+//! of the view. File access is native only; on the web these return a
+//! sentence saying so.
+
+use super::history::History;
+use crate::cli::{simulate_row, SIMULATE_HEADER};
+use crate::physics::{ModelKind, Params};
+use crate::scenario::Scenario;
+
+/// The CSV of one model's recorded samples up to time `until` (s).
+pub fn csv_text(history: &History, model: ModelKind, until: f64) -> Result<String, String> {
+    let samples = match model {
+        ModelKind::Nonlinear => history.nonlinear_samples(),
+        ModelKind::Linear => {
+            if let Err(e) = history.linear_model() {
+                return Err(format!("no linear CSV: {e}"));
+            }
+            history.linear_samples()
+        }
+    };
+    let p = history.params();
+    let weight = p.mass * p.gravity;
+    let mut out = String::with_capacity(160 * samples.len() + 100);
+    out.push_str(SIMULATE_HEADER);
+    out.push('\n');
+    for s in samples.iter().take_while(|s| s.t <= until + 1e-9) {
+        simulate_row(&mut out, s, weight);
+    }
+    Ok(out)
+}
+
+/// The TOML text of a scenario with these parameters.
+pub fn scenario_text(params: &Params, name: Option<&str>) -> String {
+    let mut s = Scenario::from_params(params);
+    s.name = name.map(str::to_string);
+    s.to_toml()
+}
+
+/// Writes `text` to `path`; the message says what happened.
+pub fn write_file(path: &str, text: &[u8]) -> Result<String, String> {
+    let path = path.trim();
+    if path.is_empty() {
+        return Err("enter a file name first".to_string());
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        std::fs::write(path, text).map_err(|e| format!("cannot write {path}: {e}"))?;
+        Ok(format!("Wrote {path} ({} bytes).", text.len()))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = text;
+        Err("saving files is not available in the browser".to_string())
+    }
+}
+
+/// Reads the scenario file at `path` into validated parameters.
+pub fn load_scenario(path: &str) -> Result<(Params, Option<String>), String> {
+    let path = path.trim();
+    if path.is_empty() {
+        return Err("enter a file name first".to_string());
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let s = Scenario::load(std::path::Path::new(path)).map_err(|e| e.to_string())?;
+        let p = s.params(path).map_err(|e| e.to_string())?;
+        Ok((p, s.name))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        Err("loading files is not available in the browser".to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_matches_simulate_columns() {
+        let mut h = History::new(&Params::paper()).unwrap();
+        h.extend_to(0.05, usize::MAX);
+        let text = csv_text(&h, ModelKind::Nonlinear, 0.03).unwrap();
+        let lines: Vec<_> = text.lines().collect();
+        assert_eq!(lines[0], SIMULATE_HEADER);
+        assert_eq!(lines.len(), 1 + 4);
+        assert!(lines[1].contains(",0.492,"), "{}", lines[1]);
+        assert_eq!(
+            lines[1].split(',').count(),
+            SIMULATE_HEADER.split(',').count()
+        );
+    }
+
+    #[test]
+    fn linear_csv_refused_for_start_stop() {
+        let p = Params {
+            motion: crate::physics::SlewMotion::STOP_AT_180,
+            ..Params::paper()
+        };
+        let h = History::new(&p).unwrap();
+        let e = csv_text(&h, ModelKind::Linear, 1.0).unwrap_err();
+        assert!(e.contains("uniform slew"), "{e}");
+    }
+
+    #[test]
+    fn scenario_round_trips() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("s.toml");
+        let path = path.to_str().unwrap();
+        let p = Params {
+            length: 0.5,
+            ..Params::paper()
+        };
+        write_file(path, scenario_text(&p, Some("mine")).as_bytes()).unwrap();
+        let (back, name) = load_scenario(path).unwrap();
+        assert_eq!(back, p);
+        assert_eq!(name.as_deref(), Some("mine"));
+        assert!(load_scenario("/nonexistent/x.toml")
+            .unwrap_err()
+            .contains("cannot read"));
+    }
+}

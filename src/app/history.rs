@@ -1,0 +1,312 @@
+//! The recorded run: both models stepped forward in fixed `dt` and kept, so
+//! that the frame only samples what has been computed (never frame-rate
+//! dependent physics), the plots and trails read the time series, and the
+//! timeline can scrub back over it.
+//!
+//! The exact model is stepped incrementally: each call to
+//! [`History::extend_to`] continues from where the last one stopped. The
+//! linear model is analytic and is evaluated exactly at any time; it is
+//! recorded on the same grid for the plots, the trails and the CSV export.
+
+use crate::physics::{
+    frames, LinearModel, NonlinearModel, ParamError, Params, Sample, SlewProfile,
+};
+use glam::DVec3;
+
+/// Recording step, s (the same grid as `slewsway simulate --dt 0.01`).
+pub const RECORD_DT: f64 = 0.01;
+/// Longest run kept, s of simulated time (40 turns at the paper's rate;
+/// about 27 MB of history for both models).
+pub const MAX_DURATION: f64 = 1200.0;
+
+/// Both models over one set of parameters, recorded on the grid `i · dt`.
+#[derive(Debug, Clone)]
+pub struct History {
+    params: Params,
+    profile: SlewProfile,
+    linear: Result<LinearModel, ParamError>,
+    nonlinear: NonlinearModel,
+    /// Linear samples at `i · dt` (empty when the linear model does not apply).
+    lin: Vec<Sample>,
+    /// Exact samples at `i · dt`.
+    nl: Vec<Sample>,
+    /// Why the recording stopped early, if it did.
+    failure: Option<String>,
+}
+
+/// The state of both models at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    /// Time, s.
+    pub t: f64,
+    /// The linear model, where it applies.
+    pub linear: Option<Sample>,
+    /// The exact model.
+    pub nonlinear: Sample,
+}
+
+impl Snapshot {
+    /// Distance between the two payloads, m (`None` without a linear model).
+    pub fn difference(&self) -> Option<f64> {
+        self.linear
+            .map(|l| (l.payload_in_boom - self.nonlinear.payload_in_boom).length())
+    }
+}
+
+impl History {
+    /// A fresh run at t = 0; fails only on invalid parameters.
+    pub fn new(params: &Params) -> Result<Self, ParamError> {
+        let nonlinear = NonlinearModel::new(params)?;
+        let linear = LinearModel::new(params);
+        let mut h = History {
+            params: *params,
+            profile: SlewProfile::new(params),
+            linear,
+            nonlinear,
+            lin: Vec::new(),
+            nl: Vec::new(),
+            failure: None,
+        };
+        h.record_next();
+        Ok(h)
+    }
+
+    /// The parameters of this run.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The slewing motion of this run.
+    pub fn profile(&self) -> &SlewProfile {
+        &self.profile
+    }
+
+    /// The linear model, or why it does not apply.
+    pub fn linear_model(&self) -> &Result<LinearModel, ParamError> {
+        &self.linear
+    }
+
+    /// Recording step, s.
+    pub fn dt(&self) -> f64 {
+        RECORD_DT
+    }
+
+    /// Time of the last recorded sample, s.
+    pub fn recorded_until(&self) -> f64 {
+        self.nl.last().map_or(0.0, |s| s.t)
+    }
+
+    /// True when nothing more will be recorded (the duration limit or a failure).
+    pub fn is_complete(&self) -> bool {
+        self.failure.is_some() || self.recorded_until() >= MAX_DURATION
+    }
+
+    /// Why the recording stopped before [`MAX_DURATION`], if it did.
+    pub fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+
+    /// Exact samples on the grid, oldest first.
+    pub fn nonlinear_samples(&self) -> &[Sample] {
+        &self.nl
+    }
+
+    /// Linear samples on the grid, oldest first (empty when the model does not apply).
+    pub fn linear_samples(&self) -> &[Sample] {
+        &self.lin
+    }
+
+    /// Records samples until `t` (s) is covered, at most `budget` of them;
+    /// returns how many were added.
+    pub fn extend_to(&mut self, t: f64, budget: usize) -> usize {
+        let t = t.min(MAX_DURATION);
+        let mut added = 0;
+        while added < budget && !self.is_complete() && self.recorded_until() < t {
+            if !self.record_next() {
+                break;
+            }
+            added += 1;
+        }
+        added
+    }
+
+    /// Records the next grid sample of both models; false on failure.
+    fn record_next(&mut self) -> bool {
+        let i = self.nl.len();
+        let t = i as f64 * RECORD_DT;
+        if let Err(e) = self.nonlinear.advance_to(t) {
+            self.failure = Some(e.to_string());
+            return false;
+        }
+        let s = self.nonlinear.sample();
+        if !s.is_finite() {
+            self.failure = Some(format!(
+                "the nonlinear model left the range of finite numbers at t = {t:.3} s"
+            ));
+            return false;
+        }
+        if let Ok(m) = &self.linear {
+            let l = m.sample(t);
+            if l.is_finite() {
+                self.lin.push(l);
+            } else {
+                // Cannot happen for parameters the linear model accepts; stop showing it.
+                self.lin.clear();
+                self.linear = Err(ParamError::LinearSwayNotSmall {
+                    sway: f64::INFINITY,
+                    length: self.params.length,
+                });
+            }
+        }
+        self.nl.push(s);
+        true
+    }
+
+    /// Both models at time `t`, clamped to what has been recorded. The linear
+    /// model is evaluated exactly; the exact model is interpolated between
+    /// its two neighbouring grid samples (cubic Hermite in position, using the
+    /// recorded velocity), so playback is smooth at any speed.
+    pub fn snapshot(&self, t: f64) -> Snapshot {
+        let t = if t.is_finite() {
+            t.clamp(0.0, self.recorded_until())
+        } else {
+            0.0
+        };
+        let linear = match &self.linear {
+            Ok(m) if !self.lin.is_empty() => Some(m.sample(t)),
+            _ => None,
+        };
+        Snapshot {
+            t,
+            linear,
+            nonlinear: self.interpolate_nonlinear(t),
+        }
+    }
+
+    fn interpolate_nonlinear(&self, t: f64) -> Sample {
+        let n = self.nl.len();
+        let pos = t / RECORD_DT;
+        let i = (pos.floor() as usize).min(n.saturating_sub(1));
+        let a = self.nl[i];
+        if i + 1 >= n || t <= a.t {
+            return a;
+        }
+        let b = self.nl[i + 1];
+        let h = b.t - a.t;
+        let s = ((t - a.t) / h).clamp(0.0, 1.0);
+        let (p, v) = hermite(
+            a.payload_in_boom,
+            a.velocity_in_boom,
+            b.payload_in_boom,
+            b.velocity_in_boom,
+            h,
+            s,
+        );
+        let slew = self.profile.state(t);
+        let lerp = |x: f64, y: f64| x + (y - x) * s;
+        Sample {
+            t,
+            slew_angle: slew.angle,
+            slew_rate: slew.rate,
+            payload_in_boom: p,
+            velocity_in_boom: v,
+            payload_in_world: frames::world_from_boom(
+                slew.angle,
+                self.params.radius,
+                self.params.length,
+                p,
+            ),
+            tension_ratio: lerp(a.tension_ratio, b.tension_ratio),
+            jacobi: lerp(a.jacobi, b.jacobi),
+        }
+    }
+}
+
+/// Cubic Hermite interpolation over a step of `h` seconds at fraction `s`:
+/// position and its time derivative.
+fn hermite(p0: DVec3, v0: DVec3, p1: DVec3, v1: DVec3, h: f64, s: f64) -> (DVec3, DVec3) {
+    let s2 = s * s;
+    let s3 = s2 * s;
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    let p = p0 * h00 + v0 * (h10 * h) + p1 * h01 + v1 * (h11 * h);
+    let d00 = 6.0 * s2 - 6.0 * s;
+    let d10 = 3.0 * s2 - 4.0 * s + 1.0;
+    let d01 = -6.0 * s2 + 6.0 * s;
+    let d11 = 3.0 * s2 - 2.0 * s;
+    let v = (p0 * d00 + p1 * d01) / h + v0 * d10 + v1 * d11;
+    (p, v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::SlewMotion;
+
+    #[test]
+    fn records_on_the_grid_incrementally() {
+        let mut h = History::new(&Params::paper()).unwrap();
+        assert_eq!(h.nonlinear_samples().len(), 1);
+        h.extend_to(1.0, usize::MAX);
+        assert_eq!(h.nonlinear_samples().len(), 101);
+        assert_eq!(h.linear_samples().len(), 101);
+        assert!((h.recorded_until() - 1.0).abs() < 1e-12);
+        // A budget bounds the work of one call.
+        assert_eq!(h.extend_to(2.0, 10), 10);
+        assert_eq!(h.nonlinear_samples().len(), 111);
+    }
+
+    #[test]
+    fn recording_matches_a_fresh_run() {
+        let p = Params::paper();
+        let mut h = History::new(&p).unwrap();
+        for k in 1..=30 {
+            h.extend_to(f64::from(k) * 0.1, 3);
+        }
+        let grid = crate::sim::TimeGrid::new(0.5, RECORD_DT).unwrap();
+        let fresh = crate::sim::run(crate::physics::ModelKind::Nonlinear, &p, &grid).unwrap();
+        for (a, b) in fresh.iter().zip(h.nonlinear_samples()) {
+            assert!((a.payload_in_boom - b.payload_in_boom).length() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn interpolation_is_close_to_the_model() {
+        let p = Params::paper();
+        let mut h = History::new(&p).unwrap();
+        h.extend_to(3.0, usize::MAX);
+        let mut exact = NonlinearModel::new(&p).unwrap();
+        for t in [0.004, 1.2345, 2.999] {
+            exact.advance_to(t).unwrap();
+            let e = exact.sample();
+            let s = h.snapshot(t).nonlinear;
+            assert!(
+                (s.payload_in_boom - e.payload_in_boom).length() < 1e-8,
+                "{t}"
+            );
+            assert!(
+                (s.payload_in_world - e.payload_in_world).length() < 1e-8,
+                "{t}"
+            );
+        }
+        // Beyond the recording the snapshot is clamped.
+        assert!((h.snapshot(99.0).t - 3.0).abs() < 1e-12);
+        assert_eq!(h.snapshot(f64::NAN).t, 0.0);
+    }
+
+    #[test]
+    fn linear_is_absent_for_start_stop() {
+        let p = Params {
+            motion: SlewMotion::STOP_AT_180,
+            ..Params::paper()
+        };
+        let mut h = History::new(&p).unwrap();
+        h.extend_to(1.0, usize::MAX);
+        assert!(h.linear_model().is_err());
+        assert!(h.linear_samples().is_empty());
+        assert!(h.snapshot(0.5).linear.is_none());
+        assert!(h.snapshot(0.5).difference().is_none());
+    }
+}

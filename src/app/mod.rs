@@ -1,0 +1,502 @@
+//! The desktop app: an [`eframe::App`] wiring the recorded simulation
+//! ([`history`]), the renderer (through [`crate::ui::viewport`]) and the egui
+//! panels ([`crate::ui`]).
+//!
+//! The app struct holds plain data; the only GPU object is the viewport's
+//! renderer and its texture, created from eframe's wgpu render state. Each
+//! frame the clock advances by the frame's duration times the speed, the
+//! exact model is stepped forward to cover it (incrementally, in fixed
+//! steps), and everything shown samples the recorded history at the clock's
+//! time. The app repaints continuously only while playing.
+
+pub mod amplitude;
+pub mod export;
+pub mod fps;
+pub mod history;
+pub mod settings;
+
+use crate::cli::Info;
+use crate::physics::{ParamError, Params};
+use crate::ui::plots;
+use crate::ui::sidebar::{self, Export, Fields, SidebarInput};
+use crate::ui::timebar::{self, Clock, TimeInput};
+use crate::ui::viewport::{self, ViewportGpu, ViewportInput, ViewportState};
+use amplitude::AmplitudeCache;
+use history::{History, MAX_DURATION};
+use settings::{Settings, ViewKind, SPEED_RANGE};
+
+/// The window title.
+pub const TITLE: &str = "slewsway — payload sway under a slewing crane boom";
+
+/// Most samples recorded per frame (bounds the work of one frame; at 10× and
+/// 0.01 s steps a frame of 1/30 s needs 34).
+const RECORD_BUDGET: usize = 4000;
+/// Longest frame counted, s (after a stall the clock does not jump).
+const MAX_FRAME_DT: f64 = 0.25;
+
+/// How the app starts (from the command line, or a test).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct AppOptions {
+    /// Parameters to start with instead of the stored ones, and their preset name.
+    pub params: Option<(Params, Option<String>)>,
+    /// Start in this view.
+    pub view: Option<ViewKind>,
+    /// Show these models.
+    pub models: Option<settings::ModelChoice>,
+    /// Open these plots.
+    pub plots: Option<settings::PlotToggles>,
+    /// Start paused.
+    pub paused: bool,
+    /// Ignore the stored settings (and do not store any).
+    pub fresh: bool,
+    /// No multisampling in the 3D view (deterministic screenshots).
+    pub deterministic: bool,
+    /// Paint the panels' background, for renderers that do not clear the
+    /// window to [`eframe::App::clear_color`] (egui_kittest's).
+    pub opaque_panels: bool,
+    /// Benchmark: play with every plot open, without vsync, print the frame
+    /// rate over this many seconds and close.
+    pub fps_seconds: Option<f64>,
+}
+
+/// Everything the app knows, as plain data (no GPU objects).
+pub struct AppState {
+    pub settings: Settings,
+    pub fields: Fields,
+    pub history: History,
+    /// The derived constants of the current parameters.
+    pub info: Info,
+    /// The clock: the time shown, s.
+    pub time: f64,
+    pub playing: bool,
+    pub viewport: ViewportState,
+    pub amplitude: AmplitudeCache,
+    /// The last message for the user, and whether it is an error.
+    pub message: Option<(String, bool)>,
+    pub help_open: bool,
+    /// The timeline is being dragged (the clock holds still).
+    pub scrubbing: bool,
+    /// Counts restarts of the run (new parameters or reset).
+    pub run_generation: u64,
+    persist: bool,
+}
+
+/// The eframe app.
+pub struct SlewswayApp {
+    pub state: AppState,
+    gpu: Option<ViewportGpu>,
+    fps: Option<fps::FpsMeter>,
+    opaque_panels: bool,
+}
+
+impl AppState {
+    /// The state for `settings`, with a first message (e.g. about the stored state).
+    pub fn new(mut settings: Settings, message: Option<String>, persist: bool) -> Self {
+        let mut message = message.map(|m| (m, true));
+        if let Some(why) = settings.sanitize() {
+            message = Some((format!("Settings reset: {why}."), true));
+        }
+        let history = History::new(&settings.params).unwrap_or_else(|e| {
+            message = Some((format!("Back to the paper's parameters: {e}."), true));
+            settings.params = Params::paper();
+            settings.preset = Some("paper".to_string());
+            History::new(&settings.params).expect("the paper's parameters are valid")
+        });
+        AppState {
+            info: Info::new(&settings.params),
+            history,
+            fields: Fields::default(),
+            time: 0.0,
+            playing: true,
+            viewport: ViewportState::default(),
+            amplitude: AmplitudeCache::default(),
+            message,
+            help_open: false,
+            scrubbing: false,
+            run_generation: 0,
+            settings,
+            persist,
+        }
+    }
+
+    /// Starts a new run with `params` (already validated); refuses invalid ones.
+    pub fn set_params(&mut self, params: Params, preset: Option<String>) -> Result<(), ParamError> {
+        let history = History::new(&params)?;
+        self.settings.params = params;
+        self.settings.preset = preset;
+        self.info = Info::new(&params);
+        self.history = history;
+        self.time = 0.0;
+        self.run_generation += 1;
+        Ok(())
+    }
+
+    /// Restarts the run from t = 0 with the same parameters.
+    pub fn reset(&mut self) {
+        let p = self.settings.params;
+        let preset = self.settings.preset.clone();
+        if self.set_params(p, preset).is_err() {
+            self.message = Some(("the parameters could not be restarted".to_string(), true));
+        }
+    }
+
+    /// Why the linear model cannot run the current parameters, if it cannot.
+    pub fn linear_unavailable(&self) -> Option<&ParamError> {
+        self.history.linear_model().as_ref().err()
+    }
+
+    /// Applies the clock controls.
+    pub fn apply_time_input(&mut self, input: &TimeInput) {
+        if input.reset {
+            self.reset();
+        }
+        if input.toggle_play {
+            self.playing = !self.playing;
+            if self.playing
+                && self.history.is_complete()
+                && self.time >= self.history.recorded_until()
+            {
+                // At the end of a finished recording, play starts over.
+                self.time = 0.0;
+            }
+        }
+        if input.step != 0.0 {
+            self.playing = false;
+            let target = (self.time + input.step).clamp(0.0, MAX_DURATION);
+            self.history.extend_to(target, usize::MAX);
+            self.time = target.min(self.history.recorded_until());
+        }
+        if let Some(t) = input.seek {
+            self.time = t.clamp(0.0, self.history.recorded_until());
+        }
+        if let Some(f) = input.speed_factor {
+            self.settings.speed =
+                (self.settings.speed * f).clamp(*SPEED_RANGE.start(), *SPEED_RANGE.end());
+        }
+        if input.toggle_help {
+            self.help_open = !self.help_open;
+        }
+        if let Some(v) = input.view.and_then(|i| ViewKind::ALL.get(i)) {
+            self.settings.view = *v;
+        }
+    }
+
+    /// Moves the clock on by `wall_dt` seconds of real time and records what that needs.
+    pub fn advance(&mut self, wall_dt: f64) {
+        if self.playing && !self.scrubbing {
+            let dt = if wall_dt.is_finite() {
+                wall_dt.clamp(0.0, MAX_FRAME_DT)
+            } else {
+                0.0
+            };
+            self.time += dt * self.settings.speed;
+        }
+        self.history.extend_to(self.time, RECORD_BUDGET);
+        let end = self.history.recorded_until();
+        if self.time >= end {
+            self.time = end;
+            if self.history.is_complete() && self.playing {
+                self.playing = false;
+                let why = self.history.failure().map_or_else(
+                    || format!("The recording ends at {MAX_DURATION} s; press R to restart."),
+                    |f| format!("Stopped: {f}."),
+                );
+                self.message = Some((why, self.history.failure().is_some()));
+            }
+        }
+    }
+
+    /// The clock as the time bar shows it.
+    pub fn clock(&self) -> Clock {
+        Clock {
+            time: self.time,
+            recorded_until: self.history.recorded_until(),
+            playing: self.playing,
+            speed: self.settings.speed,
+            slew_angle: self.history.profile().state(self.time).angle,
+        }
+    }
+
+    /// Carries out an export button.
+    fn export(
+        &mut self,
+        what: Export,
+        gpu: Option<&ViewportGpu>,
+        render_state: Option<&egui_wgpu::RenderState>,
+    ) {
+        let result = match what {
+            Export::Csv(model) => export::csv_text(&self.history, model, self.time)
+                .and_then(|text| export::write_file(&self.settings.csv_path, text.as_bytes())),
+            Export::SaveScenario => {
+                let text =
+                    export::scenario_text(&self.settings.params, self.settings.preset.as_deref());
+                export::write_file(&self.settings.scenario_path, text.as_bytes())
+            }
+            Export::LoadScenario => match export::load_scenario(&self.settings.scenario_path) {
+                Ok((p, name)) => {
+                    self.fields = Fields::default();
+                    self.set_params(
+                        p,
+                        name.filter(|n| crate::scenario::preset_names().contains(&n.as_str())),
+                    )
+                    .map(|()| format!("Loaded {}.", self.settings.scenario_path.trim()))
+                    .map_err(|e| e.to_string())
+                }
+                Err(e) => Err(e),
+            },
+            Export::Png => match (gpu, render_state) {
+                (Some(gpu), Some(rs)) => {
+                    let now = self.history.snapshot(self.time);
+                    let input = ViewportInput {
+                        history: &self.history,
+                        settings: &mut self.settings,
+                        now: &now,
+                        run_generation: self.run_generation,
+                        linear_unavailable: None,
+                    };
+                    viewport::export_png(&self.viewport, input, gpu, rs)
+                }
+                _ => Err("no GPU: the PNG cannot be rendered".to_string()),
+            },
+        };
+        self.message = Some(match result {
+            Ok(m) => (m, false),
+            Err(e) => (format!("Export failed: {e}."), true),
+        });
+    }
+}
+
+impl SlewswayApp {
+    /// The app, from eframe's creation context.
+    pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> Self {
+        let (mut settings, message) = if options.fresh {
+            (Settings::default(), None)
+        } else {
+            let stored = cc.storage.and_then(|s| s.get_string(settings::STORAGE_KEY));
+            Settings::from_stored(stored.as_deref())
+        };
+        if let Some((p, preset)) = &options.params {
+            settings.params = *p;
+            settings.preset = preset.clone();
+        }
+        if let Some(v) = options.view {
+            settings.view = v;
+        }
+        if let Some(m) = options.models {
+            settings.models = m;
+        }
+        if let Some(p) = options.plots {
+            settings.plots = p;
+        }
+        let mut state = AppState::new(settings, message, !options.fresh);
+        state.playing = !options.paused;
+        let gpu = cc
+            .wgpu_render_state
+            .as_ref()
+            .map(|rs| ViewportGpu::new(rs, !options.deterministic));
+        if gpu.is_none() {
+            state.message = Some((
+                "No wgpu render state: the 3D view is off.".to_string(),
+                true,
+            ));
+        }
+        let fps = options.fps_seconds.map(|secs| {
+            state.settings.plots = settings::PlotToggles::ALL;
+            state.playing = true;
+            fps::FpsMeter::new(secs)
+        });
+        SlewswayApp {
+            state,
+            gpu,
+            fps,
+            opaque_panels: options.opaque_panels,
+        }
+    }
+}
+
+impl SlewswayApp {
+    /// Size of the 3D view's texture, px (`None` before the first frame or without a GPU).
+    pub fn viewport_texture_size(&self) -> Option<[u32; 2]> {
+        self.gpu.as_ref().and_then(ViewportGpu::texture_size)
+    }
+}
+
+impl eframe::App for SlewswayApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        let st = &mut self.state;
+        let keys = timebar::shortcuts(&ctx, st.history.recorded_until());
+        st.apply_time_input(&keys);
+        let wall_dt = f64::from(ctx.input(|i| i.stable_dt));
+        st.advance(wall_dt);
+
+        // eframe clears the window to the panels' colour (`clear_color`), so the
+        // panels need not paint their background: on a software rasteriser
+        // (lavapipe) those fills were a third of the cost of a frame.
+        let mut panel_frame = egui::Frame::side_top_panel(ui.style());
+        if !self.opaque_panels {
+            panel_frame = panel_frame.fill(egui::Color32::TRANSPARENT);
+        }
+        egui::Panel::bottom("time")
+            .frame(panel_frame.inner_margin(egui::Margin::symmetric(8, 6)))
+            .show(ui, |ui| {
+                let mut speed = st.settings.speed;
+                let input = timebar::timebar_ui(ui, &st.clock(), &mut speed);
+                st.settings.speed = speed;
+                st.apply_time_input(&input);
+                st.scrubbing = input.scrubbing;
+            });
+
+        let now = st.history.snapshot(st.time);
+        let sidebar_out = egui::Panel::left("sidebar")
+            .frame(panel_frame)
+            .resizable(true)
+            .default_size(290.0)
+            .min_size(240.0)
+            .show(ui, |ui| {
+                let input = SidebarInput {
+                    info: &st.info,
+                    linear_unavailable: st.history.linear_model().as_ref().err(),
+                    now: &now,
+                    message: st.message.as_ref(),
+                };
+                sidebar::sidebar_ui(ui, &mut st.settings, &mut st.fields, &input)
+            })
+            .inner;
+        if let Some((p, preset)) = sidebar_out.params {
+            if preset.is_some() {
+                st.fields = Fields::default();
+            }
+            if let Err(e) = st.set_params(p, preset) {
+                st.message = Some((e.to_string(), true));
+            }
+        }
+        if sidebar_out.reset {
+            st.reset();
+        }
+        if sidebar_out.dismiss_message {
+            st.message = None;
+        }
+
+        if st.settings.plots.any() {
+            let amplitude = if st.settings.plots.amplitude {
+                let (c, computing) = st.amplitude.get(&st.settings.params, &ctx);
+                (c.cloned(), computing)
+            } else {
+                (None, false)
+            };
+            egui::Panel::right("plots")
+                .frame(panel_frame)
+                .resizable(true)
+                .default_size(380.0)
+                .min_size(260.0)
+                .show(ui, |ui| {
+                    plots::plots_ui(
+                        ui,
+                        &plots::PlotInput {
+                            history: &st.history,
+                            models: st.settings.models,
+                            toggles: st.settings.plots,
+                            time: st.time,
+                            amplitude: (amplitude.0.as_ref(), amplitude.1),
+                        },
+                    );
+                });
+        }
+
+        let render_state = frame.wgpu_render_state();
+        let now = st.history.snapshot(st.time);
+        let linear_unavailable = st.linear_unavailable().map(ToString::to_string);
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            let input = ViewportInput {
+                history: &st.history,
+                settings: &mut st.settings,
+                now: &now,
+                run_generation: st.run_generation,
+                linear_unavailable,
+            };
+            viewport::viewport_ui(ui, &mut st.viewport, input, self.gpu.as_mut(), render_state);
+        });
+
+        if let Some(what) = sidebar_out.export {
+            st.export(what, self.gpu.as_ref(), render_state);
+        }
+
+        let mut open = st.help_open;
+        timebar::help_ui(&ctx, &mut open);
+        st.help_open = open;
+
+        if st.playing {
+            ctx.request_repaint();
+        }
+        if let Some(meter) = &mut self.fps {
+            if let Some(rate) = meter.frame(ctx.input(|i| i.time)) {
+                let adapter = frame
+                    .wgpu_render_state()
+                    .map(|rs| adapter_name(&rs.adapter))
+                    .unwrap_or_default();
+                println!("slewsway app: {rate} (1280×720, every plot open, playing; {adapter})");
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            ctx.request_repaint();
+        }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.state.persist
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.state.persist {
+            storage.set_string(settings::STORAGE_KEY, self.state.settings.to_stored());
+        }
+    }
+}
+
+/// "llvmpipe (LLVM 15.0.6, 256 bits), Vulkan, Cpu": which adapter draws.
+pub fn adapter_name(adapter: &wgpu::Adapter) -> String {
+    let info = adapter.get_info();
+    format!("{}, {:?}, {:?}", info.name, info.backend, info.device_type)
+}
+
+/// The window's options: 1280 × 720, wgpu, vsync (not for the benchmark),
+/// and, with `fresh`, a store of its own so that nothing of earlier runs is read.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn native_options(options: &AppOptions) -> eframe::NativeOptions {
+    let mut native = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title(TITLE)
+            .with_app_id("slewsway")
+            .with_inner_size([1280.0, 720.0])
+            .with_min_inner_size([720.0, 480.0]),
+        persist_window: true,
+        ..Default::default()
+    };
+    native.wgpu_options.surface.present_mode = if options.fps_seconds.is_some() {
+        wgpu::PresentMode::AutoNoVsync
+    } else {
+        wgpu::PresentMode::AutoVsync
+    };
+    if options.fresh {
+        // Neither the settings nor egui's memory (panel sizes, window) of earlier runs.
+        native.persist_window = false;
+        native.persistence_path =
+            Some(std::env::temp_dir().join(format!("slewsway-fresh-{}", std::process::id())));
+    }
+    native
+}
+
+/// Opens the window and runs the app until it is closed.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn run_native(options: AppOptions) -> Result<(), String> {
+    eframe::run_native(
+        "slewsway",
+        native_options(&options),
+        Box::new(move |cc| Ok(Box::new(SlewswayApp::new(cc, options)))),
+    )
+    .map_err(|e| format!("the window could not be opened: {e}"))
+}

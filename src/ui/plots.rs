@@ -1,0 +1,410 @@
+//! The plots, each on demand: N/mg against t (Fig. 2), x1 and y1 against t,
+//! the relative path x1–y1 (Fig. 3), the absolute path x2–y2 (Fig. 5) and the
+//! amplitude–frequency characteristic x_max(ω). Linear and exact overlaid
+//! where both are shown; a cursor at the current time.
+
+use super::{LINEAR_COLOR, NONLINEAR_COLOR};
+use crate::app::amplitude::Curve;
+use crate::app::history::History;
+use crate::app::settings::{ModelChoice, PlotToggles};
+use crate::physics::Sample;
+use egui::Color32;
+use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
+
+/// Most points drawn per line (longer series are thinned evenly).
+pub const MAX_POINTS: usize = 3000;
+
+/// Everything the plots read.
+pub struct PlotInput<'a> {
+    pub history: &'a History,
+    pub models: ModelChoice,
+    pub toggles: PlotToggles,
+    /// Current time, s.
+    pub time: f64,
+    /// The amplitude–frequency curve (maybe stale) and whether a fresh one is being computed.
+    pub amplitude: (Option<&'a Curve>, bool),
+}
+
+/// Every `stride`-th sample of `samples` up to `until`, always ending on the last one.
+fn thin(samples: &[Sample], until: f64, max: usize) -> impl Iterator<Item = &Sample> {
+    let n = samples.partition_point(|s| s.t <= until + 1e-9);
+    let stride = n.div_ceil(max.max(1)).max(1);
+    let last = n.saturating_sub(1);
+    samples[..n]
+        .iter()
+        .enumerate()
+        .filter(move |(i, _)| i % stride == 0 || *i == last)
+        .map(|(_, s)| s)
+}
+
+fn series(samples: &[Sample], until: f64, f: impl Fn(&Sample) -> [f64; 2]) -> PlotPoints<'static> {
+    thin(samples, until, MAX_POINTS)
+        .map(f)
+        .filter(|p| p[0].is_finite() && p[1].is_finite())
+        .collect()
+}
+
+fn title_ui(ui: &mut egui::Ui, title: &str, tip: &str) {
+    ui.label(egui::RichText::new(title).strong())
+        .on_hover_text(tip);
+}
+
+fn cursor(time: f64) -> VLine {
+    VLine::new("", time)
+        .color(Color32::from_gray(150))
+        .width(1.0)
+        .allow_hover(false)
+}
+
+/// The models to draw, bottom first: the linear one as a wide orange line
+/// under the exact one's narrow blue line, so that both stay visible where
+/// they coincide (as the ring around the payload in the 3D view).
+fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(&'static str, Color32, f32, &'a [Sample])> {
+    let mut v = Vec::new();
+    if input.models.linear() && !input.history.linear_samples().is_empty() {
+        let width = if input.models.nonlinear() { 3.5 } else { 1.5 };
+        v.push((
+            "linear",
+            LINEAR_COLOR,
+            width,
+            input.history.linear_samples(),
+        ));
+    }
+    if input.models.nonlinear() {
+        v.push((
+            "exact",
+            NONLINEAR_COLOR,
+            1.5,
+            input.history.nonlinear_samples(),
+        ));
+    }
+    v
+}
+
+/// The plots panel: the open plots, stacked, sharing the height.
+pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
+    let t = input.toggles;
+    let paths = t.relative_path || t.absolute_path;
+    let rows = [t.tension, t.sway, paths, t.amplitude]
+        .iter()
+        .filter(|&&b| b)
+        .count();
+    if rows == 0 {
+        ui.label("No plot open: tick one under Plots in the sidebar.");
+        return;
+    }
+    legend_row_ui(ui, input);
+    let title_h = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+    let gap = 2.0 * ui.spacing().item_spacing.y;
+    let per_row =
+        ((ui.available_height() - 4.0) / rows as f32 - title_h - gap).max(MIN_PLOT_HEIGHT);
+    let time_group = egui::Id::unique("slewsway time axis");
+    egui::ScrollArea::vertical()
+        .auto_shrink([false, false])
+        .show(ui, |ui| {
+            if t.tension {
+                tension_ui(ui, input, per_row, time_group);
+            }
+            if t.sway {
+                sway_ui(ui, input, per_row, time_group);
+            }
+            if paths {
+                if t.relative_path && t.absolute_path {
+                    ui.columns(2, |cols| {
+                        relative_path_ui(&mut cols[0], input, per_row);
+                        absolute_path_ui(&mut cols[1], input, per_row);
+                    });
+                } else if t.relative_path {
+                    relative_path_ui(ui, input, per_row);
+                } else {
+                    absolute_path_ui(ui, input, per_row);
+                }
+            }
+            if t.amplitude {
+                amplitude_ui(ui, input, per_row);
+            }
+        });
+}
+
+/// The colours of the models, once for every plot.
+fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
+    ui.horizontal(|ui| {
+        let entry = |ui: &mut egui::Ui, color, text: &str| {
+            let (r, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
+            ui.painter().line_segment(
+                [r.left_center(), r.right_center()],
+                egui::Stroke::new(3.0, color),
+            );
+            ui.label(text);
+        };
+        if input.models.nonlinear() {
+            entry(ui, NONLINEAR_COLOR, "exact");
+        }
+        if input.models.linear() {
+            if input.history.linear_samples().is_empty() {
+                ui.weak("linear: not available for these parameters");
+            } else if input.models.nonlinear() {
+                entry(ui, LINEAR_COLOR, "linear (wide, under)");
+            } else {
+                entry(ui, LINEAR_COLOR, "linear");
+            }
+        }
+        ui.weak("· grey: now");
+    });
+}
+
+/// Smallest plot height, points.
+pub const MIN_PLOT_HEIGHT: f32 = 110.0;
+
+/// A y axis whose tick labels may stand closer than egui_plot's default
+/// (the plots are short): at least 14 points apart.
+fn y_axis(label: &str) -> AxisHints<'static> {
+    AxisHints::new_y()
+        .label(label.to_string())
+        .label_spacing(14.0..=22.0)
+        .min_thickness(44.0)
+        .formatter(|mark, _range| format!("{:.*}", decimals_for(mark.step_size), mark.value))
+}
+
+/// The decimals that write multiples of `step` exactly (N/mg steps by 0.0001).
+fn decimals_for(step: f64) -> usize {
+    let step = step.abs();
+    if !(step.is_finite() && step > 0.0) {
+        return 0;
+    }
+    (0..=8)
+        .find(|&d| {
+            let scaled = step * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-6 * scaled.max(1.0)
+        })
+        .unwrap_or(8) as usize
+}
+
+/// Grid lines at 1–2–5 steps, three to six labelled ones over the visible
+/// range (egui_plot's default only steps by powers of ten, which leaves a
+/// short plot with one or two labels).
+fn nice_spacer() -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    egui_plot::uniform_grid_spacer(|input| {
+        let span = (input.bounds.1 - input.bounds.0).abs();
+        let major = if span.is_finite() && span > 0.0 {
+            crate::scene::nice_step(span / 3.0)
+        } else {
+            1.0
+        };
+        [major / 10.0, major / 5.0, major]
+    })
+}
+
+fn legend() -> Legend {
+    Legend::default().position(egui_plot::Corner::RightTop)
+}
+
+fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
+    title_ui(
+        ui,
+        "Cable tension N/mg against t (Fig. 2)",
+        "N/mg = 1 for a payload hanging at rest; the exact model uses eq 13 with the exact motion",
+    );
+    let until = input.history.recorded_until();
+    Plot::new("tension")
+        .show_background(false)
+        .height(height)
+        .x_axis_label("t, s")
+        .link_axis(group, [true, false])
+        .link_cursor(group, [true, false])
+        .custom_y_axes(vec![y_axis("")])
+        .y_grid_spacer(nice_spacer())
+        .show(ui, |plot| {
+            for (name, color, width, samples) in models_shown(input) {
+                plot.line(
+                    Line::new(name, series(samples, until, |s| [s.t, s.tension_ratio]))
+                        .color(color)
+                        .width(width),
+                );
+            }
+            plot.vline(cursor(input.time));
+        });
+}
+
+fn sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
+    title_ui(
+        ui,
+        "Sway x1 (solid) and y1 (dashed) against t, mm",
+        "x1: tangential, positive on the trailing side; y1: radial, outward along the boom (boom frame, origin A_st)",
+    );
+    let until = input.history.recorded_until();
+    Plot::new("sway")
+        .show_background(false)
+        .height(height)
+        .x_axis_label("t, s")
+        .link_axis(group, [true, false])
+        .link_cursor(group, [true, false])
+        .custom_y_axes(vec![y_axis("")])
+        .y_grid_spacer(nice_spacer())
+        .show(ui, |plot| {
+            for (name, color, width, samples) in models_shown(input) {
+                plot.line(
+                    Line::new(
+                        format!("x1 {name}"),
+                        series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.x]),
+                    )
+                    .color(color)
+                    .width(width),
+                );
+                plot.line(
+                    Line::new(
+                        format!("y1 {name}"),
+                        series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.y]),
+                    )
+                    .color(color)
+                    .width(width)
+                    .style(LineStyle::dashed_dense()),
+                );
+            }
+            plot.vline(cursor(input.time));
+        });
+}
+
+fn relative_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
+    title_ui(
+        ui,
+        "Relative x1–y1, mm (Fig. 3)",
+        "The payload seen from the boom, up to the current time",
+    );
+    Plot::new("relative path")
+        .show_background(false)
+        .height(height)
+        .data_aspect(1.0)
+        .x_axis_label("x1")
+        .custom_y_axes(vec![y_axis("y1")])
+        .y_grid_spacer(nice_spacer())
+        .show(ui, |plot| {
+            for (name, color, width, samples) in models_shown(input) {
+                let f = |s: &Sample| [1e3 * s.payload_in_boom.x, 1e3 * s.payload_in_boom.y];
+                plot.line(
+                    Line::new(name, series(samples, input.time, f))
+                        .color(color)
+                        .width(width),
+                );
+                if let Some(now) = samples.get(index_at(samples, input.time)) {
+                    plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
+                }
+            }
+        });
+}
+
+fn absolute_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
+    title_ui(
+        ui,
+        "Absolute x2–y2, m (Fig. 5)",
+        "The payload seen from the ground, up to the current time; dotted: the path of the boom tip",
+    );
+    let r = input.history.params().radius;
+    Plot::new("absolute path")
+        .show_background(false)
+        .height(height)
+        .data_aspect(1.0)
+        .x_axis_label("x2")
+        .custom_y_axes(vec![y_axis("y2")])
+        .y_grid_spacer(nice_spacer())
+        .show(ui, |plot| {
+            let tip: PlotPoints<'_> = (0..=128)
+                .map(|i| {
+                    let a = f64::from(i) / 128.0 * std::f64::consts::TAU;
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect();
+            plot.line(
+                Line::new("boom tip", tip)
+                    .color(Color32::from_gray(120))
+                    .style(LineStyle::dotted_dense()),
+            );
+            for (name, color, width, samples) in models_shown(input) {
+                let f = |s: &Sample| [s.payload_in_world.x, s.payload_in_world.y];
+                plot.line(
+                    Line::new(name, series(samples, input.time, f))
+                        .color(color)
+                        .width(width),
+                );
+                if let Some(now) = samples.get(index_at(samples, input.time)) {
+                    plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
+                }
+            }
+        });
+}
+
+fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
+    let (curve, computing) = input.amplitude;
+    ui.horizontal(|ui| {
+        title_ui(
+            ui,
+            "Amplitude–frequency: largest sway x_max against ω, mm",
+            "Largest |x1| over the first 60 s at each slewing rate ω, for this crane; linear: eq 23",
+        );
+        if computing {
+            ui.spinner();
+            ui.weak("computing…");
+        }
+    });
+    let omega = input.history.params().omega;
+    let k = (input.history.params().gravity / input.history.params().length).sqrt();
+    Plot::new("amplitude")
+        .show_background(false)
+        .height(height)
+        .legend(legend())
+        .x_axis_label("ω, rad/s")
+        .custom_y_axes(vec![y_axis("")])
+        .y_grid_spacer(nice_spacer())
+        .include_y(0.0)
+        .show(ui, |plot| {
+            if let Some(Curve {
+                points: Ok(points), ..
+            }) = curve
+            {
+                let lin: PlotPoints<'_> = points
+                    .iter()
+                    .filter_map(|p| p.x_max_eq23.map(|x| [p.omega, 1e3 * x]))
+                    .filter(|p| p[1].is_finite())
+                    .collect();
+                let nl: PlotPoints<'_> = points
+                    .iter()
+                    .filter_map(|p| p.nonlinear.map(|n| [p.omega, 1e3 * n.x_max]))
+                    .filter(|p| p[1].is_finite())
+                    .collect();
+                if input.models.linear() {
+                    let width = if input.models.nonlinear() { 3.5 } else { 1.5 };
+                    plot.line(
+                        Line::new("linear, eq 23", lin)
+                            .color(LINEAR_COLOR)
+                            .width(width),
+                    );
+                }
+                if input.models.nonlinear() {
+                    plot.line(Line::new("exact", nl).color(NONLINEAR_COLOR).width(1.5));
+                }
+                let last = points.last().map_or(0.0, |p| p.omega);
+                if k <= last {
+                    plot.vline(
+                        VLine::new("k = √(g/l)", k)
+                            .color(Color32::from_gray(120))
+                            .style(LineStyle::dashed_loose()),
+                    );
+                }
+            }
+            plot.vline(
+                VLine::new("current ω", omega)
+                    .color(Color32::from_gray(200))
+                    .width(1.5),
+            );
+        });
+    if let Some(Curve { points: Err(e), .. }) = curve {
+        ui.colored_label(ui.visuals().error_fg_color, e);
+    }
+}
+
+/// Index of the last sample at or before `t`.
+pub fn index_at(samples: &[Sample], t: f64) -> usize {
+    samples
+        .partition_point(|s| s.t <= t + 1e-9)
+        .saturating_sub(1)
+}

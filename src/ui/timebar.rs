@@ -1,0 +1,285 @@
+//! The time controls: play/pause, single steps, speed, the timeline over what
+//! has been simulated, the current time and slew angle, and the keyboard
+//! shortcuts with their help popup.
+
+use crate::app::settings::SPEED_RANGE;
+
+/// A single step, s.
+pub const STEP: f64 = 0.05;
+/// A long step (Shift + arrow), s.
+pub const LONG_STEP: f64 = 1.0;
+
+/// What the user asked the clock to do this frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TimeInput {
+    pub toggle_play: bool,
+    /// Jump by this many seconds (pauses).
+    pub step: f64,
+    /// Go to this time (scrubbing).
+    pub seek: Option<f64>,
+    /// The timeline's handle is held: the clock does not run meanwhile.
+    pub scrubbing: bool,
+    /// Restart the run from t = 0.
+    pub reset: bool,
+    /// Multiply the speed by this.
+    pub speed_factor: Option<f64>,
+    pub toggle_help: bool,
+    /// Switch to view 0, 1, 2.
+    pub view: Option<usize>,
+}
+
+/// The shortcuts, as the help popup lists them.
+pub const SHORTCUTS: &[(&str, &str)] = &[
+    ("Space", "play / pause"),
+    ("Right / Left arrow", "step 0.05 s forward / back"),
+    ("Shift + Right / Left", "step 1 s forward / back"),
+    ("Up / Down arrow", "play faster / slower (×2)"),
+    ("Home / End", "go to the start / the latest time"),
+    ("R", "reset: restart the run from t = 0"),
+    ("1 / 2 / 3", "inertial / boom / top view"),
+    ("F1 or H", "this help"),
+    ("Mouse: drag", "orbit the camera"),
+    ("Right or middle drag", "pan"),
+    ("Wheel", "zoom"),
+    ("Double-click", "reset the camera"),
+];
+
+/// Reads the keyboard shortcuts, consuming their keys so that a focused
+/// button does not also react to them. Nothing is read while a text field
+/// has the keyboard.
+pub fn shortcuts(ctx: &egui::Context, recorded_until: f64) -> TimeInput {
+    let mut input = TimeInput::default();
+    if ctx.egui_wants_keyboard_input() {
+        return input;
+    }
+    use egui::{Key, Modifiers};
+    ctx.input_mut(|i| {
+        if i.consume_key(Modifiers::NONE, Key::Space) {
+            input.toggle_play = true;
+        }
+        if i.consume_key(Modifiers::SHIFT, Key::ArrowRight) {
+            input.step += LONG_STEP;
+        }
+        if i.consume_key(Modifiers::SHIFT, Key::ArrowLeft) {
+            input.step -= LONG_STEP;
+        }
+        if i.consume_key(Modifiers::NONE, Key::ArrowRight) {
+            input.step += STEP;
+        }
+        if i.consume_key(Modifiers::NONE, Key::ArrowLeft) {
+            input.step -= STEP;
+        }
+        if i.consume_key(Modifiers::NONE, Key::ArrowUp) {
+            input.speed_factor = Some(2.0);
+        }
+        if i.consume_key(Modifiers::NONE, Key::ArrowDown) {
+            input.speed_factor = Some(0.5);
+        }
+        if i.consume_key(Modifiers::NONE, Key::Home) {
+            input.seek = Some(0.0);
+        }
+        if i.consume_key(Modifiers::NONE, Key::End) {
+            input.seek = Some(recorded_until);
+        }
+        if i.consume_key(Modifiers::NONE, Key::R) {
+            input.reset = true;
+        }
+        if i.consume_key(Modifiers::NONE, Key::F1) || i.consume_key(Modifiers::NONE, Key::H) {
+            input.toggle_help = true;
+        }
+        for (n, key) in [Key::Num1, Key::Num2, Key::Num3].into_iter().enumerate() {
+            if i.consume_key(Modifiers::NONE, key) {
+                input.view = Some(n);
+            }
+        }
+    });
+    input
+}
+
+/// What the time bar shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clock {
+    pub time: f64,
+    pub recorded_until: f64,
+    pub playing: bool,
+    pub speed: f64,
+    /// Slew angle at `time`, rad.
+    pub slew_angle: f64,
+}
+
+/// The bar at the bottom of the window. `speed` is edited in place.
+pub fn timebar_ui(ui: &mut egui::Ui, clock: &Clock, speed: &mut f64) -> TimeInput {
+    let mut input = TimeInput::default();
+    ui.horizontal(|ui| {
+        let (icon, name) = if clock.playing {
+            (Icon::Pause, "Pause")
+        } else {
+            (Icon::Play, "Play")
+        };
+        if icon_button(ui, icon, name, "Play / pause (Space)").clicked() {
+            input.toggle_play = true;
+        }
+        if icon_button(
+            ui,
+            Icon::Reset,
+            "Reset",
+            "Reset: restart the run from t = 0 (R)",
+        )
+        .clicked()
+        {
+            input.reset = true;
+        }
+        if icon_button(
+            ui,
+            Icon::StepBack,
+            "Step back",
+            "Step back 0.05 s (Left arrow)",
+        )
+        .clicked()
+        {
+            input.step -= STEP;
+        }
+        if icon_button(
+            ui,
+            Icon::StepForward,
+            "Step forward",
+            "Step forward 0.05 s (Right arrow)",
+        )
+        .clicked()
+        {
+            input.step += STEP;
+        }
+        ui.separator();
+        ui.label("Speed");
+        ui.add(
+            egui::Slider::new(speed, SPEED_RANGE)
+                .logarithmic(true)
+                .fixed_decimals(1)
+                .suffix("×"),
+        )
+        .on_hover_text("Simulated seconds per second (Up / Down arrows)");
+        ui.separator();
+        let readout = format!(
+            "t = {:7.2} s   φ = {:6.1}°",
+            clock.time,
+            clock.slew_angle.to_degrees()
+        );
+        let readout_width = 190.0;
+        let help_width = 26.0;
+        let spacing = ui.spacing().item_spacing.x;
+        let slider_width =
+            (ui.available_width() - readout_width - help_width - 3.0 * spacing).max(60.0);
+        let mut t = clock.time;
+        ui.spacing_mut().slider_width = slider_width;
+        let max = clock.recorded_until.max(1e-9);
+        let resp = ui
+            .add(
+                egui::Slider::new(&mut t, 0.0..=max)
+                    .show_value(false)
+                    .smart_aim(false),
+            )
+            .on_hover_text(format!(
+                "Timeline: drag to go back and forth over the {:.2} s simulated so far",
+                clock.recorded_until
+            ));
+        if resp.changed() {
+            input.seek = Some(t);
+        }
+        input.scrubbing = resp.dragged();
+        ui.add_sized(
+            [readout_width, 22.0],
+            egui::Label::new(egui::RichText::new(readout).monospace()),
+        );
+        if ui
+            .button("?")
+            .on_hover_text("Keyboard shortcuts (F1)")
+            .clicked()
+        {
+            input.toggle_help = true;
+        }
+    });
+    input
+}
+
+/// The pictures of the clock buttons (the default fonts have no media symbols).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Icon {
+    Play,
+    Pause,
+    Reset,
+    StepBack,
+    StepForward,
+}
+
+/// A button with a painted icon; `name` is its accessible label.
+pub fn icon_button(ui: &mut egui::Ui, icon: Icon, name: &str, tip: &str) -> egui::Response {
+    let size = egui::vec2(30.0, ui.spacing().interact_size.y.max(22.0));
+    let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
+    response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, name));
+    if ui.is_rect_visible(rect) {
+        let visuals = ui.style().interact(&response);
+        ui.painter().rect(
+            rect,
+            visuals.corner_radius,
+            visuals.weak_bg_fill,
+            visuals.bg_stroke,
+            egui::StrokeKind::Inside,
+        );
+        let c = rect.center();
+        let color = visuals.fg_stroke.color;
+        let h = 5.5_f32;
+        let triangle = |tip_x: f32, back_x: f32| {
+            egui::Shape::convex_polygon(
+                vec![
+                    egui::pos2(back_x, c.y - h),
+                    egui::pos2(tip_x, c.y),
+                    egui::pos2(back_x, c.y + h),
+                ],
+                color,
+                egui::Stroke::NONE,
+            )
+        };
+        let bar = |x: f32, w: f32| {
+            egui::Shape::rect_filled(
+                egui::Rect::from_min_max(egui::pos2(x, c.y - h), egui::pos2(x + w, c.y + h)),
+                0.0,
+                color,
+            )
+        };
+        let shapes = match icon {
+            Icon::Play => vec![triangle(c.x + 5.0, c.x - 4.0)],
+            Icon::Pause => vec![bar(c.x - 4.5, 3.0), bar(c.x + 1.5, 3.0)],
+            Icon::Reset => vec![
+                bar(c.x - 6.0, 2.0),
+                triangle(c.x - 4.0, c.x + 2.0),
+                triangle(c.x + 2.0, c.x + 8.0),
+            ],
+            Icon::StepBack => vec![triangle(c.x - 4.0, c.x + 3.0), bar(c.x + 3.5, 2.0)],
+            Icon::StepForward => vec![bar(c.x - 5.5, 2.0), triangle(c.x + 4.0, c.x - 3.0)],
+        };
+        ui.painter().extend(shapes);
+    }
+    response.on_hover_text(tip)
+}
+
+/// The help popup; `open` is cleared when it is closed.
+pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
+    egui::Window::new("Keyboard and mouse")
+        .open(open)
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            egui::Grid::new("shortcuts")
+                .num_columns(2)
+                .spacing([24.0, 4.0])
+                .striped(true)
+                .show(ui, |ui| {
+                    for (key, what) in SHORTCUTS {
+                        ui.label(egui::RichText::new(*key).strong());
+                        ui.label(*what);
+                        ui.end_row();
+                    }
+                });
+        });
+}

@@ -1,0 +1,48 @@
+//! `slewsway app` and `slewsway` with no subcommand, without opening a window:
+//! bad flags are refused before any window is made, and without a display the
+//! bare command prints the paper's constants and says why no window opened.
+
+use assert_cmd::Command;
+use std::time::Duration;
+
+fn slewsway() -> Command {
+    let mut c = Command::cargo_bin("slewsway").expect("the slewsway binary is built");
+    // No display: a window can never open (and never hangs the test).
+    c.env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .timeout(Duration::from_secs(60));
+    c
+}
+
+fn refused(args: &[&str], needle: &str) {
+    let out = slewsway().args(args).output().expect("runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err:?} lacks {needle:?}");
+}
+
+#[test]
+fn bad_app_flags_are_refused_before_a_window_opens() {
+    refused(
+        &["app", "--length", "-1"],
+        "cable length l = -1 m is out of range: it must be between 0.01 and 100 m",
+    );
+    refused(&["app", "--preset", "nope"], "unknown preset 'nope'");
+    refused(&["app", "--plots", "tension,foo"], "unknown plot 'foo'");
+    refused(&["app", "--view", "side"], "invalid value 'side'");
+}
+
+#[test]
+fn without_a_display_the_bare_command_prints_the_constants() {
+    let out = slewsway().output().expect("runs");
+    let text = String::from_utf8_lossy(&out.stdout);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(text.contains("k = √(g/l)"), "{text}");
+    assert!(err.contains("the window could not be opened"), "{err}");
+    // The same for `slewsway app`, without the constants.
+    let out = slewsway().arg("app").output().expect("runs");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("the window could not be opened"));
+}

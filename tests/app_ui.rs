@@ -1,0 +1,323 @@
+//! The app under egui_kittest with the wgpu renderer on the software adapter
+//! (lavapipe): snapshots of the whole window, of each view and of the plots
+//! panel, and tests that drive the sidebar, the clock and the keyboard.
+//!
+//! The clock is kittest's mocked one (a quarter second per step), and the 3D
+//! view renders without MSAA, so every frame is reproducible. Snapshots are in
+//! `tests/snapshots/app_*.png`, compared with kittest's default per-pixel
+//! threshold; `UPDATE_SNAPSHOTS=1 cargo test --test app_ui` rewrites them.
+
+use egui::{Key, Modifiers};
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use slewsway::app::settings::{PlotToggles, ViewKind};
+use slewsway::app::{AppOptions, SlewswayApp};
+
+/// The window at 1280 × 720 on the paper preset, fresh settings, no MSAA.
+fn harness(options: AppOptions) -> Harness<'static, SlewswayApp> {
+    harness_sized(options, [1280.0, 720.0])
+}
+
+fn harness_sized(options: AppOptions, size: [f32; 2]) -> Harness<'static, SlewswayApp> {
+    Harness::builder()
+        .with_size(size)
+        .wgpu()
+        .build_eframe(move |cc| {
+            SlewswayApp::new(
+                cc,
+                AppOptions {
+                    fresh: true,
+                    deterministic: true,
+                    // kittest does not clear to the app's clear colour.
+                    opaque_panels: true,
+                    ..options
+                },
+            )
+        })
+}
+
+fn paused() -> AppOptions {
+    AppOptions {
+        paused: true,
+        ..AppOptions::default()
+    }
+}
+
+/// Types `text` into the field labelled `label` and presses Enter.
+fn type_into(h: &mut Harness<'_, SlewswayApp>, label: &str, text: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(1);
+    h.key_press_modifiers(Modifiers::COMMAND, Key::A);
+    h.get_by_label(label).type_text(text);
+    h.run_steps(1);
+    h.key_press(Key::Enter);
+    h.run_steps(2);
+}
+
+#[test]
+fn whole_window_on_the_paper_preset() {
+    let mut h = harness(AppOptions::default());
+    // Playing: the clock follows the frames' time (a quarter second each).
+    let t0 = h.state().state.time;
+    h.run_steps(8);
+    let t = h.state().state.time;
+    assert!((t - t0 - 2.0).abs() < 1e-6, "{t0} → {t}");
+    h.snapshot("app_paper");
+}
+
+#[test]
+fn each_view() {
+    let mut h = harness(AppOptions::default());
+    h.run_steps(6);
+    for (key, view, name) in [
+        (Key::Num2, ViewKind::Boom, "app_view_boom"),
+        (Key::Num3, ViewKind::Top, "app_view_top"),
+        (Key::Num1, ViewKind::Inertial, "app_view_inertial"),
+    ] {
+        h.key_press(key);
+        h.run_steps(2);
+        assert_eq!(h.state().state.settings.view, view);
+        h.snapshot(name);
+    }
+}
+
+#[test]
+fn plots_panel_with_every_plot() {
+    let mut h = harness(paused());
+    h.state_mut().state.settings.plots = PlotToggles::ALL;
+    // Record 12 s, and wait for the amplitude–frequency curve.
+    for _ in 0..4 {
+        h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+        h.run_steps(1);
+    }
+    h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+    h.run_steps(1);
+    let params = h.state().state.settings.params;
+    assert!(h.state_mut().state.amplitude.wait(&params).is_some());
+    h.run_steps(2);
+    assert!((h.state().state.time - 5.0).abs() < 1e-9);
+    h.snapshot("app_plots");
+}
+
+#[test]
+fn typing_a_cable_length_restarts_the_run() {
+    let mut h = harness(AppOptions::default());
+    h.run_steps(6);
+    assert!(h.state().state.time > 1.0);
+    let generation = h.state().state.run_generation;
+    h.get_by_label("3.448");
+    type_into(&mut h, "Cable length l", "0.5");
+    let st = &h.state().state;
+    assert_eq!(st.settings.params.length, 0.5);
+    assert!(st.run_generation > generation, "a new run");
+    assert!(st.time < 0.8, "restarted from t = 0: {}", st.time);
+    assert!(st.history.params().length == 0.5);
+    // k = √(9.81/0.5) = 4.429 rad/s in the readout.
+    h.get_by_label("4.429");
+    assert!(h.query_by_label("3.448").is_none());
+}
+
+#[test]
+fn an_invalid_value_is_refused_with_its_message() {
+    let mut h = harness(paused());
+    type_into(&mut h, "Cable length l", "-1");
+    h.get_by_label("cable length l = -1 m is out of range: it must be between 0.01 and 100 m");
+    assert_eq!(h.state().state.settings.params.length, 0.825);
+    assert_eq!(h.state().state.run_generation, 0);
+    type_into(&mut h, "Cable length l", "abc");
+    h.get_by_label("“abc” is not a number");
+    assert_eq!(h.state().state.settings.params.length, 0.825);
+    // A valid entry clears the message.
+    type_into(&mut h, "Cable length l", "1.2");
+    assert_eq!(h.state().state.settings.params.length, 1.2);
+    assert!(h.query_by_label_contains("is out of range").is_none());
+}
+
+#[test]
+fn linear_model_at_omega_above_k_says_why() {
+    let mut h = harness(paused());
+    // T = 1 s: ω = 6.28 rad/s > k = 3.45 rad/s.
+    type_into(&mut h, "Slewing period T", "1");
+    let st = &h.state().state;
+    assert!((st.settings.params.omega - std::f64::consts::TAU).abs() < 1e-12);
+    assert!(st.history.linear_model().is_err());
+    h.get_by_label_contains(
+        "Linear model unavailable: the linear model needs a slewing rate ω below",
+    );
+    h.snapshot("app_linear_unavailable");
+}
+
+#[test]
+fn keyboard_drives_the_clock() {
+    let mut h = harness(paused());
+    h.run_steps(2);
+    assert_eq!(h.state().state.time, 0.0, "paused");
+    h.key_press(Key::ArrowRight);
+    h.run_steps(1);
+    assert!((h.state().state.time - 0.05).abs() < 1e-12);
+    h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+    h.run_steps(1);
+    assert!((h.state().state.time - 1.05).abs() < 1e-12);
+    h.key_press(Key::ArrowLeft);
+    h.run_steps(1);
+    assert!((h.state().state.time - 1.0).abs() < 1e-12);
+    h.key_press(Key::Space);
+    h.run_steps(4);
+    assert!(h.state().state.playing);
+    assert!((h.state().state.time - 2.0).abs() < 0.3);
+    h.key_press(Key::ArrowUp);
+    h.run_steps(1);
+    assert_eq!(h.state().state.settings.speed, 2.0);
+    h.key_press(Key::R);
+    h.run_steps(1);
+    let t = h.state().state.time;
+    // The key down and up are a frame each, at 2× speed.
+    assert!(t <= 1.0 + 1e-9, "reset to t = 0: {t}");
+    h.key_press(Key::F1);
+    h.run_steps(1);
+    h.get_by_label("Keyboard and mouse");
+}
+
+#[test]
+fn paused_and_untouched_it_stops_repainting() {
+    let mut h = harness(paused());
+    // `run` returns once no repaint is requested; it panics if the app keeps repainting.
+    let steps = h.run();
+    assert!(steps < 4, "{steps} steps");
+    // Playing, it does repaint.
+    h.key_press(Key::Space);
+    assert!(h.try_run().is_err(), "a playing app keeps repainting");
+}
+
+/// Clicks a button or header by its label.
+fn click(h: &mut Harness<'_, SlewswayApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run_steps(2);
+}
+
+#[test]
+fn export_csv_png_and_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    // Tall enough for the whole sidebar with the Export section open.
+    let mut h = harness_sized(paused(), [1280.0, 1400.0]);
+    for _ in 0..2 {
+        h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+        h.run_steps(1);
+    }
+    {
+        let s = &mut h.state_mut().state.settings;
+        s.csv_path = path("run.csv");
+        s.png_path = path("view.png");
+        s.png_size = [320, 200];
+        s.scenario_path = path("mine.toml");
+    }
+    click(&mut h, "Export");
+
+    // CSV: the run so far (t = 0 … 2 s), the columns of `slewsway simulate`.
+    click(&mut h, "Save exact CSV");
+    let text = std::fs::read_to_string(path("run.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some(slewsway::cli::SIMULATE_HEADER));
+    assert_eq!(lines.count(), 201);
+    h.get_by_label_contains("Wrote");
+    click(&mut h, "Save linear CSV");
+    assert!(
+        std::fs::read_to_string(path("run.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            == 202
+    );
+
+    // PNG: any size, through the off-screen path.
+    click(&mut h, "Save PNG");
+    let image =
+        slewsway::render::RgbaImage::load_png(std::path::Path::new(&path("view.png"))).unwrap();
+    assert_eq!((image.width, image.height), (320, 200));
+
+    // Scenario: save, change a parameter, load it back.
+    click(&mut h, "Save TOML");
+    let saved = std::fs::read_to_string(path("mine.toml")).unwrap();
+    assert!(saved.contains("length = 0.825"), "{saved}");
+    type_into(&mut h, "Cable length l", "2");
+    assert_eq!(h.state().state.settings.params.length, 2.0);
+    click(&mut h, "Load TOML");
+    assert_eq!(h.state().state.settings.params.length, 0.825);
+
+    // A file that cannot be written is reported, not fatal.
+    h.state_mut().state.settings.csv_path = path("no/such/dir/run.csv");
+    click(&mut h, "Save exact CSV");
+    h.get_by_label_contains("Export failed: cannot write");
+}
+
+/// An in-memory eframe store holding a corrupt settings entry.
+struct CorruptStore;
+
+impl eframe::Storage for CorruptStore {
+    fn get_string(&self, key: &str) -> Option<String> {
+        (key == slewsway::app::settings::STORAGE_KEY).then(|| "{\"speed\": [oops".to_string())
+    }
+    fn set_string(&mut self, _key: &str, _value: String) {}
+    fn remove_string(&mut self, _key: &str) {}
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn corrupt_stored_settings_fall_back_to_defaults_with_a_message() {
+    let store: &'static CorruptStore = Box::leak(Box::new(CorruptStore));
+    let mut h = Harness::builder()
+        .with_size([1280.0, 720.0])
+        .wgpu()
+        .build_eframe(move |cc| {
+            cc.storage = Some(store);
+            SlewswayApp::new(
+                cc,
+                AppOptions {
+                    paused: true,
+                    deterministic: true,
+                    opaque_panels: true,
+                    ..AppOptions::default()
+                },
+            )
+        });
+    h.run_steps(1);
+    h.get_by_label_contains("The stored settings could not be read");
+    assert_eq!(
+        h.state().state.settings.params,
+        slewsway::physics::Params::paper()
+    );
+}
+
+#[test]
+fn hidpi_resize_and_a_zero_sized_view_never_crash() {
+    let mut h = Harness::builder()
+        .with_size([1280.0, 720.0])
+        .with_pixels_per_point(2.0)
+        .wgpu()
+        .build_eframe(|cc| {
+            SlewswayApp::new(
+                cc,
+                AppOptions {
+                    fresh: true,
+                    deterministic: true,
+                    opaque_panels: true,
+                    ..AppOptions::default()
+                },
+            )
+        });
+    h.run_steps(2);
+    let [w, hgt] = h.state().viewport_texture_size().unwrap();
+    // The texture is in physical pixels: twice the view's size in points.
+    assert!(hgt > 2 * 600 && hgt <= 2 * 720, "{w} × {hgt}");
+    h.set_size(egui::vec2(1000.0, 600.0));
+    h.run_steps(2);
+    let [_, h2] = h.state().viewport_texture_size().unwrap();
+    assert!(h2 < hgt, "resized: {h2}");
+    // Panels wider than the window leave the view no room at all.
+    h.set_size(egui::vec2(420.0, 300.0));
+    h.run_steps(3);
+    h.set_size(egui::vec2(1280.0, 720.0));
+    h.run_steps(2);
+    assert!(h.state().state.time > 0.5);
+}
