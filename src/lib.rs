@@ -12,6 +12,7 @@
 //! * [`cli`]: the command line.
 //! * [`app`]: the desktop app (eframe), wiring the simulation, the renderer and [`ui`].
 //! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport widget.
+//! * [`share`]: the state as URL query parameters (the web app's links).
 
 pub mod app;
 pub mod cli;
@@ -19,5 +20,6 @@ pub mod physics;
 pub mod render;
 pub mod scenario;
 pub mod scene;
+pub mod share;
 pub mod sim;
 pub mod ui;
