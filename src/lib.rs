@@ -13,6 +13,7 @@
 //! * [`app`]: the desktop app (eframe), wiring the simulation, the renderer and [`ui`].
 //! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport widget.
 //! * [`share`]: the state as URL query parameters (the web app's links).
+//! * `web` (wasm32 only): the browser entry point, `web/index.html`'s canvas.
 
 pub mod app;
 pub mod cli;
@@ -23,3 +24,5 @@ pub mod scene;
 pub mod share;
 pub mod sim;
 pub mod ui;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
