@@ -341,7 +341,8 @@ impl eframe::App for SlewswayApp {
             .frame(panel_frame.inner_margin(egui::Margin::symmetric(8, 6)))
             .show(ui, |ui| {
                 let mut speed = st.settings.speed;
-                let input = timebar::timebar_ui(ui, &st.clock(), &mut speed);
+                let input =
+                    timebar::timebar_ui(ui, &st.clock(), &mut speed, &mut st.settings.plots);
                 st.settings.speed = speed;
                 st.apply_time_input(&input);
                 st.scrubbing = input.scrubbing;

@@ -156,6 +156,14 @@ fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
 /// Smallest plot height, points.
 pub const MIN_PLOT_HEIGHT: f32 = 110.0;
 
+/// An x axis whose tick labels may stand closer than egui_plot's default.
+fn x_axis(label: &str) -> AxisHints<'static> {
+    AxisHints::new_x()
+        .label(label.to_string())
+        .label_spacing(32.0..=48.0)
+        .formatter(|mark, _range| format!("{:.*}", decimals_for(mark.step_size), mark.value))
+}
+
 /// A y axis whose tick labels may stand closer than egui_plot's default
 /// (the plots are short): at least 14 points apart.
 fn y_axis(label: &str) -> AxisHints<'static> {
@@ -180,6 +188,19 @@ fn decimals_for(step: f64) -> usize {
         .unwrap_or(8) as usize
 }
 
+/// The smallest 1, 2 or 5 × 10ⁿ at or above `x` (x > 0; 0 otherwise).
+fn nice_up(x: f64) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return 0.0;
+    }
+    let p = 10f64.powf(x.log10().floor());
+    [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * p)
+        .find(|&v| v >= x * (1.0 - 1e-12))
+        .unwrap_or(10.0 * p)
+}
+
 /// Grid lines at 1–2–5 steps, three to six labelled ones over the visible
 /// range (egui_plot's default only steps by powers of ten, which leaves a
 /// short plot with one or two labels).
@@ -187,7 +208,8 @@ fn nice_spacer() -> impl Fn(egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
     egui_plot::uniform_grid_spacer(|input| {
         let span = (input.bounds.1 - input.bounds.0).abs();
         let major = if span.is_finite() && span > 0.0 {
-            crate::scene::nice_step(span / 3.0)
+            // About three per range, but never closer than ~40 px (a narrow plot).
+            crate::scene::nice_step(span / 3.0).max(nice_up(5.0 * input.base_step_size))
         } else {
             1.0
         };
@@ -209,7 +231,8 @@ fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui
     Plot::new("tension")
         .show_background(false)
         .height(height)
-        .x_axis_label("t, s")
+        .custom_x_axes(vec![x_axis("t, s")])
+        .x_grid_spacer(nice_spacer())
         .link_axis(group, [true, false])
         .link_cursor(group, [true, false])
         .custom_y_axes(vec![y_axis("")])
@@ -236,7 +259,8 @@ fn sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::I
     Plot::new("sway")
         .show_background(false)
         .height(height)
-        .x_axis_label("t, s")
+        .custom_x_axes(vec![x_axis("t, s")])
+        .x_grid_spacer(nice_spacer())
         .link_axis(group, [true, false])
         .link_cursor(group, [true, false])
         .custom_y_axes(vec![y_axis("")])
@@ -275,7 +299,8 @@ fn relative_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
         .show_background(false)
         .height(height)
         .data_aspect(1.0)
-        .x_axis_label("x1")
+        .custom_x_axes(vec![x_axis("x1")])
+        .x_grid_spacer(nice_spacer())
         .custom_y_axes(vec![y_axis("y1")])
         .y_grid_spacer(nice_spacer())
         .show(ui, |plot| {
@@ -304,7 +329,8 @@ fn absolute_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
         .show_background(false)
         .height(height)
         .data_aspect(1.0)
-        .x_axis_label("x2")
+        .custom_x_axes(vec![x_axis("x2")])
+        .x_grid_spacer(nice_spacer())
         .custom_y_axes(vec![y_axis("y2")])
         .y_grid_spacer(nice_spacer())
         .show(ui, |plot| {
@@ -352,7 +378,8 @@ fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
         .show_background(false)
         .height(height)
         .legend(legend())
-        .x_axis_label("ω, rad/s")
+        .custom_x_axes(vec![x_axis("ω, rad/s")])
+        .x_grid_spacer(nice_spacer())
         .custom_y_axes(vec![y_axis("")])
         .y_grid_spacer(nice_spacer())
         .include_y(0.0)

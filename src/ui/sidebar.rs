@@ -543,12 +543,7 @@ fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
 }
 
 fn plots_toggles_ui(ui: &mut egui::Ui, settings: &mut Settings) {
-    let p = &mut settings.plots;
-    ui.checkbox(&mut p.tension, "N/mg against t (Fig. 2)");
-    ui.checkbox(&mut p.sway, "x1, y1 against t");
-    ui.checkbox(&mut p.relative_path, "Relative path x1–y1 (Fig. 3)");
-    ui.checkbox(&mut p.absolute_path, "Absolute path x2–y2 (Fig. 5)");
-    ui.checkbox(&mut p.amplitude, "Amplitude–frequency x_max(ω)");
+    super::timebar::plot_toggles_ui(ui, &mut settings.plots);
 }
 
 fn path_row(ui: &mut egui::Ui, label: &str, path: &mut String) {

@@ -2,7 +2,7 @@
 //! has been simulated, the current time and slew angle, and the keyboard
 //! shortcuts with their help popup.
 
-use crate::app::settings::SPEED_RANGE;
+use crate::app::settings::{PlotToggles, SPEED_RANGE};
 
 /// A single step, s.
 pub const STEP: f64 = 0.05;
@@ -108,7 +108,12 @@ pub struct Clock {
 }
 
 /// The bar at the bottom of the window. `speed` is edited in place.
-pub fn timebar_ui(ui: &mut egui::Ui, clock: &Clock, speed: &mut f64) -> TimeInput {
+pub fn timebar_ui(
+    ui: &mut egui::Ui,
+    clock: &Clock,
+    speed: &mut f64,
+    plots: &mut PlotToggles,
+) -> TimeInput {
     let mut input = TimeInput::default();
     ui.horizontal(|ui| {
         let (icon, name) = if clock.playing {
@@ -165,7 +170,7 @@ pub fn timebar_ui(ui: &mut egui::Ui, clock: &Clock, speed: &mut f64) -> TimeInpu
             clock.slew_angle.to_degrees()
         );
         let readout_width = 190.0;
-        let help_width = 26.0;
+        let help_width = 26.0 + 60.0;
         let spacing = ui.spacing().item_spacing.x;
         let slider_width =
             (ui.available_width() - readout_width - help_width - 3.0 * spacing).max(60.0);
@@ -190,6 +195,9 @@ pub fn timebar_ui(ui: &mut egui::Ui, clock: &Clock, speed: &mut f64) -> TimeInpu
             [readout_width, 22.0],
             egui::Label::new(egui::RichText::new(readout).monospace()),
         );
+        ui.menu_button("Plots", |ui| plot_toggles_ui(ui, plots))
+            .response
+            .on_hover_text("Open or close the plots");
         if ui
             .button("?")
             .on_hover_text("Keyboard shortcuts (F1)")
@@ -199,6 +207,15 @@ pub fn timebar_ui(ui: &mut egui::Ui, clock: &Clock, speed: &mut f64) -> TimeInpu
         }
     });
     input
+}
+
+/// A checkbox for each plot (in the sidebar and in the time bar's menu).
+pub fn plot_toggles_ui(ui: &mut egui::Ui, p: &mut PlotToggles) {
+    ui.checkbox(&mut p.tension, "N/mg against t (Fig. 2)");
+    ui.checkbox(&mut p.sway, "x1, y1 against t");
+    ui.checkbox(&mut p.relative_path, "Relative path x1–y1 (Fig. 3)");
+    ui.checkbox(&mut p.absolute_path, "Absolute path x2–y2 (Fig. 5)");
+    ui.checkbox(&mut p.amplitude, "Amplitude–frequency x_max(ω)");
 }
 
 /// The pictures of the clock buttons (the default fonts have no media symbols).
