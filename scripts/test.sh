@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Runs every test of slewsway, on a fresh Debian 12 machine too: installs what
 # the tests need (the software Vulkan driver for the renderer and UI snapshot
-# tests), then formatting, lints, the test suite and a build of the benchmarks.
+# tests; for the browser test, web/test.sh installs chromium, playwright-core,
+# the wasm target and wasm-bindgen-cli), then formatting, lints (benchmarks
+# included), the test suite and the browser test.
 #
 #   bash scripts/test.sh
 set -euo pipefail
@@ -33,5 +35,5 @@ echo "== cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets --locked -- -D warnings
 echo "== cargo test"
 cargo test --locked
-echo "== cargo bench --no-run (benchmarks build)"
-cargo bench --locked --no-run
+echo "== browser test (web/test.sh)"
+bash web/test.sh
