@@ -323,23 +323,31 @@ async function runPath(base, path) {
         await until(page, (s) => s.time > t, `a step from t = ${t}`, 5_000);
       }
       check((await state(page)).time >= 4.99, "shift + right arrow did not step to t = 5 s");
-      const slider = await reveal(page, () => widgets(page).then((l) => beside(l, /^Sway/, "Slider")));
       const stepped = await shot(page, `${path}-3-stepped`);
       // Frame by frame: egui sees a press and a release within one frame as a click.
-      const y = slider.y + slider.h / 2;
-      await page.mouse.move(slider.x + slider.w * 0.3, y);
-      await nextFrame(page);
-      await page.mouse.down();
-      await nextFrame(page);
-      for (let i = 1; i <= 10; i++) {
-        await page.mouse.move(slider.x + slider.w * (0.3 + 0.065 * i), y);
+      // On a loaded machine a frame can take long enough for egui to miss part of a
+      // drag, so the drag is tried up to three times, the slider found anew each time.
+      let s = null;
+      let slider = null;
+      for (let attempt = 1; attempt <= 3 && !s; attempt++) {
+        slider = await reveal(page, () => widgets(page).then((l) => beside(l, /^Sway/, "Slider")));
+        const y = slider.y + slider.h / 2;
+        await page.mouse.move(slider.x + slider.w * 0.3, y);
         await nextFrame(page);
+        await page.mouse.down();
+        await nextFrame(page);
+        for (let i = 1; i <= 10; i++) {
+          await page.mouse.move(slider.x + slider.w * (0.3 + 0.065 * i), y);
+          await nextFrame(page);
+        }
+        await page.mouse.up();
+        await nextFrame(page);
+        s = await until(page, (s) => s.settings.exaggeration >= 20, "exaggeration ≥ 20", 5_000).catch(() => null);
       }
-      await page.mouse.up();
-      const s = await until(page, (s) => s.settings.exaggeration >= 20, "exaggeration ≥ 20", 5_000).catch(async (e) => {
+      if (!s) {
         await shot(page, `${path}-3-sway-failed`);
-        throw new Error(`${e.message.slice(0, 120)}… after a drag on ${JSON.stringify(slider)}; speed ${(await state(page)).settings.speed}`);
-      });
+        throw new Error(`three drags on ${JSON.stringify(slider)} did not raise the sway to ≥ 20; state: ${JSON.stringify(await state(page))?.slice(0, 300)}`);
+      }
       const after = await shot(page, `${path}-3-sway`);
       const n = changed(stepped, after);
       check(n >= 100, `only ${n} pixels changed with the sway ×${s.settings.exaggeration.toFixed(0)}`);
