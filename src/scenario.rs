@@ -87,6 +87,29 @@ pub enum MotionSpec {
     },
 }
 
+impl MotionSpec {
+    /// A start–stop motion with this stop angle (degrees) and acceleration
+    /// (rad/s²); each one not given is `base`'s where `base` is start–stop too,
+    /// else left to the defaults.
+    pub fn start_stop_over(
+        base: Option<MotionSpec>,
+        stop_angle_deg: Option<f64>,
+        accel: Option<f64>,
+    ) -> MotionSpec {
+        let (base_stop, base_accel) = match base {
+            Some(MotionSpec::StartStop {
+                stop_angle_deg,
+                accel,
+            }) => (stop_angle_deg, accel),
+            _ => (None, None),
+        };
+        MotionSpec::StartStop {
+            stop_angle_deg: stop_angle_deg.or(base_stop),
+            accel: accel.or(base_accel),
+        }
+    }
+}
+
 /// Why a scenario cannot be used.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ScenarioError {

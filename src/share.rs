@@ -435,17 +435,7 @@ pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
         }
         (Some("uniform"), false) => Some(MotionSpec::Uniform),
         (Some(_), _) | (None, true) => {
-            let (base_stop, base_accel) = match base.motion {
-                Some(MotionSpec::StartStop {
-                    stop_angle_deg,
-                    accel,
-                }) => (stop_angle_deg, accel),
-                _ => (None, None),
-            };
-            Some(MotionSpec::StartStop {
-                stop_angle_deg: stop_deg.or(base_stop),
-                accel: accel.or(base_accel),
-            })
+            Some(MotionSpec::start_stop_over(base.motion, stop_deg, accel))
         }
         (None, false) => None,
     };

@@ -242,19 +242,11 @@ impl ScenarioArgs {
                 ))
             }
             (Some(MotionArg::Uniform), false) => Some(MotionSpec::Uniform),
-            (Some(MotionArg::StartStop), _) | (None, true) => {
-                let (base_stop, base_accel) = match base_motion {
-                    Some(MotionSpec::StartStop {
-                        stop_angle_deg,
-                        accel,
-                    }) => (stop_angle_deg, accel),
-                    _ => (None, None),
-                };
-                Some(MotionSpec::StartStop {
-                    stop_angle_deg: self.stop_angle.or(base_stop),
-                    accel: self.accel.or(base_accel),
-                })
-            }
+            (Some(MotionArg::StartStop), _) | (None, true) => Some(MotionSpec::start_stop_over(
+                base_motion,
+                self.stop_angle,
+                self.accel,
+            )),
             (None, false) => None,
         };
         let source = if over == Scenario::default() {
