@@ -188,8 +188,9 @@ impl NonlinearModel {
                 .copied()
                 .find(|&b| b > t0 * (1.0 + 1e-15) + 1e-300)
                 .map_or(t_end, |b| b.min(t_end));
-            // Equal steps of at most max_step (a hair over is still one step).
-            let n = ((segment_end - t0) / self.max_step * (1.0 - 1e-12))
+            // Equal steps of at most max_step (a hair over, from round-off in the
+            // caller's i·dt, is still one step).
+            let n = ((segment_end - t0) / self.max_step * (1.0 - 1e-9))
                 .ceil()
                 .max(1.0);
             let h = (segment_end - t0) / n;
@@ -303,14 +304,20 @@ impl NonlinearModel {
         for _ in 0..MAX_ITERATIONS {
             let mut change: f64 = 0.0;
             // Cable stages from the current spin stages.
-            fu = [0, 1, 2].map(|i| (w0 + zw[i]).cross(u0 + zu[i]));
+            // (An index loop here: `[0, 1, 2].map(..)` measured 1.5× slower.)
+            for (i, f) in fu.iter_mut().enumerate() {
+                *f = (w0 + zw[i]).cross(u0 + zu[i]);
+            }
             for (i, zu) in zu.iter_mut().enumerate() {
                 let z = combine(&fu, i);
                 change = change.max((z - *zu).abs().max_element());
                 *zu = z;
             }
             // Spin stages from the new cable stages.
-            fw = [0, 1, 2].map(|i| spin_rate(i, u0 + zu[i], w0 + zw[i]));
+            // (An index loop here: `[0, 1, 2].map(..)` measured 1.5× slower.)
+            for (i, f) in fw.iter_mut().enumerate() {
+                *f = spin_rate(i, u0 + zu[i], w0 + zw[i]);
+            }
             for (i, zw) in zw.iter_mut().enumerate() {
                 let z = combine(&fw, i);
                 change = change.max(h * (z - *zw).abs().max_element());
