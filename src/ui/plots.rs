@@ -221,14 +221,9 @@ fn legend() -> Legend {
     Legend::default().position(egui_plot::Corner::RightTop)
 }
 
-fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
-    title_ui(
-        ui,
-        "Cable tension N/mg against t (Fig. 2)",
-        "N/mg = 1 for a payload hanging at rest; the exact model uses eq 13 with the exact motion",
-    );
-    let until = input.history.recorded_until();
-    Plot::new("tension")
+/// A plot against time t, s, sharing its time axis and cursor with `group`.
+fn time_plot(id: &str, height: f32, group: egui::Id) -> Plot<'static> {
+    Plot::new(id)
         .show_background(false)
         .height(height)
         .custom_x_axes(vec![x_axis("t, s")])
@@ -237,16 +232,25 @@ fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui
         .link_cursor(group, [true, false])
         .custom_y_axes(vec![y_axis("")])
         .y_grid_spacer(nice_spacer())
-        .show(ui, |plot| {
-            for (name, color, width, samples) in models_shown(input) {
-                plot.line(
-                    Line::new(name, series(samples, until, |s| [s.t, s.tension_ratio]))
-                        .color(color)
-                        .width(width),
-                );
-            }
-            plot.vline(cursor(input.time));
-        });
+}
+
+fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
+    title_ui(
+        ui,
+        "Cable tension N/mg against t (Fig. 2)",
+        "N/mg = 1 for a payload hanging at rest; the exact model uses eq 13 with the exact motion",
+    );
+    let until = input.history.recorded_until();
+    time_plot("tension", height, group).show(ui, |plot| {
+        for (name, color, width, samples) in models_shown(input) {
+            plot.line(
+                Line::new(name, series(samples, until, |s| [s.t, s.tension_ratio]))
+                    .color(color)
+                    .width(width),
+            );
+        }
+        plot.vline(cursor(input.time));
+    });
 }
 
 fn sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
@@ -256,37 +260,28 @@ fn sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::I
         "x1: tangential, positive on the trailing side; y1: radial, outward along the boom (boom frame, origin A_st)",
     );
     let until = input.history.recorded_until();
-    Plot::new("sway")
-        .show_background(false)
-        .height(height)
-        .custom_x_axes(vec![x_axis("t, s")])
-        .x_grid_spacer(nice_spacer())
-        .link_axis(group, [true, false])
-        .link_cursor(group, [true, false])
-        .custom_y_axes(vec![y_axis("")])
-        .y_grid_spacer(nice_spacer())
-        .show(ui, |plot| {
-            for (name, color, width, samples) in models_shown(input) {
-                plot.line(
-                    Line::new(
-                        format!("x1 {name}"),
-                        series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.x]),
-                    )
-                    .color(color)
-                    .width(width),
-                );
-                plot.line(
-                    Line::new(
-                        format!("y1 {name}"),
-                        series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.y]),
-                    )
-                    .color(color)
-                    .width(width)
-                    .style(LineStyle::dashed_dense()),
-                );
-            }
-            plot.vline(cursor(input.time));
-        });
+    time_plot("sway", height, group).show(ui, |plot| {
+        for (name, color, width, samples) in models_shown(input) {
+            plot.line(
+                Line::new(
+                    format!("x1 {name}"),
+                    series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.x]),
+                )
+                .color(color)
+                .width(width),
+            );
+            plot.line(
+                Line::new(
+                    format!("y1 {name}"),
+                    series(samples, until, |s| [s.t, 1e3 * s.payload_in_boom.y]),
+                )
+                .color(color)
+                .width(width)
+                .style(LineStyle::dashed_dense()),
+            );
+        }
+        plot.vline(cursor(input.time));
+    });
 }
 
 fn relative_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
