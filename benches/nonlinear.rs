@@ -1,6 +1,6 @@
 //! The exact model over 1000 s of simulated time at the paper's parameters,
-//! at its default step and at half of it (about the accuracy of scipy's DOP853
-//! at rtol 1e-10).
+//! at its default step and at half of it (more accurate than scipy's DOP853 at
+//! rtol 1e-10, whose end point is about 4e-10 m off).
 //!
 //! Compare with scipy's solve_ivp DOP853 on the same problem in one run:
 //! `bash scripts/compare-scipy.sh` (runs this benchmark and

@@ -22,7 +22,7 @@
 //!
 //! # Integrator
 //!
-//! The 3-stage Gauss–Legendre collocation method (order 6, A-stable, symmetric,
+//! The 4-stage Gauss–Legendre collocation method (order 8, A-stable, symmetric,
 //! symplectic). Symplectic Runge–Kutta methods conserve *every* quadratic
 //! invariant of the ODE exactly (Cooper 1987), and this ODE has three:
 //! |u|² (the cable length), Ω·u, and, for a uniform slew, the Jacobi integral
@@ -30,9 +30,17 @@
 //! in (u, Ω) and conserved by the ODE on all of ℝ⁶, not just on the sphere
 //! (the Coriolis term does no work: it is perpendicular to u̇). So the cable
 //! length and E_J are kept to round-off at any step size, with no projection
-//! or clamping; the step only sets the phase accuracy, which at order 6 and
-//! 24 steps per natural period is about 1e-6 rad after 1000 s (4e-8 m of a 3 cm sway). The implicit
-//! stage equations are solved by fixed-point iteration to round-off.
+//! or clamping; the step only sets the phase accuracy. At order 8 and
+//! [`STEPS_PER_PERIOD`] = 10 steps per period of the fastest natural motion,
+//! the paper's crane is about 1e-8 m (of a 3 cm sway) from the converged
+//! solution after 1000 s. The 3-stage method (order 6) needs 24 steps a period
+//! for 4e-8 m, which costs more although its steps are cheaper.
+//!
+//! The implicit stage equations are solved to round-off by a block
+//! Gauss–Seidel iteration that starts from the last two steps' stage
+//! derivatives, extrapolated (`NonlinearModel::step`, `Predictor`). The stage
+//! arithmetic runs on structure-of-arrays values (`Nodes`): plain loops over
+//! the four nodes.
 //!
 //! Steps never straddle a jump of φ̈_e (the corners of a start–stop motion),
 //! and [`NonlinearModel::advance_to`] lands exactly on the requested time, so
@@ -46,33 +54,57 @@ use glam::DVec3;
 use std::fmt;
 
 /// Steps per period of the fastest natural motion when choosing the default step.
-const STEPS_PER_PERIOD: f64 = 24.0;
-/// Most fixed-point iterations of one step before it is split in two.
+const STEPS_PER_PERIOD: f64 = 10.0;
+/// Most Gauss–Seidel sweeps of one step before it is split in two.
 const MAX_ITERATIONS: usize = 40;
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 16;
 
-// Gauss–Legendre, 3 stages (Butcher tableau).
-const SQRT15: f64 = 3.872_983_346_207_417;
-const C: [f64; 3] = [0.5 - SQRT15 / 10.0, 0.5, 0.5 + SQRT15 / 10.0];
-const A: [[f64; 3]; 3] = [
+/// Stages of the Gauss–Legendre method.
+const S: usize = 4;
+// Its Butcher tableau. The nodes c are the roots of the shifted Legendre
+// polynomial P4(2c − 1), c = (1 ± √(3/7 ∓ (2/7)√(6/5)))/2; a_ij = ∫₀^{c_i} L_j
+// and b_j = ∫₀¹ L_j, with L_j the Lagrange basis over c. Computed in 40-digit
+// arithmetic and rounded to the nearest f64; `tests::tableau_has_order_8`
+// checks them.
+const C: [f64; S] = [
+    0.06943184420297371,
+    0.33000947820757187,
+    0.6699905217924281,
+    0.9305681557970263,
+];
+const A: [[f64; S]; S] = [
     [
-        5.0 / 36.0,
-        2.0 / 9.0 - SQRT15 / 15.0,
-        5.0 / 36.0 - SQRT15 / 30.0,
+        0.08696371128436346,
+        -0.026604180084998794,
+        0.012627462689404725,
+        -0.0035551496857956833,
     ],
     [
-        5.0 / 36.0 + SQRT15 / 24.0,
-        2.0 / 9.0,
-        5.0 / 36.0 - SQRT15 / 24.0,
+        0.18811811749986806,
+        0.16303628871563652,
+        -0.027880428602470895,
+        0.006735500594538156,
     ],
     [
-        5.0 / 36.0 + SQRT15 / 30.0,
-        2.0 / 9.0 + SQRT15 / 15.0,
-        5.0 / 36.0,
+        0.16719192197418878,
+        0.35395300603374397,
+        0.16303628871563652,
+        -0.014190694931141144,
+    ],
+    [
+        0.1774825722545226,
+        0.31344511474186837,
+        0.35267675751627187,
+        0.08696371128436346,
     ],
 ];
-const B: [f64; 3] = [5.0 / 18.0, 4.0 / 9.0, 5.0 / 18.0];
+const B: [f64; S] = [
+    0.17392742256872692,
+    0.32607257743127305,
+    0.32607257743127305,
+    0.17392742256872692,
+];
 
 /// The integrator could not advance (only at parameters far outside real cranes).
 #[derive(Debug, Clone, PartialEq)]
@@ -104,10 +136,11 @@ pub struct NonlinearModel {
     cable: DVec3,
     spin: DVec3,
     steps: u64,
-    /// Stage derivatives of the last step, the first guess for the next one.
-    last_stages: Option<(f64, [DVec3; 6])>,
-    /// See [`extrapolation_weights`].
-    extrapolate: [[f64; 3]; 3],
+    /// Stage derivatives of the last steps, for the first guess of the next one.
+    predictor: Predictor,
+    /// Sweeps the last step took: the next one runs all but the last two of
+    /// them without testing for convergence.
+    sweeps_hint: usize,
 }
 
 impl NonlinearModel {
@@ -131,8 +164,8 @@ impl NonlinearModel {
             cable,
             spin,
             steps: 0,
-            last_stages: None,
-            extrapolate: extrapolation_weights(),
+            predictor: Predictor::new(),
+            sweeps_hint: 0,
         })
     }
 
@@ -207,7 +240,7 @@ impl NonlinearModel {
             }
             if segment_end < t_end {
                 // A corner of the slewing motion: stage derivatives do not carry over.
-                self.last_stages = None;
+                self.predictor.reset();
             }
         }
         Ok(())
@@ -242,7 +275,7 @@ impl NonlinearModel {
         if depth >= MAX_SPLITS {
             return Err(IntegrationError { t });
         }
-        self.last_stages = None;
+        self.predictor.reset();
         self.step_split(t, 0.5 * h, depth + 1)?;
         self.step_split(t + 0.5 * h, 0.5 * h, depth + 1)
     }
@@ -254,127 +287,493 @@ impl NonlinearModel {
     /// Gauss–Seidel iteration: the cable stages are updated first and their new
     /// values used at once for the spin stages. The coupling is nearly two-block
     /// (u̇ depends mainly on Ω, Ω̇ mainly on u), so each sweep shrinks the error
-    /// about as much as two plain fixed-point sweeps would.
+    /// about as much as two plain fixed-point sweeps would: by about 100× at
+    /// the default step.
     fn step(&mut self, t: f64, h: f64) -> bool {
         let p = &self.params;
         let inv_l = 1.0 / p.length;
-        let (g_over_l, r_over_l) = (p.gravity * inv_l, p.radius * inv_l);
-        // Per stage: φ̇², 2φ̇, φ̈.
-        let slew = [0, 1, 2].map(|i| {
-            let s = self.profile.state(t + C[i] * h);
-            (s.rate * s.rate, 2.0 * s.rate, s.accel)
-        });
-        let ha = A.map(|row| row.map(|a| a * h));
+        let mut slew = SlewNodes {
+            g_over_l: p.gravity * inv_l,
+            r_over_l: p.radius * inv_l,
+            ..SlewNodes::default()
+        };
+        let mut euler = false;
+        for (i, c) in C.iter().enumerate() {
+            let s = self.profile.state(t + c * h);
+            slew.rate2[i] = s.rate * s.rate;
+            slew.two_rate[i] = 2.0 * s.rate;
+            slew.accel[i] = s.accel;
+            euler |= s.accel != 0.0;
+        }
         let (u0, w0) = (self.cable, self.spin);
 
-        // Spin derivative u × a / l, with the applied acceleration a of
-        // frames::applied_acceleration divided by l (positions per unit length).
-        let spin_rate = |i: usize, u: DVec3, w: DVec3| -> DVec3 {
-            let (rate2, two_rate, accel) = slew[i];
-            let v = w.cross(u); // velocity / l
-            let radial = r_over_l + u.y;
-            let a = DVec3::new(
-                rate2 * u.x + accel * radial + two_rate * v.y,
-                rate2 * radial - accel * u.x - two_rate * v.x,
-                -g_over_l,
-            );
-            u.cross(a)
-        };
-
-        // First guess: the previous step's stage derivatives extrapolated along
-        // their collocation polynomial (same step size), else f(y0) at every stage.
-        let (mut fu, mut fw) = match self.last_stages {
-            Some((h_prev, s)) if (h_prev - h).abs() <= 1e-12 * h => {
-                let e = &self.extrapolate;
-                let pick = |k: usize| {
-                    [0, 1, 2].map(|i| e[i][0] * s[k] + e[i][1] * s[k + 2] + e[i][2] * s[k + 4])
-                };
-                (pick(0), pick(1))
+        // First guess: the last two steps' stage derivatives extrapolated (see
+        // `Predictor`), else f(t_i, y0) at every node.
+        let mut untested = 0;
+        let (mut zu, mut zw) = match self.predictor.guess(h) {
+            Some(guess) => {
+                untested = self.sweeps_hint.saturating_sub(2);
+                guess
             }
-            _ => ([w0.cross(u0); 3], [spin_rate(1, u0, w0); 3]),
+            None => {
+                let (u, w) = (Nodes::splat(u0), Nodes::splat(w0));
+                let (mut fu, mut fw) = (Nodes::default(), Nodes::default());
+                w.cross_into(&u, &mut fu);
+                slew.spin_rate::<true>(&u, &w, &mut fw);
+                (fu.combine(h), fw.combine(h))
+            }
         };
-        let combine =
-            |f: &[DVec3; 3], i: usize| ha[i][0] * f[0] + ha[i][1] * f[1] + ha[i][2] * f[2];
-        let mut zw = [0, 1, 2].map(|i| combine(&fw, i));
-        let mut zu = [0, 1, 2].map(|i| combine(&fu, i));
+        let (mut u, mut w) = (zu.offset(u0), zw.offset(w0));
+        let (mut fu, mut fw) = (Nodes::default(), Nodes::default());
 
         let tol = 4.0 * f64::EPSILON * (1.0 + h * w0.abs().max_element());
         let mut prev_change = f64::INFINITY;
         let mut converged = false;
-        for _ in 0..MAX_ITERATIONS {
-            let mut change: f64 = 0.0;
+        for sweep in 0..MAX_ITERATIONS {
             // Cable stages from the current spin stages.
-            // (An index loop here: `[0, 1, 2].map(..)` measured 1.5× slower.)
-            for (i, f) in fu.iter_mut().enumerate() {
-                *f = (w0 + zw[i]).cross(u0 + zu[i]);
-            }
-            for (i, zu) in zu.iter_mut().enumerate() {
-                let z = combine(&fu, i);
-                change = change.max((z - *zu).abs().max_element());
-                *zu = z;
-            }
+            w.cross_into(&u, &mut fu);
+            let z = fu.combine(h);
+            let change = if sweep < untested {
+                0.0
+            } else {
+                z.max_abs_diff(&zu)
+            };
+            zu = z;
+            u = zu.offset(u0);
             // Spin stages from the new cable stages.
-            // (An index loop here: `[0, 1, 2].map(..)` measured 1.5× slower.)
-            for (i, f) in fw.iter_mut().enumerate() {
-                *f = spin_rate(i, u0 + zu[i], w0 + zw[i]);
+            if euler {
+                slew.spin_rate::<true>(&u, &w, &mut fw);
+            } else {
+                slew.spin_rate::<false>(&u, &w, &mut fw);
             }
-            for (i, zw) in zw.iter_mut().enumerate() {
-                let z = combine(&fw, i);
-                change = change.max(h * (z - *zw).abs().max_element());
-                *zw = z;
+            let z = fw.combine(h);
+            if sweep >= untested {
+                // Stop when this sweep's change of the cable stages, shrunk by
+                // the observed rate of convergence, is below round-off (the next
+                // sweep would change nothing), or when round-off stops further
+                // progress. The spin stages follow the cable stages (a sweep
+                // changes h·Z_w by a few per cent of what it changes Z_u), so
+                // they are checked only then. The bar is strict: stopping with
+                // a few ulp left measurably biases E_J, step after step.
+                let rate = change / prev_change; // 0 on the first test: no estimate yet
+                if (change <= tol
+                    || (rate > 0.0 && rate < 0.5 && change * rate <= 0.1 * tol)
+                    || (rate >= 1.0 && change < 1e3 * tol))
+                    && h * z.max_abs_diff(&zw) <= change.max(tol)
+                {
+                    converged = true;
+                    self.sweeps_hint = sweep + 1;
+                    break;
+                }
+                prev_change = change;
             }
-            // Stop when this sweep's change, shrunk by the observed rate of
-            // convergence, is below round-off (the next sweep would change
-            // nothing), or when round-off stops further progress.
-            let rate = change / prev_change; // 0 on the first sweep: no estimate yet
-            if change <= tol
-                || (rate > 0.0 && rate < 0.5 && change * rate <= 0.1 * tol)
-                || (rate >= 1.0 && change < 1e3 * tol)
-            {
-                converged = true;
-                break;
-            }
-            prev_change = change;
+            zw = z;
+            w = zw.offset(w0);
         }
         if !converged {
             return false;
         }
-        let u1 = u0 + h * (B[0] * fu[0] + B[1] * fu[1] + B[2] * fu[2]);
-        let w1 = w0 + h * (B[0] * fw[0] + B[1] * fw[1] + B[2] * fw[2]);
+        let u1 = u0 + h * fu.weighted_sum(&B);
+        let w1 = w0 + h * fw.weighted_sum(&B);
         if !(u1.is_finite() && w1.is_finite()) {
             return false;
         }
         self.cable = u1;
         self.spin = w1;
         self.steps += 1;
-        self.last_stages = Some((h, [fu[0], fw[0], fu[1], fw[1], fu[2], fw[2]]));
+        self.predictor.push(h, &fu, &fw);
         true
     }
 }
 
-/// Weights that extrapolate values at the nodes c_j of one step to the nodes
-/// 1 + c_i of the next (the Lagrange basis of the collocation polynomial's
-/// derivative, degree 2): `w[i][j] = L_j(1 + c_i)`.
-fn extrapolation_weights() -> [[f64; 3]; 3] {
-    let basis = |j: usize, x: f64| {
-        (0..3)
-            .filter(|&m| m != j)
-            .map(|m| (x - C[m]) / (C[j] - C[m]))
-            .product::<f64>()
-    };
-    [0, 1, 2].map(|i| [0, 1, 2].map(|j| basis(j, 1.0 + C[i])))
+/// Values of one vector at the [`S`] nodes of a step, by component (`x[i]` is
+/// the x component at node i), so that the stage arithmetic is plain loops
+/// over the nodes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Nodes {
+    x: [f64; S],
+    y: [f64; S],
+    z: [f64; S],
 }
 
-/// The default largest step, s: [`STEPS_PER_PERIOD`] steps per period of the
-/// fastest motion the pendulum can have: √(a_max / l) + 2 φ̇_max + v_max / l,
-/// with a_max bounding gravity plus the centrifugal and Euler accelerations at
-/// the payload, and v_max = φ̇_max (R + l) bounding its speed relative to the
-/// boom (for a uniform slew this follows from the Jacobi integral, E_J(0) = −g l).
+impl Nodes {
+    fn splat(v: DVec3) -> Self {
+        Nodes {
+            x: [v.x; S],
+            y: [v.y; S],
+            z: [v.z; S],
+        }
+    }
+
+    /// y0 + self at every node.
+    #[inline(always)]
+    fn offset(&self, y0: DVec3) -> Self {
+        let mut out = *self;
+        for i in 0..S {
+            out.x[i] += y0.x;
+            out.y[i] += y0.y;
+            out.z[i] += y0.z;
+        }
+        out
+    }
+
+    /// The stage increments Z_i = h Σ_j a_ij f_j from the stage derivatives `self`.
+    #[inline(always)]
+    fn combine(&self, h: f64) -> Self {
+        let mut out = Nodes::default();
+        for (i, row) in A.iter().enumerate() {
+            let [a0, a1, a2, a3] = row.map(|a| h * a);
+            out.x[i] = a0 * self.x[0] + a1 * self.x[1] + a2 * self.x[2] + a3 * self.x[3];
+            out.y[i] = a0 * self.y[0] + a1 * self.y[1] + a2 * self.y[2] + a3 * self.y[3];
+            out.z[i] = a0 * self.z[0] + a1 * self.z[1] + a2 * self.z[2] + a3 * self.z[3];
+        }
+        out
+    }
+
+    /// Σ_i weights_i v_i.
+    #[inline(always)]
+    fn weighted_sum(&self, weights: &[f64; S]) -> DVec3 {
+        let [b0, b1, b2, b3] = *weights;
+        DVec3::new(
+            b0 * self.x[0] + b1 * self.x[1] + b2 * self.x[2] + b3 * self.x[3],
+            b0 * self.y[0] + b1 * self.y[1] + b2 * self.y[2] + b3 * self.y[3],
+            b0 * self.z[0] + b1 * self.z[1] + b2 * self.z[2] + b3 * self.z[3],
+        )
+    }
+
+    /// self × rhs at every node.
+    #[inline(always)]
+    fn cross_into(&self, rhs: &Nodes, out: &mut Nodes) {
+        for i in 0..S {
+            out.x[i] = self.y[i] * rhs.z[i] - self.z[i] * rhs.y[i];
+            out.y[i] = self.z[i] * rhs.x[i] - self.x[i] * rhs.z[i];
+            out.z[i] = self.x[i] * rhs.y[i] - self.y[i] * rhs.x[i];
+        }
+    }
+
+    /// The largest |self − other| over nodes and components.
+    #[inline(always)]
+    fn max_abs_diff(&self, other: &Nodes) -> f64 {
+        // Not `f64::max`, which spends instructions on NaN: a NaN here shows up
+        // in the step's result, which is checked.
+        let mut m: f64 = 0.0;
+        for i in 0..S {
+            for d in [
+                self.x[i] - other.x[i],
+                self.y[i] - other.y[i],
+                self.z[i] - other.z[i],
+            ] {
+                let d = d.abs();
+                m = if d > m { d } else { m };
+            }
+        }
+        m
+    }
+}
+
+/// The slew at the nodes of a step, and the crane per unit cable length.
+#[derive(Debug, Clone, Copy, Default)]
+struct SlewNodes {
+    /// φ̇², rad²/s².
+    rate2: [f64; S],
+    /// 2 φ̇, rad/s.
+    two_rate: [f64; S],
+    /// φ̈, rad/s².
+    accel: [f64; S],
+    /// g / l, 1/s².
+    g_over_l: f64,
+    /// R / l.
+    r_over_l: f64,
+}
+
+impl SlewNodes {
+    /// Ω̇ = u × a / l at every node, with a the applied acceleration of
+    /// [`frames::applied_acceleration`] and v / l = Ω × u. Written out with two
+    /// identities that hold for every u and Ω (not only on the sphere):
+    /// u × (u_x, u_y, 0) = −u_z (u × ẑ), and, since u · (Ω × u) = 0, the
+    /// Coriolis term u × (−2φ̇ ẑ × v) / l = 2φ̇ u_z (Ω × u). So
+    ///
+    /// ```text
+    /// Ω̇ = (g/l + φ̇² u_z)(−u_y, u_x, 0) + φ̇² R/l (−u_z, 0, u_x) + 2φ̇ u_z (Ω × u)
+    ///      + φ̈ (u_x u_z, u_z (R/l + u_y), −u_x² − u_y (R/l + u_y)),
+    /// ```
+    ///
+    /// about half the arithmetic of forming a and crossing it with u.
+    /// `EULER` keeps the φ̈ term (false where φ̈ = 0 at every node).
+    #[inline(always)]
+    fn spin_rate<const EULER: bool>(&self, u: &Nodes, w: &Nodes, out: &mut Nodes) {
+        for i in 0..S {
+            let (ux, uy, uz) = (u.x[i], u.y[i], u.z[i]);
+            let vx = w.y[i] * uz - w.z[i] * uy;
+            let vy = w.z[i] * ux - w.x[i] * uz;
+            let vz = w.x[i] * uy - w.y[i] * ux;
+            let s = self.g_over_l + self.rate2[i] * uz;
+            let c = self.rate2[i] * self.r_over_l;
+            let q = self.two_rate[i] * uz;
+            let mut fx = q * vx - s * uy - c * uz;
+            let mut fy = q * vy + s * ux;
+            let mut fz = q * vz + c * ux;
+            if EULER {
+                let e = self.accel[i];
+                let radial = self.r_over_l + uy;
+                fx += e * (ux * uz);
+                fy += e * (uz * radial);
+                fz -= e * (ux * ux + uy * radial);
+            }
+            out.x[i] = fx;
+            out.y[i] = fy;
+            out.z[i] = fz;
+        }
+    }
+}
+
+/// The first guess for a step's stage increments: the stage derivatives of the
+/// last two steps (when they had the same size) on the degree-7 polynomial
+/// through their eight nodes, evaluated at the new step's nodes and turned into
+/// increments, Z_i = h Σ_k a_ik f(1 + c_k). At the default step this starts the
+/// iteration about 50× nearer its answer than f(t_i, y0) does, which saves one
+/// or two sweeps. (Going a third step back made the 3-stage method's guess
+/// worse: the stage values carry an error pattern of their own, step after
+/// step, which a higher degree amplifies.)
+#[derive(Debug, Clone)]
+struct Predictor {
+    /// Stage derivatives by block (cable, spin) and component: the older
+    /// step's nodes, then the last step's.
+    history: [[[f64; 2 * S]; 3]; 2],
+    /// How many steps of size `h` `history` holds (0, 1 or 2).
+    len: usize,
+    /// Step size, s.
+    h: f64,
+    /// `weights[i][j]` = h Σ_k a_ik L_j(1 + c_k): the increment at node i from
+    /// history node j (L_j the Lagrange basis over the nodes c − 1 and c, in
+    /// units of h from the start of the last step).
+    weights: [[f64; 2 * S]; S],
+}
+
+impl Predictor {
+    fn new() -> Self {
+        Predictor {
+            history: [[[0.0; 2 * S]; 3]; 2],
+            len: 0,
+            h: 0.0,
+            weights: [[0.0; 2 * S]; S],
+        }
+    }
+
+    /// Forgets the history (at a corner of the slewing motion, or a split step).
+    fn reset(&mut self) {
+        self.len = 0;
+    }
+
+    /// Whether `h` is this history's step size (the steps of one interval
+    /// differ by round-off only).
+    fn same_step(&self, h: f64) -> bool {
+        (h - self.h).abs() <= 1e-6 * h
+    }
+
+    /// Records the stage derivatives of a step of size `h`.
+    fn push(&mut self, h: f64, fu: &Nodes, fw: &Nodes) {
+        if !self.same_step(h) {
+            self.len = 0;
+            self.h = h;
+            self.weights = extrapolation_weights(h);
+        }
+        for (block, f) in self.history.iter_mut().zip([fu, fw]) {
+            for (hist, new) in block.iter_mut().zip([&f.x, &f.y, &f.z]) {
+                hist.copy_within(S..2 * S, 0);
+                hist[S..2 * S].copy_from_slice(new);
+            }
+        }
+        self.len = (self.len + 1).min(2);
+    }
+
+    /// (Z_u, Z_w) for a step of size `h`, if two steps of that size came before.
+    #[inline(always)]
+    fn guess(&self, h: f64) -> Option<(Nodes, Nodes)> {
+        if self.len < 2 || !self.same_step(h) {
+            return None;
+        }
+        let mut out = [Nodes::default(); 2];
+        for (o, block) in out.iter_mut().zip(&self.history) {
+            for (i, w) in self.weights.iter().enumerate() {
+                let dot = |v: &[f64; 2 * S]| -> f64 { w.iter().zip(v).map(|(a, b)| a * b).sum() };
+                o.x[i] = dot(&block[0]);
+                o.y[i] = dot(&block[1]);
+                o.z[i] = dot(&block[2]);
+            }
+        }
+        Some((out[0], out[1]))
+    }
+}
+
+/// See [`Predictor::weights`].
+fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
+    let nodes: [f64; 2 * S] = std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
+    let basis = |j: usize, x: f64| -> f64 {
+        (0..2 * S)
+            .filter(|&m| m != j)
+            .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
+            .product()
+    };
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| h * (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
+    })
+}
+
+/// The default largest step, s: [`STEPS_PER_PERIOD`] steps per
+/// [`fastest_period`].
 pub fn default_step(params: &Params, profile: &SlewProfile) -> f64 {
+    fastest_period(params, profile) / STEPS_PER_PERIOD
+}
+
+/// The period of the fastest motion the pendulum can have, s: 2π over
+/// √(a_max / l) + 2 φ̇_max + v_max / l, with a_max bounding gravity plus the
+/// centrifugal and Euler accelerations at the payload, and v_max = φ̇_max (R + l)
+/// bounding its speed relative to the boom (for a uniform slew this follows
+/// from the Jacobi integral, E_J(0) = −g l).
+pub fn fastest_period(params: &Params, profile: &SlewProfile) -> f64 {
     let w = profile.peak_rate();
     let reach = params.radius + params.length;
     let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach;
     let v_max = w * reach;
     let fastest = (a_max / params.length).sqrt() + 2.0 * w + v_max / params.length;
-    std::f64::consts::TAU / (STEPS_PER_PERIOD * fastest)
+    std::f64::consts::TAU / fastest
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The simplifying conditions B(8), C(4) and D(4), which give order 8, and
+    /// the nodes as roots of the shifted Legendre polynomial.
+    #[test]
+    fn tableau_has_order_8() {
+        let close = |a: f64, b: f64, what: &str| {
+            assert!((a - b).abs() < 2e-16, "{what}: {a} vs {b}");
+        };
+        for k in 1..=8 {
+            let sum: f64 = (0..S).map(|j| B[j] * C[j].powi(k - 1)).sum();
+            close(sum, 1.0 / k as f64, &format!("B({k})"));
+        }
+        for i in 0..S {
+            for k in 1..=4 {
+                let sum: f64 = (0..S).map(|j| A[i][j] * C[j].powi(k - 1)).sum();
+                close(sum, C[i].powi(k) / k as f64, &format!("C({k}), row {i}"));
+            }
+        }
+        for j in 0..S {
+            for k in 1..=4 {
+                let sum: f64 = (0..S).map(|i| B[i] * C[i].powi(k - 1) * A[i][j]).sum();
+                let want = B[j] * (1.0 - C[j].powi(k)) / k as f64;
+                close(sum, want, &format!("D({k}), column {j}"));
+            }
+        }
+        for c in C {
+            let p4 = (((70.0 * c - 140.0) * c + 90.0) * c - 20.0) * c + 1.0;
+            assert!(p4.abs() < 1e-14, "P4*({c}) = {p4}");
+        }
+    }
+
+    /// The written-out Ω̇ of `SlewNodes::spin_rate` against u × a / l formed
+    /// from `frames::applied_acceleration`, at vectors off the sphere.
+    #[test]
+    fn spin_rate_matches_the_applied_acceleration() {
+        let (g, radius, length) = (9.81, 0.492, 0.825);
+        let cases = [
+            (
+                DVec3::new(0.1, -0.2, -0.97),
+                DVec3::new(0.3, -0.15, 0.05),
+                0.21,
+                0.0,
+            ),
+            (
+                DVec3::new(-0.6, 0.5, -0.4),
+                DVec3::new(-1.2, 0.7, 2.0),
+                1.7,
+                0.35,
+            ),
+            (
+                DVec3::new(1.3, 0.2, 0.4),
+                DVec3::new(0.0, 0.0, -3.0),
+                -0.8,
+                -2.5,
+            ),
+        ];
+        for (u, w, rate, accel) in cases {
+            let slew = SlewNodes {
+                rate2: [rate * rate; S],
+                two_rate: [2.0 * rate; S],
+                accel: [accel; S],
+                g_over_l: g / length,
+                r_over_l: radius / length,
+            };
+            let mut out = Nodes::default();
+            slew.spin_rate::<true>(&Nodes::splat(u), &Nodes::splat(w), &mut out);
+            let from_axis = DVec3::new(length * u.x, radius + length * u.y, length * u.z);
+            let velocity = length * w.cross(u);
+            let a = frames::applied_acceleration(g, rate, accel, from_axis, velocity);
+            let want = u.cross(a) / length;
+            for i in 0..S {
+                let got = DVec3::new(out.x[i], out.y[i], out.z[i]);
+                assert!(
+                    (got - want).length() < 1e-13 * (1.0 + want.length()),
+                    "u {u}, Ω {w}: {got} vs {want}"
+                );
+            }
+            if accel == 0.0 {
+                let mut without = Nodes::default();
+                slew.spin_rate::<false>(&Nodes::splat(u), &Nodes::splat(w), &mut without);
+                assert_eq!(without, out);
+            }
+        }
+    }
+
+    /// Stage derivatives that are polynomials of degree 7 in time are
+    /// extrapolated exactly, and turned into increments h Σ a_ik f(t_k).
+    #[test]
+    fn predictor_is_exact_for_degree_7() {
+        let h = 0.13;
+        let poly = |k: usize, t: f64| -> f64 {
+            let coeffs = [
+                0.3 + k as f64,
+                -1.1,
+                0.7,
+                2.0 - k as f64,
+                -0.4,
+                0.25,
+                -0.9,
+                0.6,
+            ];
+            coeffs.iter().rev().fold(0.0, |acc, c| acc * t + c)
+        };
+        let derivatives = |start: f64| {
+            let at = |k: usize| std::array::from_fn(|i| poly(k, start + C[i] * h));
+            (
+                Nodes {
+                    x: at(0),
+                    y: at(1),
+                    z: at(2),
+                },
+                Nodes {
+                    x: at(3),
+                    y: at(4),
+                    z: at(5),
+                },
+            )
+        };
+        let mut predictor = Predictor::new();
+        assert!(predictor.guess(h).is_none());
+        for start in [-h, 0.0] {
+            let (fu, fw) = derivatives(start);
+            predictor.push(h, &fu, &fw);
+        }
+        let (zu, zw) = predictor.guess(h).expect("two steps of size h");
+        let (fu, fw) = derivatives(h);
+        for (got, want) in [(zu, fu.combine(h)), (zw, fw.combine(h))] {
+            assert!(got.max_abs_diff(&want) < 1e-12, "{got:?} vs {want:?}");
+        }
+        assert!(predictor.guess(0.5 * h).is_none(), "another step size");
+        predictor.reset();
+        assert!(predictor.guess(h).is_none(), "after a reset");
+    }
 }

@@ -4,10 +4,16 @@
 //! over the same window) and from the exact model.
 
 use super::linear::LinearModel;
-use super::nonlinear::{IntegrationError, NonlinearModel};
+use super::nonlinear::{fastest_period, IntegrationError, NonlinearModel};
 use super::params::{ParamError, Params};
 use super::{exact_equilibrium, Sample};
 use rayon::prelude::*;
+
+/// Samples of each window per period of the fastest motion
+/// ([`fastest_period`]). The cubic Hermite peak search ([`PeakTracker`]) then
+/// finds x_max to about 1e-5 of itself; at the exact model's own 10 steps a
+/// period it would be low by up to 4e-4.
+const SAMPLES_PER_PERIOD: f64 = 24.0;
 
 /// Which parameter a sweep varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -130,7 +136,8 @@ pub fn sweep_point(
         None
     };
     let (_, y_eq) = exact_equilibrium(params);
-    let h = model.max_step();
+    // Denser than the exact model's own step, for the peak search between samples.
+    let h = fastest_period(params, model.profile()) / SAMPLES_PER_PERIOD;
     let steps = (duration / h).ceil().max(1.0) as u64;
     let h = duration / steps as f64;
 
