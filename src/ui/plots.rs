@@ -360,7 +360,12 @@ fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
         title_ui(
             ui,
             "Amplitude–frequency: largest sway x_max against ω, mm",
-            "Largest |x1| over the first 60 s at each slewing rate ω, for this crane; linear: eq 23",
+            &format!(
+                "Largest |x1| over the first {} s at each slewing rate ω, for this crane; linear: eq 23. \
+                 A short window can miss where two free oscillations come into phase: a dip that a \
+                 longer `slewsway sweep --duration` removes is such a window effect.",
+                crate::app::amplitude::WINDOW
+            ),
         );
         if computing {
             ui.spinner();
