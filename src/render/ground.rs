@@ -1,7 +1,7 @@
 //! The ground disc with its grid and the payloads' shadows (`shaders/ground.wgsl`).
 
 use super::scene::{srgb_from_linear, Color, Ground, Lighting};
-use super::{depth_state, shader_module, PipelineShared};
+use super::{depth_state, shader_module, PipelineShared, PipelineSpec};
 use bytemuck::{Pod, Zeroable};
 
 /// As `Ground` in `shaders/ground.wgsl`.
@@ -93,38 +93,23 @@ impl GroundPass {
             "ground.wgsl",
             include_str!("../../shaders/ground.wgsl"),
         );
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("ground"),
-            bind_group_layouts: &[Some(shared.globals_layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("ground"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
+        let layout = shared.layout(device, "ground", &[]);
+        let pipeline = shared.pipeline(
+            device,
+            PipelineSpec {
+                label: "ground",
+                layout: &layout,
                 module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_main",
+                fragment_entry: "fs_main",
                 buffers: &[],
+                primitive: wgpu::PrimitiveState::default(),
+                // Drawn first, under everything: no depth test or write (cheaper,
+                // and it covers most of the image).
+                depth: depth_state(false, wgpu::CompareFunction::Always),
+                blend: None,
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            // Drawn first, under everything: no depth test or write (cheaper, and
-            // it covers most of the image).
-            depth_stencil: Some(depth_state(false, wgpu::CompareFunction::Always)),
-            multisample: shared.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &shared.color_target(None),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         GroundPass { pipeline }
     }
 

@@ -3,7 +3,7 @@
 //! and grow by appending (see [`super::Trail`] for the contract).
 
 use super::scene::{LineStyle, Scene, TrailKey, TrailPoint};
-use super::{depth_state, shader_module, FrameStats, GrowBuffer, PipelineShared};
+use super::{depth_state, shader_module, FrameStats, GrowBuffer, PipelineShared, PipelineSpec};
 use bytemuck::{Pod, Zeroable};
 use glam::Mat4;
 use std::collections::HashMap;
@@ -345,46 +345,30 @@ impl LinePass {
                 count: None,
             }],
         });
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("lines"),
-            bind_group_layouts: &[
-                Some(shared.globals_layout),
-                Some(&params_layout),
-                Some(&points_layout),
-            ],
-            immediate_size: 0,
-        });
+        let layout = shared.layout(device, "lines", &[&params_layout, &points_layout]);
         let pipeline =
             |label, depth: wgpu::DepthStencilState, fragment_entry, blend, thin: bool| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
+                shared.pipeline(
+                    device,
+                    PipelineSpec {
+                        label,
+                        layout: &layout,
                         module: &module,
-                        entry_point: Some(if thin { "vs_thin" } else { "vs_main" }),
-                        compilation_options: Default::default(),
+                        vertex_entry: if thin { "vs_thin" } else { "vs_main" },
+                        fragment_entry,
                         buffers: &[],
-                    },
-                    primitive: wgpu::PrimitiveState {
-                        topology: if thin {
-                            wgpu::PrimitiveTopology::LineStrip
-                        } else {
-                            wgpu::PrimitiveTopology::TriangleList
+                        primitive: wgpu::PrimitiveState {
+                            topology: if thin {
+                                wgpu::PrimitiveTopology::LineStrip
+                            } else {
+                                wgpu::PrimitiveTopology::TriangleList
+                            },
+                            ..Default::default()
                         },
-                        cull_mode: None,
-                        ..Default::default()
+                        depth,
+                        blend,
                     },
-                    depth_stencil: Some(depth),
-                    multisample: shared.multisample(),
-                    fragment: Some(wgpu::FragmentState {
-                        module: &module,
-                        entry_point: Some(fragment_entry),
-                        compilation_options: Default::default(),
-                        targets: &shared.color_target(blend),
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
+                )
             };
         // Lines test depth against the meshes but write none: the hidden pass
         // then finds exactly the parts behind a mesh, and a software rasteriser

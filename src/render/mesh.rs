@@ -2,7 +2,7 @@
 //! model matrix per sphere or cylinder of the scene (`shaders/mesh.wgsl`).
 
 use super::scene::{Color, Cylinder, Scene, Sphere};
-use super::{depth_state, shader_module, GrowBuffer, PipelineShared};
+use super::{depth_state, shader_module, GrowBuffer, PipelineShared, PipelineSpec};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
 use wgpu::util::DeviceExt;
@@ -183,23 +183,20 @@ pub(super) struct MeshPass {
 impl MeshPass {
     pub(super) fn new(device: &wgpu::Device, shared: &PipelineShared<'_>) -> Self {
         let module = shader_module(device, "mesh.wgsl", include_str!("../../shaders/mesh.wgsl"));
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("mesh"),
-            bind_group_layouts: &[Some(shared.globals_layout)],
-            immediate_size: 0,
-        });
+        let layout = shared.layout(device, "mesh", &[]);
         let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let instance_attrs = wgpu::vertex_attr_array![
             2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
             6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
         ];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("mesh"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
+        let pipeline = shared.pipeline(
+            device,
+            PipelineSpec {
+                label: "mesh",
+                layout: &layout,
                 module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_main",
+                fragment_entry: "fs_main",
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<MeshVertex>() as u64,
@@ -212,24 +209,15 @@ impl MeshPass {
                         attributes: &instance_attrs,
                     }),
                 ],
+                primitive: wgpu::PrimitiveState {
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                depth: depth_state(true, wgpu::CompareFunction::Less),
+                blend: None,
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                front_face: wgpu::FrontFace::Ccw,
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Less)),
-            multisample: shared.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &shared.color_target(None),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         MeshPass {
             pipeline,
             small_sphere: Mesh::new(device, "unit sphere, coarse", unit_sphere(10, 20)),

@@ -164,6 +164,60 @@ impl PipelineShared<'_> {
             write_mask: wgpu::ColorWrites::ALL,
         })]
     }
+
+    /// A pipeline of the scene: `spec` plus this target's format and samples.
+    fn pipeline(&self, device: &wgpu::Device, spec: PipelineSpec<'_>) -> wgpu::RenderPipeline {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some(spec.label),
+            layout: Some(spec.layout),
+            vertex: wgpu::VertexState {
+                module: spec.module,
+                entry_point: Some(spec.vertex_entry),
+                compilation_options: Default::default(),
+                buffers: spec.buffers,
+            },
+            primitive: spec.primitive,
+            depth_stencil: Some(spec.depth),
+            multisample: self.multisample(),
+            fragment: Some(wgpu::FragmentState {
+                module: spec.module,
+                entry_point: Some(spec.fragment_entry),
+                compilation_options: Default::default(),
+                targets: &self.color_target(spec.blend),
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    }
+
+    /// A pipeline layout of bind group 0 and then `groups`.
+    fn layout(
+        &self,
+        device: &wgpu::Device,
+        label: &str,
+        groups: &[&wgpu::BindGroupLayout],
+    ) -> wgpu::PipelineLayout {
+        let mut layouts = vec![Some(self.globals_layout)];
+        layouts.extend(groups.iter().copied().map(Some));
+        device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some(label),
+            bind_group_layouts: &layouts,
+            immediate_size: 0,
+        })
+    }
+}
+
+/// What differs between the scene's pipelines.
+struct PipelineSpec<'a> {
+    label: &'a str,
+    layout: &'a wgpu::PipelineLayout,
+    module: &'a wgpu::ShaderModule,
+    vertex_entry: &'a str,
+    fragment_entry: &'a str,
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    primitive: wgpu::PrimitiveState,
+    depth: wgpu::DepthStencilState,
+    blend: Option<wgpu::BlendState>,
 }
 
 /// Multisampled colour (when MSAA is on) and depth textures of the target's size.

@@ -4,7 +4,7 @@
 
 use super::camera::Camera;
 use super::scene::{Color, Corner, Label, LabelPlace, Scene};
-use super::{depth_state, shader_module, GrowBuffer, PipelineShared};
+use super::{depth_state, shader_module, GrowBuffer, PipelineShared, PipelineSpec};
 use bytemuck::{Pod, Zeroable};
 
 /// One rectangle in pixels (origin top-left) and its colour.
@@ -301,41 +301,26 @@ impl OverlayPass {
             "overlay.wgsl",
             include_str!("../../shaders/overlay.wgsl"),
         );
-        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("overlay"),
-            bind_group_layouts: &[Some(shared.globals_layout)],
-            immediate_size: 0,
-        });
+        let layout = shared.layout(device, "overlay", &[]);
         let attrs = wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("overlay"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
+        let pipeline = shared.pipeline(
+            device,
+            PipelineSpec {
+                label: "overlay",
+                layout: &layout,
                 module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
+                vertex_entry: "vs_main",
+                fragment_entry: "fs_main",
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: std::mem::size_of::<OverlayVertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
                     attributes: &attrs,
                 })],
+                primitive: wgpu::PrimitiveState::default(),
+                depth: depth_state(false, wgpu::CompareFunction::Always),
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
             },
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleList,
-                cull_mode: None,
-                ..Default::default()
-            },
-            depth_stencil: Some(depth_state(false, wgpu::CompareFunction::Always)),
-            multisample: shared.multisample(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &shared.color_target(Some(wgpu::BlendState::ALPHA_BLENDING)),
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        );
         OverlayPass {
             pipeline,
             rects: GrowBuffer::new(
