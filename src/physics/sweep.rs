@@ -24,6 +24,18 @@ pub enum SweepVariable {
     Length,
 }
 
+impl SweepVariable {
+    /// `base` with this variable set to `value`.
+    pub fn set(self, base: &Params, value: f64) -> Params {
+        let mut p = *base;
+        match self {
+            SweepVariable::Omega => p.omega = value,
+            SweepVariable::Length => p.length = value,
+        }
+        p
+    }
+}
+
 /// One point of the characteristic.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SweepPoint {
@@ -111,14 +123,7 @@ pub fn sweep(
 ) -> Result<Vec<SweepPoint>, SweepError> {
     values
         .par_iter()
-        .map(|&v| {
-            let mut p = *base;
-            match variable {
-                SweepVariable::Omega => p.omega = v,
-                SweepVariable::Length => p.length = v,
-            }
-            sweep_point(&p, duration, models)
-        })
+        .map(|&v| sweep_point(&variable.set(base, v), duration, models))
         .collect()
 }
 
