@@ -104,7 +104,8 @@ fn show_error(message: &str) {
     }
 }
 
-fn now_ms() -> f64 {
+/// The page's clock (`performance.now()`), ms.
+pub(crate) fn now_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())
         .map_or(0.0, |p| p.now())
@@ -246,6 +247,8 @@ struct WebApp {
     shown_query: String,
     /// Frames run so far.
     frames: u64,
+    /// The longest time the app's `ui` took in one frame after the first two, ms.
+    longest_update_ms: f64,
     /// The link last copied, and when (egui time, s).
     copied: Option<(String, f64)>,
     /// Ignored link values, as reported.
@@ -286,6 +289,7 @@ impl WebApp {
             backend: link.backend,
             shown_query: String::new(),
             frames: 0,
+            longest_update_ms: 0.0,
             copied: None,
             link_errors,
             errors_dismissed: false,
@@ -399,6 +403,14 @@ impl WebApp {
             "backend": backend.as_ref().map(|b| &b.0),
             "adapter": backend.as_ref().map(|b| &b.1),
             "frames": self.frames,
+            "longest_update_ms": self.longest_update_ms,
+            "amplitude": if !st.settings.plots.amplitude {
+                "off"
+            } else if st.amplitude.is_ready(&st.settings.params) {
+                "ready"
+            } else {
+                "computing"
+            },
         });
         STATE.with(|s| *s.borrow_mut() = json.to_string());
     }
@@ -423,7 +435,11 @@ impl eframe::App for WebApp {
         }
         let query = self.query();
         self.top_bar_ui(ui, &query);
+        let start = now_ms();
         self.app.ui(ui, frame);
+        if self.frames > 2 {
+            self.longest_update_ms = self.longest_update_ms.max(now_ms() - start);
+        }
         let query = self.query();
         self.publish(query, frame);
     }

@@ -40,6 +40,13 @@ function check(cond, what) {
   if (!cond) throw new Error(what);
 }
 
+/**
+ * The longest a frame's update may take while the amplitude curve is computed,
+ * ms. Computed 8 ms a frame, the longest update measured 16 ms (WebGL2) and
+ * 23 ms (WebGPU); the whole curve in one frame took 165 ms.
+ */
+const UPDATE_LIMIT_MS = 100;
+
 const sleep = (ms) => new Promise((ok) => setTimeout(ok, ms));
 
 async function state(page) {
@@ -398,6 +405,28 @@ async function runPath(base, path) {
       check(/radius=0\.6/.test(href), `the link lacks the state: ${href}`);
       const clip = await page.evaluate(() => navigator.clipboard.readText()).catch((e) => `(unreadable: ${e})`);
       check(clip === href, `clipboard holds ${clip}`);
+    });
+
+    await step("a new amplitude curve is computed a few points a frame, without stalling the page", async () => {
+      await page.goto(`${base}/?preset=paper&plots=amplitude&paused=1&${expected.query}`);
+      await waitRunning(page);
+      await until(page, (s) => s.amplitude === "ready", "the amplitude curve", 60_000);
+      // Another cable length needs another curve, computed after the first frames
+      // (where the page's longest update is measured). The sidebar keeps its
+      // scroll position from the steps before.
+      const field = await reveal(page, async () => beside(await widgets(page), /^Cable length/, "TextInput"));
+      await page.mouse.click(field.x + field.w / 2, field.y + field.h / 2);
+      await page.keyboard.press("Control+A");
+      await page.keyboard.type("0.6");
+      await page.keyboard.press("Enter");
+      const s = await until(
+        page,
+        (s) => s.settings.params.length === 0.6 && s.amplitude === "ready",
+        "the curve for l = 0.6 m",
+        60_000,
+      );
+      results.push(`     ${path}: longest update while the curve was computed: ${s.longest_update_ms.toFixed(1)} ms`);
+      check(s.longest_update_ms < UPDATE_LIMIT_MS, `an update took ${s.longest_update_ms.toFixed(1)} ms`);
     });
 
     await step("no console error, page error or failed request", async () => {
