@@ -222,10 +222,14 @@ fn legend() -> Legend {
 }
 
 /// A plot against time t, s, sharing its time axis and cursor with `group`.
+/// It shows at least the first second (at t = 0 there is one sample: an axis
+/// of zero length would label every tick 0).
 fn time_plot(id: &str, height: f32, group: egui::Id) -> Plot<'static> {
     Plot::new(id)
         .show_background(false)
         .height(height)
+        .include_x(0.0)
+        .include_x(1.0)
         .custom_x_axes(vec![x_axis("t, s")])
         .x_grid_spacer(nice_spacer())
         .link_axis(group, [true, false])

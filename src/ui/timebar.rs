@@ -164,13 +164,20 @@ pub fn timebar_ui(
         )
         .on_hover_text("Simulated seconds per second (Up / Down arrows)");
         ui.separator();
-        let readout = format!(
-            "t = {:7.2} s   φ = {:6.1}°",
-            clock.time,
-            clock.slew_angle.to_degrees()
-        );
-        let readout_width = 190.0;
         let help_width = 26.0 + 60.0;
+        // On a narrow window, a shorter readout leaves the timeline some room.
+        let compact = ui.available_width() < 190.0 + help_width + 160.0;
+        let (readout, readout_width) = if compact {
+            let t = format!("{:.2} s {:.1}°", clock.time, clock.slew_angle.to_degrees());
+            (t, 120.0)
+        } else {
+            let t = format!(
+                "t = {:7.2} s   φ = {:6.1}°",
+                clock.time,
+                clock.slew_angle.to_degrees()
+            );
+            (t, 190.0)
+        };
         let spacing = ui.spacing().item_spacing.x;
         let slider_width =
             (ui.available_width() - readout_width - help_width - 3.0 * spacing).max(60.0);
