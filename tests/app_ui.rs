@@ -1,6 +1,7 @@
 //! The app under egui_kittest with the wgpu renderer on the software adapter
-//! (lavapipe): snapshots of the whole window, of each view and of the plots
-//! panel, and tests that drive the sidebar, the clock and the keyboard.
+//! (lavapipe): snapshots of the whole window, of each view, of the plots panel
+//! and of a narrow window, and tests that drive the sidebar, the clock and the
+//! keyboard.
 //!
 //! The clock is kittest's mocked one (a quarter second per step), and the 3D
 //! view renders without MSAA, so every frame is reproducible. Snapshots are in
@@ -320,4 +321,18 @@ fn hidpi_resize_and_a_zero_sized_view_never_crash() {
     h.set_size(egui::vec2(1280.0, 720.0));
     h.run_steps(2);
     assert!(h.state().state.time > 0.5);
+}
+
+#[test]
+fn a_narrow_window_keeps_room_for_the_view() {
+    let mut h = harness_sized(paused(), [760.0, 560.0]);
+    h.state_mut().state.settings.plots = PlotToggles::ALL;
+    let params = h.state().state.settings.params;
+    assert!(h.state_mut().state.amplitude.wait(&params).is_some());
+    h.run_steps(3);
+    // The plots panel gives way (its titles cut short with …) and the legend
+    // goes under the view switch.
+    let [w, _] = h.state().viewport_texture_size().unwrap();
+    assert!(w >= 190, "the 3D view is {w} px wide in a 760 px window");
+    h.snapshot("app_narrow");
 }

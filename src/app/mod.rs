@@ -386,11 +386,14 @@ impl eframe::App for SlewswayApp {
             } else {
                 (None, false)
             };
+            // The plots take at most half of what the sidebar leaves, so that on
+            // a narrow window they give way to the 3D view (down to 200 px).
+            let plots_max = (ui.available_width() / 2.0).max(200.0);
             egui::Panel::right("plots")
                 .frame(panel_frame)
                 .resizable(true)
                 .default_size(380.0)
-                .min_size(260.0)
+                .size_range(200.0..=plots_max)
                 .show(ui, |ui| {
                     plots::plots_ui(
                         ui,

@@ -44,9 +44,11 @@ fn series(samples: &[Sample], until: f64, f: impl Fn(&Sample) -> [f64; 2]) -> Pl
         .collect()
 }
 
+/// A plot's title, cut short with … where the panel is narrower (the whole
+/// title and `tip` on hover).
 fn title_ui(ui: &mut egui::Ui, title: &str, tip: &str) {
-    ui.label(egui::RichText::new(title).strong())
-        .on_hover_text(tip);
+    ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate())
+        .on_hover_text(format!("{title}\n\n{tip}"));
 }
 
 fn cursor(time: f64) -> VLine {
@@ -128,7 +130,7 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
 
 /// The colours of the models, once for every plot.
 fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         let entry = |ui: &mut egui::Ui, color, text: &str| {
             let (r, _) = ui.allocate_exact_size(egui::vec2(18.0, 10.0), egui::Sense::hover());
             ui.painter().line_segment(

@@ -551,7 +551,7 @@ fn overlay_ui(
         .corner_radius(4.0);
     let inner = rect.shrink(8.0);
     let ctx = ui.ctx().clone();
-    egui::Area::new(egui::Id::unique("slewsway view switch"))
+    let switch = egui::Area::new(egui::Id::unique("slewsway view switch"))
         .fixed_pos(inner.left_top())
         .constrain_to(rect)
         .show(&ctx, |ui| {
@@ -564,9 +564,24 @@ fn overlay_ui(
                 });
             });
         });
-    egui::Area::new(egui::Id::unique("slewsway legend"))
-        .fixed_pos(inner.right_top())
-        .pivot(egui::Align2::RIGHT_TOP)
+    // Top right, or under the switch where the view is too narrow for both
+    // side by side (the legend's width from the last frame).
+    let legend_id = egui::Id::unique("slewsway legend");
+    let legend_width = ctx
+        .memory(|m| m.area_rect(legend_id))
+        .map_or(180.0, |r| r.width());
+    let (legend_pos, legend_pivot) =
+        if switch.response.rect.width() + 8.0 + legend_width <= inner.width() {
+            (inner.right_top(), egui::Align2::RIGHT_TOP)
+        } else {
+            (
+                egui::pos2(inner.left(), switch.response.rect.bottom() + 6.0),
+                egui::Align2::LEFT_TOP,
+            )
+        };
+    egui::Area::new(legend_id)
+        .fixed_pos(legend_pos)
+        .pivot(legend_pivot)
         .constrain_to(rect)
         .interactable(false)
         .show(&ctx, |ui| {
