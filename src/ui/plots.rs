@@ -48,7 +48,10 @@ fn series(samples: &[Sample], until: f64, f: impl Fn(&Sample) -> [f64; 2]) -> Pl
 /// title and `tip` on hover).
 fn title_ui(ui: &mut egui::Ui, title: &str, tip: &str) {
     ui.add(egui::Label::new(egui::RichText::new(title).strong()).truncate())
-        .on_hover_text(format!("{title}\n\n{tip}"));
+        .on_hover_ui(|ui| {
+            ui.label(egui::RichText::new(title).strong());
+            ui.label(tip);
+        });
 }
 
 fn cursor(time: f64) -> VLine {
