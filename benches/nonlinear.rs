@@ -74,14 +74,12 @@ fn nonlinear(c: &mut Criterion) {
 }
 
 /// The amplitude–frequency characteristic: 256 sweep points of 60 s each,
-/// exact and linear, on all cores.
+/// exact and linear, on all cores (the README's "well under a second" is this
+/// benchmark's figure, not a timed test).
 fn sweep_256(c: &mut Criterion) {
-    use slewsway::physics::sweep::{linspace, sweep, SweepModels, SweepVariable};
+    use slewsway::physics::sweep::{linspace, sweep, SweepVariable};
     let omegas = linspace(0.02, 3.0, 256);
-    let models = SweepModels {
-        linear: true,
-        nonlinear: true,
-    };
+    let models = slewsway::physics::Models::Both;
     let mut g = c.benchmark_group("sweep");
     g.sample_size(10);
     g.bench_function("omega_256_points_60s", |b| {

@@ -19,9 +19,10 @@
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use slewsway::physics::{ModelKind, Params, Sample};
+use slewsway::choices::View;
+use slewsway::physics::{ModelKind, Models, Params, Sample};
 use slewsway::render::{GpuContext, HeadlessTarget, Renderer, Scene, TARGET_FORMAT};
-use slewsway::scene::{self, PayloadTrack, SceneOptions, View};
+use slewsway::scene::{self, PayloadTrack, SceneOptions};
 use slewsway::sim::{self, TimeGrid};
 use std::hint::black_box;
 
@@ -116,7 +117,7 @@ fn samples(duration: f64) -> Vec<Sample> {
 }
 
 fn track(samples: &[Sample]) -> PayloadTrack {
-    let mut t = PayloadTrack::for_model(0, ModelKind::Nonlinear, &Params::paper());
+    let mut t = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
     for s in samples {
         t.push(s);
     }
@@ -135,9 +136,9 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
     }
 }
 
-fn frame(ctx: &GpuContext, renderer: &mut Renderer, target: &HeadlessTarget, scene: &Scene<'_>) {
+fn frame(ctx: &GpuContext, renderer: &mut Renderer, target: &HeadlessTarget, scene: &Scene) {
     let image = renderer
-        .render_to_image(ctx, target, scene)
+        .render_to_image(&ctx.device, &ctx.queue, target, scene)
         .expect("frame reads back");
     black_box(image);
 }

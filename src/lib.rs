@@ -1,26 +1,39 @@
 //! slewsway: a payload swinging on its cable while a crane boom slews.
 //!
-//! The library is layered so that data flows one way:
-//! parameters → simulation → (scene → pixels).
+//! One core and three front ends; data flows one way:
+//! parameters → simulation → scene → pixels. `ARCHITECTURE.md` is the map.
 //!
+//! The core (no front end, no egui):
 //! * [`physics`]: the paper's linear solution and the exact nonlinear model;
 //!   nothing graphical.
-//! * [`sim`]: runs a model over an exact time grid.
-//! * [`scenario`]: presets and scenario files (TOML), with overrides.
+//! * [`sim`]: runs a model over an exact time grid; the recorded history.
+//! * [`scenario`]: presets and scenario files, and the parameter table
+//!   ([`scenario::table`]) every front end reads.
+//! * [`settings`]: the display settings and what a front end starts the app with.
+//! * [`report`]: the derived constants and the CSV rows.
+//! * [`share`]: the state as URL query parameters (links).
+//! * [`choices`], [`palette`], [`format`]: the display choices, the models'
+//!   colours, numbers as text; leaves that everything may use.
 //! * [`scene`]: the simulation as a plain scene description for the renderer.
 //! * [`render`]: the wgpu renderer (scene description → pixels), headless or in a window.
-//! * [`cli`]: the command line.
-//! * [`app`]: the desktop app (eframe), wiring the simulation, the renderer and [`ui`].
-//! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport widget.
-//! * [`share`]: the state as URL query parameters (the web app's links).
-//! * `web` (wasm32 only): the browser entry point, `web/index.html`'s canvas.
+//!
+//! Over the core:
+//! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport and its GPU bridge.
+//! * [`app`]: the desktop app (eframe), wiring the core and [`ui`].
+//! * Front ends: [`cli`] (the command line), `web` (wasm32 only: the browser
+//!   entry point, `web/index.html`'s canvas), and `main.rs`.
 
 pub mod app;
+pub mod choices;
 pub mod cli;
+pub mod format;
+pub mod palette;
 pub mod physics;
 pub mod render;
+pub mod report;
 pub mod scenario;
 pub mod scene;
+pub mod settings;
 pub mod share;
 pub mod sim;
 pub mod ui;

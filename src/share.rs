@@ -1,7 +1,8 @@
 //! Shareable state: the scenario and the display settings as URL query
 //! parameters, read by the web app when it starts and written by its
 //! "Copy link" button. Pure functions on [`Settings`], no browser: tested
-//! natively.
+//! natively. The query is `application/x-www-form-urlencoded`
+//! (`form_urlencoded` reads and writes it).
 //!
 //! ```text
 //! ?preset=paper&length=0.4&view=boom&model=both
@@ -10,17 +11,11 @@
 //! | key        | value                                                                  |
 //! |------------|------------------------------------------------------------------------|
 //! | `preset`   | a preset name: the base that the parameters below override (`paper` when absent) |
-//! | `radius`   | boom radius R, m                                                       |
-//! | `length`   | cable length l, m                                                      |
-//! | `period`   | slewing period T, s (the sidebar then shows T) — or `omega`, rad/s (it shows ω); not both |
-//! | `gravity`  | g, m/s²                                                                |
-//! | `mass`     | payload mass m, kg                                                     |
-//! | `motion`   | `uniform` or `start-stop`                                              |
-//! | `stop`     | start–stop: stop angle, degrees (implies `start-stop`)                 |
-//! | `accel`    | start–stop: angular acceleration ε, rad/s² (implies `start-stop`)      |
+//! | each row of the parameter table ([`crate::scenario::table`]) | its number, in the row's unit: `radius`, `length`, `omega` or `period` (the sidebar then shows ω or T; not both), `gravity`, `mass`, `stop` (degrees), `accel` |
+//! | `motion`   | `uniform` or `start-stop` (`stop` or `accel` imply `start-stop`)       |
 //! | `model`    | `linear`, `nonlinear` (or `exact`), `both`                             |
 //! | `view`     | `inertial`, `boom`, `top`                                              |
-//! | `sway`     | sway exaggeration in the 3D view, 1–50                                 |
+//! | `sway`     | sway exaggeration in the 3D view, 1–1000                               |
 //! | `traces`   | `on` / `off`                                                           |
 //! | `trace`    | trace length, s                                                        |
 //! | `paths`    | `auto`, `absolute`, `relative`, `both`                                 |
@@ -34,14 +29,13 @@
 //! value that does not parse or is out of range is reported, one sentence
 //! each, and ignored; so is an unknown key. Nothing here panics on input.
 
-use crate::app::settings::{
-    ModelChoice, PathChoice, PlotToggles, RateInput, Settings, ViewKind, EXAGGERATION_RANGE,
-    SPEED_RANGE, TRACE_RANGE,
-};
-use crate::physics::params::{Limits, GRAVITY, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS};
-use crate::scenario::{self, MotionSpec, Scenario};
-use crate::ui::sidebar::STOP_ANGLE_DEG;
-use std::fmt::Write as _;
+use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
+use crate::format;
+use crate::physics::params::Limits;
+use crate::physics::{Models, MotionKind};
+use crate::scenario::table::{self, Section, MOTION_KEY};
+use crate::scenario::{self, Scenario};
+use crate::settings::{RateInput, Settings, StartUp, SPEED_RANGE, TRACE_RANGE};
 
 /// Which graphics API the web app asks wgpu for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -56,6 +50,9 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// Every backend, as the query names them.
+    pub const ALL: [Backend; 3] = [Backend::Auto, Backend::WebGpu, Backend::WebGl];
+
     /// The query value.
     pub fn name(self) -> &'static str {
         match self {
@@ -69,76 +66,33 @@ impl Backend {
 /// What a link asks for.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct LinkState {
-    /// The settings the link describes (the defaults for what it leaves
-    /// out), or `None` when it names no setting at all (then the stored ones apply).
-    pub settings: Option<Settings>,
-    /// Start paused.
-    pub paused: bool,
+    /// What the app starts with: every setting when the link names any
+    /// (`start.settings`; the defaults for what it leaves out), and whether
+    /// it starts paused.
+    pub start: StartUp,
     /// The graphics backend asked for.
     pub backend: Backend,
 }
 
-/// The keys, in the order [`query_from_state`] writes them.
-pub const KEYS: &[&str] = &[
-    "preset", "radius", "length", "period", "omega", "gravity", "mass", "motion", "stop", "accel",
+/// The keys that are not rows of the parameter table, in the order
+/// [`query_from_state`] writes them.
+const SETTING_KEYS: &[&str] = &[
     "model", "view", "sway", "traces", "trace", "paths", "speed", "plots", "paused", "backend",
 ];
 
-/// Names of the plots in `plots=`, in the order of the sidebar.
-const PLOT_NAMES: [&str; 5] = ["tension", "sway", "relative", "absolute", "amplitude"];
-
-/// Decodes one `application/x-www-form-urlencoded` component (`+` is a
-/// blank, `%XX` a byte); a malformed escape is kept as it is.
-fn decode(s: &str) -> String {
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'+' => out.push(b' '),
-            b'%' if i + 2 < bytes.len() => {
-                let hex = std::str::from_utf8(&bytes[i + 1..i + 3])
-                    .ok()
-                    .and_then(|h| u8::from_str_radix(h, 16).ok());
-                match hex {
-                    Some(b) => {
-                        out.push(b);
-                        i += 2;
-                    }
-                    None => out.push(b'%'),
-                }
-            }
-            b => out.push(b),
-        }
-        i += 1;
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
-
-/// Encodes a value for a query (only what a value here can hold needs it).
-fn encode(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        if c.is_ascii_alphanumeric() || "-._~,".contains(c) {
-            out.push(c);
-        } else {
-            let mut buf = [0u8; 4];
-            for b in c.encode_utf8(&mut buf).bytes() {
-                let _ = write!(out, "%{b:02X}");
-            }
-        }
-    }
-    out
+/// Every key a link may hold.
+fn keys() -> Vec<&'static str> {
+    let mut k = vec!["preset"];
+    k.extend(table::ROWS.iter().map(|r| r.url));
+    k.push(MOTION_KEY);
+    k.extend(SETTING_KEYS);
+    k
 }
 
 /// A number for a link: the shortest text that reads back within 12
 /// significant digits (`30`, not `30.000000000000004`).
 pub fn format_number(v: f64) -> String {
-    if !v.is_finite() {
-        return v.to_string();
-    }
-    let rounded: f64 = format!("{v:.11e}").parse().unwrap_or(v);
-    rounded.to_string()
+    format::sig(v, 12)
 }
 
 /// Collects the errors of one parse.
@@ -192,17 +146,19 @@ fn parse_in_range(
     }
 }
 
+/// One of `choices` by its name (`name(choice)`), or the sentence listing them.
 fn parse_choice<T: Copy>(
     key: &str,
     value: &str,
-    choices: &[(&str, T)],
+    choices: &[T],
+    name: impl Fn(T) -> &'static str,
     errors: &mut Errors,
 ) -> Option<T> {
     let v = value.trim().to_ascii_lowercase();
-    if let Some((_, c)) = choices.iter().find(|(name, _)| *name == v) {
+    if let Some(c) = choices.iter().find(|&&c| name(c) == v) {
         return Some(*c);
     }
-    let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+    let names: Vec<&str> = choices.iter().map(|&c| name(c)).collect();
     errors.ignored(
         key,
         value,
@@ -212,66 +168,82 @@ fn parse_choice<T: Copy>(
 }
 
 fn parse_bool(key: &str, value: &str, errors: &mut Errors) -> Option<bool> {
-    const CHOICES: &[(&str, bool)] = &[
-        ("on", true),
-        ("off", false),
-        ("1", true),
-        ("0", false),
-        ("true", true),
-        ("false", false),
-        ("yes", true),
-        ("no", false),
-    ];
-    parse_choice(key, value, CHOICES, errors)
+    match value.trim().to_ascii_lowercase().as_str() {
+        "on" | "1" | "true" | "yes" => Some(true),
+        "off" | "0" | "false" | "no" => Some(false),
+        _ => {
+            errors.ignored(
+                key,
+                value,
+                "it must be one of on, off, 1, 0, true, false, yes, no",
+            );
+            None
+        }
+    }
 }
 
-fn parse_plots(key: &str, value: &str, errors: &mut Errors) -> Option<PlotToggles> {
-    let mut t = PlotToggles {
-        tension: false,
-        sway: false,
-        relative_path: false,
-        absolute_path: false,
-        amplitude: false,
-    };
-    let v = value.trim().to_ascii_lowercase();
-    if v == "none" || v.is_empty() {
-        return Some(t);
-    }
-    for name in v.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        let slot = match name {
-            "tension" => &mut t.tension,
-            "sway" => &mut t.sway,
-            "relative" => &mut t.relative_path,
-            "absolute" => &mut t.absolute_path,
-            "amplitude" => &mut t.amplitude,
-            _ => {
-                errors.ignored(
-                    key,
-                    value,
-                    format!(
-                        "unknown plot '{name}'; the plots are {}, or none",
-                        PLOT_NAMES.join(", ")
-                    ),
-                );
-                return None;
-            }
-        };
-        *slot = true;
-    }
-    Some(t)
-}
-
-/// Splits a query (with or without its leading `?`) into decoded key–value pairs.
+/// Decoded key–value pairs of a query (with or without its leading `?`).
 fn pairs(query: &str) -> Vec<(String, String)> {
     let q = query.trim();
     let q = q.strip_prefix('?').unwrap_or(q);
-    q.split('&')
-        .filter(|p| !p.is_empty())
-        .map(|p| match p.split_once('=') {
-            Some((k, v)) => (decode(k), decode(v)),
-            None => (decode(p), String::new()),
-        })
+    form_urlencoded::parse(q.as_bytes())
+        .map(|(k, v)| (k.into_owned(), v.into_owned()))
         .collect()
+}
+
+/// Reads one display setting into `s` (false: not a display setting's key).
+fn display_setting(k: &str, v: &str, s: &mut Settings, errors: &mut Errors) -> bool {
+    match k {
+        "model" => {
+            let v = if v.trim().eq_ignore_ascii_case("exact") {
+                "nonlinear"
+            } else {
+                v
+            };
+            if let Some(m) = parse_choice(k, v, &Models::ALL, Models::name, errors) {
+                s.models = m;
+            }
+        }
+        "view" => {
+            if let Some(view) = parse_choice(k, v, &View::ALL, View::name, errors) {
+                s.view = view;
+            }
+        }
+        "sway" => {
+            if let Some(x) = parse_in_range(k, v, (EXAGGERATION.min, EXAGGERATION.max), "", errors)
+            {
+                s.exaggeration = x as f32;
+            }
+        }
+        "traces" => {
+            if let Some(b) = parse_bool(k, v, errors) {
+                s.traces = b;
+            }
+        }
+        "trace" => {
+            let r = (*TRACE_RANGE.start(), *TRACE_RANGE.end());
+            if let Some(x) = parse_in_range(k, v, r, " s", errors) {
+                s.trace_seconds = x;
+            }
+        }
+        "paths" => {
+            if let Some(p) = parse_choice(k, v, &Paths::ALL, Paths::name, errors) {
+                s.paths = p;
+            }
+        }
+        "speed" => {
+            let r = (*SPEED_RANGE.start(), *SPEED_RANGE.end());
+            if let Some(x) = parse_in_range(k, v, r, "×", errors) {
+                s.speed = x;
+            }
+        }
+        "plots" => match PlotToggles::parse_list(v) {
+            Ok(p) => s.plots = p,
+            Err(e) => errors.ignored(k, v, e),
+        },
+        _ => return false,
+    }
+    true
 }
 
 /// The state a URL query describes, and one sentence for each value that was
@@ -281,18 +253,41 @@ pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
     let mut link = LinkState::default();
     let mut s = Settings::default();
     let mut names_settings = false;
-
     // The scenario: a preset as the base, single parameters over it.
     let mut preset_name: Option<String> = None;
     let mut over = Scenario::default();
-    let mut motion: Option<&'static str> = None;
-    let mut stop_deg: Option<f64> = None;
-    let mut accel: Option<f64> = None;
 
     for (key, value) in pairs(query) {
         let (k, v) = (key.as_str(), value.as_str());
         if k != "paused" && k != "backend" {
             names_settings = true;
+        }
+        if let Some(row) = table::ROWS.iter().find(|r| r.url == k) {
+            if let Some(x) = parse_limited(k, v, &row.limits, &mut errors) {
+                if let Some(other) = row
+                    .excludes
+                    .iter()
+                    .find_map(|e| over.get(e).and(table::row(e)))
+                {
+                    errors.ignored(
+                        k,
+                        v,
+                        format!(
+                            "{} {}= is given too; give one of them",
+                            other.limits.name, other.url
+                        ),
+                    );
+                    continue;
+                }
+                over.set(row, x);
+                if let Some(r) = RateInput::for_key(row.key) {
+                    s.rate_input = r;
+                }
+            }
+            continue;
+        }
+        if display_setting(k, v, &mut s, &mut errors) {
+            continue;
         }
         match k {
             "preset" => {
@@ -310,157 +305,58 @@ pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
                     );
                 }
             }
-            "radius" => over.radius = parse_limited(k, v, &RADIUS, &mut errors).or(over.radius),
-            "length" => over.length = parse_limited(k, v, &LENGTH, &mut errors).or(over.length),
-            "omega" => over.omega = parse_limited(k, v, &OMEGA, &mut errors).or(over.omega),
-            "period" => over.period = parse_limited(k, v, &PERIOD, &mut errors).or(over.period),
-            "gravity" => {
-                over.gravity = parse_limited(k, v, &GRAVITY, &mut errors).or(over.gravity);
-            }
-            "mass" => over.mass = parse_limited(k, v, &MASS, &mut errors).or(over.mass),
-            "motion" => {
-                let choices = [("uniform", "uniform"), ("start-stop", "start-stop")];
-                motion = parse_choice(k, v, &choices, &mut errors).or(motion);
-            }
-            "stop" => stop_deg = parse_limited(k, v, &STOP_ANGLE_DEG, &mut errors).or(stop_deg),
-            "accel" => accel = parse_limited(k, v, &MAX_ACCEL, &mut errors).or(accel),
-            "model" => {
-                let choices = [
-                    ("linear", ModelChoice::Linear),
-                    ("nonlinear", ModelChoice::Nonlinear),
-                    ("exact", ModelChoice::Nonlinear),
-                    ("both", ModelChoice::Both),
-                ];
-                if let Some(m) = parse_choice(k, v, &choices, &mut errors) {
-                    s.models = m;
-                }
-            }
-            "view" => {
-                let choices = [
-                    ("inertial", ViewKind::Inertial),
-                    ("boom", ViewKind::Boom),
-                    ("top", ViewKind::Top),
-                ];
-                if let Some(view) = parse_choice(k, v, &choices, &mut errors) {
-                    s.view = view;
-                }
-            }
-            "sway" => {
-                let r = (
-                    f64::from(*EXAGGERATION_RANGE.start()),
-                    f64::from(*EXAGGERATION_RANGE.end()),
-                );
-                if let Some(x) = parse_in_range(k, v, r, "", &mut errors) {
-                    s.exaggeration = x as f32;
-                }
-            }
-            "traces" => {
-                if let Some(b) = parse_bool(k, v, &mut errors) {
-                    s.traces = b;
-                }
-            }
-            "trace" => {
-                let r = (*TRACE_RANGE.start(), *TRACE_RANGE.end());
-                if let Some(x) = parse_in_range(k, v, r, " s", &mut errors) {
-                    s.trace_seconds = x;
-                }
-            }
-            "paths" => {
-                let choices = [
-                    ("auto", PathChoice::Auto),
-                    ("absolute", PathChoice::Absolute),
-                    ("relative", PathChoice::Relative),
-                    ("both", PathChoice::Both),
-                ];
-                if let Some(p) = parse_choice(k, v, &choices, &mut errors) {
-                    s.paths = p;
-                }
-            }
-            "speed" => {
-                let r = (*SPEED_RANGE.start(), *SPEED_RANGE.end());
-                if let Some(x) = parse_in_range(k, v, r, "×", &mut errors) {
-                    s.speed = x;
-                }
-            }
-            "plots" => {
-                if let Some(p) = parse_plots(k, v, &mut errors) {
-                    s.plots = p;
-                }
+            MOTION_KEY => {
+                over.motion = parse_choice(k, v, &MotionKind::ALL, MotionKind::name, &mut errors)
+                    .or(over.motion);
             }
             "paused" => {
                 if let Some(b) = parse_bool(k, v, &mut errors) {
-                    link.paused = b;
+                    link.start.paused = b;
                 }
             }
             "backend" => {
-                let choices = [
-                    ("auto", Backend::Auto),
-                    ("webgpu", Backend::WebGpu),
-                    ("webgl", Backend::WebGl),
-                    ("webgl2", Backend::WebGl),
-                ];
-                if let Some(b) = parse_choice(k, v, &choices, &mut errors) {
+                let v = if v.trim().eq_ignore_ascii_case("webgl2") {
+                    "webgl"
+                } else {
+                    v
+                };
+                if let Some(b) = parse_choice(k, v, &Backend::ALL, Backend::name, &mut errors) {
                     link.backend = b;
                 }
             }
             _ => errors.0.push(format!(
                 "unknown parameter '{k}' ignored; the parameters are {}",
-                KEYS.join(", ")
+                keys().join(", ")
             )),
         }
     }
 
-    if over.omega.is_some() && over.period.is_some() {
-        errors
-            .0
-            .push("omega and period both given: period ignored (T = 2π/ω)".to_string());
-        over.period = None;
+    // The scenario's own rule for the motion; what it refuses is reported and dropped.
+    if let Err(e) = over.motion_kind("the link") {
+        errors.0.push(format!("{e}: ignored"));
+        over = over.without_conflicts();
     }
-    if over.omega.is_some() {
-        s.rate_input = RateInput::Omega;
-    } else if over.period.is_some() {
-        s.rate_input = RateInput::Period;
-    }
-
-    let base_name = preset_name.clone().unwrap_or_else(|| "paper".to_string());
+    let base_name = preset_name.unwrap_or_else(|| "paper".to_string());
     let base = scenario::preset(&base_name).unwrap_or_default();
-    let start_stop_detail = stop_deg.is_some() || accel.is_some();
-    over.motion = match (motion, start_stop_detail) {
-        (Some("uniform"), true) => {
-            errors.0.push(
-                "stop and accel ignored: they describe a start-stop motion, and motion=uniform"
-                    .to_string(),
-            );
-            Some(MotionSpec::Uniform)
-        }
-        (Some("uniform"), false) => Some(MotionSpec::Uniform),
-        (Some(_), _) | (None, true) => {
-            Some(MotionSpec::start_stop_over(base.motion, stop_deg, accel))
-        }
-        (None, false) => None,
-    };
-    let overridden = over != Scenario::default();
+    let overridden = !over.is_empty();
     match base.overridden_by(&over).params("the link") {
         Ok(p) => {
             s.params = p;
-            s.preset = if overridden {
-                None
-            } else {
-                Some(base_name.clone())
-            };
+            s.preset = (!overridden).then_some(base_name);
         }
         Err(e) => errors.0.push(format!("the parameters were refused: {e}")),
     }
 
     if names_settings {
-        link.settings = Some(s);
+        link.start.settings = Some(s);
     }
     (link, errors.0)
 }
 
 /// The query (without `?`) that describes `settings`: the preset's name
-/// when the parameters are a preset's, else every parameter; then each
-/// display setting that differs from the default.
+/// when the parameters are a preset's, else every parameter that applies
+/// (ω or T as the sidebar types it); then each display setting that differs
+/// from the default.
 pub fn query_from_state(settings: &Settings) -> String {
     let mut parts: Vec<(&str, String)> = Vec::new();
     let p = &settings.params;
@@ -472,41 +368,26 @@ pub fn query_from_state(settings: &Settings) -> String {
     match settings.preset.as_deref() {
         Some(name) if preset_matches => parts.push(("preset", name.to_string())),
         _ => {
-            parts.push(("radius", format_number(p.radius)));
-            parts.push(("length", format_number(p.length)));
-            match settings.rate_input {
-                RateInput::Period => parts.push(("period", format_number(p.period()))),
-                RateInput::Omega => parts.push(("omega", format_number(p.omega))),
-            }
-            parts.push(("gravity", format_number(p.gravity)));
-            parts.push(("mass", format_number(p.mass)));
-            if let crate::physics::SlewMotion::StartStop {
-                target_angle,
-                max_accel,
-            } = p.motion
-            {
-                parts.push(("motion", "start-stop".to_string()));
-                parts.push(("stop", format_number(target_angle.to_degrees())));
-                parts.push(("accel", format_number(max_accel)));
+            for sec in Section::ALL {
+                if sec == Section::Motion && p.motion.kind() != MotionKind::Uniform {
+                    parts.push((MOTION_KEY, p.motion.kind().name().to_string()));
+                }
+                for row in table::section(sec) {
+                    let other_rate =
+                        RateInput::for_key(row.key).is_some_and(|r| r != settings.rate_input);
+                    if let (Some(v), false) = ((row.get)(p), other_rate) {
+                        parts.push((row.url, format_number(v)));
+                    }
+                }
             }
         }
     }
     let d = Settings::default();
     if settings.models != d.models {
-        let m = match settings.models {
-            ModelChoice::Linear => "linear",
-            ModelChoice::Nonlinear => "nonlinear",
-            ModelChoice::Both => "both",
-        };
-        parts.push(("model", m.to_string()));
+        parts.push(("model", settings.models.name().to_string()));
     }
     if settings.view != d.view {
-        let v = match settings.view {
-            ViewKind::Inertial => "inertial",
-            ViewKind::Boom => "boom",
-            ViewKind::Top => "top",
-        };
-        parts.push(("view", v.to_string()));
+        parts.push(("view", settings.view.name().to_string()));
     }
     if settings.exaggeration != d.exaggeration {
         parts.push(("sway", format_number(f64::from(settings.exaggeration))));
@@ -521,60 +402,25 @@ pub fn query_from_state(settings: &Settings) -> String {
         parts.push(("trace", format_number(settings.trace_seconds)));
     }
     if settings.paths != d.paths {
-        let v = match settings.paths {
-            PathChoice::Auto => "auto",
-            PathChoice::Absolute => "absolute",
-            PathChoice::Relative => "relative",
-            PathChoice::Both => "both",
-        };
-        parts.push(("paths", v.to_string()));
+        parts.push(("paths", settings.paths.name().to_string()));
     }
     if settings.speed != d.speed {
         parts.push(("speed", format_number(settings.speed)));
     }
     if settings.plots != d.plots {
-        let t = &settings.plots;
-        let on = [
-            t.tension,
-            t.sway,
-            t.relative_path,
-            t.absolute_path,
-            t.amplitude,
-        ];
-        let names: Vec<&str> = PLOT_NAMES
-            .iter()
-            .zip(on)
-            .filter_map(|(n, on)| on.then_some(*n))
-            .collect();
-        let v = if names.is_empty() {
-            "none".to_string()
-        } else {
-            names.join(",")
-        };
-        parts.push(("plots", v));
+        parts.push(("plots", settings.plots.list()));
     }
-    let mut out = String::new();
-    for (k, v) in parts {
-        if !out.is_empty() {
-            out.push('&');
-        }
-        out.push_str(k);
-        out.push('=');
-        out.push_str(&encode(&v));
-    }
-    out
-}
-
-/// Puts the shared settings of a link (`from`) into `to`, keeping what a
-/// link does not carry (the export file names and image size).
-pub fn apply(from: &Settings, to: &mut Settings) {
-    *to = Settings {
-        csv_path: std::mem::take(&mut to.csv_path),
-        png_path: std::mem::take(&mut to.png_path),
-        png_size: to.png_size,
-        scenario_path: std::mem::take(&mut to.scenario_path),
-        ..from.clone()
+    let encode = |v: &str| -> String {
+        // Commas stay readable: they need no escape in a query.
+        form_urlencoded::byte_serialize(v.as_bytes())
+            .collect::<String>()
+            .replace("%2C", ",")
     };
+    parts
+        .iter()
+        .map(|(k, v)| format!("{k}={}", encode(v)))
+        .collect::<Vec<_>>()
+        .join("&")
 }
 
 /// Adds the backend to a query when it is not the default (so that a link
@@ -595,9 +441,16 @@ mod tests {
     use super::*;
     use crate::physics::{Params, SlewMotion};
 
+    type ModelChoice = Models;
+    type ViewKind = View;
+    type PathChoice = Paths;
+
     fn settings_of(query: &str) -> (Settings, Vec<String>) {
         let (link, errors) = params_from_query(query);
-        (link.settings.expect("the query names settings"), errors)
+        (
+            link.start.settings.expect("the query names settings"),
+            errors,
+        )
     }
 
     #[test]
@@ -623,8 +476,11 @@ mod tests {
         }
         let (link, errors) = params_from_query("?paused=1&backend=webgl");
         assert!(errors.is_empty(), "{errors:?}");
-        assert!(link.settings.is_none(), "start-up flags are not settings");
-        assert!(link.paused);
+        assert!(
+            link.start.settings.is_none(),
+            "start-up flags are not settings"
+        );
+        assert!(link.start.paused);
         assert_eq!(link.backend, Backend::WebGl);
     }
 
@@ -759,7 +615,8 @@ mod tests {
                 max_accel,
             } => {
                 assert!((target_angle - 90f64.to_radians()).abs() < 1e-15);
-                assert_eq!(max_accel, scenario::DEFAULT_ACCEL);
+                assert_eq!(SlewMotion::STOP_AT_180.kind(), MotionKind::StartStop);
+                assert_eq!(max_accel, 0.1);
             }
             SlewMotion::Uniform => panic!("stop= implies start-stop"),
         }
@@ -786,15 +643,13 @@ mod tests {
 
     #[test]
     fn decoding_is_forgiving() {
-        assert_eq!(decode("a%20b+c"), "a b c");
-        assert_eq!(decode("100%"), "100%");
-        assert_eq!(decode("%zz%4"), "%zz%4");
-        assert_eq!(decode("%C3%A9"), "é");
         let (s, errors) = settings_of("?length=%200.5%20&plots=tension%2Csway");
         assert!(errors.is_empty(), "{errors:?}");
         assert_eq!(s.params.length, 0.5);
         assert!(s.plots.tension && s.plots.sway && !s.plots.relative_path);
-        assert_eq!(encode("a b,é"), "a%20b,%C3%A9");
+        let (s, errors) = settings_of("length=0.5+&view=%zz");
+        assert_eq!(s.params.length, 0.5);
+        assert_eq!(errors.len(), 1, "{errors:?}");
     }
 
     #[test]

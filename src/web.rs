@@ -104,8 +104,9 @@ fn show_error(message: &str) {
     }
 }
 
-/// The page's clock (`performance.now()`), ms.
-pub(crate) fn now_ms() -> f64 {
+/// Time since the page's navigation started (`performance.now()`), ms: what
+/// the page reports as `data-first-frame-ms`. Durations use `web_time`.
+fn since_navigation_ms() -> f64 {
     web_sys::window()
         .and_then(|w| w.performance())
         .map_or(0.0, |p| p.now())
@@ -267,20 +268,11 @@ impl WebApp {
         cc.egui_ctx.add_plugin(Probe);
         CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
         let options = AppOptions {
-            paused: link.paused,
+            start: link.start,
             ..AppOptions::default()
         };
         let mut app = SlewswayApp::new(cc, options);
         let st = &mut app.state;
-        if let Some(linked) = &link.settings {
-            share::apply(linked, &mut st.settings);
-            let (params, preset) = (st.settings.params, st.settings.preset.clone());
-            // Resets the fields too, so that they show the link's values.
-            st.fields = Default::default();
-            if let Err(e) = st.set_params(params, preset) {
-                st.message = Some((format!("The link's parameters were refused: {e}."), true));
-            }
-        }
         if !link_errors.is_empty() {
             st.message = Some((format!("From the link: {}.", link_errors.join("; ")), true));
         }
@@ -423,7 +415,10 @@ impl eframe::App for WebApp {
             // The first frame is painted after this call: ask for a second one to report it.
             1 => ui.ctx().request_repaint(),
             2 => {
-                set_page_attr("data-first-frame-ms", &format!("{:.1}", now_ms()));
+                set_page_attr(
+                    "data-first-frame-ms",
+                    &format!("{:.1}", since_navigation_ms()),
+                );
                 set_page_attr("data-slewsway", "running");
             }
             _ => {}
@@ -435,10 +430,11 @@ impl eframe::App for WebApp {
         }
         let query = self.query();
         self.top_bar_ui(ui, &query);
-        let start = now_ms();
+        let start = web_time::Instant::now();
         self.app.ui(ui, frame);
         if self.frames > 2 {
-            self.longest_update_ms = self.longest_update_ms.max(now_ms() - start);
+            let ms = start.elapsed().as_secs_f64() * 1e3;
+            self.longest_update_ms = self.longest_update_ms.max(ms);
         }
         let query = self.query();
         self.publish(query, frame);

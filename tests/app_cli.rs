@@ -1,6 +1,6 @@
 //! `slewsway app` and `slewsway` with no subcommand, without opening a window:
-//! bad flags are refused before any window is made, and without a display the
-//! bare command prints the paper's constants and says why no window opened.
+//! bad flags are refused before any window is made, and without a display
+//! the app says in one sentence what is missing and exits with code 4.
 
 use assert_cmd::Command;
 use std::time::Duration;
@@ -34,15 +34,24 @@ fn bad_app_flags_are_refused_before_a_window_opens() {
 }
 
 #[test]
-fn without_a_display_the_bare_command_prints_the_constants() {
-    let out = slewsway().output().expect("runs");
-    let text = String::from_utf8_lossy(&out.stdout);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(text.contains("k = √(g/l)"), "{text}");
-    assert!(err.contains("the window could not be opened"), "{err}");
-    // The same for `slewsway app`, without the constants.
-    let out = slewsway().arg("app").output().expect("runs");
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("the window could not be opened"));
+fn without_a_display_the_app_says_what_is_missing_in_one_sentence() {
+    for args in [
+        &[][..],
+        &["app"][..],
+        &["app", "--preset", "stop-at-180"][..],
+    ] {
+        let out = slewsway().args(args).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(4), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.contains("no display: neither DISPLAY nor WAYLAND_DISPLAY is set"),
+            "{err}"
+        );
+        assert!(
+            !err.contains(".cargo") && !err.contains("registry"),
+            "{err}"
+        );
+    }
 }

@@ -11,8 +11,9 @@
 use egui::{Key, Modifiers};
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use slewsway::app::settings::{PlotToggles, ViewKind};
 use slewsway::app::{AppOptions, SlewswayApp};
+use slewsway::choices::{PlotToggles, View};
+use slewsway::settings::StartUp;
 
 /// The window at 1280 × 720 on the paper preset, fresh settings, no MSAA.
 fn harness(options: AppOptions) -> Harness<'static, SlewswayApp> {
@@ -39,7 +40,10 @@ fn harness_sized(options: AppOptions, size: [f32; 2]) -> Harness<'static, Slewsw
 
 fn paused() -> AppOptions {
     AppOptions {
-        paused: true,
+        start: StartUp {
+            paused: true,
+            ..StartUp::default()
+        },
         ..AppOptions::default()
     }
 }
@@ -71,9 +75,9 @@ fn each_view() {
     let mut h = harness(AppOptions::default());
     h.run_steps(6);
     for (key, view, name) in [
-        (Key::Num2, ViewKind::Boom, "app_view_boom"),
-        (Key::Num3, ViewKind::Top, "app_view_top"),
-        (Key::Num1, ViewKind::Inertial, "app_view_inertial"),
+        (Key::Num2, View::Boom, "app_view_boom"),
+        (Key::Num3, View::Top, "app_view_top"),
+        (Key::Num1, View::Inertial, "app_view_inertial"),
     ] {
         h.key_press(key);
         h.run_steps(2);
@@ -219,17 +223,25 @@ fn export_csv_png_and_scenario() {
     click(&mut h, "Save exact CSV");
     let text = std::fs::read_to_string(path("run.csv")).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some(slewsway::cli::SIMULATE_HEADER));
+    assert_eq!(lines.next(), Some(slewsway::report::SIMULATE_HEADER));
     assert_eq!(lines.count(), 201);
     h.get_by_label_contains("Wrote");
+    // The linear CSV holds the linear model's numbers, row by row.
     click(&mut h, "Save linear CSV");
-    assert!(
-        std::fs::read_to_string(path("run.csv"))
-            .unwrap()
-            .lines()
-            .count()
-            == 202
-    );
+    let text = std::fs::read_to_string(path("run.csv")).unwrap();
+    let header: Vec<&str> = slewsway::report::SIMULATE_HEADER.split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let linear = slewsway::physics::LinearModel::new(&slewsway::physics::Params::paper()).unwrap();
+    let mut rows = 0;
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let s = linear.sample(v[col("t")]);
+        assert_eq!(v[col("x1")], s.payload_in_boom.x, "{line}");
+        assert_eq!(v[col("y2")], s.payload_in_world.y, "{line}");
+        assert_eq!(v[col("tension_ratio")], s.tension_ratio, "{line}");
+        rows += 1;
+    }
+    assert_eq!(rows, 201);
 
     // PNG: any size, through the off-screen path.
     click(&mut h, "Save PNG");
@@ -257,7 +269,7 @@ struct CorruptStore;
 
 impl eframe::Storage for CorruptStore {
     fn get_string(&self, key: &str) -> Option<String> {
-        (key == slewsway::app::settings::STORAGE_KEY).then(|| "{\"speed\": [oops".to_string())
+        (key == slewsway::settings::STORAGE_KEY).then(|| "{\"speed\": [oops".to_string())
     }
     fn set_string(&mut self, _key: &str, _value: String) {}
     fn remove_string(&mut self, _key: &str) {}
@@ -275,10 +287,9 @@ fn corrupt_stored_settings_fall_back_to_defaults_with_a_message() {
             SlewswayApp::new(
                 cc,
                 AppOptions {
-                    paused: true,
                     deterministic: true,
                     opaque_panels: true,
-                    ..AppOptions::default()
+                    ..paused()
                 },
             )
         });
@@ -335,4 +346,68 @@ fn a_narrow_window_keeps_room_for_the_view() {
     let [w, _] = h.state().viewport_texture_size().unwrap();
     assert!(w >= 190, "the 3D view is {w} px wide in a 760 px window");
     h.snapshot("app_narrow");
+}
+
+/// The app's "Save PNG" of a view at a time is, byte for byte, what
+/// `slewsway render` draws for the same view, time, models and size: both
+/// record through the same history and tracks, and draw the same scene.
+#[test]
+fn an_exported_png_equals_slewsway_render() {
+    let dir = tempfile::tempdir().unwrap();
+    let app_png = dir.path().join("app.png");
+    let cli_png = dir.path().join("cli.png");
+    let mut h = harness_sized(paused(), [1280.0, 1400.0]);
+    h.run_steps(2);
+    h.state_mut().state.time = 15.0;
+    h.run_steps(1);
+    // The default camera, fitted at t = 15 s as `render` fits it.
+    h.state_mut().state.viewport.rigs = [None; 3];
+    h.run_steps(1);
+    let size = h.state().viewport_texture_size().unwrap();
+    {
+        let s = &mut h.state_mut().state.settings;
+        s.png_path = app_png.to_str().unwrap().to_string();
+        s.png_size = size;
+    }
+    click(&mut h, "Export");
+    click(&mut h, "Save PNG");
+    h.get_by_label_contains("Wrote");
+    let s = &h.state().state.settings;
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_slewsway"))
+        .args([
+            "render",
+            "--time",
+            "15",
+            "--deterministic",
+            "--model",
+            "both",
+        ])
+        .args(["--view", s.view.name(), "--paths", s.paths.name()])
+        .args(["--exaggerate", &s.exaggeration.to_string()])
+        .args([
+            "--width",
+            &size[0].to_string(),
+            "--height",
+            &size[1].to_string(),
+        ])
+        .arg("--out")
+        .arg(&cli_png)
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let load = |p: &std::path::Path| slewsway::render::RgbaImage::load_png(p).unwrap();
+    let (a, b) = (load(&app_png), load(&cli_png));
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let differing = a
+        .rgba
+        .chunks(4)
+        .zip(b.rgba.chunks(4))
+        .filter(|(p, q)| p != q)
+        .count();
+    assert_eq!(differing, 0, "{differing} pixels differ");
 }

@@ -363,15 +363,13 @@ fn exact_equilibrium_matches_linear_for_slow_slews_and_exists_for_fast() {
 }
 
 /// The amplitude–frequency characteristic: eq 23 against the exact model; the
-/// sway grows with ω, and 256 points of 60 s take well under a second.
+/// sway grows with ω. (What 256 points cost is the benchmark
+/// `sweep/omega_256_points_60s`.)
 #[test]
 fn amplitude_frequency_characteristic() {
-    use slewsway::physics::sweep::{linspace, sweep, SweepModels, SweepVariable};
+    use slewsway::physics::sweep::{linspace, sweep, SweepVariable};
     let omegas = linspace(0.05, 1.0, 8);
-    let both = SweepModels {
-        linear: true,
-        nonlinear: true,
-    };
+    let both = slewsway::physics::Models::Both;
     let pts = sweep(&paper(), SweepVariable::Omega, &omegas, 60.0, both).unwrap();
     for w in pts.windows(2) {
         assert!(w[1].nonlinear.unwrap().x_max > w[0].nonlinear.unwrap().x_max);

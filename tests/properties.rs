@@ -87,7 +87,7 @@ proptest! {
             Err(e) => prop_assert!(e.to_string().contains("linear model"), "{}", e),
         }
         // Info on the parameters never prints a non-finite number.
-        let json = slewsway::cli::Info::new(&p).json().to_string();
+        let json = slewsway::report::Info::new(&p).json().to_string();
         prop_assert!(!json.contains("NaN") && !json.contains("inf"), "{}", json);
     }
 

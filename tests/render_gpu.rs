@@ -3,11 +3,12 @@
 //! the trail got to the GPU. Without a graphics adapter these tests fail with
 //! the message saying what to install (a skipped test is not a passing one).
 
-use slewsway::physics::{ModelKind, Params, Sample};
+use slewsway::choices::View;
+use slewsway::physics::{ModelKind, Models, Params, Sample};
 use slewsway::render::{
     Color, GpuContext, HeadlessTarget, Renderer, RgbaImage, Scene, TARGET_FORMAT,
 };
-use slewsway::scene::{self, PayloadTrack, SceneOptions, View};
+use slewsway::scene::{self, PayloadTrack, SceneOptions};
 use slewsway::sim::{self, TimeGrid};
 
 const SIZE: [u32; 2] = [320, 180];
@@ -46,7 +47,7 @@ fn frame(
 ) -> RgbaImage {
     let scene = scene::build_scene(&Params::paper(), t, tracks, rig);
     renderer
-        .render_to_image(ctx, target, &scene)
+        .render_to_image(&ctx.device, &ctx.queue, target, &scene)
         .expect("test setup")
 }
 
@@ -56,7 +57,7 @@ fn trails_upload_only_their_new_points() {
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, 1);
     let all = samples(12.0);
-    let mut track = PayloadTrack::for_model(0, ModelKind::Nonlinear, &Params::paper());
+    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
     for s in &all[..500] {
         track.push(s);
     }
@@ -180,7 +181,9 @@ fn background_is_written_as_srgb_bytes() {
         scene::build_scene(&Params::paper(), 0.0, &tracks, &rig).camera,
         background,
     );
-    let image = renderer.render_to_image(&ctx, &target, &scene).unwrap();
+    let image = renderer
+        .render_to_image(&ctx.device, &ctx.queue, &target, &scene)
+        .unwrap();
     for (x, y) in [
         (0, 0),
         (SIZE[0] - 1, SIZE[1] - 1),
@@ -201,7 +204,7 @@ fn msaa_frame_has_the_same_layout_as_the_deterministic_one() {
     let samples_per_pixel = ctx.msaa_sample_count(TARGET_FORMAT);
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let all = samples(15.0);
-    let mut track = PayloadTrack::for_model(0, ModelKind::Nonlinear, &Params::paper());
+    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
     for s in &all {
         track.push(s);
     }

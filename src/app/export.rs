@@ -1,12 +1,14 @@
 //! What the app writes and reads: the run so far as CSV (the columns of
-//! `slewsway simulate`), scenario TOML files, and (in `app::viewport`) a PNG
-//! of the view. File access is native only; on the web these return a
-//! sentence saying so.
+//! `slewsway simulate`), scenario TOML files, and a PNG of the view (rendered
+//! off-screen by the view's own renderer). File access is native only; on
+//! the web these return a sentence saying so.
 
-use super::history::History;
-use crate::cli::{simulate_row, SIMULATE_HEADER};
 use crate::physics::{ModelKind, Params};
+use crate::report::simulate_csv;
 use crate::scenario::Scenario;
+use crate::sim::history::History;
+use crate::ui::gpu_bridge;
+use crate::ui::viewport::{self, ViewportInput, ViewportState};
 
 /// The CSV of one model's recorded samples up to time `until` (s).
 pub fn csv_text(history: &History, model: ModelKind, until: f64) -> Result<String, String> {
@@ -20,14 +22,36 @@ pub fn csv_text(history: &History, model: ModelKind, until: f64) -> Result<Strin
         }
     };
     let p = history.params();
-    let weight = p.mass * p.gravity;
-    let mut out = String::with_capacity(160 * samples.len() + 100);
-    out.push_str(SIMULATE_HEADER);
-    out.push('\n');
-    for s in samples.iter().take_while(|s| s.t <= until + 1e-9) {
-        simulate_row(&mut out, s, weight);
+    let shown = samples.partition_point(|s| s.t <= until + 1e-9);
+    Ok(simulate_csv(&samples[..shown], p.mass * p.gravity))
+}
+
+/// Renders the current view at `settings.png_size` off-screen with the
+/// view's renderer, the time, view and legend written on the image, and
+/// saves it as PNG. The live view's state is not disturbed (a copy is drawn).
+pub fn png(
+    vp: &ViewportState,
+    input: &ViewportInput<'_>,
+    rs: &egui_wgpu::RenderState,
+) -> Result<String, String> {
+    let settings = &*input.settings;
+    let size = settings.png_size;
+    let path = settings.png_path.trim().to_string();
+    if path.is_empty() {
+        return Err("enter a file name first".to_string());
     }
-    Ok(out)
+    let scene = viewport::build_scene(&mut vp.clone(), input, size, true);
+    let image = gpu_bridge::render_image(rs, &scene, size)?;
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        image.save_png(std::path::Path::new(&path))?;
+        Ok(format!("Wrote {path} ({}×{} px).", size[0], size[1]))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = image;
+        Err("saving files is not available in the browser".to_string())
+    }
 }
 
 /// The TOML text of a scenario with these parameters.
@@ -76,6 +100,7 @@ pub fn load_scenario(path: &str) -> Result<(Params, Option<String>), String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::SIMULATE_HEADER;
 
     #[test]
     fn csv_matches_simulate_columns() {
@@ -90,6 +115,31 @@ mod tests {
             lines[1].split(',').count(),
             SIMULATE_HEADER.split(',').count()
         );
+    }
+
+    /// The linear CSV holds the linear model's numbers (not the exact one's).
+    #[test]
+    fn linear_csv_is_the_linear_model() {
+        let p = Params::paper();
+        let mut h = History::new(&p).unwrap();
+        h.extend_to(2.0, usize::MAX);
+        let text = csv_text(&h, ModelKind::Linear, 2.0).unwrap();
+        let model = crate::physics::LinearModel::new(&p).unwrap();
+        let header: Vec<&str> = SIMULATE_HEADER.split(',').collect();
+        let col = |name| header.iter().position(|h| *h == name).unwrap();
+        let mut rows = 0;
+        for line in text.lines().skip(1) {
+            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+            let s = model.sample(v[col("t")]);
+            assert_eq!(v[col("x1")], s.payload_in_boom.x, "{line}");
+            assert_eq!(v[col("y1")], s.payload_in_boom.y, "{line}");
+            assert_eq!(v[col("tension_ratio")], s.tension_ratio, "{line}");
+            rows += 1;
+        }
+        assert_eq!(rows, 201);
+        // … and differs from the exact model's.
+        let exact = csv_text(&h, ModelKind::Nonlinear, 2.0).unwrap();
+        assert_ne!(exact.lines().last(), text.lines().last());
     }
 
     #[test]

@@ -1,9 +1,9 @@
 //! The desktop app: an [`eframe::App`] wiring the recorded simulation
-//! ([`history`]), the renderer (through [`crate::ui::viewport`]) and the egui
-//! panels ([`crate::ui`]).
+//! ([`crate::sim::history`]), the renderer (through the GPU bridge,
+//! [`crate::ui::gpu_bridge`]) and the egui panels ([`crate::ui`]).
 //!
-//! The app struct holds plain data; the only GPU object is the viewport's
-//! renderer and its texture, created from eframe's wgpu render state. Each
+//! The app struct holds plain data; the renderer and the view's texture live
+//! in egui-wgpu's callback resources. Each
 //! frame the clock advances by the frame's duration times the speed, the
 //! exact model is stepped forward to cover it (incrementally, in fixed
 //! steps), and everything shown samples the recorded history at the clock's
@@ -12,18 +12,18 @@
 pub mod amplitude;
 pub mod export;
 pub mod fps;
-pub mod history;
-pub mod settings;
 
-use crate::cli::Info;
+use crate::choices::{PlotToggles, View};
 use crate::physics::{ParamError, Params};
+use crate::report::Info;
+use crate::settings::{self, Settings, StartUp, SPEED_RANGE};
+use crate::sim::history::{History, MAX_DURATION};
+use crate::ui::gpu_bridge;
 use crate::ui::plots;
 use crate::ui::sidebar::{self, Export, Fields, SidebarInput};
 use crate::ui::timebar::{self, Clock, TimeInput};
-use crate::ui::viewport::{self, ViewportGpu, ViewportInput, ViewportState};
+use crate::ui::viewport::{self, ViewportInput, ViewportState};
 use amplitude::AmplitudeCache;
-use history::{History, MAX_DURATION};
-use settings::{Settings, ViewKind, SPEED_RANGE};
 
 /// The window title.
 pub const TITLE: &str = "slewsway — payload sway under a slewing crane boom";
@@ -34,19 +34,11 @@ const RECORD_BUDGET: usize = 4000;
 /// Longest frame counted, s (after a stall the clock does not jump).
 const MAX_FRAME_DT: f64 = 0.25;
 
-/// How the app starts (from the command line, or a test).
+/// How the app starts (from the command line, a link, or a test).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct AppOptions {
-    /// Parameters to start with instead of the stored ones, and their preset name.
-    pub params: Option<(Params, Option<String>)>,
-    /// Start in this view.
-    pub view: Option<ViewKind>,
-    /// Show these models.
-    pub models: Option<settings::ModelChoice>,
-    /// Open these plots.
-    pub plots: Option<settings::PlotToggles>,
-    /// Start paused.
-    pub paused: bool,
+    /// What the front end asks for (the command line's flags, a link).
+    pub start: StartUp,
     /// Ignore the stored settings (and do not store any).
     pub fresh: bool,
     /// No multisampling in the 3D view (deterministic screenshots).
@@ -84,7 +76,8 @@ pub struct AppState {
 /// The eframe app.
 pub struct SlewswayApp {
     pub state: AppState,
-    gpu: Option<ViewportGpu>,
+    /// eframe's wgpu handles (the renderer itself is in their callback resources).
+    render_state: Option<egui_wgpu::RenderState>,
     fps: Option<fps::FpsMeter>,
     opaque_panels: bool,
 }
@@ -176,7 +169,7 @@ impl AppState {
         if input.toggle_help {
             self.help_open = !self.help_open;
         }
-        if let Some(v) = input.view.and_then(|i| ViewKind::ALL.get(i)) {
+        if let Some(v) = input.view.and_then(|i| View::ALL.get(i)) {
             self.settings.view = *v;
         }
     }
@@ -218,12 +211,7 @@ impl AppState {
     }
 
     /// Carries out an export button.
-    fn export(
-        &mut self,
-        what: Export,
-        gpu: Option<&ViewportGpu>,
-        render_state: Option<&egui_wgpu::RenderState>,
-    ) {
+    fn export(&mut self, what: Export, render_state: Option<&egui_wgpu::RenderState>) {
         let result = match what {
             Export::Csv(model) => export::csv_text(&self.history, model, self.time)
                 .and_then(|text| export::write_file(&self.settings.csv_path, text.as_bytes())),
@@ -244,8 +232,8 @@ impl AppState {
                 }
                 Err(e) => Err(e),
             },
-            Export::Png => match (gpu, render_state) {
-                (Some(gpu), Some(rs)) => {
+            Export::Png => match render_state {
+                Some(rs) => {
                     let now = self.history.snapshot(self.time);
                     let input = ViewportInput {
                         history: &self.history,
@@ -254,9 +242,9 @@ impl AppState {
                         run_generation: self.run_generation,
                         linear_unavailable: None,
                     };
-                    viewport::export_png(&self.viewport, input, gpu, rs)
+                    export::png(&self.viewport, &input, rs)
                 }
-                _ => Err("no GPU: the PNG cannot be rendered".to_string()),
+                None => Err("no GPU: the PNG cannot be rendered".to_string()),
             },
         };
         self.message = Some(match result {
@@ -269,45 +257,32 @@ impl AppState {
 impl SlewswayApp {
     /// The app, from eframe's creation context.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> Self {
-        let (mut settings, message) = if options.fresh {
+        let (stored, message) = if options.fresh {
             (Settings::default(), None)
         } else {
             let stored = cc.storage.and_then(|s| s.get_string(settings::STORAGE_KEY));
             Settings::from_stored(stored.as_deref())
         };
-        if let Some((p, preset)) = &options.params {
-            settings.params = *p;
-            settings.preset = preset.clone();
-        }
-        if let Some(v) = options.view {
-            settings.view = v;
-        }
-        if let Some(m) = options.models {
-            settings.models = m;
-        }
-        if let Some(p) = options.plots {
-            settings.plots = p;
-        }
+        let settings = options.start.settings_from(stored);
         let mut state = AppState::new(settings, message, !options.fresh);
-        state.playing = !options.paused;
-        let gpu = cc
-            .wgpu_render_state
-            .as_ref()
-            .map(|rs| ViewportGpu::new(rs, !options.deterministic));
-        if gpu.is_none() {
+        state.playing = !options.start.paused;
+        let render_state = cc.wgpu_render_state.clone();
+        if let Some(rs) = &render_state {
+            gpu_bridge::install(rs, !options.deterministic);
+        } else {
             state.message = Some((
                 "No wgpu render state: the 3D view is off.".to_string(),
                 true,
             ));
         }
         let fps = options.fps_seconds.map(|secs| {
-            state.settings.plots = settings::PlotToggles::ALL;
+            state.settings.plots = PlotToggles::ALL;
             state.playing = true;
             fps::FpsMeter::new(secs)
         });
         SlewswayApp {
             state,
-            gpu,
+            render_state,
             fps,
             opaque_panels: options.opaque_panels,
         }
@@ -317,7 +292,9 @@ impl SlewswayApp {
 impl SlewswayApp {
     /// Size of the 3D view's texture, px (`None` before the first frame or without a GPU).
     pub fn viewport_texture_size(&self) -> Option<[u32; 2]> {
-        self.gpu.as_ref().and_then(ViewportGpu::texture_size)
+        self.render_state
+            .as_ref()
+            .and_then(gpu_bridge::texture_size)
     }
 }
 
@@ -419,11 +396,11 @@ impl eframe::App for SlewswayApp {
                 run_generation: st.run_generation,
                 linear_unavailable,
             };
-            viewport::viewport_ui(ui, &mut st.viewport, input, self.gpu.as_mut(), render_state);
+            viewport::viewport_ui(ui, &mut st.viewport, input, render_state);
         });
 
         if let Some(what) = sidebar_out.export {
-            st.export(what, self.gpu.as_ref(), render_state);
+            st.export(what, render_state);
         }
 
         let mut open = st.help_open;

@@ -1,9 +1,18 @@
 //! `slewsway app` (and `slewsway` with no subcommand): opens the window.
+//!
+//! Exit codes: 0 closed; 2 bad input; 4 no display to open a window on
+//! (neither `DISPLAY` nor `WAYLAND_DISPLAY` is set: the other subcommands
+//! still work); 1 the window could not be opened for another reason.
 
 use super::{CliError, ScenarioArgs};
-use crate::app::settings::{ModelChoice, PlotToggles, ViewKind};
 use crate::app::AppOptions;
-use clap::{Args, ValueEnum};
+use crate::choices::{PlotToggles, View};
+use crate::physics::Models;
+use crate::settings::StartUp;
+use clap::Args;
+
+/// Exit code when there is no display to open the window on.
+pub const EXIT_NO_DISPLAY: i32 = 4;
 
 /// `slewsway app`.
 #[derive(Debug, Args, Clone, Default)]
@@ -12,13 +21,13 @@ pub struct AppArgs {
     pub scenario: ScenarioArgs,
     /// The view to start in.
     #[arg(long, value_enum, value_name = "VIEW")]
-    pub view: Option<ViewArg>,
+    pub view: Option<View>,
     /// Which models to show.
     #[arg(long, value_enum, value_name = "MODEL")]
-    pub models: Option<ModelsArg>,
+    pub models: Option<Models>,
     /// Plots to open: a comma-separated list of tension, sway, relative, absolute,
     /// amplitude; or all, or none.
-    #[arg(long, value_name = "LIST", value_parser = parse_plots)]
+    #[arg(long, value_name = "LIST", value_parser = PlotToggles::parse_list)]
     pub plots: Option<PlotToggles>,
     /// Start paused at t = 0.
     #[arg(long)]
@@ -32,110 +41,67 @@ pub struct AppArgs {
     pub fps: Option<f64>,
 }
 
-/// Views on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ViewArg {
-    /// Fixed to the ground.
-    Inertial,
-    /// Riding on the boom.
-    Boom,
-    /// From above.
-    Top,
-}
-
-/// Model choice on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModelsArg {
-    Linear,
-    Nonlinear,
-    Both,
-}
-
 impl AppArgs {
-    /// True when a preset, a scenario file or a parameter flag was given.
-    fn names_parameters(&self) -> bool {
-        self.scenario.preset.is_some() || self.scenario.scenario.is_some() || self.overrides()
-    }
-
-    /// The app's start-up options; without parameter flags the stored ones are used.
-    pub fn options(&self) -> Result<AppOptions, CliError> {
-        let params = if self.names_parameters() {
-            let (p, _) = self.scenario.params()?;
-            let preset = match (&self.scenario.preset, self.scenario.scenario.is_some()) {
-                (Some(name), false) if !self.overrides() => Some(name.clone()),
+    /// What the app starts with; without parameter flags the stored parameters are kept.
+    pub fn start_up(&self) -> Result<StartUp, CliError> {
+        let s = &self.scenario;
+        let params = if s.names_parameters() {
+            let (p, _) = s.params()?;
+            let preset = match (&s.preset, s.scenario.is_some()) {
+                (Some(name), false) if !s.overrides() => Some(name.clone()),
                 _ => None,
             };
             Some((p, preset))
         } else {
             None
         };
-        Ok(AppOptions {
+        Ok(StartUp {
+            settings: None,
             params,
-            view: self.view.map(|v| match v {
-                ViewArg::Inertial => ViewKind::Inertial,
-                ViewArg::Boom => ViewKind::Boom,
-                ViewArg::Top => ViewKind::Top,
-            }),
-            models: self.models.map(|m| match m {
-                ModelsArg::Linear => ModelChoice::Linear,
-                ModelsArg::Nonlinear => ModelChoice::Nonlinear,
-                ModelsArg::Both => ModelChoice::Both,
-            }),
+            view: self.view,
+            models: self.models,
             plots: self.plots,
             paused: self.paused && self.fps.is_none(),
-            fresh: self.fresh || self.fps.is_some(),
-            deterministic: false,
-            opaque_panels: false,
-            fps_seconds: self.fps,
         })
     }
 
-    /// True when a single-parameter flag was given.
-    fn overrides(&self) -> bool {
-        let s = &self.scenario;
-        s.radius.is_some()
-            || s.length.is_some()
-            || s.omega.is_some()
-            || s.period.is_some()
-            || s.gravity.is_some()
-            || s.mass.is_some()
-            || s.motion.is_some()
-            || s.stop_angle.is_some()
-            || s.accel.is_some()
+    /// The app's start-up options.
+    pub fn options(&self) -> Result<AppOptions, CliError> {
+        Ok(AppOptions {
+            start: self.start_up()?,
+            fresh: self.fresh || self.fps.is_some(),
+            fps_seconds: self.fps,
+            ..AppOptions::default()
+        })
     }
 }
 
-/// `--plots tension,relative`: which plots to open.
-fn parse_plots(text: &str) -> Result<PlotToggles, String> {
-    let mut p = PlotToggles {
-        tension: false,
-        sway: false,
-        relative_path: false,
-        absolute_path: false,
-        amplitude: false,
-    };
-    for name in text.split(',').map(str::trim).filter(|n| !n.is_empty()) {
-        match name {
-            "all" => p = PlotToggles::ALL,
-            "none" => {}
-            "tension" => p.tension = true,
-            "sway" => p.sway = true,
-            "relative" => p.relative_path = true,
-            "absolute" => p.absolute_path = true,
-            "amplitude" => p.amplitude = true,
-            other => {
-                return Err(format!(
-                    "unknown plot '{other}'; the plots are tension, sway, relative, absolute, amplitude (or all, none)"
-                ))
-            }
-        }
-    }
-    Ok(p)
+/// The sentence for a machine without a display, if this is one.
+fn missing_display() -> Option<String> {
+    let unix_desktop = cfg!(all(
+        unix,
+        not(target_os = "macos"),
+        not(target_os = "ios"),
+        not(target_os = "android"),
+        not(target_arch = "wasm32")
+    ));
+    let has = |name| std::env::var_os(name).is_some_and(|v| !v.is_empty());
+    (unix_desktop && !has("DISPLAY") && !has("WAYLAND_DISPLAY")).then(|| {
+        "no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so the window cannot open \
+         (`slewsway info`, `simulate`, `sweep` and `render` work without one)"
+            .to_string()
+    })
 }
 
 /// Runs the app subcommand.
 pub fn run(args: &AppArgs) -> Result<(), CliError> {
     let options = args.options()?;
+    if let Some(message) = missing_display() {
+        return Err(CliError {
+            code: EXIT_NO_DISPLAY,
+            message,
+        });
+    }
     #[cfg(not(target_arch = "wasm32"))]
     {
         crate::app::run_native(options).map_err(|message| CliError { code: 1, message })

@@ -8,19 +8,20 @@
 //! `WGPU_ADAPTER_NAME` picks an adapter by name. `WGPU_BACKEND=vulkan
 //! VK_ICD_FILENAMES=/nonexistent` simulates a machine without a driver.
 
-use super::{CliError, ModelArg, ScenarioArgs};
-use crate::physics::{ModelKind, Params};
+use super::{CliError, ScenarioArgs};
+use crate::choices::{Paths, View, EXAGGERATION};
+use crate::format;
+use crate::physics::{Models, Params};
 use crate::render::{GpuContext, GpuError, HeadlessTarget, Renderer, RgbaImage, TARGET_FORMAT};
-use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, View};
-use crate::sim::{self, Simulation, TimeGrid};
+use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, Tracks};
+use crate::sim::history::History;
+use crate::sim::Simulation;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
 
 /// Exit code when no graphics adapter can be had.
 pub const EXIT_NO_GPU: i32 = 3;
 
-/// Step of the recorded paths, s.
-pub const TRAIL_DT: f64 = 0.01;
 /// Longest simulated time a picture may show, s (a million path points per model).
 pub const MAX_TIME: f64 = 10_000.0;
 /// Image sides allowed, px (the device may allow less).
@@ -28,50 +29,6 @@ pub const MIN_SIDE: u32 = 16;
 pub const MAX_SIDE: u32 = 8192;
 /// Most frames in one sequence.
 pub const MAX_FRAMES: u32 = 100_000;
-/// Largest sway exaggeration.
-pub const MAX_EXAGGERATION: f64 = 1000.0;
-
-/// Which models to draw.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum RenderModelArg {
-    /// The paper's analytic solution (eqs 18–23).
-    Linear,
-    /// The exact spherical pendulum (eqs 12–13).
-    Nonlinear,
-    /// Both, overlaid, each in its own colour.
-    Both,
-}
-
-impl RenderModelArg {
-    fn kinds(self) -> Vec<ModelKind> {
-        match self {
-            RenderModelArg::Linear => vec![ModelArg::Linear.into()],
-            RenderModelArg::Nonlinear => vec![ModelArg::Nonlinear.into()],
-            RenderModelArg::Both => vec![ModelKind::Nonlinear, ModelKind::Linear],
-        }
-    }
-}
-
-/// Cameras on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ViewArg {
-    /// Orbit camera fixed to the earth, around the slewing axis.
-    Inertial,
-    /// The camera turns with the boom (the paper's Fig. 3).
-    Boom,
-    /// Orthographic, from above (Figs 3 and 5).
-    Top,
-}
-
-impl From<ViewArg> for View {
-    fn from(v: ViewArg) -> Self {
-        match v {
-            ViewArg::Inertial => View::Inertial,
-            ViewArg::Boom => View::Boom,
-            ViewArg::Top => View::Top,
-        }
-    }
-}
 
 /// On or off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -90,24 +47,28 @@ pub enum OnOff {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Which model moves the payload; `both` overlays the two.
+    /// Which model moves the payload; `both` overlays the two (the linear one as a ring).
     #[arg(long, value_enum, default_value = "nonlinear")]
-    pub model: RenderModelArg,
+    pub model: Models,
     /// Simulated time shown, s; with --frames, the time of the first frame (default 0).
     #[arg(long, value_name = "S", required_unless_present = "frames")]
     pub time: Option<f64>,
     /// Camera.
     #[arg(long, value_enum, default_value = "inertial")]
-    pub view: ViewArg,
+    pub view: View,
     /// Image width, px.
     #[arg(long, default_value_t = 1280, value_name = "PX")]
     pub width: u32,
     /// Image height, px.
     #[arg(long, default_value_t = 720, value_name = "PX")]
     pub height: u32,
-    /// Draw the payload's absolute and relative paths up to the time shown.
+    /// Draw the payload's paths up to the time shown.
     #[arg(long, value_enum, default_value = "on")]
     pub trails: OnOff,
+    /// Which paths: absolute (over the ground), relative (seen from the boom),
+    /// both, or auto (the one that suits the view, as the app's default).
+    #[arg(long, value_enum, default_value = "both")]
+    pub paths: Paths,
     /// Draw the sway (the payload's horizontal offset from below the boom tip) this many
     /// times larger; drawing only, and said on the image.
     #[arg(long, default_value_t = 1.0, value_name = "X")]
@@ -129,72 +90,78 @@ pub struct RenderArgs {
 /// The checked request.
 struct Job {
     params: Params,
-    kinds: Vec<ModelKind>,
+    models: Models,
     /// Times of the frames, s.
     frames: Vec<f64>,
     view: View,
     size: [u32; 2],
     trails: bool,
+    paths: Paths,
     exaggeration: f64,
     sequence: bool,
 }
 
 fn check(a: &RenderArgs) -> Result<Job, CliError> {
     let (params, _) = a.scenario.params()?;
-    for (name, v) in [("--width", a.width), ("--height", a.height)] {
-        if !(MIN_SIDE..=MAX_SIDE).contains(&v) {
-            return Err(CliError::input(format!(
-                "{name} = {v} px is out of range: it must be between {MIN_SIDE} and {MAX_SIDE}"
-            )));
+    let in_range = |name: &str, v: f64, unit: &str, min: f64, max: f64| {
+        if v.is_finite() && (min..=max).contains(&v) {
+            Ok(())
+        } else {
+            Err(CliError::input(format::out_of_range(
+                name, v, unit, min, max,
+            )))
         }
+    };
+    for (name, v) in [("--width", a.width), ("--height", a.height)] {
+        in_range(
+            name,
+            f64::from(v),
+            "px",
+            f64::from(MIN_SIDE),
+            f64::from(MAX_SIDE),
+        )?;
     }
-    if !(a.exaggerate.is_finite() && (1.0..=MAX_EXAGGERATION).contains(&a.exaggerate)) {
-        return Err(CliError::input(format!(
-            "--exaggerate = {} is out of range: it must be between 1 (true size) and {MAX_EXAGGERATION}",
-            a.exaggerate
-        )));
-    }
+    in_range(
+        "--exaggerate",
+        a.exaggerate,
+        "",
+        EXAGGERATION.min,
+        EXAGGERATION.max,
+    )?;
     let start = a.time.unwrap_or(0.0);
-    if !(start.is_finite() && (0.0..=MAX_TIME).contains(&start)) {
-        return Err(CliError::input(format!(
-            "--time = {start} s is out of range: it must be between 0 and {MAX_TIME} s"
-        )));
-    }
+    in_range("--time", start, "s", 0.0, MAX_TIME)?;
     let frames = match a.frames {
         None => vec![start],
         Some(n) => {
-            if !(1..=MAX_FRAMES).contains(&n) {
-                return Err(CliError::input(format!(
-                    "--frames = {n} is out of range: it must be between 1 and {MAX_FRAMES}"
-                )));
-            }
+            in_range("--frames", f64::from(n), "", 1.0, f64::from(MAX_FRAMES))?;
             if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
                 return Err(CliError::input(format!(
                     "--fps = {} is out of range: it must be above 0 and at most 1000",
-                    a.fps
+                    format::short(a.fps)
                 )));
             }
             let end = start + f64::from(n - 1) / a.fps;
             if end > MAX_TIME {
                 return Err(CliError::input(format!(
-                    "the sequence ends at t = {end} s, past the {MAX_TIME} s allowed; use fewer frames, a higher --fps or an earlier --time"
+                    "the sequence ends at t = {} s, past the {MAX_TIME} s allowed; use fewer frames, a higher --fps or an earlier --time",
+                    format::short(end)
                 )));
             }
             (0..n).map(|k| start + f64::from(k) / a.fps).collect()
         }
     };
-    let kinds = a.model.kinds();
     // Say now, before any work, if a model does not apply (the linear one needs ω < k).
-    for &k in &kinds {
+    for k in a.model.kinds() {
         Simulation::new(k, &params).map_err(CliError::input)?;
     }
     Ok(Job {
         params,
-        kinds,
+        models: a.model,
         frames,
-        view: a.view.into(),
+        view: a.view,
         size: [a.width, a.height],
         trails: a.trails == OnOff::On,
+        paths: a.paths,
         exaggeration: a.exaggerate,
         sequence: a.frames.is_some(),
     })
@@ -236,54 +203,28 @@ fn prepare_output(out: &Path, sequence: bool) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Simulates each model over the path grid (step [`TRAIL_DT`]) up to the last
-/// frame, calling `frame(k, tracks)` when the tracks have reached frame k's time.
+/// Records the run (the app's [`History`]) up to the last frame and keeps
+/// the tracks in step with it (the app's [`Tracks`], the whole path in the
+/// window), calling `frame(k, tracks)` at each frame's time.
 fn simulate(
     job: &Job,
     mut frame: impl FnMut(usize, &[PayloadTrack]) -> Result<(), CliError>,
 ) -> Result<Vec<PayloadTrack>, CliError> {
     let end = job.frames.last().copied().unwrap_or(0.0);
-    let grid = TimeGrid::new(end, TRAIL_DT).map_err(CliError::input)?;
-    let mut sims = Vec::new();
-    let mut tracks = Vec::new();
-    for (i, &k) in job.kinds.iter().enumerate() {
-        sims.push(Simulation::new(k, &job.params).map_err(CliError::input)?);
-        tracks.push(PayloadTrack::for_model(i as u32, k, &job.params));
+    let mut history = History::with_max_duration(&job.params, end).map_err(CliError::input)?;
+    let mut tracks = Tracks::new(&history, 0);
+    let window = if job.trails { end + 1.0 } else { 0.0 };
+    let mut shown = Vec::new();
+    for (k, &t) in job.frames.iter().enumerate() {
+        history.extend_to(t, usize::MAX);
+        if let Some(why) = history.failure() {
+            return Err(CliError::input(why));
+        }
+        tracks.sync(&history, &history.snapshot(t), window);
+        shown = tracks.shown(job.models);
+        frame(k, &shown)?;
     }
-    let mut grid_times = grid.times().peekable();
-    for (k, &t_frame) in job.frames.iter().enumerate() {
-        // Grid points before the frame, then the frame's own time.
-        let mut times: Vec<f64> = Vec::new();
-        while let Some(&g) = grid_times.peek() {
-            if g < t_frame - 1e-9 {
-                times.push(g);
-                grid_times.next();
-            } else {
-                if (g - t_frame).abs() <= 1e-9 {
-                    grid_times.next();
-                }
-                break;
-            }
-        }
-        let last = tracks
-            .first()
-            .and_then(|t| t.latest())
-            .map_or(f64::NEG_INFINITY, |s| s.t);
-        if t_frame > last {
-            times.push(t_frame);
-        }
-        for t in times {
-            for (sim, track) in sims.iter_mut().zip(tracks.iter_mut()) {
-                let s = sim
-                    .sample_at(t)
-                    .map_err(|e| CliError::input(sim::SimError::Integration(e)))?;
-                // A non-finite sample is dropped by the track: it is never drawn.
-                track.push(&s);
-            }
-        }
-        frame(k, &tracks)?;
-    }
-    Ok(tracks)
+    Ok(shown)
 }
 
 fn render_frame(
@@ -295,17 +236,18 @@ fn render_frame(
     t: f64,
     tracks: &[PayloadTrack],
 ) -> Result<RgbaImage, CliError> {
+    let (absolute, relative) = job.paths.in_view(job.view);
     let options = SceneOptions {
         rig,
         size: job.size,
-        absolute_paths: job.trails,
-        relative_paths: job.trails,
+        absolute_paths: job.trails && absolute,
+        relative_paths: job.trails && relative,
         exaggeration: job.exaggeration,
         labels: true,
     };
     let scene = scene::build_scene(&job.params, t, tracks, &options);
     renderer
-        .render_to_image(ctx, target, &scene)
+        .render_to_image(&ctx.device, &ctx.queue, target, &scene)
         .map_err(|message| CliError { code: 1, message })
 }
 

@@ -18,7 +18,7 @@ pub mod sweep;
 pub use linear::{LinearConstants, LinearModel};
 pub use motion::{SlewProfile, SlewState};
 pub use nonlinear::{IntegrationError, NonlinearModel};
-pub use params::{ParamError, Params, SlewMotion};
+pub use params::{MotionKind, ParamError, Params, SlewMotion};
 
 use glam::DVec3;
 
@@ -61,23 +61,109 @@ impl Sample {
     }
 }
 
-/// Which model computes the motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+/// Which model computes the motion (one of them).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize, clap::ValueEnum,
+)]
 #[serde(rename_all = "kebab-case")]
 pub enum ModelKind {
-    /// The paper's analytic linear solution (uniform slew, ω < k).
+    /// The paper's analytic solution (eqs 18–23; a uniform slew, ω < k).
     Linear,
-    /// The exact spherical pendulum.
+    /// The exact spherical pendulum (eqs 12–13).
+    #[value(alias = "exact")]
     Nonlinear,
 }
 
 impl ModelKind {
+    /// Both, in the order a scene draws them (the exact one on top).
+    pub const ALL: [ModelKind; 2] = [ModelKind::Linear, ModelKind::Nonlinear];
+
     /// Lower-case name, as on the command line.
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Linear => "linear",
             ModelKind::Nonlinear => "nonlinear",
         }
+    }
+
+    /// As a user reads it: "linear", "exact".
+    pub fn label(self) -> &'static str {
+        match self {
+            ModelKind::Linear => "linear",
+            ModelKind::Nonlinear => "exact",
+        }
+    }
+}
+
+/// Which models are computed or shown: one, or both side by side.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Hash,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Models {
+    /// The paper's analytic solution only (eqs 18–23).
+    Linear,
+    /// The exact model only (eqs 12–13).
+    #[value(alias = "exact")]
+    Nonlinear,
+    /// Both, overlaid.
+    #[default]
+    Both,
+}
+
+impl Models {
+    /// Every choice, in the order of the sidebar.
+    pub const ALL: [Models; 3] = [Models::Linear, Models::Nonlinear, Models::Both];
+
+    /// Lower-case name, as on the command line and in links.
+    pub fn name(self) -> &'static str {
+        match self {
+            Models::Linear => "linear",
+            Models::Nonlinear => "nonlinear",
+            Models::Both => "both",
+        }
+    }
+
+    /// The choice from a name (`exact` is the nonlinear model too).
+    pub fn from_name(name: &str) -> Option<Models> {
+        match name {
+            "exact" => Some(Models::Nonlinear),
+            _ => Models::ALL.into_iter().find(|m| m.name() == name),
+        }
+    }
+
+    /// Includes the linear model.
+    pub fn linear(self) -> bool {
+        self != Models::Nonlinear
+    }
+
+    /// Includes the exact model.
+    pub fn nonlinear(self) -> bool {
+        self != Models::Linear
+    }
+
+    /// Includes `kind`.
+    pub fn includes(self, kind: ModelKind) -> bool {
+        match kind {
+            ModelKind::Linear => self.linear(),
+            ModelKind::Nonlinear => self.nonlinear(),
+        }
+    }
+
+    /// The models included, linear first.
+    pub fn kinds(self) -> impl Iterator<Item = ModelKind> {
+        ModelKind::ALL
+            .into_iter()
+            .filter(move |k| self.includes(*k))
     }
 }
 

@@ -5,6 +5,7 @@
 //! sidebar) checks against, so that a user is told, in one sentence, which
 //! parameter is wrong, what value it had and what it may be.
 
+use crate::format;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -127,11 +128,52 @@ impl SlewMotion {
         max_accel: 0.1,
     };
 
-    /// Short name, as used on the command line and in scenario files.
-    pub fn kind(&self) -> &'static str {
+    /// Which kind of motion this is.
+    pub fn kind(&self) -> MotionKind {
         match self {
-            SlewMotion::Uniform => "uniform",
-            SlewMotion::StartStop { .. } => "start-stop",
+            SlewMotion::Uniform => MotionKind::Uniform,
+            SlewMotion::StartStop { .. } => MotionKind::StartStop,
+        }
+    }
+}
+
+/// The kinds of slewing motion, as a user chooses them (the command line's
+/// `--motion`, a scenario's `[motion] kind`, a link's `motion=`, the sidebar).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum MotionKind {
+    /// φ_e = ωt from t = 0, the boom already turning (the paper's).
+    #[default]
+    Uniform,
+    /// Accelerate from rest, cruise at ω, brake to rest at the stop angle.
+    StartStop,
+}
+
+impl MotionKind {
+    /// Both kinds, in the order of the sidebar.
+    pub const ALL: [MotionKind; 2] = [MotionKind::Uniform, MotionKind::StartStop];
+
+    /// Short name, as on the command line and in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            MotionKind::Uniform => "uniform",
+            MotionKind::StartStop => "start-stop",
+        }
+    }
+
+    /// The kind from its name.
+    pub fn from_name(name: &str) -> Option<MotionKind> {
+        MotionKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The motion of this kind with its default details (a start–stop
+    /// motion: the paper's experiment, 180° at 0.1 rad/s²).
+    pub fn default_motion(self) -> SlewMotion {
+        match self {
+            MotionKind::Uniform => SlewMotion::Uniform,
+            MotionKind::StartStop => SlewMotion::STOP_AT_180,
         }
     }
 }
@@ -217,24 +259,13 @@ pub enum ParamError {
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ParamError::OutOfRange { limits: l, value } => {
-                let what = if value.is_finite() {
-                    "is out of range"
-                } else {
-                    "is not a finite number"
-                };
-                write!(
-                    f,
-                    "{} {} = {} {} {what}: it must be between {} and {} {}",
-                    l.name,
-                    l.symbol,
-                    value,
-                    l.unit,
-                    fmt_limit(l.min),
-                    fmt_limit(l.max),
-                    l.unit
-                )
-            }
+            ParamError::OutOfRange { limits: l, value } => f.write_str(&format::out_of_range(
+                &format!("{} {}", l.name, l.symbol),
+                *value,
+                l.unit,
+                l.min,
+                l.max,
+            )),
             ParamError::LinearNeedsSlowSlew { omega, k } => write!(
                 f,
                 "the linear model needs a slewing rate ω below the pendulum frequency k = √(g/l) = {k:.6} rad/s \
@@ -243,8 +274,10 @@ impl fmt::Display for ParamError {
             ),
             ParamError::LinearSwayNotSmall { sway, length } => write!(
                 f,
-                "the linear model predicts a sway of up to {sway:.4} m on a {length:.4} m cable, which is not a small \
-                 oscillation; use the nonlinear model, a longer cable or a slower slew"
+                "the linear model predicts a sway of up to {} m on a {} m cable, which is not a small \
+                 oscillation; use the nonlinear model, a longer cable or a slower slew",
+                format::sig(*sway, 4),
+                format::sig(*length, 4)
             ),
             ParamError::LinearNeedsUniform => write!(
                 f,
@@ -256,16 +289,6 @@ impl fmt::Display for ParamError {
 }
 
 impl std::error::Error for ParamError {}
-
-/// Limits printed without float noise (0.000628… stays readable, 1e-4 too).
-fn fmt_limit(v: f64) -> String {
-    if v != 0.0 && (v.abs() < 1e-2 || v.abs() >= 1e5) {
-        format!("{v:e}")
-    } else {
-        let s = format!("{v:.6}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
-}
 
 #[cfg(test)]
 mod tests {

@@ -6,7 +6,7 @@
 use super::linear::LinearModel;
 use super::nonlinear::{fastest_period, IntegrationError, NonlinearModel};
 use super::params::{ParamError, Params};
-use super::{exact_equilibrium, Sample};
+use super::{exact_equilibrium, Models, Sample};
 use rayon::prelude::*;
 
 /// Samples of each window per period of the fastest motion
@@ -66,15 +66,6 @@ pub struct NonlinearPeaks {
     pub tension_max: f64,
 }
 
-/// Which models a sweep computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct SweepModels {
-    /// Eq 23 and the analytic solution (where it applies).
-    pub linear: bool,
-    /// The exact model (the costly part).
-    pub nonlinear: bool,
-}
-
 /// Why a sweep point could not be computed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SweepError {
@@ -119,7 +110,7 @@ pub fn sweep(
     variable: SweepVariable,
     values: &[f64],
     duration: f64,
-    models: SweepModels,
+    models: Models,
 ) -> Result<Vec<SweepPoint>, SweepError> {
     values
         .par_iter()
@@ -131,11 +122,11 @@ pub fn sweep(
 pub fn sweep_point(
     params: &Params,
     duration: f64,
-    models: SweepModels,
+    models: Models,
 ) -> Result<SweepPoint, SweepError> {
     params.validate().map_err(SweepError::Param)?;
     let mut model = NonlinearModel::new(params).map_err(SweepError::Param)?;
-    let linear = if models.linear {
+    let linear = if models.linear() {
         LinearModel::new(params).ok()
     } else {
         None
@@ -152,7 +143,7 @@ pub fn sweep_point(
     let mut tension = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..=steps {
         let t = if i == steps { duration } else { i as f64 * h };
-        if models.nonlinear {
+        if models.nonlinear() {
             model.advance_to(t).map_err(SweepError::Integration)?;
             let s = model.sample();
             x_nl.push(t, s.payload_in_boom.x, s.velocity_in_boom.x);
@@ -173,7 +164,7 @@ pub fn sweep_point(
         k: (params.gravity / params.length).sqrt(),
         x_max_eq23: linear.map(|m| m.constants().x_max),
         x_max_linear: linear.map(|_| x_lin.max),
-        nonlinear: models.nonlinear.then_some(NonlinearPeaks {
+        nonlinear: models.nonlinear().then_some(NonlinearPeaks {
             x_max: x_nl.max,
             y_max: y_nl.max,
             tension_min: tension.0,

@@ -468,7 +468,7 @@ impl LinePass {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        scene: &Scene<'_>,
+        scene: &Scene,
         size: [u32; 2],
         stats: &mut FrameStats,
     ) -> Vec<LineDraw> {

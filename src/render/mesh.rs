@@ -238,7 +238,7 @@ impl MeshPass {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        scene: &Scene<'_>,
+        scene: &Scene,
         size: [u32; 2],
     ) -> MeshDraws {
         let small = |s: &&Sphere| {

@@ -35,7 +35,7 @@ pub use context::{GpuContext, GpuError, HeadlessTarget, TARGET_FORMAT};
 pub use image::RgbaImage;
 pub use scene::{
     Color, Corner, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline, Scene,
-    Shadow, Sphere, Trail, TrailKey, TrailPoint,
+    Shadow, Sphere, Trail, TrailKey, TrailPoint, TrailPoints,
 };
 
 use bytemuck::{Pod, Zeroable};
@@ -370,7 +370,7 @@ impl Renderer {
         encoder: &mut wgpu::CommandEncoder,
         target: &wgpu::TextureView,
         size: [u32; 2],
-        scene: &Scene<'_>,
+        scene: &Scene,
     ) {
         let size = [size[0].max(1), size[1].max(1)];
         if self.targets.as_ref().is_none_or(|t| t.size != size) {
@@ -457,37 +457,32 @@ impl Renderer {
         self.overlay.draw(&mut pass, rects);
     }
 
-    /// Renders `scene` into `target`, waits, and returns the pixels.
+    /// Renders `scene` into `target` on `device` (the one this renderer was
+    /// made on), waits, and returns the pixels.
     pub fn render_to_image(
         &mut self,
-        ctx: &GpuContext,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
         target: &HeadlessTarget,
-        scene: &Scene<'_>,
+        scene: &Scene,
     ) -> Result<RgbaImage, String> {
-        let mut encoder = ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("headless frame"),
-            });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("headless frame"),
+        });
         self.render(
-            &ctx.device,
-            &ctx.queue,
+            device,
+            queue,
             &mut encoder,
             &target.view,
             target.size(),
             scene,
         );
         target.copy_to_readback(&mut encoder);
-        ctx.queue.submit([encoder.finish()]);
-        target.read(&ctx.device)
+        queue.submit([encoder.finish()]);
+        target.read(device)
     }
 
-    fn globals_uniform(
-        &self,
-        scene: &Scene<'_>,
-        size: [u32; 2],
-        encode_srgb: bool,
-    ) -> GlobalsUniform {
+    fn globals_uniform(&self, scene: &Scene, size: [u32; 2], encode_srgb: bool) -> GlobalsUniform {
         let cam = &scene.camera;
         let (w, h) = (size[0] as f32, size[1] as f32);
         let perspective = matches!(cam.projection, Projection::Perspective { .. });
@@ -511,16 +506,5 @@ impl Renderer {
             viewport: [w, h, 1.0 / w, 1.0 / h],
             flags: [if encode_srgb { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn renderer_can_live_in_egui_callback_resources() {
-        // egui-wgpu keeps paint-callback state in a type map that needs Send + Sync + 'static.
-        fn send_sync<T: Send + Sync + 'static>() {}
-        send_sync::<super::Renderer>();
-        send_sync::<super::GpuContext>();
     }
 }

@@ -337,7 +337,7 @@ impl OverlayPass {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        scene: &Scene<'_>,
+        scene: &Scene,
         size: [u32; 2],
         text_scale: u32,
     ) -> u32 {

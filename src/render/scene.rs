@@ -200,6 +200,9 @@ pub struct TrailPoint {
     pub offset: [f32; 3],
 }
 
+/// A trail's points, shared between the recorder and the scenes that draw them.
+pub type TrailPoints = std::sync::Arc<Vec<TrailPoint>>;
+
 /// Which GPU buffer a trail lives in, across frames.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct TrailKey(pub u64);
@@ -212,12 +215,14 @@ pub struct TrailKey(pub u64);
 /// it (a reset). The renderer then uploads only the points it has not seen;
 /// it also re-checks the last point it uploaded and rebuilds the buffer if that
 /// one changed, so a broken promise costs time, not a wrong picture.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Trail<'a> {
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trail {
     pub key: TrailKey,
     pub generation: u64,
-    /// All the points so far, oldest first, in the trail's local frame.
-    pub points: &'a [TrailPoint],
+    /// All the points so far, oldest first, in the trail's local frame
+    /// (shared with whoever records them: a scene owns its data, so that it
+    /// can be handed to a paint callback, without copying the points).
+    pub points: TrailPoints,
     /// Maps the trail's local frame to the world (e.g. the boom's current
     /// rotation for a path recorded in the boom frame).
     pub world_from_local: Mat4,
@@ -259,7 +264,7 @@ pub struct Label {
 
 /// Everything one frame shows.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Scene<'a> {
+pub struct Scene {
     pub camera: Camera,
     pub background: Color,
     pub lighting: Lighting,
@@ -267,13 +272,13 @@ pub struct Scene<'a> {
     pub spheres: Vec<Sphere>,
     pub cylinders: Vec<Cylinder>,
     pub polylines: Vec<Polyline>,
-    pub trails: Vec<Trail<'a>>,
+    pub trails: Vec<Trail>,
     pub labels: Vec<Label>,
     /// Text size: pixels per font pixel (the font is 5 × 7); `None`: from the image height.
     pub text_scale: Option<u32>,
 }
 
-impl<'a> Scene<'a> {
+impl Scene {
     /// Nothing but the background (what the clear-only benchmark draws).
     pub fn empty(camera: Camera, background: Color) -> Self {
         Scene {

@@ -27,22 +27,10 @@ pub enum Commit {
 
 /// A number as a field shows it: up to 6 significant digits, no float noise.
 pub fn format_value(v: f64) -> String {
-    if !v.is_finite() {
-        return String::new();
-    }
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    let magnitude = v.abs().log10().floor() as i32;
-    if !(-4..6).contains(&magnitude) {
-        return format!("{v:.5e}");
-    }
-    let decimals = (5 - magnitude).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    if v.is_finite() {
+        crate::format::sig(v, 6)
     } else {
-        s
+        String::new()
     }
 }
 
@@ -172,7 +160,7 @@ mod tests {
         assert_eq!(format_value(9.81), "9.81");
         assert_eq!(format_value(1e-4), "0.0001");
         assert_eq!(format_value(62831.86), "62831.9");
-        assert_eq!(format_value(1e6), "1.00000e6");
+        assert_eq!(format_value(1e6), "1e6");
     }
 
     #[test]

@@ -4,10 +4,10 @@
 //! where both are shown; a cursor at the current time.
 
 use super::{LINEAR_COLOR, NONLINEAR_COLOR};
-use crate::app::amplitude::Curve;
-use crate::app::history::History;
-use crate::app::settings::{ModelChoice, PlotToggles};
-use crate::physics::Sample;
+use crate::choices::PlotToggles;
+use crate::physics::{Models, Sample};
+use crate::sim::amplitude::Curve;
+use crate::sim::history::{index_at, History};
 use egui::Color32;
 use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 
@@ -17,7 +17,7 @@ pub const MAX_POINTS: usize = 3000;
 /// Everything the plots read.
 pub struct PlotInput<'a> {
     pub history: &'a History,
-    pub models: ModelChoice,
+    pub models: Models,
     pub toggles: PlotToggles,
     /// Current time, s.
     pub time: f64,
@@ -373,7 +373,7 @@ fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
                 "Largest |x1| over the first {} s at each slewing rate ω, for this crane; linear: eq 23. \
                  A short window can miss where two free oscillations come into phase: a dip that a \
                  longer `slewsway sweep --duration` removes is such a window effect.",
-                crate::app::amplitude::WINDOW
+                crate::sim::amplitude::WINDOW
             ),
         );
         if computing {
@@ -436,11 +436,4 @@ fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
     if let Some(Curve { points: Err(e), .. }) = curve {
         ui.colored_label(ui.visuals().error_fg_color, e);
     }
-}
-
-/// Index of the last sample at or before `t`.
-pub fn index_at(samples: &[Sample], t: f64) -> usize {
-    samples
-        .partition_point(|s| s.t <= t + 1e-9)
-        .saturating_sub(1)
 }

@@ -2,39 +2,29 @@
 //! live readouts, display options, which plots are open, and export.
 
 use super::field::{param_field_ui, Commit, FieldState};
-use super::{LINEAR_COLOR, NONLINEAR_COLOR};
-use crate::app::history::Snapshot;
-use crate::app::settings::{
-    ModelChoice, PathChoice, RateInput, Settings, ViewKind, EXAGGERATION_RANGE, PNG_SIDE_RANGE,
-    TRACE_RANGE,
+use super::model_color;
+use crate::choices::{Paths, View, EXAGGERATION};
+use crate::format;
+use crate::physics::{ModelKind, Models, MotionKind, ParamError, Params};
+use crate::report::{Info, InfoGroup};
+use crate::scenario::{
+    self,
+    table::{self, ParamRow, Section},
 };
-use crate::cli::Info;
-use crate::physics::params::{
-    Limits, GRAVITY, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS, TARGET_ANGLE,
-};
-use crate::physics::{ModelKind, ParamError, Params, SlewMotion};
-use crate::scenario;
+use crate::settings::{RateInput, Settings, PNG_SIDE_RANGE, TRACE_RANGE};
+use crate::sim::history::Snapshot;
+use std::collections::HashMap;
 
-/// The text fields of the parameters.
+/// The text fields of the parameters, by row key.
 #[derive(Debug, Clone, Default, PartialEq)]
-pub struct Fields {
-    pub radius: FieldState,
-    pub length: FieldState,
-    pub rate: FieldState,
-    pub gravity: FieldState,
-    pub mass: FieldState,
-    pub stop_angle: FieldState,
-    pub accel: FieldState,
-}
+pub struct Fields(HashMap<&'static str, FieldState>);
 
-/// The stop angle as typed: degrees, the same range as [`TARGET_ANGLE`].
-pub const STOP_ANGLE_DEG: Limits = Limits {
-    name: TARGET_ANGLE.name,
-    symbol: TARGET_ANGLE.symbol,
-    unit: "°",
-    min: 0.0573,
-    max: 3600.0,
-};
+impl Fields {
+    /// The field of `row`.
+    pub fn of(&mut self, row: &ParamRow) -> &mut FieldState {
+        self.0.entry(row.key).or_default()
+    }
+}
 
 /// What the user asked for in the sidebar.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -101,12 +91,11 @@ pub fn sidebar_ui(
             section(ui, "Scenario", true, |ui| {
                 scenario_ui(ui, settings, &mut out)
             });
-            section(ui, "Crane", true, |ui| {
-                crane_ui(ui, settings, fields, &mut out)
-            });
-            section(ui, "Slewing motion", true, |ui| {
-                motion_ui(ui, settings, fields, &mut out);
-            });
+            for sec in Section::ALL {
+                section(ui, sec.title(), true, |ui| {
+                    params_ui(ui, sec, settings, fields, &mut out);
+                });
+            }
             section(ui, "Model", true, |ui| model_ui(ui, settings, input));
             section(ui, "Readouts", true, |ui| readouts_ui(ui, settings, input));
             section(ui, "Display", true, |ui| display_ui(ui, settings));
@@ -169,44 +158,47 @@ fn scenario_ui(ui: &mut egui::Ui, settings: &mut Settings, out: &mut SidebarOutp
     }
 }
 
-/// Applies a committed field value to the parameters.
-fn commit(out: &mut SidebarOutput, params: &Params, c: Commit, set: impl FnOnce(&mut Params, f64)) {
-    if let Commit::Value(v) = c {
-        let mut p = out.params.as_ref().map_or(*params, |(p, _)| *p);
-        set(&mut p, v);
-        if p != *params {
-            out.params = Some((p, None));
-        }
-    }
+/// Whether the sidebar shows `row` for these settings: rows that apply to
+/// the parameters, and of ω and T the one the rate is typed as.
+fn shown(row: &ParamRow, settings: &Settings) -> bool {
+    let rate_row = RateInput::for_key(row.key);
+    (row.get)(&settings.params).is_some() && rate_row.is_none_or(|r| r == settings.rate_input)
 }
 
-fn crane_ui(
+/// The rows of one section of the parameter table, each a checked field;
+/// the motion's kind heads the motion section, the ω/T switch follows the rate.
+fn params_ui(
     ui: &mut egui::Ui,
+    sec: Section,
     settings: &mut Settings,
     fields: &mut Fields,
     out: &mut SidebarOutput,
 ) {
-    let p = settings.params;
-    let c = param_field_ui(ui, &mut fields.radius, "Boom radius R", &RADIUS, p.radius);
-    commit(out, &p, c, |p, v| p.radius = v);
-    let c = param_field_ui(ui, &mut fields.length, "Cable length l", &LENGTH, p.length);
-    commit(out, &p, c, |p, v| p.length = v);
-    match settings.rate_input {
-        RateInput::Period => {
-            let c = param_field_ui(
-                ui,
-                &mut fields.rate,
-                "Slewing period T",
-                &PERIOD,
-                p.period(),
-            );
-            commit(out, &p, c, |p, v| p.omega = std::f64::consts::TAU / v);
+    let p = out.params.as_ref().map_or(settings.params, |(p, _)| *p);
+    if sec == Section::Motion {
+        motion_kind_ui(ui, &p, out);
+    }
+    for row in table::section(sec) {
+        if !shown(row, settings) {
+            continue;
         }
-        RateInput::Omega => {
-            let c = param_field_ui(ui, &mut fields.rate, "Slewing rate ω", &OMEGA, p.omega);
-            commit(out, &p, c, |p, v| p.omega = v);
+        let value = (row.get)(&p).unwrap_or(row.limits.min);
+        if let Commit::Value(v) = param_field_ui(ui, fields.of(row), row.label, &row.limits, value)
+        {
+            let mut next = out.params.as_ref().map_or(settings.params, |(p, _)| *p);
+            (row.set)(&mut next, v);
+            if next != settings.params {
+                out.params = Some((next, None));
+            }
+        }
+        if RateInput::for_key(row.key).is_some() {
+            rate_switch_ui(ui, settings, fields);
         }
     }
+}
+
+/// T or ω: how the slewing rate is typed.
+fn rate_switch_ui(ui: &mut egui::Ui, settings: &mut Settings, fields: &mut Fields) {
     ui.horizontal(|ui| {
         ui.add_space(super::field::LABEL_WIDTH + ui.spacing().item_spacing.x);
         let before = settings.rate_input;
@@ -215,81 +207,36 @@ fn crane_ui(
         ui.radio_value(&mut settings.rate_input, RateInput::Omega, "ω")
             .on_hover_text("Type the slewing rate ω, rad/s");
         if before != settings.rate_input {
-            fields.rate = FieldState::default();
+            for r in RateInput::ALL {
+                if let Some(row) = table::row(r.key()) {
+                    *fields.of(row) = FieldState::default();
+                }
+            }
         }
     });
-    let c = param_field_ui(ui, &mut fields.gravity, "Gravity g", &GRAVITY, p.gravity);
-    commit(out, &p, c, |p, v| p.gravity = v);
-    let c = param_field_ui(ui, &mut fields.mass, "Payload mass m", &MASS, p.mass);
-    commit(out, &p, c, |p, v| p.mass = v);
 }
 
-fn motion_ui(
-    ui: &mut egui::Ui,
-    settings: &mut Settings,
-    fields: &mut Fields,
-    out: &mut SidebarOutput,
-) {
-    let p = settings.params;
+/// Uniform or start–stop.
+fn motion_kind_ui(ui: &mut egui::Ui, p: &Params, out: &mut SidebarOutput) {
     ui.horizontal(|ui| {
-        let uniform = matches!(p.motion, SlewMotion::Uniform);
-        if ui
-            .radio(uniform, "Uniform")
-            .on_hover_text("The paper's motion: φ = ωt, the boom already turning at t = 0")
-            .clicked()
-            && !uniform
-        {
-            out.params = Some((
-                Params {
-                    motion: SlewMotion::Uniform,
-                    ..p
-                },
-                None,
-            ));
-        }
-        if ui
-            .radio(!uniform, "Start–stop")
-            .on_hover_text("From rest, accelerate to ω, cruise, brake to rest at the stop angle")
-            .clicked()
-            && uniform
-        {
-            let motion = SlewMotion::StartStop {
-                target_angle: scenario::DEFAULT_STOP_DEG.to_radians(),
-                max_accel: scenario::DEFAULT_ACCEL,
+        let now = p.motion.kind();
+        for kind in MotionKind::ALL {
+            let (label, tip) = match kind {
+                MotionKind::Uniform => (
+                    "Uniform",
+                    "The paper's motion: φ = ωt, the boom already turning at t = 0",
+                ),
+                MotionKind::StartStop => (
+                    "Start–stop",
+                    "From rest, accelerate to ω, cruise, brake to rest at the stop angle",
+                ),
             };
-            out.params = Some((Params { motion, ..p }, None));
+            if ui.radio(now == kind, label).on_hover_text(tip).clicked() && now != kind {
+                let motion = kind.default_motion();
+                out.params = Some((Params { motion, ..*p }, None));
+            }
         }
     });
-    if let SlewMotion::StartStop {
-        target_angle,
-        max_accel,
-    } = p.motion
-    {
-        let c = param_field_ui(
-            ui,
-            &mut fields.stop_angle,
-            "Stop angle",
-            &STOP_ANGLE_DEG,
-            target_angle.to_degrees(),
-        );
-        commit(out, &p, c, |p, v| {
-            if let SlewMotion::StartStop { target_angle, .. } = &mut p.motion {
-                *target_angle = v.to_radians().clamp(TARGET_ANGLE.min, TARGET_ANGLE.max);
-            }
-        });
-        let c = param_field_ui(
-            ui,
-            &mut fields.accel,
-            "Acceleration ε",
-            &MAX_ACCEL,
-            max_accel,
-        );
-        commit(out, &p, c, |p, v| {
-            if let SlewMotion::StartStop { max_accel, .. } = &mut p.motion {
-                *max_accel = v;
-            }
-        });
-    }
 }
 
 fn swatch(ui: &mut egui::Ui, color: egui::Color32) {
@@ -299,21 +246,28 @@ fn swatch(ui: &mut egui::Ui, color: egui::Color32) {
 
 fn model_ui(ui: &mut egui::Ui, settings: &mut Settings, input: &SidebarInput<'_>) {
     ui.horizontal(|ui| {
-        let text = |t: &str, c| egui::RichText::new(t).color(c).strong();
-        ui.radio_value(
-            &mut settings.models,
-            ModelChoice::Linear,
-            text("Linear", LINEAR_COLOR),
-        )
-        .on_hover_text("The paper's analytic solution, eqs 18–23 (orange)");
-        ui.radio_value(
-            &mut settings.models,
-            ModelChoice::Nonlinear,
-            text("Exact", NONLINEAR_COLOR),
-        )
-        .on_hover_text("The exact spherical pendulum, eqs 12–13 (blue)");
-        ui.radio_value(&mut settings.models, ModelChoice::Both, "Both")
-            .on_hover_text("Both overlaid: linear orange, exact blue");
+        for m in Models::ALL {
+            let (text, tip) = match m {
+                Models::Linear => (
+                    egui::RichText::new("Linear")
+                        .color(model_color(ModelKind::Linear))
+                        .strong(),
+                    "The paper's analytic solution, eqs 18–23 (orange)",
+                ),
+                Models::Nonlinear => (
+                    egui::RichText::new("Exact")
+                        .color(model_color(ModelKind::Nonlinear))
+                        .strong(),
+                    "The exact spherical pendulum, eqs 12–13 (blue)",
+                ),
+                Models::Both => (
+                    egui::RichText::new("Both"),
+                    "Both overlaid: linear orange, exact blue",
+                ),
+            };
+            ui.radio_value(&mut settings.models, m, text)
+                .on_hover_text(tip);
+        }
     });
     if settings.models.linear() {
         if let Some(e) = input.linear_unavailable {
@@ -329,103 +283,19 @@ fn model_ui(ui: &mut egui::Ui, settings: &mut Settings, input: &SidebarInput<'_>
     }
 }
 
-/// A number with 4 significant digits (or fixed notation for very small/large ones).
-pub fn sig4(v: f64) -> String {
-    if !v.is_finite() {
-        return "—".to_string();
-    }
-    let a = v.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) {
-        format!("{v:.3e}")
-    } else {
-        let digits = if a == 0.0 {
-            0
-        } else {
-            a.log10().floor() as i32
-        };
-        let decimals = (3 - digits).max(0) as usize;
-        format!("{v:.decimals$}")
+/// A derived constant for the readouts: 4 significant digits, lengths under
+/// 10 cm in millimetres.
+fn readout(value: Option<f64>, unit: &'static str) -> (String, &'static str) {
+    match value {
+        Some(v) if unit == "m" && v.abs() < 0.1 => (format::sig(1e3 * v, 4), "mm"),
+        Some(v) => (format::sig(v, 4), unit),
+        None => ("—".to_string(), unit),
     }
 }
 
 fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>) {
     let p = &input.info.params;
-    let k = (p.gravity / p.length).sqrt();
     let lin = input.info.linear.as_ref().ok();
-    let rows: Vec<(&str, String, &str, &str)> = vec![
-        (
-            "k = √(g/l)",
-            sig4(k),
-            "rad/s",
-            "natural frequency of the pendulum, fixed pivot (eq 18)",
-        ),
-        (
-            "ν1 = k + ω",
-            lin.map_or("—".into(), |c| sig4(c.nu1)),
-            "rad/s",
-            "eq 18",
-        ),
-        (
-            "ν2 = k − ω",
-            lin.map_or("—".into(), |c| sig4(c.nu2)),
-            "rad/s",
-            "eq 18",
-        ),
-        (
-            "y_dyn",
-            lin.map_or("—".into(), |c| sig4(1e3 * c.y_dyn)),
-            "mm",
-            "dynamic deflection A_st A_dyn = ω²Rl/(g − ω²l)",
-        ),
-        (
-            "α_dyn",
-            lin.map_or("—".into(), |c| sig4(c.alpha_dyn)),
-            "rad",
-            "cable angle at the dynamic equilibrium, y_dyn/l",
-        ),
-        (
-            "V_B = ωR",
-            sig4(p.omega * p.radius),
-            "m/s",
-            "speed of the boom tip (eq 19)",
-        ),
-        (
-            "x_max",
-            lin.map_or("—".into(), |c| sig4(1e3 * c.x_max)),
-            "mm",
-            "largest sway, eq 23: ω(R + y_dyn)/k",
-        ),
-        (
-            "2π/k",
-            sig4(std::f64::consts::TAU / k),
-            "s",
-            "period of the pendulum, fixed pivot",
-        ),
-        (
-            "2π/ν1, 2π/ν2",
-            lin.map_or("—".into(), |c| {
-                format!("{}, {}", sig4(c.t_nu1), sig4(c.t_nu2))
-            }),
-            "s",
-            "periods of the two modes",
-        ),
-        (
-            "π/ω",
-            sig4(std::f64::consts::PI / p.omega),
-            "s",
-            "beat period of the two modes",
-        ),
-        (
-            "α, y exact",
-            format!(
-                "{}, {}",
-                sig4(input.info.exact_equilibrium.0),
-                sig4(1e3 * input.info.exact_equilibrium.1)
-            ),
-            "rad, mm",
-            "exact relative equilibrium: tan α = ω²(R + l sin α)/g",
-        ),
-    ];
     let now = input.now;
     let weight = p.mass * p.gravity;
     egui::Grid::new("readouts")
@@ -435,33 +305,29 @@ fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>)
         .show(ui, |ui| {
             ui.strong(format!("At t = {:.2} s", now.t));
             ui.end_row();
-            let tension_row = |ui: &mut egui::Ui, name: &str, color, ratio: f64| {
+            let tension_row = |ui: &mut egui::Ui, kind: ModelKind, ratio: f64| {
                 ui.horizontal(|ui| {
-                    swatch(ui, color);
-                    ui.label(name);
+                    swatch(ui, model_color(kind));
+                    ui.label(format!("N/mg {}", kind.label()));
                 })
                 .response
                 .on_hover_text("cable tension over payload weight, and in newtons");
                 ui.label(egui::RichText::new(format!("{ratio:.6}")).monospace());
-                ui.weak(format!("{} N", sig4(ratio * weight)));
+                ui.weak(format!("{} N", format::sig(ratio * weight, 4)));
                 ui.end_row();
             };
             if settings.models.nonlinear() {
-                tension_row(
-                    ui,
-                    "N/mg exact",
-                    NONLINEAR_COLOR,
-                    now.nonlinear.tension_ratio,
-                );
+                tension_row(ui, ModelKind::Nonlinear, now.nonlinear.tension_ratio);
             }
             if let (true, Some(l)) = (settings.models.linear(), now.linear) {
-                tension_row(ui, "N/mg linear", LINEAR_COLOR, l.tension_ratio);
+                tension_row(ui, ModelKind::Linear, l.tension_ratio);
             }
             if let Some(d) = now.difference() {
                 ui.label("linear − exact").on_hover_text(
                     "distance between the two payloads now, and as a share of x_max (eq 23)",
                 );
-                ui.label(egui::RichText::new(format!("{} mm", sig4(1e3 * d))).monospace());
+                let (v, unit) = readout(Some(d), "m");
+                ui.label(egui::RichText::new(format!("{v} {unit}")).monospace());
                 match lin {
                     Some(c) if c.x_max > 0.0 => {
                         ui.weak(format!("{:.2}% of x_max", 100.0 * d / c.x_max));
@@ -472,22 +338,21 @@ fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>)
                 }
                 ui.end_row();
             }
-            ui.separator();
-            ui.separator();
-            ui.separator();
-            ui.end_row();
-            for (name, value, unit, tip) in rows {
-                ui.label(name).on_hover_text(tip);
-                ui.label(egui::RichText::new(value).monospace());
-                ui.weak(unit);
+            for group in [InfoGroup::Linear, InfoGroup::Exact] {
+                ui.separator();
+                ui.separator();
+                ui.separator();
                 ui.end_row();
-            }
-            if let Some(t) = input.info.stop_time {
-                ui.label("boom at rest")
-                    .on_hover_text("start–stop: the boom stops at this time");
-                ui.label(egui::RichText::new(sig4(t)).monospace());
-                ui.weak("s");
-                ui.end_row();
+                for row in input.info.rows().into_iter().filter(|r| r.group == group) {
+                    if row.key == "stop_time" && row.value.is_none() {
+                        continue;
+                    }
+                    let (value, unit) = readout(row.value, row.unit);
+                    ui.label(row.label).on_hover_text(row.note);
+                    ui.label(egui::RichText::new(value).monospace());
+                    ui.weak(unit);
+                    ui.end_row();
+                }
             }
         });
 }
@@ -495,7 +360,7 @@ fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>)
 fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
     ui.horizontal(|ui| {
         ui.label("View");
-        for v in ViewKind::ALL {
+        for v in View::ALL {
             ui.selectable_value(&mut settings.view, v, v.label())
                 .on_hover_text(v.description());
         }
@@ -503,9 +368,12 @@ fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
     ui.horizontal(|ui| {
         ui.label("Sway ×");
         ui.add(
-            egui::Slider::new(&mut settings.exaggeration, EXAGGERATION_RANGE)
-                .logarithmic(true)
-                .fixed_decimals(0),
+            egui::Slider::new(
+                &mut settings.exaggeration,
+                EXAGGERATION.min as f32..=EXAGGERATION.max as f32,
+            )
+            .logarithmic(true)
+            .fixed_decimals(0),
         )
         .on_hover_text(
             "Exaggerate the sway in the 3D view (1 = to scale); plots and readouts stay true",
@@ -528,7 +396,7 @@ fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
             egui::ComboBox::from_id_salt("paths")
                 .selected_text(settings.paths.label())
                 .show_ui(ui, |ui| {
-                    for c in PathChoice::ALL {
+                    for c in Paths::ALL {
                         ui.selectable_value(&mut settings.paths, c, c.label());
                     }
                 })

@@ -2,7 +2,8 @@
 //! has been simulated, the current time and slew angle, and the keyboard
 //! shortcuts with their help popup.
 
-use crate::app::settings::{PlotToggles, SPEED_RANGE};
+use crate::choices::{Plot, PlotToggles};
+use crate::settings::SPEED_RANGE;
 
 /// A single step, s.
 pub const STEP: f64 = 0.05;
@@ -218,11 +219,9 @@ pub fn timebar_ui(
 
 /// A checkbox for each plot (in the sidebar and in the time bar's menu).
 pub fn plot_toggles_ui(ui: &mut egui::Ui, p: &mut PlotToggles) {
-    ui.checkbox(&mut p.tension, "N/mg against t (Fig. 2)");
-    ui.checkbox(&mut p.sway, "x1, y1 against t");
-    ui.checkbox(&mut p.relative_path, "Relative path x1–y1 (Fig. 3)");
-    ui.checkbox(&mut p.absolute_path, "Absolute path x2–y2 (Fig. 5)");
-    ui.checkbox(&mut p.amplitude, "Amplitude–frequency x_max(ω)");
+    for plot in Plot::ALL {
+        ui.checkbox(p.get_mut(plot), plot.label());
+    }
 }
 
 /// The pictures of the clock buttons (the default fonts have no media symbols).

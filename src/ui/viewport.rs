@@ -1,157 +1,25 @@
 //! The 3D viewport widget. The scene is built by [`crate::scene`] from the
-//! recorded motion and drawn by [`crate::render`] into the app's own texture
-//! (MSAA + depth inside the renderer), shown as an egui image; mouse orbit,
-//! pan and zoom; double-click resets the camera; the view switch and the
-//! legend are egui widgets over it.
+//! recorded motion and drawn through the GPU bridge ([`super::gpu_bridge`])
+//! into the view's texture (MSAA + depth inside the renderer), shown as an
+//! egui image; mouse orbit, pan and zoom; double-click resets the camera;
+//! the view switch and the legend are egui widgets over it.
 //!
 //! The texture is sized in physical pixels (HiDPI-correct); a zero-sized
 //! panel (a minimised window) renders nothing.
 
-use super::{LINEAR_COLOR, LINEAR_RGB, NONLINEAR_COLOR, NONLINEAR_RGB};
-use crate::app::history::{History, Snapshot};
-use crate::app::settings::{ModelChoice, Settings, ViewKind};
-use crate::physics::{ModelKind, Params, Sample};
-use crate::render::{
-    Color, GpuContext, HeadlessTarget, LineStyle, Orbit, Polyline, Renderer, TARGET_FORMAT,
-};
-use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, TrackStyle, View};
+use super::gpu_bridge;
+use super::{LINEAR_COLOR, NONLINEAR_COLOR};
+use crate::choices::View;
+use crate::physics::{Models, Params};
+use crate::render::{Orbit, Scene};
+use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, Tracks};
+use crate::settings::Settings;
+use crate::sim::history::{History, Snapshot};
 use glam::Vec3;
 
 /// Zoom limits: factor on the distance (or the half height) per unit of the crane's size.
 const MIN_DISTANCE: f32 = 0.02;
 const MAX_DISTANCE: f32 = 400.0;
-
-/// The scene's view for an app view.
-pub fn scene_view(v: ViewKind) -> View {
-    match v {
-        ViewKind::Inertial => View::Inertial,
-        ViewKind::Boom => View::Boom,
-        ViewKind::Top => View::Top,
-    }
-}
-
-fn view_index(v: ViewKind) -> usize {
-    ViewKind::ALL.iter().position(|&x| x == v).unwrap_or(0)
-}
-
-/// Colours of a model's payload and paths in the 3D view (the plots' colours).
-pub fn track_style(kind: ModelKind) -> TrackStyle {
-    let [r, g, b] = match kind {
-        ModelKind::Linear => LINEAR_RGB,
-        ModelKind::Nonlinear => NONLINEAR_RGB,
-    };
-    let c = Color::srgb(r, g, b);
-    TrackStyle {
-        payload: c,
-        absolute: c,
-        relative: c.mix(Color::srgb(0x20, 0x20, 0x20), 0.35),
-    }
-}
-
-/// The payload tracks shown in the 3D view, kept in step with the clock:
-/// the samples of the history in the trace window, then the payload at the
-/// clock's exact time (interpolated), so the trails only grow while playing.
-#[derive(Debug, Clone)]
-pub struct Tracks {
-    /// The linear model's track (if it applies), then the exact one's: drawn
-    /// in this order, the exact path lies on top where the two coincide.
-    tracks: Vec<PayloadTrack>,
-    run_generation: u64,
-    /// First history index in the tracks.
-    start: usize,
-    /// Next history index to push.
-    next: usize,
-    /// Time of the last sample pushed (grid or interpolated).
-    last_t: f64,
-}
-
-/// Track ids (they key the GPU buffers of the paths).
-const LINEAR_TRACK: u32 = 1;
-const NONLINEAR_TRACK: u32 = 0;
-
-impl Tracks {
-    fn new(history: &History, run_generation: u64) -> Self {
-        let p = history.params();
-        let mut tracks = Vec::with_capacity(2);
-        if history.linear_model().is_ok() {
-            tracks.push(PayloadTrack::new(
-                LINEAR_TRACK,
-                "linear",
-                track_style(ModelKind::Linear),
-                p,
-            ));
-        }
-        tracks.push(PayloadTrack::new(
-            NONLINEAR_TRACK,
-            "exact",
-            track_style(ModelKind::Nonlinear),
-            p,
-        ));
-        Tracks {
-            tracks,
-            run_generation,
-            start: 0,
-            next: 0,
-            last_t: f64::NEG_INFINITY,
-        }
-    }
-
-    fn clear_from(&mut self, start: usize) {
-        for t in &mut self.tracks {
-            t.clear();
-        }
-        self.start = start;
-        self.next = start;
-        self.last_t = f64::NEG_INFINITY;
-    }
-
-    fn push(&mut self, nl: &Sample, lin: Option<&Sample>) {
-        let n = self.tracks.len();
-        if let (true, Some(l)) = (n == 2, lin) {
-            self.tracks[0].push(l);
-        }
-        if let Some(t) = self.tracks.last_mut() {
-            t.push(nl);
-        }
-        self.last_t = nl.t;
-    }
-
-    /// Brings the tracks to time `now.t`, keeping about `window` seconds of path.
-    fn sync(&mut self, history: &History, now: &Snapshot, window: f64) {
-        let nl = history.nonlinear_samples();
-        let lin = history.linear_samples();
-        let dt = history.dt();
-        let i_now = crate::ui::plots::index_at(nl, now.t);
-        let keep = (window / dt).ceil() as usize;
-        let wanted = i_now.saturating_sub(keep);
-        // Going back in time, or the window's start a quarter behind (or ahead of) where it
-        // should be: start again from the window's start. Otherwise only append.
-        let slack = keep / 4 + 1;
-        if now.t < self.last_t || wanted > self.start + slack || wanted + slack < self.start {
-            self.clear_from(wanted);
-        }
-        while self.next <= i_now && self.next < nl.len() {
-            let i = self.next;
-            if nl[i].t > self.last_t {
-                self.push(&nl[i], lin.get(i));
-            }
-            self.next += 1;
-        }
-        if now.t > self.last_t {
-            self.push(&now.nonlinear, now.linear.as_ref());
-        }
-    }
-
-    /// The tracks of the models shown (contiguous: linear first).
-    fn shown(&self, models: ModelChoice) -> &[PayloadTrack] {
-        let n = self.tracks.len();
-        match models {
-            ModelChoice::Both => &self.tracks,
-            ModelChoice::Nonlinear => &self.tracks[n.saturating_sub(1)..],
-            ModelChoice::Linear => &self.tracks[..n.saturating_sub(1)],
-        }
-    }
-}
 
 /// The viewport's plain data: one camera per view (`None`: the fitted
 /// default, computed on the next frame) and the payload tracks.
@@ -171,27 +39,21 @@ impl ViewportState {
         settings: &Settings,
         now: &Snapshot,
         run_generation: u64,
-    ) -> &[PayloadTrack] {
+    ) -> Vec<PayloadTrack> {
         if self.fitted_for != Some(*history.params()) {
             // Another crane: the cameras are fitted again.
             self.rigs = [None; 3];
             self.fitted_for = Some(*history.params());
-        }
-        let stale = self
-            .tracks
-            .as_ref()
-            .is_none_or(|t| t.run_generation != run_generation);
-        if stale {
-            self.tracks = Some(Tracks::new(history, run_generation));
         }
         let window = if settings.traces {
             settings.trace_seconds
         } else {
             0.0
         };
-        let tracks = self
-            .tracks
-            .get_or_insert_with(|| Tracks::new(history, run_generation));
+        let tracks = match &mut self.tracks {
+            Some(t) if t.run_generation() == run_generation => t,
+            _ => self.tracks.insert(Tracks::new(history, run_generation)),
+        };
         tracks.sync(history, now, window);
         tracks.shown(settings.models)
     }
@@ -199,18 +61,18 @@ impl ViewportState {
     /// The camera of `view`, fitting the default one if needed.
     fn rig(
         &mut self,
-        view: ViewKind,
+        view: View,
         params: &Params,
         t: f64,
         size: [u32; 2],
         exaggeration: f64,
     ) -> CameraRig {
-        let i = view_index(view);
+        let i = view.index();
         if let Some(r) = self.rigs[i] {
             return r;
         }
-        let tracks = self.tracks.as_ref().map_or(&[][..], |t| &t.tracks[..]);
-        let r = scene::default_rig(scene_view(view), params, t, tracks, size, exaggeration);
+        let tracks = self.tracks.as_ref().map_or(&[][..], Tracks::all);
+        let r = scene::default_rig(view, params, t, tracks, size, exaggeration);
         self.rigs[i] = Some(r);
         r
     }
@@ -218,13 +80,13 @@ impl ViewportState {
     /// Applies mouse input over the viewport (`size` in px, `ppp` px per point).
     fn interact(
         &mut self,
-        view: ViewKind,
+        view: View,
         response: &egui::Response,
         size: [u32; 2],
         ppp: f32,
         span: f32,
     ) {
-        let i = view_index(view);
+        let i = view.index();
         if response.double_clicked() {
             self.rigs[i] = None;
             return;
@@ -280,54 +142,18 @@ impl ViewportState {
     }
 }
 
-/// In "both" mode the two payloads nearly coincide: the linear one is drawn
-/// as a ring around its position (horizontal) instead of a second sphere, and
-/// its paths wider, under the exact ones, so that the exact payload stays
-/// visible and any gap between them shows as the ring moving off the sphere.
-fn linear_as_ring(scene: &mut crate::render::Scene<'_>, models: ModelChoice, size: [u32; 2]) {
-    if models != ModelChoice::Both {
-        return;
-    }
-    // The linear paths wider, under the exact ones.
-    let style = track_style(ModelKind::Linear);
-    for trail in &mut scene.trails {
-        if trail.style.color == style.absolute || trail.style.color == style.relative {
-            trail.style.width_px *= 2.2;
-        }
-    }
-    let lin = style.payload;
-    let Some(i) = scene.spheres.iter().position(|s| s.color == lin) else {
-        return;
-    };
-    let s = scene.spheres.remove(i);
-    let r = 1.45 * s.radius;
-    let n = 48;
-    let points = (0..=n)
-        .map(|k| {
-            let a = std::f32::consts::TAU * k as f32 / n as f32;
-            s.center + Vec3::new(r * a.cos(), r * a.sin(), 0.0)
-        })
-        .collect();
-    let ui = (size[1] as f32 / 720.0).clamp(0.75, 3.0);
-    scene.polylines.push(Polyline {
-        points,
-        style: LineStyle::solid(lin, 3.0 * ui),
-    });
-}
-
-/// The scene of the current state at `size` px.
-fn build<'a>(
-    vp: &'a mut ViewportState,
-    history: &History,
-    settings: &Settings,
-    now: &Snapshot,
-    run_generation: u64,
+/// The scene of the current state at `size` px, `labels` on the image or not
+/// (the view in the window has egui's legend instead; an exported PNG has them).
+pub fn build_scene(
+    vp: &mut ViewportState,
+    input: &ViewportInput<'_>,
     size: [u32; 2],
     labels: bool,
-) -> crate::render::Scene<'a> {
+) -> Scene {
+    let settings = &*input.settings;
     let x = f64::from(settings.exaggeration);
-    vp.prepare(history, settings, now, run_generation);
-    let rig = vp.rig(settings.view, history.params(), now.t, size, x);
+    let tracks = vp.prepare(input.history, settings, input.now, input.run_generation);
+    let rig = vp.rig(settings.view, input.history.params(), input.now.t, size, x);
     let (abs, rel) = settings.paths.in_view(settings.view);
     let options = SceneOptions {
         rig,
@@ -337,127 +163,7 @@ fn build<'a>(
         exaggeration: x,
         labels,
     };
-    let tracks = vp
-        .tracks
-        .as_ref()
-        .map_or(&[][..], |t| t.shown(settings.models));
-    let mut scene = scene::build_scene(history.params(), now.t, tracks, &options);
-    linear_as_ring(&mut scene, settings.models, size);
-    scene
-}
-
-/// The renderer and the texture it draws into.
-pub struct ViewportGpu {
-    renderer: Renderer,
-    target: Option<Target>,
-}
-
-struct Target {
-    _texture: wgpu::Texture,
-    view: wgpu::TextureView,
-    size: [u32; 2],
-    id: egui::TextureId,
-}
-
-impl ViewportGpu {
-    /// Pipelines on eframe's device; 4× MSAA when `msaa` and the adapter allows.
-    pub fn new(rs: &egui_wgpu::RenderState, msaa: bool) -> Self {
-        let ok = |f| {
-            rs.adapter
-                .get_texture_format_features(f)
-                .flags
-                .sample_count_supported(4)
-        };
-        let samples = if msaa && ok(TARGET_FORMAT) && ok(crate::render::DEPTH_FORMAT) {
-            4
-        } else {
-            1
-        };
-        ViewportGpu {
-            renderer: Renderer::new(&rs.device, TARGET_FORMAT, samples),
-            target: None,
-        }
-    }
-
-    /// MSAA sample count (1 or 4).
-    pub fn sample_count(&self) -> u32 {
-        self.renderer.sample_count()
-    }
-
-    /// Size of the texture last rendered, px.
-    pub fn texture_size(&self) -> Option<[u32; 2]> {
-        self.target.as_ref().map(|t| t.size)
-    }
-
-    /// Renders `scene` into the texture (resized to `size` first) and returns
-    /// the texture's id for egui.
-    pub fn render(
-        &mut self,
-        rs: &egui_wgpu::RenderState,
-        size: [u32; 2],
-        scene: &crate::render::Scene<'_>,
-    ) -> egui::TextureId {
-        let size = [size[0].max(1), size[1].max(1)];
-        if self.target.as_ref().is_none_or(|t| t.size != size) {
-            let texture = rs.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("viewport"),
-                size: wgpu::Extent3d {
-                    width: size[0],
-                    height: size[1],
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: TARGET_FORMAT,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING,
-                view_formats: &[],
-            });
-            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            let mut egui_renderer = rs.renderer.write();
-            let id = match self.target.take() {
-                Some(old) => {
-                    egui_renderer.update_egui_texture_from_wgpu_texture(
-                        &rs.device,
-                        &view,
-                        wgpu::FilterMode::Linear,
-                        old.id,
-                    );
-                    old.id
-                }
-                None => egui_renderer.register_native_texture(
-                    &rs.device,
-                    &view,
-                    wgpu::FilterMode::Linear,
-                ),
-            };
-            self.target = Some(Target {
-                _texture: texture,
-                view,
-                size,
-                id,
-            });
-        }
-        let Some(target) = self.target.as_ref() else {
-            return egui::TextureId::default();
-        };
-        let mut encoder = rs
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("viewport"),
-            });
-        self.renderer.render(
-            &rs.device,
-            &rs.queue,
-            &mut encoder,
-            &target.view,
-            size,
-            scene,
-        );
-        rs.queue.submit([encoder.finish()]);
-        target.id
-    }
+    scene::build_scene(input.history.params(), input.now.t, &tracks, &options)
 }
 
 /// What the viewport reads from the app.
@@ -470,12 +176,12 @@ pub struct ViewportInput<'a> {
     pub linear_unavailable: Option<String>,
 }
 
-/// The central panel: the view, the camera controls, the overlays.
+/// The central panel: the view, the camera controls, the overlays. Without
+/// a render state (or its renderer) the view says so and the rest works.
 pub fn viewport_ui(
     ui: &mut egui::Ui,
     vp: &mut ViewportState,
     input: ViewportInput<'_>,
-    gpu: Option<&mut ViewportGpu>,
     rs: Option<&egui_wgpu::RenderState>,
 ) {
     let rect = ui.available_rect_before_wrap();
@@ -488,30 +194,23 @@ pub fn viewport_ui(
     if size[0] == 0 || size[1] == 0 {
         return;
     }
-    let settings = &mut *input.settings;
     let p = input.history.params();
     let span = p.radius.max(p.length) as f32;
     // Fit the camera first (the first frame), then let the mouse move it.
-    vp.prepare(input.history, settings, input.now, input.run_generation);
-    vp.rig(
-        settings.view,
-        p,
-        input.now.t,
-        size,
-        f64::from(settings.exaggeration),
+    let view = input.settings.view;
+    let x = f64::from(input.settings.exaggeration);
+    vp.prepare(
+        input.history,
+        input.settings,
+        input.now,
+        input.run_generation,
     );
-    vp.interact(settings.view, &response, size, ppp, span);
-    if let (Some(gpu), Some(rs)) = (gpu, rs) {
-        let scene = build(
-            vp,
-            input.history,
-            settings,
-            input.now,
-            input.run_generation,
-            size,
-            false,
-        );
-        let id = gpu.render(rs, size, &scene);
+    vp.rig(view, p, input.now.t, size, x);
+    vp.interact(view, &response, size, ppp, span);
+    let texture = rs.and_then(|rs| gpu_bridge::view_texture(rs, size));
+    if let Some(id) = texture {
+        let scene = build_scene(vp, &input, size, false);
+        ui.painter().add(gpu_bridge::paint_callback(rect, scene));
         ui.painter().image(
             id,
             rect,
@@ -532,7 +231,7 @@ pub fn viewport_ui(
     overlay_ui(
         ui,
         rect,
-        settings,
+        input.settings,
         input.linear_unavailable.as_deref(),
         response.hovered(),
     );
@@ -557,7 +256,7 @@ fn overlay_ui(
         .show(&ctx, |ui| {
             frame.show(ui, |ui| {
                 ui.horizontal(|ui| {
-                    for v in ViewKind::ALL {
+                    for v in View::ALL {
                         ui.selectable_value(&mut settings.view, v, v.label())
                             .on_hover_text(v.description());
                     }
@@ -601,7 +300,7 @@ fn overlay_ui(
                 if m.linear() {
                     if linear_unavailable.is_some() {
                         ui.colored_label(ui.visuals().warn_fg_color, "linear: not available here");
-                    } else if m == ModelChoice::Both {
+                    } else if m == Models::Both {
                         row(ui, LINEAR_COLOR, "linear (eqs 18–23): ring");
                     } else {
                         row(ui, LINEAR_COLOR, "linear (eqs 18–23)");
@@ -621,61 +320,5 @@ fn overlay_ui(
             egui::FontId::proportional(11.0),
             egui::Color32::from_gray(90),
         );
-    }
-}
-
-/// Renders the current view at `settings.png_size` off-screen (the headless
-/// path: [`HeadlessTarget`] and a readback, on eframe's device), with the
-/// time, view and legend written on the image, and saves it as PNG.
-pub fn export_png(
-    vp: &ViewportState,
-    input: ViewportInput<'_>,
-    gpu: &ViewportGpu,
-    rs: &egui_wgpu::RenderState,
-) -> Result<String, String> {
-    let settings = &*input.settings;
-    let size = settings.png_size;
-    let path = settings.png_path.trim().to_string();
-    if path.is_empty() {
-        return Err("enter a file name first".to_string());
-    }
-    let max = rs.device.limits().max_texture_dimension_2d;
-    if size[0] > max || size[1] > max {
-        return Err(format!(
-            "{}×{} px is more than this GPU allows ({max} px a side)",
-            size[0], size[1]
-        ));
-    }
-    let ctx = GpuContext {
-        instance: rs.instance.clone(),
-        adapter: rs.adapter.clone(),
-        device: rs.device.clone(),
-        queue: rs.queue.clone(),
-    };
-    // A copy of the view's state, so that the live view's trails are not disturbed.
-    let mut copy = vp.clone();
-    let image = {
-        let scene = build(
-            &mut copy,
-            input.history,
-            settings,
-            input.now,
-            input.run_generation,
-            size,
-            true,
-        );
-        let target = HeadlessTarget::new(&ctx.device, size);
-        let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, gpu.sample_count());
-        renderer.render_to_image(&ctx, &target, &scene)?
-    };
-    #[cfg(not(target_arch = "wasm32"))]
-    {
-        image.save_png(std::path::Path::new(&path))?;
-        Ok(format!("Wrote {path} ({}×{} px).", size[0], size[1]))
-    }
-    #[cfg(target_arch = "wasm32")]
-    {
-        let _ = image;
-        Err("saving files is not available in the browser".to_string())
     }
 }

@@ -1,165 +1,21 @@
-//! What the app remembers between runs (eframe storage), as plain data.
+//! What the app shows and remembers between runs, as plain data: the
+//! parameters and every display choice ([`Settings`]), and what a front end
+//! asks the app to start with ([`StartUp`]: the command line's flags or a
+//! link). No UI here: the sidebar edits these, links ([`crate::share`])
+//! read and write them, eframe's storage keeps them.
 //!
 //! Stored as one JSON string under [`STORAGE_KEY`]. A stored state that does
 //! not parse, or whose parameters are out of range, is replaced by the
 //! defaults and the user is told why; the app never fails to start over it.
 
-use crate::physics::Params;
+use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
+use crate::physics::{Models, Params};
 use serde::{Deserialize, Serialize};
 
 /// Key of the settings in eframe's storage.
 pub const STORAGE_KEY: &str = "slewsway.settings";
 
-/// Which models are shown.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ModelChoice {
-    /// The paper's analytic solution only.
-    Linear,
-    /// The exact model only.
-    Nonlinear,
-    /// Both overlaid: two payloads, two traces.
-    #[default]
-    Both,
-}
-
-impl ModelChoice {
-    /// Shows the linear model.
-    pub fn linear(self) -> bool {
-        self != ModelChoice::Nonlinear
-    }
-    /// Shows the exact model.
-    pub fn nonlinear(self) -> bool {
-        self != ModelChoice::Linear
-    }
-}
-
-/// Where the camera is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum ViewKind {
-    /// Fixed to the ground, orbiting the crane.
-    #[default]
-    Inertial,
-    /// Riding on the boom: the boom stands still, the world turns.
-    Boom,
-    /// Straight down from above, orthographic.
-    Top,
-}
-
-impl ViewKind {
-    /// All views, in the order of the switch.
-    pub const ALL: [ViewKind; 3] = [ViewKind::Inertial, ViewKind::Boom, ViewKind::Top];
-
-    /// The switch's label.
-    pub fn label(self) -> &'static str {
-        match self {
-            ViewKind::Inertial => "Inertial",
-            ViewKind::Boom => "Boom",
-            ViewKind::Top => "Top",
-        }
-    }
-
-    /// One line for the tooltip.
-    pub fn description(self) -> &'static str {
-        match self {
-            ViewKind::Inertial => "Camera fixed to the ground (frame O2 x2 y2 z2): the boom slews, the swing line stays put",
-            ViewKind::Boom => "Camera riding on the boom (frame x1 y1 z1): the boom stands still, the swing line turns at −ω",
-            ViewKind::Top => "Straight down from above, to scale (orthographic)",
-        }
-    }
-}
-
-/// Which payload paths the 3D view draws.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum PathChoice {
-    /// The one that suits the view: relative in the boom view, absolute otherwise.
-    #[default]
-    Auto,
-    /// The path over the ground (inertial frame, Fig. 5).
-    Absolute,
-    /// The path seen from the boom (boom frame, Fig. 3), turning with it.
-    Relative,
-    /// Both.
-    Both,
-}
-
-impl PathChoice {
-    /// All choices, in the order of the menu.
-    pub const ALL: [PathChoice; 4] = [
-        PathChoice::Auto,
-        PathChoice::Absolute,
-        PathChoice::Relative,
-        PathChoice::Both,
-    ];
-
-    /// The menu's label.
-    pub fn label(self) -> &'static str {
-        match self {
-            PathChoice::Auto => "suited to the view",
-            PathChoice::Absolute => "absolute (ground)",
-            PathChoice::Relative => "relative (boom)",
-            PathChoice::Both => "both",
-        }
-    }
-
-    /// (absolute, relative) drawn in `view`.
-    pub fn in_view(self, view: ViewKind) -> (bool, bool) {
-        match self {
-            PathChoice::Auto => (view != ViewKind::Boom, view == ViewKind::Boom),
-            PathChoice::Absolute => (true, false),
-            PathChoice::Relative => (false, true),
-            PathChoice::Both => (true, true),
-        }
-    }
-}
-
-/// Which plots are open.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct PlotToggles {
-    /// N/mg against t (Fig. 2).
-    pub tension: bool,
-    /// x1 and y1 against t.
-    pub sway: bool,
-    /// The relative path x1–y1 (Fig. 3).
-    pub relative_path: bool,
-    /// The absolute path x2–y2 (Fig. 5).
-    pub absolute_path: bool,
-    /// The amplitude–frequency characteristic x_max(ω).
-    pub amplitude: bool,
-}
-
-impl Default for PlotToggles {
-    fn default() -> Self {
-        PlotToggles {
-            tension: true,
-            sway: false,
-            relative_path: true,
-            absolute_path: false,
-            amplitude: false,
-        }
-    }
-}
-
-impl PlotToggles {
-    /// Every plot open.
-    pub const ALL: PlotToggles = PlotToggles {
-        tension: true,
-        sway: true,
-        relative_path: true,
-        absolute_path: true,
-        amplitude: true,
-    };
-
-    /// True when at least one plot is open.
-    pub fn any(&self) -> bool {
-        self.tension || self.sway || self.relative_path || self.absolute_path || self.amplitude
-    }
-}
-
-/// How the slewing rate is typed in.
+/// How the slewing rate is typed in (and written in a link).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum RateInput {
@@ -170,6 +26,24 @@ pub enum RateInput {
     Omega,
 }
 
+impl RateInput {
+    /// Both, in the order of the sidebar's switch.
+    pub const ALL: [RateInput; 2] = [RateInput::Period, RateInput::Omega];
+
+    /// The key of its row in the parameter table ([`crate::scenario::table`]).
+    pub fn key(self) -> &'static str {
+        match self {
+            RateInput::Period => "period",
+            RateInput::Omega => "omega",
+        }
+    }
+
+    /// The choice whose row has `key`, if one has.
+    pub fn for_key(key: &str) -> Option<RateInput> {
+        RateInput::ALL.into_iter().find(|r| r.key() == key)
+    }
+}
+
 /// Everything persisted.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -178,15 +52,15 @@ pub struct Settings {
     pub params: Params,
     /// The preset the parameters came from, if untouched since.
     pub preset: Option<String>,
-    pub models: ModelChoice,
-    pub view: ViewKind,
+    pub models: Models,
+    pub view: View,
     pub rate_input: RateInput,
     /// Factor on the sway in the 3D view (1 = to scale).
     pub exaggeration: f32,
     /// Draw the payload paths.
     pub traces: bool,
     /// Which paths.
-    pub paths: PathChoice,
+    pub paths: Paths,
     /// How much of the path to draw, s.
     pub trace_seconds: f64,
     /// Playback speed, simulated seconds per wall second.
@@ -199,8 +73,6 @@ pub struct Settings {
     pub scenario_path: String,
 }
 
-/// Sway exaggeration range.
-pub const EXAGGERATION_RANGE: std::ops::RangeInclusive<f32> = 1.0..=50.0;
 /// Trace length range, s.
 pub const TRACE_RANGE: std::ops::RangeInclusive<f64> = 1.0..=MAX_TRACE_SECONDS;
 /// The longest trace, s.
@@ -215,12 +87,12 @@ impl Default for Settings {
         Settings {
             params: Params::paper(),
             preset: Some("paper".to_string()),
-            models: ModelChoice::Both,
-            view: ViewKind::Inertial,
+            models: Models::Both,
+            view: View::Inertial,
             rate_input: RateInput::Period,
             exaggeration: 5.0,
             traces: true,
-            paths: PathChoice::Auto,
+            paths: Paths::Auto,
             trace_seconds: 30.0,
             speed: 1.0,
             plots: PlotToggles::default(),
@@ -242,13 +114,6 @@ impl Settings {
             self.params = Params::paper();
             self.preset = Some("paper".to_string());
         }
-        let clamp_f32 = |v: f32, r: &std::ops::RangeInclusive<f32>| {
-            if v.is_finite() {
-                v.clamp(*r.start(), *r.end())
-            } else {
-                *r.start()
-            }
-        };
         let clamp_f64 = |v: f64, r: &std::ops::RangeInclusive<f64>| {
             if v.is_finite() {
                 v.clamp(*r.start(), *r.end())
@@ -256,7 +121,12 @@ impl Settings {
                 1.0_f64.clamp(*r.start(), *r.end())
             }
         };
-        self.exaggeration = clamp_f32(self.exaggeration, &EXAGGERATION_RANGE);
+        self.exaggeration = if self.exaggeration.is_finite() {
+            self.exaggeration
+                .clamp(EXAGGERATION.min as f32, EXAGGERATION.max as f32)
+        } else {
+            EXAGGERATION.min as f32
+        };
         self.trace_seconds = clamp_f64(self.trace_seconds, &TRACE_RANGE);
         self.speed = clamp_f64(self.speed, &SPEED_RANGE);
         for side in &mut self.png_size {
@@ -292,6 +162,53 @@ impl Settings {
     }
 }
 
+/// What a front end asks the app to start with: the command line's flags
+/// (`slewsway app --view boom …`) or a link (`?preset=paper&view=boom`).
+/// What it leaves out (`None`) is kept from the stored settings.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StartUp {
+    /// Every setting at once (a link describes the whole state; what it
+    /// leaves out takes the default). The export file names and image size
+    /// are kept from the stored settings.
+    pub settings: Option<Settings>,
+    /// These parameters, and the preset they are (`None`: custom).
+    pub params: Option<(Params, Option<String>)>,
+    pub view: Option<View>,
+    pub models: Option<Models>,
+    pub plots: Option<PlotToggles>,
+    /// Start paused at t = 0.
+    pub paused: bool,
+}
+
+impl StartUp {
+    /// The settings to start with, from the `stored` ones.
+    pub fn settings_from(&self, mut stored: Settings) -> Settings {
+        if let Some(s) = &self.settings {
+            stored = Settings {
+                csv_path: std::mem::take(&mut stored.csv_path),
+                png_path: std::mem::take(&mut stored.png_path),
+                png_size: stored.png_size,
+                scenario_path: std::mem::take(&mut stored.scenario_path),
+                ..s.clone()
+            };
+        }
+        if let Some((p, preset)) = &self.params {
+            stored.params = *p;
+            stored.preset = preset.clone();
+        }
+        if let Some(v) = self.view {
+            stored.view = v;
+        }
+        if let Some(m) = self.models {
+            stored.models = m;
+        }
+        if let Some(p) = self.plots {
+            stored.plots = p;
+        }
+        stored
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -299,7 +216,7 @@ mod tests {
     #[test]
     fn round_trip() {
         let mut s = Settings {
-            view: ViewKind::Top,
+            view: View::Top,
             speed: 2.5,
             ..Settings::default()
         };

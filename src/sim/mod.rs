@@ -1,6 +1,13 @@
 //! Running a model over time: an exact output grid, and one interface over
 //! the linear and the nonlinear model. Simulated time never depends on how
 //! often anyone looks: the grid has a fixed dt and a display samples it.
+//!
+//! * [`history`]: both models recorded on a grid, as the app, its plots and
+//!   `slewsway render` read them.
+//! * [`amplitude`]: the amplitude–frequency curve the app plots.
+
+pub mod amplitude;
+pub mod history;
 
 use crate::physics::{
     IntegrationError, LinearModel, ModelKind, NonlinearModel, ParamError, Params, Sample,

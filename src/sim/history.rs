@@ -23,6 +23,8 @@ pub const MAX_DURATION: f64 = 1200.0;
 #[derive(Debug, Clone)]
 pub struct History {
     params: Params,
+    /// Longest run recorded, s.
+    max_duration: f64,
     profile: SlewProfile,
     linear: Result<LinearModel, ParamError>,
     nonlinear: NonlinearModel,
@@ -54,12 +56,19 @@ impl Snapshot {
 }
 
 impl History {
-    /// A fresh run at t = 0; fails only on invalid parameters.
+    /// A fresh run at t = 0 that records up to [`MAX_DURATION`]; fails only
+    /// on invalid parameters.
     pub fn new(params: &Params) -> Result<Self, ParamError> {
+        Self::with_max_duration(params, MAX_DURATION)
+    }
+
+    /// A fresh run at t = 0 that records up to `max_duration` s.
+    pub fn with_max_duration(params: &Params, max_duration: f64) -> Result<Self, ParamError> {
         let nonlinear = NonlinearModel::new(params)?;
         let linear = LinearModel::new(params);
         let mut h = History {
             params: *params,
+            max_duration,
             profile: SlewProfile::new(params),
             linear,
             nonlinear,
@@ -98,10 +107,15 @@ impl History {
 
     /// True when nothing more will be recorded (the duration limit or a failure).
     pub fn is_complete(&self) -> bool {
-        self.failure.is_some() || self.recorded_until() >= MAX_DURATION
+        self.failure.is_some() || self.recorded_until() >= self.max_duration
     }
 
-    /// Why the recording stopped before [`MAX_DURATION`], if it did.
+    /// The longest run recorded, s.
+    pub fn max_duration(&self) -> f64 {
+        self.max_duration
+    }
+
+    /// Why the recording stopped before its end, if it did.
     pub fn failure(&self) -> Option<&str> {
         self.failure.as_deref()
     }
@@ -119,7 +133,7 @@ impl History {
     /// Records samples until `t` (s) is covered, at most `budget` of them;
     /// returns how many were added.
     pub fn extend_to(&mut self, t: f64, budget: usize) -> usize {
-        let t = t.min(MAX_DURATION);
+        let t = t.min(self.max_duration);
         let mut added = 0;
         while added < budget && !self.is_complete() && self.recorded_until() < t {
             if !self.record_next() {
@@ -220,6 +234,16 @@ impl History {
             jacobi: lerp(a.jacobi, b.jacobi),
         }
     }
+}
+
+/// Index of the last sample at or before `t` (s) in samples on the grid
+/// `i · dt` (0 before the first; the last one after the end).
+pub fn index_at(samples: &[Sample], t: f64) -> usize {
+    if samples.is_empty() {
+        return 0;
+    }
+    let i = samples.partition_point(|s| s.t <= t + 1e-9);
+    i.saturating_sub(1).min(samples.len() - 1)
 }
 
 /// Cubic Hermite interpolation over a step of `h` seconds at fraction `s`:

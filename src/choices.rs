@@ -1,0 +1,331 @@
+//! The display choices, each one type declared once: which camera ([`View`]),
+//! which payload paths ([`Paths`]), which plots ([`Plot`], [`PlotToggles`]),
+//! and the sway exaggeration's range ([`EXAGGERATION`]). The command line
+//! (clap's `ValueEnum`), links, stored settings (serde), the sidebar and the
+//! scene all read these declarations; none has a copy of its own.
+//!
+//! The models shown are [`crate::physics::Models`], the slewing motion's
+//! kind is [`crate::physics::MotionKind`]: they are physics' own choices.
+//!
+//! A leaf of the core: it imports only [`crate::physics::params::Limits`].
+
+use crate::physics::params::Limits;
+use serde::{Deserialize, Serialize};
+
+/// Where the camera is.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum View {
+    /// Fixed to the ground, orbiting the slewing axis (frame O2 x2 y2 z2).
+    #[default]
+    Inertial,
+    /// Riding on the boom (frame x1 y1 z1): the boom stands still, the world turns (Fig. 3).
+    Boom,
+    /// Orthographic, straight down on the x2 y2 plane (Figs 3 and 5).
+    Top,
+}
+
+impl View {
+    /// Every view, in the order of the switch (and the keys 1, 2, 3).
+    pub const ALL: [View; 3] = [View::Inertial, View::Boom, View::Top];
+
+    /// Lower-case name, as on the command line and in links.
+    pub fn name(self) -> &'static str {
+        match self {
+            View::Inertial => "inertial",
+            View::Boom => "boom",
+            View::Top => "top",
+        }
+    }
+
+    /// The switch's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            View::Inertial => "Inertial",
+            View::Boom => "Boom",
+            View::Top => "Top",
+        }
+    }
+
+    /// One line for a tooltip.
+    pub fn description(self) -> &'static str {
+        match self {
+            View::Inertial => "Camera fixed to the ground (frame O2 x2 y2 z2): the boom slews, the swing line stays put",
+            View::Boom => "Camera riding on the boom (frame x1 y1 z1): the boom stands still, the swing line turns at −ω",
+            View::Top => "Straight down from above, to scale (orthographic)",
+        }
+    }
+
+    /// What the image says it shows.
+    pub fn caption(self) -> &'static str {
+        match self {
+            View::Inertial => "inertial view",
+            View::Boom => "boom view (turns with the boom)",
+            View::Top => "top view: x2 right, y2 up",
+        }
+    }
+
+    /// Position in [`View::ALL`].
+    pub fn index(self) -> usize {
+        View::ALL.iter().position(|&v| v == self).unwrap_or(0)
+    }
+
+    /// The view from its name.
+    pub fn from_name(name: &str) -> Option<View> {
+        View::ALL.into_iter().find(|v| v.name() == name)
+    }
+}
+
+/// Which payload paths the 3D view draws.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum Paths {
+    /// The one that suits the view: relative in the boom view, absolute otherwise.
+    #[default]
+    Auto,
+    /// The path over the ground (inertial frame, Fig. 5).
+    Absolute,
+    /// The path seen from the boom (boom frame, Fig. 3), turning with it.
+    Relative,
+    /// Both.
+    Both,
+}
+
+impl Paths {
+    /// Every choice, in the order of the menu.
+    pub const ALL: [Paths; 4] = [Paths::Auto, Paths::Absolute, Paths::Relative, Paths::Both];
+
+    /// Lower-case name, as on the command line and in links.
+    pub fn name(self) -> &'static str {
+        match self {
+            Paths::Auto => "auto",
+            Paths::Absolute => "absolute",
+            Paths::Relative => "relative",
+            Paths::Both => "both",
+        }
+    }
+
+    /// The menu's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Paths::Auto => "suited to the view",
+            Paths::Absolute => "absolute (ground)",
+            Paths::Relative => "relative (boom)",
+            Paths::Both => "both",
+        }
+    }
+
+    /// The choice from its name.
+    pub fn from_name(name: &str) -> Option<Paths> {
+        Paths::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// (absolute, relative) drawn in `view`.
+    pub fn in_view(self, view: View) -> (bool, bool) {
+        match self {
+            Paths::Auto => (view != View::Boom, view == View::Boom),
+            Paths::Absolute => (true, false),
+            Paths::Relative => (false, true),
+            Paths::Both => (true, true),
+        }
+    }
+}
+
+/// One plot of the plots panel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Plot {
+    /// N/mg against t (Fig. 2).
+    Tension,
+    /// x1 and y1 against t.
+    Sway,
+    /// The relative path x1–y1 (Fig. 3).
+    Relative,
+    /// The absolute path x2–y2 (Fig. 5).
+    Absolute,
+    /// The amplitude–frequency characteristic x_max(ω).
+    Amplitude,
+}
+
+impl Plot {
+    /// Every plot, in the order of the panel and the menus.
+    pub const ALL: [Plot; 5] = [
+        Plot::Tension,
+        Plot::Sway,
+        Plot::Relative,
+        Plot::Absolute,
+        Plot::Amplitude,
+    ];
+
+    /// Lower-case name, as in `--plots` and `plots=`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Plot::Tension => "tension",
+            Plot::Sway => "sway",
+            Plot::Relative => "relative",
+            Plot::Absolute => "absolute",
+            Plot::Amplitude => "amplitude",
+        }
+    }
+
+    /// The menu's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            Plot::Tension => "N/mg against t (Fig. 2)",
+            Plot::Sway => "x1, y1 against t",
+            Plot::Relative => "Relative path x1–y1 (Fig. 3)",
+            Plot::Absolute => "Absolute path x2–y2 (Fig. 5)",
+            Plot::Amplitude => "Amplitude–frequency x_max(ω)",
+        }
+    }
+}
+
+/// Which plots are open.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlotToggles {
+    /// N/mg against t (Fig. 2).
+    pub tension: bool,
+    /// x1 and y1 against t.
+    pub sway: bool,
+    /// The relative path x1–y1 (Fig. 3).
+    pub relative_path: bool,
+    /// The absolute path x2–y2 (Fig. 5).
+    pub absolute_path: bool,
+    /// The amplitude–frequency characteristic x_max(ω).
+    pub amplitude: bool,
+}
+
+impl Default for PlotToggles {
+    fn default() -> Self {
+        PlotToggles {
+            tension: true,
+            relative_path: true,
+            ..PlotToggles::NONE
+        }
+    }
+}
+
+impl PlotToggles {
+    /// Every plot open.
+    pub const ALL: PlotToggles = PlotToggles {
+        tension: true,
+        sway: true,
+        relative_path: true,
+        absolute_path: true,
+        amplitude: true,
+    };
+
+    /// No plot open.
+    pub const NONE: PlotToggles = PlotToggles {
+        tension: false,
+        sway: false,
+        relative_path: false,
+        absolute_path: false,
+        amplitude: false,
+    };
+
+    /// The switch of `plot`.
+    pub fn get_mut(&mut self, plot: Plot) -> &mut bool {
+        match plot {
+            Plot::Tension => &mut self.tension,
+            Plot::Sway => &mut self.sway,
+            Plot::Relative => &mut self.relative_path,
+            Plot::Absolute => &mut self.absolute_path,
+            Plot::Amplitude => &mut self.amplitude,
+        }
+    }
+
+    /// Whether `plot` is open.
+    pub fn is_open(&self, plot: Plot) -> bool {
+        let mut copy = *self;
+        *copy.get_mut(plot)
+    }
+
+    /// True when at least one plot is open.
+    pub fn any(&self) -> bool {
+        Plot::ALL.iter().any(|&p| self.is_open(p))
+    }
+
+    /// Parses a comma-separated list of plot names, or `all`, or `none`
+    /// (the command line's `--plots` and a link's `plots=`); the error names
+    /// the unknown plot and the known ones.
+    pub fn parse_list(text: &str) -> Result<PlotToggles, String> {
+        let mut t = PlotToggles::NONE;
+        for name in text.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+            let name = name.to_ascii_lowercase();
+            match name.as_str() {
+                "all" => t = PlotToggles::ALL,
+                "none" => {}
+                _ => match Plot::ALL.into_iter().find(|p| p.name() == name) {
+                    Some(p) => *t.get_mut(p) = true,
+                    None => {
+                        let names: Vec<&str> = Plot::ALL.iter().map(|p| p.name()).collect();
+                        return Err(format!(
+                            "unknown plot '{name}'; the plots are {} (or all, none)",
+                            names.join(", ")
+                        ));
+                    }
+                },
+            }
+        }
+        Ok(t)
+    }
+
+    /// The list [`PlotToggles::parse_list`] reads back (`none` when none is open).
+    pub fn list(&self) -> String {
+        let names: Vec<&str> = Plot::ALL
+            .iter()
+            .filter(|&&p| self.is_open(p))
+            .map(|p| p.name())
+            .collect();
+        if names.is_empty() {
+            "none".to_string()
+        } else {
+            names.join(",")
+        }
+    }
+}
+
+/// Sway exaggeration X in the 3D view and in rendered images (drawing only):
+/// the payload's horizontal offset from below the tip is drawn X times larger.
+pub const EXAGGERATION: Limits = Limits {
+    name: "sway exaggeration",
+    symbol: "×",
+    unit: "",
+    min: 1.0,
+    max: 1000.0,
+};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plot_lists_round_trip() {
+        for t in [PlotToggles::ALL, PlotToggles::NONE, PlotToggles::default()] {
+            assert_eq!(PlotToggles::parse_list(&t.list()), Ok(t));
+        }
+        assert_eq!(PlotToggles::parse_list("all"), Ok(PlotToggles::ALL));
+        assert_eq!(
+            PlotToggles::parse_list(" Tension , sway").map(|t| t.sway),
+            Ok(true)
+        );
+        let e = PlotToggles::parse_list("tension,pie").unwrap_err();
+        assert!(e.contains("unknown plot 'pie'"), "{e}");
+    }
+
+    #[test]
+    fn names_read_back() {
+        for v in View::ALL {
+            assert_eq!(View::from_name(v.name()), Some(v));
+            assert_eq!(View::ALL[v.index()], v);
+        }
+        for p in Paths::ALL {
+            assert_eq!(Paths::from_name(p.name()), Some(p));
+        }
+    }
+}

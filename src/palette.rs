@@ -1,0 +1,28 @@
+//! The models' colours, one palette for the window, its plots and every
+//! rendered image, so that the exact model looks the same in a PNG of
+//! `slewsway render` and in the app: the exact model blue, the linear one
+//! orange. sRGB bytes; the scene and the UI convert them to their own colour
+//! types.
+//!
+//! A leaf of the core: it imports only [`crate::physics::ModelKind`].
+
+use crate::physics::ModelKind;
+
+/// An sRGB colour, 8 bits a channel.
+pub type Rgb = [u8; 3];
+
+/// The exact model (eqs 12–13): its payload, its paths, its plot lines.
+pub const EXACT: Rgb = [0x3d, 0x8b, 0xe0];
+/// The linear model (eqs 18–23).
+pub const LINEAR: Rgb = [0xf2, 0x8e, 0x2b];
+/// What a relative path's colour is mixed with (and how much), so that it
+/// tells itself apart from the absolute path of the same model.
+pub const RELATIVE_SHADE: (Rgb, f32) = ([0x20, 0x20, 0x20], 0.35);
+
+/// The colour of `kind`.
+pub fn model(kind: ModelKind) -> Rgb {
+    match kind {
+        ModelKind::Linear => LINEAR,
+        ModelKind::Nonlinear => EXACT,
+    }
+}

@@ -1,0 +1,398 @@
+//! What slewsway reports in text: the derived constants of a crane
+//! ([`Info`], one list of [`InfoRow`]s that `info`'s table, `info --json`
+//! and the sidebar's readouts all print), and the CSV rows of `simulate`
+//! and `sweep` (the app's CSV export writes the same rows). Numbers go
+//! through [`crate::format`].
+
+use crate::format::{self, push_exact};
+use crate::physics::sweep::SweepPoint;
+use crate::physics::{
+    exact_equilibrium, LinearConstants, LinearModel, Models, NonlinearModel, ParamError, Params,
+    Sample, SlewMotion, SlewProfile,
+};
+use crate::scenario::table::{self, MOTION_KEY};
+use std::fmt::Write as _;
+
+/// Which part of the report a row belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InfoGroup {
+    /// The paper's linear model (eqs 18–23), with the frequencies it rests on.
+    Linear,
+    /// The exact model (eqs 12–13).
+    Exact,
+}
+
+/// One derived constant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InfoRow {
+    /// The key in `info --json`.
+    pub key: &'static str,
+    /// As the table and the sidebar show it, e.g. "ν1 = k + ω".
+    pub label: &'static str,
+    /// The value in `unit`; `None` where it does not apply (the linear
+    /// model's constants at ω ≥ k; the stop time of a uniform slew).
+    pub value: Option<f64>,
+    /// SI unit ("" for none).
+    pub unit: &'static str,
+    /// What it is, or the equation it comes from.
+    pub note: &'static str,
+    pub group: InfoGroup,
+}
+
+/// Everything `info` reports for one set of parameters.
+#[derive(Debug, Clone)]
+pub struct Info {
+    pub params: Params,
+    /// The linear model's constants, or why it does not apply.
+    pub linear: Result<LinearConstants, ParamError>,
+    /// Exact α_dyn and y_dyn (conical-pendulum equilibrium), rad and m.
+    pub exact_equilibrium: (f64, f64),
+    /// N/mg at t = 0, exact.
+    pub tension_ratio_t0: f64,
+    /// When a start–stop motion brings the boom to rest, s.
+    pub stop_time: Option<f64>,
+}
+
+impl Info {
+    /// Computes the report for `params`.
+    pub fn new(params: &Params) -> Self {
+        let linear = match params.motion {
+            // The constants describe the cruise at ω even when the motion is start–stop.
+            SlewMotion::Uniform => LinearModel::new(params).map(|m| *m.constants()),
+            SlewMotion::StartStop { .. } => LinearConstants::new(params),
+        };
+        let tension_ratio_t0 = NonlinearModel::new(params)
+            .map(|m| m.sample().tension_ratio)
+            .unwrap_or(1.0);
+        Info {
+            params: *params,
+            linear,
+            exact_equilibrium: exact_equilibrium(params),
+            tension_ratio_t0,
+            stop_time: SlewProfile::new(params).stop_time(),
+        }
+    }
+
+    /// The derived constants, in the order of the table.
+    pub fn rows(&self) -> Vec<InfoRow> {
+        let p = &self.params;
+        let k = (p.gravity / p.length).sqrt();
+        let lin = self.linear.as_ref().ok();
+        let c = |f: fn(&LinearConstants) -> f64| lin.map(f);
+        let row = |key, label, value, unit, note, group| InfoRow {
+            key,
+            label,
+            value,
+            unit,
+            note,
+            group,
+        };
+        use InfoGroup::{Exact, Linear};
+        vec![
+            row(
+                "k",
+                "k = √(g/l)",
+                Some(k),
+                "rad/s",
+                "natural frequency, fixed pivot (eq 18)",
+                Linear,
+            ),
+            row(
+                "v_b",
+                "V_B = ωR",
+                Some(p.omega * p.radius),
+                "m/s",
+                "boom tip speed (eq 19)",
+                Linear,
+            ),
+            row("nu1", "ν1 = k + ω", c(|c| c.nu1), "rad/s", "eq 18", Linear),
+            row("nu2", "ν2 = k − ω", c(|c| c.nu2), "rad/s", "eq 18", Linear),
+            row(
+                "y_dyn",
+                "y_dyn",
+                c(|c| c.y_dyn),
+                "m",
+                "dynamic deflection A_st A_dyn = ω²Rl/(g − ω²l)",
+                Linear,
+            ),
+            row(
+                "alpha_dyn",
+                "α_dyn",
+                c(|c| c.alpha_dyn),
+                "rad",
+                "cable angle at A_dyn",
+                Linear,
+            ),
+            row("a1", "A1", c(|c| c.a1), "m", "eq 21", Linear),
+            row("a2", "A2", c(|c| c.a2), "m", "eq 21", Linear),
+            row(
+                "x_max",
+                "x_max = y_max",
+                c(|c| c.x_max),
+                "m",
+                "largest sway, eq 23",
+                Linear,
+            ),
+            row(
+                "t_k",
+                "2π/k",
+                Some(std::f64::consts::TAU / k),
+                "s",
+                "period of the pendulum, fixed pivot",
+                Linear,
+            ),
+            row(
+                "t_nu1",
+                "2π/ν1",
+                c(|c| c.t_nu1),
+                "s",
+                "period of the first mode",
+                Linear,
+            ),
+            row(
+                "t_nu2",
+                "2π/ν2",
+                c(|c| c.t_nu2),
+                "s",
+                "period of the second mode",
+                Linear,
+            ),
+            row(
+                "t_beat",
+                "π/ω",
+                Some(std::f64::consts::PI / p.omega),
+                "s",
+                "beat of the two modes",
+                Linear,
+            ),
+            row(
+                "tension_ratio_t0",
+                "N/mg at t = 0",
+                Some(self.tension_ratio_t0),
+                "",
+                "1 + (ωR)²/(gl) for a uniform slew",
+                Exact,
+            ),
+            row(
+                "alpha_dyn_exact",
+                "α_dyn (exact)",
+                Some(self.exact_equilibrium.0),
+                "rad",
+                "tan α = ω²(R + l sin α)/g",
+                Exact,
+            ),
+            row(
+                "y_dyn_exact",
+                "y_dyn (exact)",
+                Some(self.exact_equilibrium.1),
+                "m",
+                "l sin α",
+                Exact,
+            ),
+            row(
+                "stop_time",
+                "boom at rest from",
+                self.stop_time,
+                "s",
+                "start–stop motion",
+                Exact,
+            ),
+        ]
+    }
+
+    /// The JSON object of `info --json`: the parameters (the keys of the
+    /// parameter table that apply, and the motion's kind), then every row.
+    pub fn json(&self) -> serde_json::Value {
+        let p = &self.params;
+        let mut o = serde_json::Map::new();
+        for row in table::ROWS {
+            if let Some(v) = (row.get)(p) {
+                o.insert(row.key.to_string(), v.into());
+            }
+        }
+        o.insert(MOTION_KEY.to_string(), p.motion.kind().name().into());
+        for row in self.rows() {
+            o.insert(row.key.to_string(), row.value.into());
+        }
+        o.insert("linear_available".to_string(), self.linear.is_ok().into());
+        if let Err(e) = &self.linear {
+            o.insert(
+                "linear_unavailable_because".to_string(),
+                e.to_string().into(),
+            );
+        }
+        serde_json::Value::Object(o)
+    }
+
+    /// The human-readable table of `info`.
+    pub fn table(&self, source: &str) -> String {
+        let p = &self.params;
+        let mut s = String::new();
+        let motion = match p.motion {
+            SlewMotion::Uniform => "uniform slew from t = 0".to_string(),
+            SlewMotion::StartStop {
+                target_angle,
+                max_accel,
+            } => format!(
+                "start–stop to {:.1}° at {} rad/s²",
+                target_angle.to_degrees(),
+                format::short(max_accel)
+            ),
+        };
+        let _ = writeln!(s, "slewsway — {source}");
+        let _ = writeln!(
+            s,
+            "  R = {} m, l = {} m, ω = {:.7} rad/s (T = {:.4} s), g = {} m/s², m = {} kg; {motion}",
+            format::short(p.radius),
+            format::short(p.length),
+            p.omega,
+            p.period(),
+            format::short(p.gravity),
+            format::short(p.mass)
+        );
+        let rows = self.rows();
+        for group in [InfoGroup::Linear, InfoGroup::Exact] {
+            let _ = writeln!(s);
+            let _ = match (group, p.motion) {
+                (InfoGroup::Linear, SlewMotion::Uniform) => writeln!(s, "Linear model (eqs 18–23)"),
+                (InfoGroup::Linear, SlewMotion::StartStop { .. }) => writeln!(
+                    s,
+                    "Linear model (eqs 18–23), for the cruise at ω (its analytic solution is for a uniform slew only)"
+                ),
+                (InfoGroup::Exact, _) => writeln!(s, "Exact model (eqs 12–13)"),
+            };
+            if let (InfoGroup::Linear, Err(e)) = (group, &self.linear) {
+                let _ = writeln!(s, "  not available: {e}");
+            }
+            for r in rows.iter().filter(|r| r.group == group) {
+                if let Some(v) = r.value {
+                    let _ = writeln!(s, "  {:<22} {v:>14.7} {:<7} {}", r.label, r.unit, r.note);
+                }
+            }
+        }
+        s
+    }
+}
+
+/// CSV columns of `simulate` (and of the app's CSV export).
+pub const SIMULATE_HEADER: &str =
+    "t,phi,x1,y1,z1,x2,y2,z2,tension_ratio,vx1,vy1,vz1,slew_rate,jacobi,tension";
+
+/// Appends one CSV row of `simulate` (the columns of [`SIMULATE_HEADER`], and
+/// a newline) for sample `s`; `weight` = m g, N. Every number in shortest
+/// round-trip form.
+pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
+    let b = s.payload_in_boom;
+    let w = s.payload_in_world;
+    let v = s.velocity_in_boom;
+    let values = [
+        s.t,
+        s.slew_angle,
+        b.x,
+        b.y,
+        b.z,
+        w.x,
+        w.y,
+        w.z,
+        s.tension_ratio,
+        v.x,
+        v.y,
+        v.z,
+        s.slew_rate,
+        s.jacobi,
+        s.tension_ratio * weight,
+    ];
+    for (i, &x) in values.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        push_exact(line, x);
+    }
+    line.push('\n');
+}
+
+/// The CSV of `samples` (header and rows).
+pub fn simulate_csv(samples: &[Sample], weight: f64) -> String {
+    let mut out = String::with_capacity(160 * samples.len() + 100);
+    out.push_str(SIMULATE_HEADER);
+    out.push('\n');
+    for s in samples {
+        simulate_row(&mut out, s, weight);
+    }
+    out
+}
+
+/// The sweep as CSV; cells where a model does not apply are left empty.
+pub fn sweep_csv(points: &[SweepPoint], models: Models) -> String {
+    let mut s = String::from("omega,period,length,k");
+    if models.linear() {
+        s.push_str(",x_max_eq23,x_max_linear");
+    }
+    if models.nonlinear() {
+        s.push_str(",x_max_nonlinear,y_max_nonlinear,tension_ratio_min,tension_ratio_max");
+    }
+    s.push('\n');
+    let opt = |s: &mut String, v: Option<f64>| {
+        s.push(',');
+        if let Some(v) = v.filter(|v| v.is_finite()) {
+            push_exact(s, v);
+        }
+    };
+    for p in points {
+        push_exact(&mut s, p.omega);
+        for v in [std::f64::consts::TAU / p.omega, p.length, p.k] {
+            opt(&mut s, Some(v));
+        }
+        if models.linear() {
+            opt(&mut s, p.x_max_eq23);
+            opt(&mut s, p.x_max_linear);
+        }
+        if let Some(n) = p.nonlinear {
+            for v in [n.x_max, n.y_max, n.tension_min, n.tension_max] {
+                opt(&mut s, Some(v));
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_list_feeds_the_table_and_the_json() {
+        let info = Info::new(&Params::paper());
+        let json = info.json();
+        let table = info.table("preset 'paper'");
+        for row in info.rows() {
+            assert_eq!(json[row.key].as_f64(), row.value, "{}", row.key);
+            if row.value.is_some() {
+                assert!(
+                    table.contains(row.label),
+                    "{} missing in\n{table}",
+                    row.label
+                );
+            }
+        }
+        assert_eq!(json["motion"], "uniform");
+        assert_eq!(json["radius"], 0.492);
+        assert!(json["stop_time"].is_null());
+        let k = json["k"].as_f64().unwrap();
+        assert!((k - 3.448320).abs() < 1e-6);
+    }
+
+    #[test]
+    fn linear_unavailable_is_said() {
+        let p = Params {
+            omega: 5.0,
+            ..Params::paper()
+        };
+        let info = Info::new(&p);
+        let json = info.json();
+        assert_eq!(json["linear_available"], false);
+        assert!(json["nu1"].is_null());
+        assert!(info.table("x").contains("not available"));
+    }
+}

@@ -1,0 +1,532 @@
+//! Presets and scenario files: the user-facing form of [`Params`], and the
+//! parameter table ([`table`]) that every front end reads.
+//!
+//! A scenario names any of the parameters; those it leaves out take the
+//! paper's values. The slewing rate is given as `omega` (rad/s) or `period`
+//! (s), not both; a start–stop motion's stop angle is in degrees, as a crane
+//! driver would say it. A scenario is what a file, a set of command-line
+//! flags and a link all come down to: the rules for combining them
+//! ([`Scenario::overridden_by`], [`Scenario::motion_kind`]) live here once.
+//!
+//! ```toml
+//! radius = 0.492   # m, boom radius R
+//! length = 0.825   # m, cable length l
+//! period = 30.0    # s, slewing period T = 2π/ω
+//! gravity = 9.81   # m/s²
+//! mass = 1.0       # kg
+//! [motion]
+//! kind = "start-stop"
+//! stop_angle_deg = 180.0
+//! accel = 0.1      # rad/s²
+//! ```
+
+pub mod table;
+
+use crate::physics::{MotionKind, ParamError, Params};
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+use table::{ParamRow, Section, MOTION_KEY};
+
+/// Presets shipped in `assets/`, embedded in the binary: (name, TOML text).
+pub const PRESETS: &[(&str, &str)] = &[
+    ("paper", include_str!("../../assets/paper.toml")),
+    ("fig2-a", include_str!("../../assets/fig2-a.toml")),
+    ("fig2-b", include_str!("../../assets/fig2-b.toml")),
+    ("fig2-c", include_str!("../../assets/fig2-c.toml")),
+    ("fig2-d", include_str!("../../assets/fig2-d.toml")),
+    ("stop-at-180", include_str!("../../assets/stop-at-180.toml")),
+];
+
+/// A scenario as written in a TOML file, a set of flags or a link: a name,
+/// the slewing motion's kind and any of the parameters of [`table::ROWS`],
+/// each in its row's unit. Whatever it leaves out takes the paper's value.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scenario {
+    /// Short name.
+    pub name: Option<String>,
+    /// One line saying what it shows.
+    pub description: Option<String>,
+    /// The slewing motion's kind; `None`: uniform, or start–stop when a
+    /// start–stop detail is given ([`Scenario::motion_kind`]).
+    pub motion: Option<MotionKind>,
+    /// Row key → value, in the row's unit.
+    values: BTreeMap<&'static str, f64>,
+}
+
+/// Why a scenario cannot be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ScenarioError {
+    /// No preset of that name.
+    UnknownPreset(String),
+    /// The file could not be read.
+    Unreadable { path: String, reason: String },
+    /// The TOML is malformed or has unknown keys.
+    Malformed { source: String, reason: String },
+    /// Two rows that set the same parameter were both given (ω and T).
+    Twice {
+        source: String,
+        first: &'static ParamRow,
+        second: &'static ParamRow,
+    },
+    /// A start–stop detail was given with a uniform slew.
+    DetailWithUniform {
+        source: String,
+        detail: &'static ParamRow,
+    },
+    /// A parameter is invalid.
+    Param { source: String, error: ParamError },
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ScenarioError::UnknownPreset(name) => write!(
+                f,
+                "unknown preset '{name}'; the presets are: {}",
+                preset_names().join(", ")
+            ),
+            ScenarioError::Unreadable { path, reason } => {
+                write!(f, "cannot read scenario file {path}: {reason}")
+            }
+            ScenarioError::Malformed { source, reason } => {
+                write!(f, "scenario {source} is not valid: {}", reason.trim_end())
+            }
+            ScenarioError::Twice {
+                source,
+                first,
+                second,
+            } => write!(
+                f,
+                "{source} gives both the {} and the {}; give one of them",
+                first.limits.name, second.limits.name
+            ),
+            ScenarioError::DetailWithUniform { source, detail } => write!(
+                f,
+                "{source}: the {} describes a start-stop motion; it cannot go with a uniform slew",
+                detail.limits.name
+            ),
+            ScenarioError::Param { source, error } => write!(f, "{source}: {error}"),
+        }
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// Names of the presets.
+pub fn preset_names() -> Vec<&'static str> {
+    PRESETS.iter().map(|(n, _)| *n).collect()
+}
+
+/// The preset `name`, parsed.
+pub fn preset(name: &str) -> Result<Scenario, ScenarioError> {
+    let (_, text) = PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .ok_or_else(|| ScenarioError::UnknownPreset(name.to_string()))?;
+    Scenario::parse(text, &format!("preset '{name}'"))
+}
+
+/// Every key a scenario file may hold, for the message about an unknown one.
+fn known_keys() -> String {
+    let mut keys = vec!["name".to_string(), "description".to_string()];
+    for section in Section::ALL {
+        let prefix = section
+            .toml_table()
+            .map_or(String::new(), |t| format!("{t}."));
+        if section == Section::Motion {
+            keys.push(format!("{prefix}kind"));
+        }
+        keys.extend(table::section(section).map(|r| format!("{prefix}{}", r.key)));
+    }
+    keys.join(", ")
+}
+
+impl Scenario {
+    /// Parses TOML text; `source` names it in error messages.
+    pub fn parse(text: &str, source: &str) -> Result<Self, ScenarioError> {
+        let malformed = |reason: String| ScenarioError::Malformed {
+            source: source.to_string(),
+            reason,
+        };
+        let doc: toml::Table =
+            toml::from_str(text).map_err(|e| malformed(e.message().to_string()))?;
+        let mut s = Scenario::default();
+        for (key, value) in &doc {
+            match (key.as_str(), value) {
+                ("name", toml::Value::String(v)) => s.name = Some(v.clone()),
+                ("description", toml::Value::String(v)) => s.description = Some(v.clone()),
+                ("name" | "description", _) => {
+                    return Err(malformed(format!("{key} must be a string")));
+                }
+                (MOTION_KEY, toml::Value::Table(motion)) => {
+                    s.read_section(Section::Motion, motion, &malformed)?;
+                }
+                _ => s.read_value(Section::Crane, key, value, &malformed)?,
+            }
+        }
+        Ok(s)
+    }
+
+    /// Reads the keys of one TOML table.
+    fn read_section(
+        &mut self,
+        section: Section,
+        doc: &toml::Table,
+        malformed: &impl Fn(String) -> ScenarioError,
+    ) -> Result<(), ScenarioError> {
+        for (key, value) in doc {
+            if section == Section::Motion && key == "kind" {
+                let kind = value.as_str().and_then(MotionKind::from_name);
+                let names: Vec<&str> = MotionKind::ALL.iter().map(|k| k.name()).collect();
+                self.motion = Some(kind.ok_or_else(|| {
+                    malformed(format!("[motion] kind must be one of {}", names.join(", ")))
+                })?);
+            } else {
+                self.read_value(section, key, value, malformed)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Reads one number of `section`.
+    fn read_value(
+        &mut self,
+        section: Section,
+        key: &str,
+        value: &toml::Value,
+        malformed: &impl Fn(String) -> ScenarioError,
+    ) -> Result<(), ScenarioError> {
+        let place = section
+            .toml_table()
+            .map_or(String::new(), |t| format!("[{t}] "));
+        let Some(row) = table::section(section).find(|r| r.key == key) else {
+            return Err(malformed(format!(
+                "unknown key '{place}{key}'; the keys are {}",
+                known_keys()
+            )));
+        };
+        let v = match value {
+            toml::Value::Float(v) => *v,
+            toml::Value::Integer(v) => *v as f64,
+            _ => return Err(malformed(format!("{place}{key} must be a number"))),
+        };
+        self.values.insert(row.key, v);
+        Ok(())
+    }
+
+    /// Reads and parses a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Unreadable {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The value of the row `key`, if given.
+    pub fn get(&self, key: &str) -> Option<f64> {
+        self.values.get(key).copied()
+    }
+
+    /// Gives `row` the value `v` (in its unit); rows that set the same
+    /// parameter another way are cleared.
+    pub fn set(&mut self, row: &'static ParamRow, v: f64) {
+        for other in row.excludes {
+            self.values.remove(other);
+        }
+        self.values.insert(row.key, v);
+    }
+
+    /// Forgets the value of `row`.
+    pub fn unset(&mut self, row: &ParamRow) {
+        self.values.remove(row.key);
+    }
+
+    /// The values given, in table order.
+    pub fn values(&self) -> impl Iterator<Item = (&'static ParamRow, f64)> + '_ {
+        table::ROWS
+            .iter()
+            .filter_map(|r| self.values.get(r.key).map(|&v| (r, v)))
+    }
+
+    /// True when nothing but the name and description is given.
+    pub fn is_empty(&self) -> bool {
+        self.motion.is_none() && self.values.is_empty()
+    }
+
+    /// The scenario describing `params` exactly: every row that applies,
+    /// the first of rows that set the same parameter (ω, not T).
+    pub fn from_params(params: &Params) -> Self {
+        let mut s = Scenario {
+            motion: Some(params.motion.kind()),
+            ..Scenario::default()
+        };
+        for row in table::ROWS {
+            let taken = row.excludes.iter().any(|k| s.values.contains_key(k));
+            if let (Some(v), false) = ((row.get)(params), taken) {
+                s.values.insert(row.key, v);
+            }
+        }
+        s
+    }
+
+    /// TOML text of this scenario, in table order.
+    pub fn to_toml(&self) -> String {
+        let mut out = String::new();
+        for (key, text) in [("name", &self.name), ("description", &self.description)] {
+            if let Some(t) = text {
+                out.push_str(&format!("{key} = {}\n", toml::Value::from(t.as_str())));
+            }
+        }
+        for section in Section::ALL {
+            let mut lines = String::new();
+            if section == Section::Motion {
+                if let Some(kind) = self.motion {
+                    lines.push_str(&format!("kind = \"{}\"\n", kind.name()));
+                }
+            }
+            for row in table::section(section) {
+                if let Some(v) = self.get(row.key) {
+                    lines.push_str(&format!("{} = {}\n", row.key, toml_number(v)));
+                }
+            }
+            match section.toml_table() {
+                Some(t) if !lines.is_empty() => out.push_str(&format!("\n[{t}]\n{lines}")),
+                _ => out.push_str(&lines),
+            }
+        }
+        out
+    }
+
+    /// Lays `over` on top of `self`: every value `over` gives wins (and
+    /// clears the rows that set the same parameter another way). A uniform
+    /// slew in `over` drops the base's start–stop details; a start–stop
+    /// detail in `over` makes the motion start–stop.
+    pub fn overridden_by(mut self, over: &Scenario) -> Scenario {
+        if over.name.is_some() {
+            self.name.clone_from(&over.name);
+        }
+        if over.description.is_some() {
+            self.description.clone_from(&over.description);
+        }
+        match over.motion {
+            Some(MotionKind::Uniform) => {
+                self.values
+                    .retain(|k, _| !table::row(k).is_some_and(|r| r.start_stop));
+                self.motion = Some(MotionKind::Uniform);
+            }
+            Some(kind) => self.motion = Some(kind),
+            None if over.start_stop_detail().is_some() => {
+                self.motion = Some(MotionKind::StartStop);
+            }
+            None => {}
+        }
+        for (row, v) in over.values() {
+            self.set(row, v);
+        }
+        self
+    }
+
+    /// The first start–stop detail given, if any.
+    fn start_stop_detail(&self) -> Option<&'static ParamRow> {
+        self.values().map(|(r, _)| r).find(|r| r.start_stop)
+    }
+
+    /// The slewing motion's kind, by the one rule every front end follows:
+    /// the kind given; else start–stop when a start–stop detail (stop
+    /// angle, acceleration) is given; else uniform. A detail given with an
+    /// explicit uniform slew is refused.
+    pub fn motion_kind(&self, source: &str) -> Result<MotionKind, ScenarioError> {
+        match (self.motion, self.start_stop_detail()) {
+            (Some(MotionKind::Uniform), Some(detail)) => Err(ScenarioError::DetailWithUniform {
+                source: source.to_string(),
+                detail,
+            }),
+            (Some(kind), _) => Ok(kind),
+            (None, Some(_)) => Ok(MotionKind::StartStop),
+            (None, None) => Ok(MotionKind::Uniform),
+        }
+    }
+
+    /// Drops what [`Scenario::motion_kind`] refuses (start–stop details given
+    /// with a uniform slew), for a front end that reports and goes on.
+    pub fn without_conflicts(mut self) -> Scenario {
+        if self.motion == Some(MotionKind::Uniform) {
+            self.values
+                .retain(|k, _| !table::row(k).is_some_and(|r| r.start_stop));
+        }
+        self
+    }
+
+    /// The validated parameters; unset ones are the paper's (a start–stop
+    /// motion's details: the paper's experiment, 180° at 0.1 rad/s²).
+    pub fn params(&self, source: &str) -> Result<Params, ScenarioError> {
+        for (row, _) in self.values() {
+            if let Some(second) = row
+                .excludes
+                .iter()
+                .find_map(|k| self.values.contains_key(k).then(|| table::row(k)).flatten())
+            {
+                return Err(ScenarioError::Twice {
+                    source: source.to_string(),
+                    first: row,
+                    second,
+                });
+            }
+        }
+        let param_error = |error| ScenarioError::Param {
+            source: source.to_string(),
+            error,
+        };
+        let mut params = Params {
+            motion: self.motion_kind(source)?.default_motion(),
+            ..Params::paper()
+        };
+        for (row, v) in self.values() {
+            row.limits.check(v).map_err(param_error)?;
+            (row.set)(&mut params, v);
+        }
+        params.validated().map_err(param_error)
+    }
+}
+
+/// A number as TOML reads it back exactly (a float always has a `.` or an exponent).
+fn toml_number(v: f64) -> String {
+    let s = crate::format::exact(v);
+    if s.contains(['.', 'e', 'E']) || !v.is_finite() {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::SlewMotion;
+
+    fn over(pairs: &[(&str, f64)], motion: Option<MotionKind>) -> Scenario {
+        let mut s = Scenario {
+            motion,
+            ..Scenario::default()
+        };
+        for (k, v) in pairs {
+            s.set(table::row(k).unwrap(), *v);
+        }
+        s
+    }
+
+    #[test]
+    fn start_stop_details_imply_start_stop_over_any_base() {
+        let base = preset("paper").unwrap();
+        let p = base
+            .clone()
+            .overridden_by(&over(&[("stop_angle_deg", 90.0)], None))
+            .params("x")
+            .unwrap();
+        assert_eq!(
+            p.motion,
+            SlewMotion::StartStop {
+                target_angle: 90f64.to_radians(),
+                max_accel: 0.1
+            }
+        );
+        // A uniform slew over a start–stop base drops its details.
+        let p = preset("stop-at-180")
+            .unwrap()
+            .overridden_by(&over(&[], Some(MotionKind::Uniform)))
+            .params("x")
+            .unwrap();
+        assert_eq!(p.motion, SlewMotion::Uniform);
+        // Both at once is refused, once, here.
+        let both = base.overridden_by(&over(&[("accel", 0.2)], Some(MotionKind::Uniform)));
+        let e = both.params("the flags").unwrap_err().to_string();
+        assert!(
+            e.contains("slewing acceleration") && e.contains("uniform"),
+            "{e}"
+        );
+        assert!(both.without_conflicts().params("x").is_ok());
+    }
+
+    #[test]
+    fn omega_and_period_are_one_parameter() {
+        let p = preset("paper")
+            .unwrap()
+            .overridden_by(&over(&[("omega", 0.3)], None))
+            .params("x")
+            .unwrap();
+        assert_eq!(p.omega, 0.3);
+        let e = Scenario::parse("omega = 0.3\nperiod = 20", "f.toml")
+            .unwrap()
+            .params("f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("gives both"), "{e}");
+    }
+
+    #[test]
+    fn every_valid_params_round_trip_through_a_file() {
+        let p = Params {
+            radius: 12.5,
+            length: 3.0,
+            omega: 0.15,
+            gravity: 9.8,
+            mass: 2500.0,
+            motion: SlewMotion::StartStop {
+                target_angle: 2.0,
+                max_accel: 0.05,
+            },
+        };
+        let text = Scenario::from_params(&p).to_toml();
+        let back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();
+        assert_eq!(back.radius, p.radius);
+        assert_eq!(back.omega, p.omega);
+        assert_eq!(back.mass, p.mass);
+        assert!(text.contains("[motion]\nkind = \"start-stop\""), "{text}");
+        let e = Scenario::parse("[motion]\nkind = \"spin\"", "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("uniform, start-stop"), "{e}");
+        let e = Scenario::parse("radius = \"big\"", "f")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("radius must be a number"), "{e}");
+    }
+
+    #[test]
+    fn every_preset_parses_and_is_valid() {
+        for name in preset_names() {
+            let s = preset(name).unwrap();
+            s.params(name).unwrap();
+        }
+    }
+
+    #[test]
+    fn round_trip_through_toml() {
+        let p = preset("stop-at-180").unwrap().params("x").unwrap();
+        let text = Scenario::from_params(&p).to_toml();
+        let back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();
+        assert_eq!(back.radius, p.radius);
+        assert_eq!(back.omega, p.omega);
+        match (back.motion, p.motion) {
+            (
+                SlewMotion::StartStop {
+                    target_angle: a, ..
+                },
+                SlewMotion::StartStop {
+                    target_angle: b, ..
+                },
+            ) => assert!((a - b).abs() < 1e-15),
+            _ => panic!("motion lost"),
+        }
+    }
+
+    #[test]
+    fn unknown_key_is_reported() {
+        let e = Scenario::parse("lenght = 1.0", "f.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lenght"), "{e}");
+    }
+}

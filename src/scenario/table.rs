@@ -1,0 +1,314 @@
+//! The parameter table: every number a user can set, one row each. The row
+//! is the only declaration of a parameter outside the physics: its key in
+//! scenario files and `info --json`, its command-line flag, its URL key, its
+//! sidebar label, its unit, its allowed range and how it reads and sets
+//! [`Params`]. The clap flags (`cli`), the links (`share`), the sidebar
+//! (`ui::sidebar`), scenario files ([`super::Scenario`]) and `info --json`
+//! (`report`) all walk [`ROWS`]; none lists the parameters again.
+//!
+//! Adding a parameter is adding its field and physics to [`Params`] and its
+//! row here.
+//!
+//! The slewing motion's kind is not a number: it is [`MotionKind`], keyed
+//! [`MOTION_KEY`] everywhere. Rows marked `start_stop` are details of a
+//! start–stop motion; giving one implies that motion (the rule lives in
+//! [`super::Scenario::motion_kind`]).
+
+use crate::physics::params::{
+    Limits, GRAVITY, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS, TARGET_ANGLE,
+};
+use crate::physics::{Params, SlewMotion};
+
+/// The key of the slewing motion's kind: `--motion`, `motion=`, `[motion] kind`,
+/// and `"motion"` in `info --json`.
+pub const MOTION_KEY: &str = "motion";
+
+/// Where a row sits: a sidebar section, and the TOML table of scenario files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Section {
+    /// The crane, the payload and gravity: top-level keys.
+    Crane,
+    /// The slewing motion: keys of the `[motion]` table.
+    Motion,
+}
+
+impl Section {
+    /// Every section, in the order of the sidebar and of scenario files.
+    pub const ALL: [Section; 2] = [Section::Crane, Section::Motion];
+
+    /// The sidebar's heading.
+    pub fn title(self) -> &'static str {
+        match self {
+            Section::Crane => "Crane",
+            Section::Motion => "Slewing motion",
+        }
+    }
+
+    /// The TOML table its keys sit in (`None`: the top level).
+    pub fn toml_table(self) -> Option<&'static str> {
+        match self {
+            Section::Crane => None,
+            Section::Motion => Some(MOTION_KEY),
+        }
+    }
+}
+
+/// One parameter, as every front end sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamRow {
+    /// The key in scenario files and `info --json` (snake_case); it also
+    /// identifies the row.
+    pub key: &'static str,
+    /// The command-line flag, without the leading `--`.
+    pub flag: &'static str,
+    /// The key in a link's query.
+    pub url: &'static str,
+    /// The sidebar's label, with the paper's symbol.
+    pub label: &'static str,
+    /// The flag's value name in `--help` (the unit).
+    pub value_name: &'static str,
+    /// What it is, in a few words, for `--help` and tooltips.
+    pub help: &'static str,
+    /// The allowed range, in the row's unit (a stop angle in degrees).
+    pub limits: Limits,
+    pub section: Section,
+    /// Rows that set the same parameter another way (ω and T): giving this
+    /// one over a base clears them, giving both at once is refused.
+    pub excludes: &'static [&'static str],
+    /// A detail of a start–stop motion (it implies one).
+    pub start_stop: bool,
+    /// The value in the row's unit, where it applies to `params`.
+    pub get: fn(&Params) -> Option<f64>,
+    /// Sets the value (in the row's unit); does nothing where it does not
+    /// apply (a stop angle on a uniform slew).
+    pub set: fn(&mut Params, f64),
+}
+
+/// Rows are the same row when their keys are.
+impl PartialEq for ParamRow {
+    fn eq(&self, other: &Self) -> bool {
+        self.key == other.key
+    }
+}
+
+impl ParamRow {
+    /// One line for `--help` and tooltips: what it is, its unit and range.
+    pub fn help_line(&self) -> String {
+        use crate::format::sig;
+        let unit = if self.limits.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.limits.unit)
+        };
+        format!(
+            "{}: {} ({} to {}{unit})",
+            self.label,
+            self.help,
+            sig(self.limits.min, 6),
+            sig(self.limits.max, 6)
+        )
+    }
+}
+
+/// The stop angle as typed: degrees, the range of [`TARGET_ANGLE`] (rad).
+pub const STOP_ANGLE_DEG: Limits = Limits {
+    name: TARGET_ANGLE.name,
+    symbol: TARGET_ANGLE.symbol,
+    unit: "°",
+    min: 0.0573,
+    max: 3600.0,
+};
+
+/// Every parameter, in the order of the sidebar, `--help`, links and files.
+pub const ROWS: &[ParamRow] = &[
+    ParamRow {
+        key: "radius",
+        flag: "radius",
+        url: "radius",
+        label: "Boom radius R",
+        value_name: "M",
+        help: "horizontal distance from the slewing axis to the boom tip",
+        limits: RADIUS,
+        section: Section::Crane,
+        excludes: &[],
+        start_stop: false,
+        get: |p| Some(p.radius),
+        set: |p, v| p.radius = v,
+    },
+    ParamRow {
+        key: "length",
+        flag: "length",
+        url: "length",
+        label: "Cable length l",
+        value_name: "M",
+        help: "from the boom tip to the payload",
+        limits: LENGTH,
+        section: Section::Crane,
+        excludes: &[],
+        start_stop: false,
+        get: |p| Some(p.length),
+        set: |p, v| p.length = v,
+    },
+    ParamRow {
+        key: "omega",
+        flag: "omega",
+        url: "omega",
+        label: "Slewing rate ω",
+        value_name: "RAD/S",
+        help: "the boom's rate (a start–stop motion's cruise rate)",
+        limits: OMEGA,
+        section: Section::Crane,
+        excludes: &["period"],
+        start_stop: false,
+        get: |p| Some(p.omega),
+        set: |p, v| p.omega = v,
+    },
+    ParamRow {
+        key: "period",
+        flag: "period",
+        url: "period",
+        label: "Slewing period T",
+        value_name: "S",
+        help: "the time of one turn, T = 2π/ω",
+        limits: PERIOD,
+        section: Section::Crane,
+        excludes: &["omega"],
+        start_stop: false,
+        get: |p| Some(p.period()),
+        set: |p, v| p.omega = std::f64::consts::TAU / v,
+    },
+    ParamRow {
+        key: "gravity",
+        flag: "gravity",
+        url: "gravity",
+        label: "Gravity g",
+        value_name: "M/S²",
+        help: "gravitational acceleration",
+        limits: GRAVITY,
+        section: Section::Crane,
+        excludes: &[],
+        start_stop: false,
+        get: |p| Some(p.gravity),
+        set: |p, v| p.gravity = v,
+    },
+    ParamRow {
+        key: "mass",
+        flag: "mass",
+        url: "mass",
+        label: "Payload mass m",
+        value_name: "KG",
+        help: "only scales the tension N in newtons",
+        limits: MASS,
+        section: Section::Crane,
+        excludes: &[],
+        start_stop: false,
+        get: |p| Some(p.mass),
+        set: |p, v| p.mass = v,
+    },
+    ParamRow {
+        key: "stop_angle_deg",
+        flag: "stop-angle",
+        url: "stop",
+        label: "Stop angle",
+        value_name: "DEG",
+        help: "where a start–stop slew brings the boom to rest (implies start-stop)",
+        limits: STOP_ANGLE_DEG,
+        section: Section::Motion,
+        excludes: &[],
+        start_stop: true,
+        get: |p| match p.motion {
+            SlewMotion::StartStop { target_angle, .. } => Some(target_angle.to_degrees()),
+            SlewMotion::Uniform => None,
+        },
+        set: |p, v| {
+            if let SlewMotion::StartStop { target_angle, .. } = &mut p.motion {
+                *target_angle = v.to_radians().clamp(TARGET_ANGLE.min, TARGET_ANGLE.max);
+            }
+        },
+    },
+    ParamRow {
+        key: "accel",
+        flag: "accel",
+        url: "accel",
+        label: "Acceleration ε",
+        value_name: "RAD/S²",
+        help: "a start–stop slew's bounded acceleration and braking (implies start-stop)",
+        limits: MAX_ACCEL,
+        section: Section::Motion,
+        excludes: &[],
+        start_stop: true,
+        get: |p| match p.motion {
+            SlewMotion::StartStop { max_accel, .. } => Some(max_accel),
+            SlewMotion::Uniform => None,
+        },
+        set: |p, v| {
+            if let SlewMotion::StartStop { max_accel, .. } = &mut p.motion {
+                *max_accel = v;
+            }
+        },
+    },
+];
+
+/// The row with this key.
+pub fn row(key: &str) -> Option<&'static ParamRow> {
+    ROWS.iter().find(|r| r.key == key)
+}
+
+/// The rows of `section`, in order.
+pub fn section(section: Section) -> impl Iterator<Item = &'static ParamRow> {
+    ROWS.iter().filter(move |r| r.section == section)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique() {
+        for names in [
+            ROWS.iter().map(|r| r.key).collect::<Vec<_>>(),
+            ROWS.iter().map(|r| r.flag).collect(),
+            ROWS.iter().map(|r| r.url).collect(),
+        ] {
+            let mut sorted = names.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            assert_eq!(sorted.len(), names.len(), "{names:?}");
+            assert!(!names.contains(&MOTION_KEY));
+        }
+        for r in ROWS {
+            for other in r.excludes {
+                assert!(row(other).is_some_and(|o| o.excludes.contains(&r.key)));
+            }
+        }
+    }
+
+    /// Each row reads back what it sets, over its whole range.
+    #[test]
+    fn get_reads_back_set() {
+        let base = Params {
+            motion: SlewMotion::STOP_AT_180,
+            ..Params::paper()
+        };
+        for r in ROWS {
+            for v in [
+                r.limits.min,
+                r.limits.max,
+                0.5 * (r.limits.min + r.limits.max),
+            ] {
+                let mut p = base;
+                (r.set)(&mut p, v);
+                let back = (r.get)(&p).unwrap();
+                assert!(
+                    (back - v).abs() <= 1e-9 * v.abs(),
+                    "{}: {v} → {back}",
+                    r.key
+                );
+            }
+        }
+        let uniform = Params::paper();
+        for r in ROWS.iter().filter(|r| r.start_stop) {
+            assert_eq!((r.get)(&uniform), None, "{}", r.key);
+        }
+    }
+}

@@ -1,0 +1,308 @@
+//! The recorded motion as the renderer's trails: one [`PayloadTrack`] per
+//! model, and [`Tracks`], which keeps them in step with a clock over a
+//! recorded [`History`].
+//!
+//! A [`PayloadTrack`] records one model's motion as two append-only trails:
+//! the absolute path (inertial frame, from `Sample::payload_in_world`) and the
+//! relative path (boom frame, from `Sample::payload_in_boom`, drawn with the
+//! boom's *current* rotation, so the curve turns with the boom).
+
+use super::style::TrackStyle;
+use crate::physics::frames::world_from_boom;
+use crate::physics::{ModelKind, Models, Params, Sample};
+use crate::render::{TrailPoint, TrailPoints};
+use crate::sim::history::{index_at, History, Snapshot};
+use glam::DVec3;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
+
+/// An axis-aligned box (m), empty until a point is added.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounds {
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+impl Default for Bounds {
+    fn default() -> Self {
+        Bounds {
+            min: DVec3::splat(f64::INFINITY),
+            max: DVec3::splat(f64::NEG_INFINITY),
+        }
+    }
+}
+
+impl Bounds {
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x
+    }
+
+    pub fn add(&mut self, p: DVec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    /// The 8 corners (none when empty).
+    pub fn corners(&self) -> Vec<DVec3> {
+        if self.is_empty() {
+            return Vec::new();
+        }
+        (0..8)
+            .map(|i| {
+                DVec3::new(
+                    if i & 1 == 0 { self.min.x } else { self.max.x },
+                    if i & 2 == 0 { self.min.y } else { self.max.y },
+                    if i & 4 == 0 { self.min.z } else { self.max.z },
+                )
+            })
+            .collect()
+    }
+
+    /// The box of `a + s·b` for a in `self`, b in `other` (a bound, not always tight).
+    pub(super) fn plus_scaled(&self, other: &Bounds, s: f64) -> Bounds {
+        if self.is_empty() || other.is_empty() {
+            return Bounds::default();
+        }
+        let (lo, hi) = (other.min * s, other.max * s);
+        Bounds {
+            min: self.min + lo.min(hi),
+            max: self.max + lo.max(hi),
+        }
+    }
+}
+
+/// A new generation number, unique in this process (see [`crate::render::Trail`]).
+fn next_generation() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// One model's recorded motion, kept as the renderer's trail points so that
+/// each new sample costs one conversion and the GPU buffers only append.
+#[derive(Debug, Clone)]
+pub struct PayloadTrack {
+    /// Which model moves this payload.
+    pub kind: ModelKind,
+    /// Shown in the legend, e.g. "exact (eqs 12–13)".
+    pub label: String,
+    pub style: TrackStyle,
+    pub(super) id: u32,
+    pub(super) generation: u64,
+    radius: f64,
+    length: f64,
+    latest: Option<Sample>,
+    /// Absolute path: anchor = the point below the tip at the payload's height (world),
+    /// offset = the payload's horizontal sway from it (world axes).
+    pub(super) absolute: TrailPoints,
+    /// Relative path, in boom coordinates: anchor (0, 0, z1), offset (x1, y1, 0).
+    pub(super) relative: TrailPoints,
+    absolute_anchor: Bounds,
+    absolute_offset: Bounds,
+    relative_anchor: Bounds,
+    relative_offset: Bounds,
+}
+
+impl PayloadTrack {
+    /// An empty track of `kind` for the crane of `params`, with its label
+    /// and the style it has when `models` are shown. The model tells tracks
+    /// of one scene apart (it keys their GPU buffers).
+    pub fn new(kind: ModelKind, models: Models, params: &Params) -> Self {
+        PayloadTrack {
+            kind,
+            label: match kind {
+                ModelKind::Nonlinear => "exact (eqs 12–13)",
+                ModelKind::Linear => "linear (eqs 18–23)",
+            }
+            .to_string(),
+            style: TrackStyle::for_model(kind, models),
+            id: match kind {
+                ModelKind::Nonlinear => 0,
+                ModelKind::Linear => 1,
+            },
+            generation: next_generation(),
+            radius: params.radius,
+            length: params.length,
+            latest: None,
+            absolute: TrailPoints::default(),
+            relative: TrailPoints::default(),
+            absolute_anchor: Bounds::default(),
+            absolute_offset: Bounds::default(),
+            relative_anchor: Bounds::default(),
+            relative_offset: Bounds::default(),
+        }
+    }
+
+    /// Appends a sample (samples must come in time order). A sample with any
+    /// non-finite number is dropped and `false` returned: nothing NaN is drawn.
+    pub fn push(&mut self, s: &Sample) -> bool {
+        if !s.is_finite() {
+            return false;
+        }
+        let b = s.payload_in_boom;
+        let rel_anchor = DVec3::new(0.0, 0.0, b.z);
+        let rel_offset = DVec3::new(b.x, b.y, 0.0);
+        let abs_anchor = world_from_boom(s.slew_angle, self.radius, self.length, rel_anchor);
+        let abs_offset = s.payload_in_world - abs_anchor;
+        if !(abs_anchor.is_finite() && abs_offset.is_finite()) {
+            return false;
+        }
+        let point = |a: DVec3, o: DVec3| TrailPoint {
+            anchor: a.as_vec3().to_array(),
+            offset: o.as_vec3().to_array(),
+        };
+        // Copies the points only while a scene handed elsewhere still holds them.
+        Arc::make_mut(&mut self.absolute).push(point(abs_anchor, abs_offset));
+        Arc::make_mut(&mut self.relative).push(point(rel_anchor, rel_offset));
+        self.absolute_anchor.add(abs_anchor);
+        self.absolute_offset.add(abs_offset);
+        self.relative_anchor.add(rel_anchor);
+        self.relative_offset.add(rel_offset);
+        self.latest = Some(*s);
+        true
+    }
+
+    /// Forgets the recorded motion (a reset: the GPU buffers are rebuilt).
+    pub fn clear(&mut self) {
+        self.generation = next_generation();
+        self.latest = None;
+        self.absolute = TrailPoints::default();
+        self.relative = TrailPoints::default();
+        self.absolute_anchor = Bounds::default();
+        self.absolute_offset = Bounds::default();
+        self.relative_anchor = Bounds::default();
+        self.relative_offset = Bounds::default();
+    }
+
+    /// The last sample pushed.
+    pub fn latest(&self) -> Option<&Sample> {
+        self.latest.as_ref()
+    }
+
+    /// Number of samples recorded.
+    pub fn len(&self) -> usize {
+        self.absolute.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.absolute.is_empty()
+    }
+
+    /// World box of the absolute path as drawn with exaggeration `x`.
+    pub(super) fn absolute_bounds(&self, x: f64) -> Bounds {
+        self.absolute_anchor.plus_scaled(&self.absolute_offset, x)
+    }
+
+    /// Boom-frame box of the relative path as drawn with exaggeration `x`.
+    pub(super) fn relative_bounds(&self, x: f64) -> Bounds {
+        self.relative_anchor.plus_scaled(&self.relative_offset, x)
+    }
+}
+
+/// The payload tracks of a recorded run, kept in step with a clock: the
+/// history's samples in the trace window, then the payload at the clock's
+/// exact time (interpolated), so that the paths only grow while playing.
+/// The app's view and `slewsway render` both draw through it.
+#[derive(Debug, Clone)]
+pub struct Tracks {
+    /// The linear model's track (if it applies), then the exact one's: drawn
+    /// in this order, the exact path lies on top where the two coincide.
+    tracks: Vec<PayloadTrack>,
+    run_generation: u64,
+    /// First history index in the tracks.
+    start: usize,
+    /// Next history index to push.
+    next: usize,
+    /// Time of the last sample pushed (grid or interpolated).
+    last_t: f64,
+}
+
+impl Tracks {
+    /// Empty tracks for the run `history`; `run_generation` names the run.
+    pub fn new(history: &History, run_generation: u64) -> Self {
+        let p = history.params();
+        let tracks = ModelKind::ALL
+            .into_iter()
+            .filter(|&k| k == ModelKind::Nonlinear || history.linear_model().is_ok())
+            .map(|k| PayloadTrack::new(k, Models::Both, p))
+            .collect();
+        Tracks {
+            tracks,
+            run_generation,
+            start: 0,
+            next: 0,
+            last_t: f64::NEG_INFINITY,
+        }
+    }
+
+    /// The run these tracks follow.
+    pub fn run_generation(&self) -> u64 {
+        self.run_generation
+    }
+
+    fn clear_from(&mut self, start: usize) {
+        for t in &mut self.tracks {
+            t.clear();
+        }
+        self.start = start;
+        self.next = start;
+        self.last_t = f64::NEG_INFINITY;
+    }
+
+    fn push(&mut self, nl: &Sample, lin: Option<&Sample>) {
+        for t in &mut self.tracks {
+            match t.kind {
+                ModelKind::Nonlinear => {
+                    t.push(nl);
+                }
+                ModelKind::Linear => {
+                    if let Some(l) = lin {
+                        t.push(l);
+                    }
+                }
+            }
+        }
+        self.last_t = nl.t;
+    }
+
+    /// Brings the tracks to time `now.t`, keeping about `window` seconds of path.
+    pub fn sync(&mut self, history: &History, now: &Snapshot, window: f64) {
+        let nl = history.nonlinear_samples();
+        let lin = history.linear_samples();
+        let keep = (window / history.dt()).ceil() as usize;
+        let i_now = index_at(nl, now.t);
+        let wanted = i_now.saturating_sub(keep);
+        // Going back in time, or the window's start a quarter behind (or ahead of) where it
+        // should be: start again from the window's start. Otherwise only append.
+        let slack = keep / 4 + 1;
+        if now.t < self.last_t || wanted > self.start + slack || wanted + slack < self.start {
+            self.clear_from(wanted);
+        }
+        while self.next <= i_now && self.next < nl.len() {
+            let i = self.next;
+            if nl[i].t > self.last_t {
+                self.push(&nl[i], lin.get(i));
+            }
+            self.next += 1;
+        }
+        if now.t > self.last_t {
+            self.push(&now.nonlinear, now.linear.as_ref());
+        }
+    }
+
+    /// Every track, whichever models are shown.
+    pub fn all(&self) -> &[PayloadTrack] {
+        &self.tracks
+    }
+
+    /// The tracks of `models`, styled for them.
+    pub fn shown(&mut self, models: Models) -> Vec<PayloadTrack> {
+        self.tracks
+            .iter_mut()
+            .filter(|t| models.includes(t.kind))
+            .map(|t| {
+                t.style = TrackStyle::for_model(t.kind, models);
+                t.clone()
+            })
+            .collect()
+    }
+}
