@@ -73,7 +73,8 @@ impl Info {
         }
     }
 
-    /// The derived constants, in the order of the table.
+    /// The derived constants, in the order of the table. (Long: it is the
+    /// table itself, one entry a constant.)
     pub fn rows(&self) -> Vec<InfoRow> {
         let p = &self.params;
         let k = (p.gravity / p.length).sqrt();

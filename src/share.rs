@@ -249,69 +249,94 @@ fn display_setting(k: &str, v: &str, s: &mut Settings, errors: &mut Errors) -> b
 /// The state a URL query describes, and one sentence for each value that was
 /// ignored (unknown key, not a number, out of range, …).
 pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
-    let mut errors = Errors(Vec::new());
-    let mut link = LinkState::default();
-    let mut s = Settings::default();
-    let mut names_settings = false;
-    // The scenario: a preset as the base, single parameters over it.
-    let mut preset_name: Option<String> = None;
-    let mut over = Scenario::default();
-
+    let mut r = Reading::default();
     for (key, value) in pairs(query) {
-        let (k, v) = (key.as_str(), value.as_str());
+        r.pair(&key, &value);
+    }
+    r.finish()
+}
+
+/// A query being read: what it says so far, and what it said wrong.
+struct Reading {
+    link: LinkState,
+    settings: Settings,
+    /// A key other than the start-up flags (`paused`, `backend`) was given.
+    names_settings: bool,
+    /// The preset the parameters override.
+    preset: Option<String>,
+    /// The parameters given, over the preset.
+    over: Scenario,
+    errors: Errors,
+}
+
+impl Default for Reading {
+    fn default() -> Self {
+        Reading {
+            link: LinkState::default(),
+            settings: Settings::default(),
+            names_settings: false,
+            preset: None,
+            over: Scenario::default(),
+            errors: Errors(Vec::new()),
+        }
+    }
+}
+
+impl Reading {
+    fn pair(&mut self, k: &str, v: &str) {
         if k != "paused" && k != "backend" {
-            names_settings = true;
+            self.names_settings = true;
         }
         if let Some(row) = table::ROWS.iter().find(|r| r.url == k) {
-            if let Some(x) = parse_limited(k, v, &row.limits, &mut errors) {
-                if let Some(other) = row
-                    .excludes
-                    .iter()
-                    .find_map(|e| over.get(e).and(table::row(e)))
-                {
-                    errors.ignored(
-                        k,
-                        v,
-                        format!(
-                            "{} {}= is given too; give one of them",
-                            other.limits.name, other.url
-                        ),
-                    );
-                    continue;
-                }
-                over.set(row, x);
-                if let Some(r) = RateInput::for_key(row.key) {
-                    s.rate_input = r;
-                }
-            }
-            continue;
+            self.param(row, k, v);
+        } else if !display_setting(k, v, &mut self.settings, &mut self.errors) {
+            self.start_up(k, v);
         }
-        if display_setting(k, v, &mut s, &mut errors) {
-            continue;
+    }
+
+    /// A row of the parameter table.
+    fn param(&mut self, row: &'static table::ParamRow, k: &str, v: &str) {
+        let Some(x) = parse_limited(k, v, &row.limits, &mut self.errors) else {
+            return;
+        };
+        let taken = row
+            .excludes
+            .iter()
+            .find_map(|e| self.over.get(e).and(table::row(e)));
+        if let Some(other) = taken {
+            let why = format!(
+                "{} {}= is given too; give one of them",
+                other.limits.name, other.url
+            );
+            self.errors.ignored(k, v, why);
+            return;
         }
+        self.over.set(row, x);
+        if let Some(r) = RateInput::for_key(row.key) {
+            self.settings.rate_input = r;
+        }
+    }
+
+    /// The preset, the motion, and the start-up keys.
+    fn start_up(&mut self, k: &str, v: &str) {
+        let errors = &mut self.errors;
         match k {
             "preset" => {
                 let name = v.trim();
                 if scenario::preset_names().contains(&name) {
-                    preset_name = Some(name.to_string());
+                    self.preset = Some(name.to_string());
                 } else {
-                    errors.ignored(
-                        k,
-                        v,
-                        format!(
-                            "no such preset; the presets are {}",
-                            scenario::preset_names().join(", ")
-                        ),
-                    );
+                    let names = scenario::preset_names().join(", ");
+                    errors.ignored(k, v, format!("no such preset; the presets are {names}"));
                 }
             }
             MOTION_KEY => {
-                over.motion = parse_choice(k, v, &MotionKind::ALL, MotionKind::name, &mut errors)
-                    .or(over.motion);
+                let kind = parse_choice(k, v, &MotionKind::ALL, MotionKind::name, errors);
+                self.over.motion = kind.or(self.over.motion);
             }
             "paused" => {
-                if let Some(b) = parse_bool(k, v, &mut errors) {
-                    link.start.paused = b;
+                if let Some(b) = parse_bool(k, v, errors) {
+                    self.link.start.paused = b;
                 }
             }
             "backend" => {
@@ -320,8 +345,8 @@ pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
                 } else {
                     v
                 };
-                if let Some(b) = parse_choice(k, v, &Backend::ALL, Backend::name, &mut errors) {
-                    link.backend = b;
+                if let Some(b) = parse_choice(k, v, &Backend::ALL, Backend::name, errors) {
+                    self.link.backend = b;
                 }
             }
             _ => errors.0.push(format!(
@@ -331,26 +356,31 @@ pub fn params_from_query(query: &str) -> (LinkState, Vec<String>) {
         }
     }
 
-    // The scenario's own rule for the motion; what it refuses is reported and dropped.
-    if let Err(e) = over.motion_kind("the link") {
-        errors.0.push(format!("{e}: ignored"));
-        over = over.without_conflicts();
-    }
-    let base_name = preset_name.unwrap_or_else(|| "paper".to_string());
-    let base = scenario::preset(&base_name).unwrap_or_default();
-    let overridden = !over.is_empty();
-    match base.overridden_by(&over).params("the link") {
-        Ok(p) => {
-            s.params = p;
-            s.preset = (!overridden).then_some(base_name);
+    /// The parameters, by the scenario's rules (what they refuse is
+    /// reported and dropped), and the link.
+    fn finish(mut self) -> (LinkState, Vec<String>) {
+        if let Err(e) = self.over.motion_kind("the link") {
+            self.errors.0.push(format!("{e}: ignored"));
+            self.over = self.over.without_conflicts();
         }
-        Err(e) => errors.0.push(format!("the parameters were refused: {e}")),
+        let base_name = self.preset.unwrap_or_else(|| "paper".to_string());
+        let base = scenario::preset(&base_name).unwrap_or_default();
+        let overridden = !self.over.is_empty();
+        match base.overridden_by(&self.over).params("the link") {
+            Ok(p) => {
+                self.settings.params = p;
+                self.settings.preset = (!overridden).then_some(base_name);
+            }
+            Err(e) => self
+                .errors
+                .0
+                .push(format!("the parameters were refused: {e}")),
+        }
+        if self.names_settings {
+            self.link.start.settings = Some(self.settings);
+        }
+        (self.link, self.errors.0)
     }
-
-    if names_settings {
-        link.start.settings = Some(s);
-    }
-    (link, errors.0)
 }
 
 /// The query (without `?`) that describes `settings`: the preset's name

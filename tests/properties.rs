@@ -1,18 +1,44 @@
-//! Property tests: random valid parameters never panic and never give NaN;
-//! random invalid ones are refused with a sentence that names the parameter.
+//! Property tests over the full valid and invalid ranges, 10,000 cases each
+//! at the library level (parameters, scenario files, links) and 500 through
+//! the command line: valid input never panics and never gives NaN, and
+//! invalid input is refused with a sentence that names the parameter.
+//!
+//! Every number of the parameter table is drawn, in and out of its row's
+//! range, so a new row is covered without touching this file.
 
 use proptest::prelude::*;
+use slewsway::format;
 use slewsway::physics::params::{self, Limits};
 use slewsway::physics::*;
-use slewsway::sim::{run, TimeGrid};
+use slewsway::report::Info;
+use slewsway::scenario::table::{ParamRow, Section, ROWS};
+use slewsway::scenario::Scenario;
+use slewsway::share;
 
-/// A value inside `l`, log-uniform (the ranges span decades).
+/// Cases of each library-level property.
+const CASES: u32 = 10_000;
+/// Cases of the command-line property (a process each).
+const CLI_CASES: u32 = 500;
+
+fn config(cases: u32) -> ProptestConfig {
+    ProptestConfig {
+        cases,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    }
+}
+
+/// A value inside `l`, log-uniform (the ranges span decades), ends included.
 fn inside(l: Limits) -> impl Strategy<Value = f64> {
-    (0.0..=1.0f64).prop_map(move |u| {
-        (l.min.ln() + u * (l.max.ln() - l.min.ln()))
-            .exp()
-            .clamp(l.min, l.max)
-    })
+    prop_oneof![
+        1 => Just(l.min),
+        1 => Just(l.max),
+        18 => (0.0..=1.0f64).prop_map(move |u| {
+            (l.min.ln() + u * (l.max.ln() - l.min.ln()))
+                .exp()
+                .clamp(l.min, l.max)
+        }),
+    ]
 }
 
 /// A value outside `l`: below, above, zero, negative, or not finite.
@@ -25,6 +51,7 @@ fn outside(l: Limits) -> impl Strategy<Value = f64> {
         Just(f64::NAN),
         Just(f64::INFINITY),
         Just(f64::NEG_INFINITY),
+        Just(1e300),
     ]
 }
 
@@ -59,36 +86,118 @@ fn valid_params() -> impl Strategy<Value = Params> {
         })
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, .. ProptestConfig::default() })]
+/// A value given for one row: in its range or out of it.
+#[derive(Debug, Clone, Copy)]
+struct Given {
+    row: &'static ParamRow,
+    value: f64,
+    valid: bool,
+}
 
-    #[test]
-    fn valid_parameters_simulate_without_nan(p in valid_params()) {
-        prop_assert!(p.validate().is_ok());
-        // A few hundred steps of the exact model, whatever its step is.
-        let m = NonlinearModel::new(&p).unwrap();
-        let duration = (300.0 * m.max_step()).min(5.0);
-        let grid = TimeGrid::new(duration, duration / 20.0).unwrap();
-        let samples = run(ModelKind::Nonlinear, &p, &grid).unwrap();
-        prop_assert_eq!(samples.len(), 21);
-        for s in &samples {
-            prop_assert!(s.is_finite(), "{:?}", s);
-            let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, p.length);
-            prop_assert!((cable.length() - p.length).abs() < 1e-9 * p.length);
-            prop_assert!(s.tension_ratio.is_finite());
-        }
-        // The linear model either applies and is finite, or says why not.
-        match LinearModel::new(&p) {
-            Ok(m) => {
-                for t in grid.times() {
-                    prop_assert!(m.sample(t).is_finite());
-                }
+/// Any subset of the table's rows with values in and out of range; of rows
+/// that set the same parameter (ω, T) at most one.
+fn given_rows() -> impl Strategy<Value = Vec<Given>> {
+    let per_row: Vec<_> = ROWS
+        .iter()
+        .map(|row| {
+            prop_oneof![
+                2 => Just(None),
+                2 => inside(row.limits).prop_map(move |value| Some(Given { row, value, valid: true })),
+                1 => outside(row.limits).prop_map(move |value| Some(Given { row, value, valid: false })),
+            ]
+        })
+        .collect();
+    per_row.prop_map(|all| {
+        let mut out: Vec<Given> = Vec::new();
+        for g in all.into_iter().flatten() {
+            if !out.iter().any(|o| g.row.excludes.contains(&o.row.key)) {
+                out.push(g);
             }
+        }
+        out
+    })
+}
+
+fn motion_kind() -> impl Strategy<Value = Option<MotionKind>> {
+    prop_oneof![
+        Just(None),
+        Just(Some(MotionKind::Uniform)),
+        Just(Some(MotionKind::StartStop))
+    ]
+}
+
+/// A number as TOML writes it (nan and inf included).
+fn toml_number(v: f64) -> String {
+    if v.is_nan() {
+        "nan".to_string()
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }.to_string()
+    } else {
+        let s = format::exact(v);
+        if s.contains(['.', 'e']) {
+            s
+        } else {
+            format!("{s}.0")
+        }
+    }
+}
+
+/// What the one rule of the scenario says of `given` with `kind`: `Ok` with
+/// the values that must read back, or the words the refusal must contain.
+fn expected(given: &[Given], kind: Option<MotionKind>) -> Result<(), String> {
+    if kind == Some(MotionKind::Uniform) {
+        if let Some(d) = given.iter().find(|g| g.row.start_stop) {
+            return Err(d.row.limits.name.to_string());
+        }
+    }
+    match given.iter().find(|g| !g.valid) {
+        Some(bad) => Err(bad.row.limits.name.to_string()),
+        None => Ok(()),
+    }
+}
+
+/// Every valid given value reads back from `p` (to round-off).
+fn reads_back(p: &Params, given: &[Given]) -> Result<(), TestCaseError> {
+    for g in given.iter().filter(|g| g.valid) {
+        let back = (g.row.get)(p);
+        prop_assert!(
+            back.is_some_and(|b| (b - g.value).abs() <= 1e-12 * g.value.abs()),
+            "{} = {} read back as {:?}",
+            g.row.key,
+            g.value,
+            back
+        );
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(config(CASES))]
+
+    /// Every valid set of parameters builds the exact model, steps it a few
+    /// times without NaN on the cable's sphere, and reports finite numbers;
+    /// the linear model applies or says why not.
+    #[test]
+    fn valid_parameters_run_without_nan(p in valid_params()) {
+        prop_assert!(p.validate().is_ok());
+        let mut m = NonlinearModel::new(&p).unwrap();
+        m.advance_to(3.0 * m.max_step()).unwrap();
+        let s = m.sample();
+        prop_assert!(s.is_finite(), "{:?}", s);
+        let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, p.length);
+        prop_assert!((cable.length() - p.length).abs() < 1e-9 * p.length);
+        match LinearModel::new(&p) {
+            Ok(m) => prop_assert!(m.sample(1.0).is_finite()),
             Err(e) => prop_assert!(e.to_string().contains("linear model"), "{}", e),
         }
-        // Info on the parameters never prints a non-finite number.
-        let json = slewsway::report::Info::new(&p).json().to_string();
+        let json = Info::new(&p).json().to_string();
         prop_assert!(!json.contains("NaN") && !json.contains("inf"), "{}", json);
+        // A scenario file of these parameters reads back the same crane.
+        let text = Scenario::from_params(&p).to_toml();
+        let back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();
+        prop_assert_eq!(back.radius, p.radius);
+        prop_assert_eq!(back.omega, p.omega);
+        prop_assert_eq!(back.motion.kind(), p.motion.kind());
     }
 
     #[test]
@@ -116,7 +225,115 @@ proptest! {
         let msg = q.validate().unwrap_err().to_string();
         prop_assert!(msg.starts_with(&format!("{} {} = ", limits.name, limits.symbol)), "{}", msg);
         prop_assert!(msg.contains("it must be between"), "{}", msg);
+        // Numbers in messages stay short (1e300, not three hundred digits).
+        prop_assert!(msg.len() < 200, "{}", msg);
         prop_assert!(NonlinearModel::new(&q).is_err());
         prop_assert!(LinearModel::new(&q).is_err());
+    }
+
+    /// A scenario file with any values for any keys gives the parameters it
+    /// names, or one sentence naming the first parameter it cannot use.
+    #[test]
+    fn scenario_files(given in given_rows(), kind in motion_kind()) {
+        let mut text = String::new();
+        for sec in Section::ALL {
+            if let Some(t) = sec.toml_table() {
+                text.push_str(&format!("[{t}]\n"));
+                if let Some(k) = kind {
+                    text.push_str(&format!("kind = \"{}\"\n", k.name()));
+                }
+            }
+            for g in given.iter().filter(|g| g.row.section == sec) {
+                text.push_str(&format!("{} = {}\n", g.row.key, toml_number(g.value)));
+            }
+        }
+        let result = Scenario::parse(&text, "f.toml").unwrap().params("f.toml");
+        match (expected(&given, kind), result) {
+            (Ok(()), Ok(p)) => reads_back(&p, &given)?,
+            (Err(name), Err(e)) => {
+                let e = e.to_string();
+                prop_assert!(e.starts_with("f.toml: ") && e.contains(&name), "{} lacks {}", e, name);
+                prop_assert!(!e.contains('\n') && e.len() < 300, "{}", e);
+            }
+            (want, got) => prop_assert!(false, "{:?} but {:?} for\n{}", want, got, text),
+        }
+    }
+
+    /// A link with any values gives every valid one, and one sentence for
+    /// each one it ignores.
+    #[test]
+    fn links(given in given_rows(), kind in motion_kind()) {
+        let mut pairs: Vec<String> = given
+            .iter()
+            .map(|g| format!("{}={}", g.row.url, format::exact(g.value)))
+            .collect();
+        if let Some(k) = kind {
+            pairs.push(format!("motion={}", k.name()));
+        }
+        let (link, errors) = share::params_from_query(&pairs.join("&"));
+        let invalid = given.iter().filter(|g| !g.valid).count();
+        let conflict = kind == Some(MotionKind::Uniform)
+            && given.iter().any(|g| g.valid && g.row.start_stop);
+        prop_assert_eq!(errors.len(), invalid + usize::from(conflict), "{:?}", errors);
+        for g in given.iter().filter(|g| !g.valid) {
+            prop_assert!(errors.iter().any(|e| e.starts_with(&format!("{}=", g.row.url))), "{:?}", errors);
+        }
+        if !pairs.is_empty() {
+            let s = link.start.settings.unwrap();
+            let kept: Vec<Given> = given
+                .iter()
+                .copied()
+                .filter(|g| !(conflict && g.row.start_stop))
+                .collect();
+            reads_back(&s.params, &kept)?;
+        }
+    }
+
+    #[test]
+    fn any_text_as_a_link_never_panics(q in ".{0,200}") {
+        let _ = share::params_from_query(&q);
+    }
+
+    #[test]
+    fn any_text_as_a_scenario_never_panics(text in "[a-z_=\\[\\]. 0-9\"\n-]{0,120}") {
+        if let Ok(s) = Scenario::parse(&text, "f") {
+            let _ = s.params("f");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(CLI_CASES))]
+
+    /// `slewsway info --json` with any flags of the table: the JSON of the
+    /// parameters given (exit 0), or exit 2 and one line naming the parameter.
+    #[test]
+    fn the_command_line(given in given_rows(), kind in motion_kind()) {
+        let mut args: Vec<String> = vec!["info".into(), "--json".into()];
+        for g in &given {
+            // `--flag=value`: a value such as -inf would read as a flag on its own.
+            args.push(format!("--{}={}", g.row.flag, format::exact(g.value)));
+        }
+        if let Some(k) = kind {
+            args.push("--motion".into());
+            args.push(k.name().into());
+        }
+        let out = assert_cmd::Command::cargo_bin("slewsway").unwrap().args(&args).output().unwrap();
+        let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+        match expected(&given, kind) {
+            Ok(()) => {
+                prop_assert_eq!(out.status.code(), Some(0), "{:?}: {}", args, stderr);
+                let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+                for g in &given {
+                    let v = json[g.row.key].as_f64().unwrap();
+                    prop_assert!((v - g.value).abs() <= 1e-12 * g.value.abs(), "{}: {} vs {}", g.row.key, v, g.value);
+                }
+            }
+            Err(name) => {
+                prop_assert_eq!(out.status.code(), Some(2), "{:?}: {}", args, stdout);
+                prop_assert_eq!(stderr.lines().count(), 1, "{}", stderr);
+                prop_assert!(stderr.contains(&name), "{:?}: {} lacks {}", args, stderr, name);
+            }
+        }
     }
 }

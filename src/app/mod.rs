@@ -254,6 +254,107 @@ impl AppState {
     }
 }
 
+/// The window's panels, each reading the state and applying what the user asked.
+impl AppState {
+    /// The time bar (bottom).
+    fn time_panel(&mut self, ui: &mut egui::Ui, frame: egui::Frame) {
+        egui::Panel::bottom("time")
+            .frame(frame.inner_margin(egui::Margin::symmetric(8, 6)))
+            .show(ui, |ui| {
+                let mut speed = self.settings.speed;
+                let input =
+                    timebar::timebar_ui(ui, &self.clock(), &mut speed, &mut self.settings.plots);
+                self.settings.speed = speed;
+                self.apply_time_input(&input);
+                self.scrubbing = input.scrubbing;
+            });
+    }
+
+    /// The sidebar (left); returns the export the user asked for, if any.
+    fn sidebar_panel(&mut self, ui: &mut egui::Ui, frame: egui::Frame) -> Option<Export> {
+        let now = self.history.snapshot(self.time);
+        let out = egui::Panel::left("sidebar")
+            .frame(frame)
+            .resizable(true)
+            .default_size(290.0)
+            .min_size(240.0)
+            .show(ui, |ui| {
+                let input = SidebarInput {
+                    info: &self.info,
+                    linear_unavailable: self.history.linear_model().as_ref().err(),
+                    now: &now,
+                    message: self.message.as_ref(),
+                };
+                sidebar::sidebar_ui(ui, &mut self.settings, &mut self.fields, &input)
+            })
+            .inner;
+        if let Some((p, preset)) = out.params {
+            if preset.is_some() {
+                self.fields = Fields::default();
+            }
+            if let Err(e) = self.set_params(p, preset) {
+                self.message = Some((e.to_string(), true));
+            }
+        }
+        if out.reset {
+            self.reset();
+        }
+        if out.dismiss_message {
+            self.message = None;
+        }
+        out.export
+    }
+
+    /// The plots (right), when any is open.
+    fn plots_panel(&mut self, ui: &mut egui::Ui, frame: egui::Frame) {
+        if !self.settings.plots.any() {
+            return;
+        }
+        let amplitude = if self.settings.plots.amplitude {
+            let (c, computing) = self.amplitude.get(&self.settings.params, ui.ctx());
+            (c.cloned(), computing)
+        } else {
+            (None, false)
+        };
+        // The plots take at most half of what the sidebar leaves, so that on
+        // a narrow window they give way to the 3D view (down to 200 px).
+        let plots_max = (ui.available_width() / 2.0).max(200.0);
+        egui::Panel::right("plots")
+            .frame(frame)
+            .resizable(true)
+            .default_size(380.0)
+            .size_range(200.0..=plots_max)
+            .show(ui, |ui| {
+                plots::plots_ui(
+                    ui,
+                    &plots::PlotInput {
+                        history: &self.history,
+                        models: self.settings.models,
+                        toggles: self.settings.plots,
+                        time: self.time,
+                        amplitude: (amplitude.0.as_ref(), amplitude.1),
+                    },
+                );
+            });
+    }
+
+    /// The 3D view (centre).
+    fn view_panel(&mut self, ui: &mut egui::Ui, render_state: Option<&egui_wgpu::RenderState>) {
+        let now = self.history.snapshot(self.time);
+        let linear_unavailable = self.linear_unavailable().map(ToString::to_string);
+        egui::CentralPanel::no_frame().show(ui, |ui| {
+            let input = ViewportInput {
+                history: &self.history,
+                settings: &mut self.settings,
+                now: &now,
+                run_generation: self.run_generation,
+                linear_unavailable,
+            };
+            viewport::viewport_ui(ui, &mut self.viewport, input, render_state);
+        });
+    }
+}
+
 impl SlewswayApp {
     /// The app, from eframe's creation context.
     pub fn new(cc: &eframe::CreationContext<'_>, options: AppOptions) -> Self {
@@ -314,92 +415,12 @@ impl eframe::App for SlewswayApp {
         if !self.opaque_panels {
             panel_frame = panel_frame.fill(egui::Color32::TRANSPARENT);
         }
-        egui::Panel::bottom("time")
-            .frame(panel_frame.inner_margin(egui::Margin::symmetric(8, 6)))
-            .show(ui, |ui| {
-                let mut speed = st.settings.speed;
-                let input =
-                    timebar::timebar_ui(ui, &st.clock(), &mut speed, &mut st.settings.plots);
-                st.settings.speed = speed;
-                st.apply_time_input(&input);
-                st.scrubbing = input.scrubbing;
-            });
-
-        let now = st.history.snapshot(st.time);
-        let sidebar_out = egui::Panel::left("sidebar")
-            .frame(panel_frame)
-            .resizable(true)
-            .default_size(290.0)
-            .min_size(240.0)
-            .show(ui, |ui| {
-                let input = SidebarInput {
-                    info: &st.info,
-                    linear_unavailable: st.history.linear_model().as_ref().err(),
-                    now: &now,
-                    message: st.message.as_ref(),
-                };
-                sidebar::sidebar_ui(ui, &mut st.settings, &mut st.fields, &input)
-            })
-            .inner;
-        if let Some((p, preset)) = sidebar_out.params {
-            if preset.is_some() {
-                st.fields = Fields::default();
-            }
-            if let Err(e) = st.set_params(p, preset) {
-                st.message = Some((e.to_string(), true));
-            }
-        }
-        if sidebar_out.reset {
-            st.reset();
-        }
-        if sidebar_out.dismiss_message {
-            st.message = None;
-        }
-
-        if st.settings.plots.any() {
-            let amplitude = if st.settings.plots.amplitude {
-                let (c, computing) = st.amplitude.get(&st.settings.params, &ctx);
-                (c.cloned(), computing)
-            } else {
-                (None, false)
-            };
-            // The plots take at most half of what the sidebar leaves, so that on
-            // a narrow window they give way to the 3D view (down to 200 px).
-            let plots_max = (ui.available_width() / 2.0).max(200.0);
-            egui::Panel::right("plots")
-                .frame(panel_frame)
-                .resizable(true)
-                .default_size(380.0)
-                .size_range(200.0..=plots_max)
-                .show(ui, |ui| {
-                    plots::plots_ui(
-                        ui,
-                        &plots::PlotInput {
-                            history: &st.history,
-                            models: st.settings.models,
-                            toggles: st.settings.plots,
-                            time: st.time,
-                            amplitude: (amplitude.0.as_ref(), amplitude.1),
-                        },
-                    );
-                });
-        }
-
+        st.time_panel(ui, panel_frame);
+        let export = st.sidebar_panel(ui, panel_frame);
+        st.plots_panel(ui, panel_frame);
         let render_state = frame.wgpu_render_state();
-        let now = st.history.snapshot(st.time);
-        let linear_unavailable = st.linear_unavailable().map(ToString::to_string);
-        egui::CentralPanel::no_frame().show(ui, |ui| {
-            let input = ViewportInput {
-                history: &st.history,
-                settings: &mut st.settings,
-                now: &now,
-                run_generation: st.run_generation,
-                linear_unavailable,
-            };
-            viewport::viewport_ui(ui, &mut st.viewport, input, render_state);
-        });
-
-        if let Some(what) = sidebar_out.export {
+        st.view_panel(ui, render_state);
+        if let Some(what) = export {
             st.export(what, render_state);
         }
 
@@ -412,8 +433,7 @@ impl eframe::App for SlewswayApp {
         }
         if let Some(meter) = &mut self.fps {
             if let Some(rate) = meter.frame(ctx.input(|i| i.time)) {
-                let adapter = frame
-                    .wgpu_render_state()
+                let adapter = render_state
                     .map(|rs| adapter_name(&rs.adapter))
                     .unwrap_or_default();
                 println!("slewsway app: {rate} (1280×720, every plot open, playing; {adapter})");

@@ -289,6 +289,9 @@ impl NonlinearModel {
     /// (u̇ depends mainly on Ω, Ω̇ mainly on u), so each sweep shrinks the error
     /// about as much as two plain fixed-point sweeps would: by about 100× at
     /// the default step.
+    ///
+    /// (Long: one step with its stage loops in place; split, the stage arrays
+    /// would travel between functions in the hottest loop of the program.)
     fn step(&mut self, t: f64, h: f64) -> bool {
         let p = &self.params;
         let inv_l = 1.0 / p.length;

@@ -315,6 +315,8 @@ pub(super) struct LinePass {
 }
 
 impl LinePass {
+    /// The pass's pipeline, layouts and buffers. (Long: wgpu's descriptors one
+    /// after another, with nothing to name in between.)
     pub(super) fn new(device: &wgpu::Device, shared: &PipelineShared<'_>) -> Self {
         let module = shader_module(device, "line.wgsl", include_str!("../../shaders/line.wgsl"));
         let params_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -463,7 +465,8 @@ impl LinePass {
 
     /// Uploads the polylines, brings the trails' textures up to date (only
     /// their new points, normally), drops the textures of trails no longer in
-    /// the scene, and writes one `LineParams` per draw.
+    /// the scene, and writes one `LineParams` per draw. (Long: one pass over
+    /// the scene's lines whose steps share the draw list being built.)
     pub(super) fn prepare(
         &mut self,
         device: &wgpu::Device,

@@ -362,7 +362,8 @@ impl Renderer {
     /// Records the drawing of `scene` into `target` (a view of a texture of
     /// the renderer's format, `size` pixels, usable as a render attachment).
     /// Buffer uploads go through `queue` and take effect at the next submit;
-    /// submit `encoder` after this.
+    /// submit `encoder` after this. (Long: the frame's uploads and passes, in
+    /// the order the GPU runs them.)
     pub fn render(
         &mut self,
         device: &wgpu::Device,

@@ -110,13 +110,14 @@ impl ParamRow {
     }
 }
 
-/// The stop angle as typed: degrees, the range of [`TARGET_ANGLE`] (rad).
+/// The stop angle as typed: degrees, exactly the range of [`TARGET_ANGLE`]
+/// (rad) converted, so that every valid angle reads back valid.
 pub const STOP_ANGLE_DEG: Limits = Limits {
     name: TARGET_ANGLE.name,
     symbol: TARGET_ANGLE.symbol,
     unit: "°",
-    min: 0.0573,
-    max: 3600.0,
+    min: TARGET_ANGLE.min.to_degrees(),
+    max: TARGET_ANGLE.max.to_degrees(),
 };
 
 /// Every parameter, in the order of the sidebar, `--help`, links and files.

@@ -77,81 +77,95 @@ pub fn default_rig(
     let x = valid_exaggeration(exaggeration);
     let d = CraneDimensions::new(params);
     let aspect = size[0].max(1) as f32 / size[1].max(1) as f32;
-    let slew = SlewProfile::new(params).state(t).angle;
     let (world, boom) = content_points(params, tracks, x);
-    let f = |v: &[DVec3]| v.iter().map(|p| p.as_vec3()).collect::<Vec<Vec3>>();
     match view {
-        View::Inertial => {
-            // The tip's circle, the payload hanging below it at any angle, the mast's foot.
-            let (r, l) = (d.radius as f32, d.length as f32);
-            let mut pts = f(&world);
-            pts.push(Vec3::new(0.0, 0.0, d.ground_z as f32));
-            // The end of the drawn z2 axis above the mast, with its label.
-            pts.push(Vec3::new(0.0, 0.0, 1.2 * d.axis_length as f32));
-            for i in 0..32 {
-                let a = std::f32::consts::TAU * i as f32 / 32.0;
-                let (s, c) = a.sin_cos();
-                pts.push(Vec3::new(r * c, r * s, 0.0));
-                pts.push(Vec3::new(r * c, r * s, -1.05 * l));
-            }
-            let target = Vec3::new(0.0, 0.0, 0.5 * d.ground_z as f32);
-            let mut orbit = Orbit {
-                target,
-                yaw: -1.05,
-                pitch: 0.45,
-                distance: 1.0,
-            };
-            orbit.distance = render::camera::fit_distance(
-                &pts,
-                target,
-                orbit.direction_to_eye(),
-                FOV_Y,
-                aspect,
-                0.08,
-            );
-            CameraRig::Inertial(orbit)
-        }
-        View::Boom => {
-            let pts = f(&boom);
-            // From outside the tip's circle, a little behind the boom and above: the cable
-            // hangs in the middle, the boom comes in from the side, and the relative path
-            // (the paper's Fig. 3) lies around the payload.
-            let mut orbit = Orbit {
-                target: Vec3::ZERO,
-                yaw: 0.45,
-                pitch: 0.75,
-                distance: 1.0,
-            };
-            (orbit.target, orbit.distance) =
-                render::camera::fit_centered(&pts, orbit.direction_to_eye(), FOV_Y, aspect, 0.12);
-            CameraRig::Boom(orbit)
-        }
+        View::Inertial => CameraRig::Inertial(inertial_orbit(&d, &world, aspect)),
+        View::Boom => CameraRig::Boom(boom_orbit(&boom, aspect)),
         View::Top => {
-            let mut b = Bounds::default();
-            b.add(DVec3::ZERO);
-            b.add(boom_tip_in_world(slew, d.radius));
-            for p in &world {
-                b.add(*p);
-            }
-            for t in tracks {
-                // The relative path at the boom's current rotation.
-                let m = world_from_boom_matrix(slew, d.radius, d.length).as_dmat4();
-                for c in t.relative_bounds(x).corners() {
-                    b.add(m.transform_point3(c));
-                }
-            }
-            let center = 0.5 * (b.min + b.max);
-            // Room for the payload's ball around the path.
-            let half = 0.5 * (b.max - b.min) + DVec3::splat(1.5 * d.payload_radius);
-            // Keep 12 % of the image free at the top and bottom (for the labels), and never
-            // zoom in past a tenth of the crane.
-            let half_height = (half.y as f32 / 0.76).max(half.x as f32 / aspect / 0.9);
-            let floor = 0.1 * d.radius.max(d.length) as f32;
-            CameraRig::Top {
-                center: [center.x as f32, center.y as f32],
-                half_height: half_height.max(floor),
-            }
+            let slew = SlewProfile::new(params).state(t).angle;
+            top_rig(&d, slew, &world, tracks, x, aspect)
         }
+    }
+}
+
+fn as_f32(v: &[DVec3]) -> Vec<Vec3> {
+    v.iter().map(|p| p.as_vec3()).collect()
+}
+
+/// The orbit that shows the tip's circle, the payload hanging below it at
+/// any angle, the mast's foot and the recorded paths (`world`).
+fn inertial_orbit(d: &CraneDimensions, world: &[DVec3], aspect: f32) -> Orbit {
+    let (r, l) = (d.radius as f32, d.length as f32);
+    let mut pts = as_f32(world);
+    pts.push(Vec3::new(0.0, 0.0, d.ground_z as f32));
+    // The end of the drawn z2 axis above the mast, with its label.
+    pts.push(Vec3::new(0.0, 0.0, 1.2 * d.axis_length as f32));
+    for i in 0..32 {
+        let a = std::f32::consts::TAU * i as f32 / 32.0;
+        let (s, c) = a.sin_cos();
+        pts.push(Vec3::new(r * c, r * s, 0.0));
+        pts.push(Vec3::new(r * c, r * s, -1.05 * l));
+    }
+    let target = Vec3::new(0.0, 0.0, 0.5 * d.ground_z as f32);
+    let mut orbit = Orbit {
+        target,
+        yaw: -1.05,
+        pitch: 0.45,
+        distance: 1.0,
+    };
+    orbit.distance =
+        render::camera::fit_distance(&pts, target, orbit.direction_to_eye(), FOV_Y, aspect, 0.08);
+    orbit
+}
+
+/// From outside the tip's circle, a little behind the boom and above: the
+/// cable hangs in the middle, the boom comes in from the side, and the
+/// relative path (the paper's Fig. 3; `boom`, in the boom frame) lies around
+/// the payload.
+fn boom_orbit(boom: &[DVec3], aspect: f32) -> Orbit {
+    let mut orbit = Orbit {
+        target: Vec3::ZERO,
+        yaw: 0.45,
+        pitch: 0.75,
+        distance: 1.0,
+    };
+    (orbit.target, orbit.distance) =
+        render::camera::fit_centered(&as_f32(boom), orbit.direction_to_eye(), FOV_Y, aspect, 0.12);
+    orbit
+}
+
+/// From above: O2, the boom at `slew` and the paths, absolute and relative
+/// (at the boom's current rotation).
+fn top_rig(
+    d: &CraneDimensions,
+    slew: f64,
+    world: &[DVec3],
+    tracks: &[PayloadTrack],
+    x: f64,
+    aspect: f32,
+) -> CameraRig {
+    let mut b = Bounds::default();
+    b.add(DVec3::ZERO);
+    b.add(boom_tip_in_world(slew, d.radius));
+    for p in world {
+        b.add(*p);
+    }
+    let m = world_from_boom_matrix(slew, d.radius, d.length).as_dmat4();
+    for t in tracks {
+        for c in t.relative_bounds(x).corners() {
+            b.add(m.transform_point3(c));
+        }
+    }
+    let center = 0.5 * (b.min + b.max);
+    // Room for the payload's ball around the path.
+    let half = 0.5 * (b.max - b.min) + DVec3::splat(1.5 * d.payload_radius);
+    // Keep 12 % of the image free at the top and bottom (for the labels), and never
+    // zoom in past a tenth of the crane.
+    let half_height = (half.y as f32 / 0.76).max(half.x as f32 / aspect / 0.9);
+    let floor = 0.1 * d.radius.max(d.length) as f32;
+    CameraRig::Top {
+        center: [center.x as f32, center.y as f32],
+        half_height: half_height.max(floor),
     }
 }
 

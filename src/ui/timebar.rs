@@ -117,44 +117,7 @@ pub fn timebar_ui(
 ) -> TimeInput {
     let mut input = TimeInput::default();
     ui.horizontal(|ui| {
-        let (icon, name) = if clock.playing {
-            (Icon::Pause, "Pause")
-        } else {
-            (Icon::Play, "Play")
-        };
-        if icon_button(ui, icon, name, "Play / pause (Space)").clicked() {
-            input.toggle_play = true;
-        }
-        if icon_button(
-            ui,
-            Icon::Reset,
-            "Reset",
-            "Reset: restart the run from t = 0 (R)",
-        )
-        .clicked()
-        {
-            input.reset = true;
-        }
-        if icon_button(
-            ui,
-            Icon::StepBack,
-            "Step back",
-            "Step back 0.05 s (Left arrow)",
-        )
-        .clicked()
-        {
-            input.step -= STEP;
-        }
-        if icon_button(
-            ui,
-            Icon::StepForward,
-            "Step forward",
-            "Step forward 0.05 s (Right arrow)",
-        )
-        .clicked()
-        {
-            input.step += STEP;
-        }
+        clock_buttons_ui(ui, clock.playing, &mut input);
         ui.separator();
         ui.label("Speed");
         ui.add(
@@ -215,6 +178,30 @@ pub fn timebar_ui(
         }
     });
     input
+}
+
+/// Play/pause, reset and the two single steps.
+fn clock_buttons_ui(ui: &mut egui::Ui, playing: bool, input: &mut TimeInput) {
+    let (icon, name) = if playing {
+        (Icon::Pause, "Pause")
+    } else {
+        (Icon::Play, "Play")
+    };
+    if icon_button(ui, icon, name, "Play / pause (Space)").clicked() {
+        input.toggle_play = true;
+    }
+    let reset = "Reset: restart the run from t = 0 (R)";
+    if icon_button(ui, Icon::Reset, "Reset", reset).clicked() {
+        input.reset = true;
+    }
+    let back = "Step back 0.05 s (Left arrow)";
+    if icon_button(ui, Icon::StepBack, "Step back", back).clicked() {
+        input.step -= STEP;
+    }
+    let forward = "Step forward 0.05 s (Right arrow)";
+    if icon_button(ui, Icon::StepForward, "Step forward", forward).clicked() {
+        input.step += STEP;
+    }
 }
 
 /// A checkbox for each plot (in the sidebar and in the time bar's menu).

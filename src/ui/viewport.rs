@@ -237,6 +237,33 @@ pub fn viewport_ui(
     );
 }
 
+/// The legend: which colour is which model, and the exaggeration.
+fn legend_ui(ui: &mut egui::Ui, settings: &Settings, linear_unavailable: Option<&str>) {
+    let m = settings.models;
+    let row = |ui: &mut egui::Ui, color, text: &str| {
+        ui.horizontal(|ui| {
+            let (r, _) = ui.allocate_exact_size(egui::vec2(14.0, 8.0), egui::Sense::hover());
+            ui.painter().rect_filled(r, 2.0, color);
+            ui.label(text);
+        });
+    };
+    if m.nonlinear() {
+        row(ui, NONLINEAR_COLOR, "exact (eqs 12–13)");
+    }
+    if m.linear() {
+        if linear_unavailable.is_some() {
+            ui.colored_label(ui.visuals().warn_fg_color, "linear: not available here");
+        } else if m == Models::Both {
+            row(ui, LINEAR_COLOR, "linear (eqs 18–23): ring");
+        } else {
+            row(ui, LINEAR_COLOR, "linear (eqs 18–23)");
+        }
+    }
+    if settings.exaggeration > 1.0 {
+        ui.weak(format!("sway drawn ×{:.0}", settings.exaggeration));
+    }
+}
+
 /// The view switch (top left) and the legend (top right), floating over the image.
 fn overlay_ui(
     ui: &mut egui::Ui,
@@ -284,32 +311,7 @@ fn overlay_ui(
         .constrain_to(rect)
         .interactable(false)
         .show(&ctx, |ui| {
-            frame.show(ui, |ui| {
-                let m = settings.models;
-                let row = |ui: &mut egui::Ui, color, text: &str| {
-                    ui.horizontal(|ui| {
-                        let (r, _) =
-                            ui.allocate_exact_size(egui::vec2(14.0, 8.0), egui::Sense::hover());
-                        ui.painter().rect_filled(r, 2.0, color);
-                        ui.label(text);
-                    });
-                };
-                if m.nonlinear() {
-                    row(ui, NONLINEAR_COLOR, "exact (eqs 12–13)");
-                }
-                if m.linear() {
-                    if linear_unavailable.is_some() {
-                        ui.colored_label(ui.visuals().warn_fg_color, "linear: not available here");
-                    } else if m == Models::Both {
-                        row(ui, LINEAR_COLOR, "linear (eqs 18–23): ring");
-                    } else {
-                        row(ui, LINEAR_COLOR, "linear (eqs 18–23)");
-                    }
-                }
-                if settings.exaggeration > 1.0 {
-                    ui.weak(format!("sway drawn ×{:.0}", settings.exaggeration));
-                }
-            });
+            frame.show(ui, |ui| legend_ui(ui, settings, linear_unavailable))
         });
     if hovered {
         let hint = "drag: orbit · right-drag: pan · wheel: zoom · double-click: reset";
