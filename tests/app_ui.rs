@@ -21,21 +21,26 @@ fn harness(options: AppOptions) -> Harness<'static, SlewswayApp> {
 }
 
 fn harness_sized(options: AppOptions, size: [f32; 2]) -> Harness<'static, SlewswayApp> {
-    Harness::builder()
-        .with_size(size)
-        .wgpu()
-        .build_eframe(move |cc| {
-            SlewswayApp::new(
-                cc,
-                AppOptions {
-                    fresh: true,
-                    deterministic: true,
-                    // kittest does not clear to the app's clear colour.
-                    opaque_panels: true,
-                    ..options
-                },
-            )
-        })
+    built(Harness::<SlewswayApp>::builder().with_size(size), options)
+}
+
+/// The app from `builder`, fresh, without MSAA, its panels painted.
+fn built(
+    builder: egui_kittest::HarnessBuilder<SlewswayApp>,
+    options: AppOptions,
+) -> Harness<'static, SlewswayApp> {
+    builder.wgpu().build_eframe(move |cc| {
+        SlewswayApp::new(
+            cc,
+            AppOptions {
+                fresh: true,
+                deterministic: true,
+                // kittest does not clear to the app's clear colour.
+                opaque_panels: true,
+                ..options
+            },
+        )
+    })
 }
 
 fn paused() -> AppOptions {
@@ -303,21 +308,10 @@ fn corrupt_stored_settings_fall_back_to_defaults_with_a_message() {
 
 #[test]
 fn hidpi_resize_and_a_zero_sized_view_never_crash() {
-    let mut h = Harness::builder()
+    let builder = Harness::<SlewswayApp>::builder()
         .with_size([1280.0, 720.0])
-        .with_pixels_per_point(2.0)
-        .wgpu()
-        .build_eframe(|cc| {
-            SlewswayApp::new(
-                cc,
-                AppOptions {
-                    fresh: true,
-                    deterministic: true,
-                    opaque_panels: true,
-                    ..AppOptions::default()
-                },
-            )
-        });
+        .with_pixels_per_point(2.0);
+    let mut h = built(builder, AppOptions::default());
     h.run_steps(2);
     let [w, hgt] = h.state().viewport_texture_size().unwrap();
     // The texture is in physical pixels: twice the view's size in points.
@@ -373,7 +367,9 @@ fn an_exported_png_equals_slewsway_render() {
     click(&mut h, "Save PNG");
     h.get_by_label_contains("Wrote");
     let s = &h.state().state.settings;
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_slewsway"))
+    let (width, height) = (size[0].to_string(), size[1].to_string());
+    assert_cmd::Command::cargo_bin("slewsway")
+        .unwrap()
         .args([
             "render",
             "--time",
@@ -384,30 +380,13 @@ fn an_exported_png_equals_slewsway_render() {
         ])
         .args(["--view", s.view.name(), "--paths", s.paths.name()])
         .args(["--exaggerate", &s.exaggeration.to_string()])
-        .args([
-            "--width",
-            &size[0].to_string(),
-            "--height",
-            &size[1].to_string(),
-        ])
+        .args(["--width", &width, "--height", &height])
         .arg("--out")
         .arg(&cli_png)
         .env("XDG_RUNTIME_DIR", std::env::temp_dir())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+        .assert()
+        .success();
     let load = |p: &std::path::Path| slewsway::render::RgbaImage::load_png(p).unwrap();
-    let (a, b) = (load(&app_png), load(&cli_png));
-    assert_eq!((a.width, a.height), (b.width, b.height));
-    let differing = a
-        .rgba
-        .chunks(4)
-        .zip(b.rgba.chunks(4))
-        .filter(|(p, q)| p != q)
-        .count();
+    let differing = load(&app_png).differing_pixels(&load(&cli_png));
     assert_eq!(differing, 0, "{differing} pixels differ");
 }

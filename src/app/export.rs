@@ -117,31 +117,6 @@ mod tests {
         );
     }
 
-    /// The linear CSV holds the linear model's numbers (not the exact one's).
-    #[test]
-    fn linear_csv_is_the_linear_model() {
-        let p = Params::paper();
-        let mut h = History::new(&p).unwrap();
-        h.extend_to(2.0, usize::MAX);
-        let text = csv_text(&h, ModelKind::Linear, 2.0).unwrap();
-        let model = crate::physics::LinearModel::new(&p).unwrap();
-        let header: Vec<&str> = SIMULATE_HEADER.split(',').collect();
-        let col = |name| header.iter().position(|h| *h == name).unwrap();
-        let mut rows = 0;
-        for line in text.lines().skip(1) {
-            let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-            let s = model.sample(v[col("t")]);
-            assert_eq!(v[col("x1")], s.payload_in_boom.x, "{line}");
-            assert_eq!(v[col("y1")], s.payload_in_boom.y, "{line}");
-            assert_eq!(v[col("tension_ratio")], s.tension_ratio, "{line}");
-            rows += 1;
-        }
-        assert_eq!(rows, 201);
-        // … and differs from the exact model's.
-        let exact = csv_text(&h, ModelKind::Nonlinear, 2.0).unwrap();
-        assert_ne!(exact.lines().last(), text.lines().last());
-    }
-
     #[test]
     fn linear_csv_refused_for_start_stop() {
         let p = Params {

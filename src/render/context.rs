@@ -112,6 +112,32 @@ impl GpuContext {
     }
 }
 
+/// A `size` px [`TARGET_FORMAT`] texture that the renderer can draw into
+/// (and whatever else `usage` adds: a copy source, a texture to sample), with its view.
+pub fn target_texture(
+    device: &wgpu::Device,
+    label: &str,
+    size: [u32; 2],
+    usage: wgpu::TextureUsages,
+) -> (wgpu::Texture, wgpu::TextureView) {
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: size[0].max(1),
+            height: size[1].max(1),
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: TARGET_FORMAT,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | usage,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    (texture, view)
+}
+
 /// An off-screen colour texture to render into, and a buffer to read it back.
 #[derive(Debug)]
 pub struct HeadlessTarget {
@@ -126,21 +152,12 @@ impl HeadlessTarget {
     /// A `width` × `height` [`TARGET_FORMAT`] texture (both at least 1).
     pub fn new(device: &wgpu::Device, size: [u32; 2]) -> Self {
         let size = [size[0].max(1), size[1].max(1)];
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("headless target"),
-            size: wgpu::Extent3d {
-                width: size[0],
-                height: size[1],
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: TARGET_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let (texture, view) = target_texture(
+            device,
+            "headless target",
+            size,
+            wgpu::TextureUsages::COPY_SRC,
+        );
         let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let padded_row = (size[0] * 4).div_ceil(align) * align;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {

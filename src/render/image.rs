@@ -14,6 +14,18 @@ pub struct RgbaImage {
 
 impl RgbaImage {
     /// The RGBA of pixel (x, y).
+    /// How many pixels differ from `other`'s (all of them when the sizes differ).
+    pub fn differing_pixels(&self, other: &RgbaImage) -> usize {
+        if (self.width, self.height) != (other.width, other.height) {
+            return (self.width * self.height).max(other.width * other.height) as usize;
+        }
+        self.rgba
+            .chunks_exact(4)
+            .zip(other.rgba.chunks_exact(4))
+            .filter(|(a, b)| a != b)
+            .count()
+    }
+
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
         let i = (y as usize * self.width as usize + x as usize) * 4;
         [

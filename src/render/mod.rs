@@ -31,7 +31,7 @@ mod overlay;
 pub mod scene;
 
 pub use camera::{Camera, Orbit, Projection};
-pub use context::{GpuContext, GpuError, HeadlessTarget, TARGET_FORMAT};
+pub use context::{target_texture, GpuContext, GpuError, HeadlessTarget, TARGET_FORMAT};
 pub use image::RgbaImage;
 pub use scene::{
     Color, Corner, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline, Scene,

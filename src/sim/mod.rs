@@ -9,6 +9,7 @@
 pub mod amplitude;
 pub mod history;
 
+use crate::format;
 use crate::physics::{
     IntegrationError, LinearModel, ModelKind, NonlinearModel, ParamError, Params, Sample,
 };
@@ -100,14 +101,16 @@ pub enum GridError {
 impl fmt::Display for GridError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            GridError::Dt(v) => write!(
-                f,
-                "time step dt = {v} s is out of range: it must be between {MIN_DT:e} and {MAX_DT} s"
-            ),
-            GridError::Duration(v) => write!(
-                f,
-                "duration = {v} s is out of range: it must be between 0 and {MAX_DURATION:e} s"
-            ),
+            GridError::Dt(v) => {
+                f.write_str(&format::out_of_range("time step dt", *v, "s", MIN_DT, MAX_DT))
+            }
+            GridError::Duration(v) => f.write_str(&format::out_of_range(
+                "duration",
+                *v,
+                "s",
+                0.0,
+                MAX_DURATION,
+            )),
             GridError::TooManyRows(n) => write!(
                 f,
                 "duration / dt gives {n} rows, more than the {MAX_ROWS} allowed; use a larger dt or a shorter duration"

@@ -9,7 +9,9 @@
 //!
 //! Nothing else in the app touches wgpu; the renderer knows nothing of egui.
 
-use crate::render::{HeadlessTarget, Renderer, RgbaImage, Scene, DEPTH_FORMAT, TARGET_FORMAT};
+use crate::render::{
+    target_texture, HeadlessTarget, Renderer, RgbaImage, Scene, DEPTH_FORMAT, TARGET_FORMAT,
+};
 
 /// What lives in egui-wgpu's callback resources.
 struct ViewResources {
@@ -61,21 +63,12 @@ pub fn view_texture(rs: &egui_wgpu::RenderState, size: [u32; 2]) -> Option<egui:
     if let Some(t) = res.target.as_ref().filter(|t| t.size == size) {
         return Some(t.id);
     }
-    let texture = rs.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("viewport"),
-        size: wgpu::Extent3d {
-            width: size[0],
-            height: size[1],
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: TARGET_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let (texture, view) = target_texture(
+        &rs.device,
+        "viewport",
+        size,
+        wgpu::TextureUsages::TEXTURE_BINDING,
+    );
     let id = match res.target.take() {
         Some(old) => {
             egui_renderer.update_egui_texture_from_wgpu_texture(

@@ -308,18 +308,24 @@ fn relative_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
         .custom_y_axes(vec![y_axis("y1")])
         .y_grid_spacer(nice_spacer())
         .show(ui, |plot| {
-            for (name, color, width, samples) in models_shown(input) {
-                let f = |s: &Sample| [1e3 * s.payload_in_boom.x, 1e3 * s.payload_in_boom.y];
-                plot.line(
-                    Line::new(name, series(samples, input.time, f))
-                        .color(color)
-                        .width(width),
-                );
-                if let Some(now) = samples.get(index_at(samples, input.time)) {
-                    plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
-                }
-            }
+            paths(plot, input, |s| {
+                [1e3 * s.payload_in_boom.x, 1e3 * s.payload_in_boom.y]
+            });
         });
+}
+
+/// Each model's path `f(sample)` up to the current time, and a dot where it is now.
+fn paths(plot: &mut egui_plot::PlotUi<'_>, input: &PlotInput<'_>, f: impl Fn(&Sample) -> [f64; 2]) {
+    for (name, color, width, samples) in models_shown(input) {
+        plot.line(
+            Line::new(name, series(samples, input.time, &f))
+                .color(color)
+                .width(width),
+        );
+        if let Some(now) = samples.get(index_at(samples, input.time)) {
+            plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
+        }
+    }
 }
 
 fn absolute_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
@@ -349,17 +355,9 @@ fn absolute_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
                     .color(Color32::from_gray(120))
                     .style(LineStyle::dotted_dense()),
             );
-            for (name, color, width, samples) in models_shown(input) {
-                let f = |s: &Sample| [s.payload_in_world.x, s.payload_in_world.y];
-                plot.line(
-                    Line::new(name, series(samples, input.time, f))
-                        .color(color)
-                        .width(width),
-                );
-                if let Some(now) = samples.get(index_at(samples, input.time)) {
-                    plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
-                }
-            }
+            paths(plot, input, |s| {
+                [s.payload_in_world.x, s.payload_in_world.y]
+            });
         });
 }
 
