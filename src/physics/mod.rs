@@ -3,6 +3,7 @@
 //!
 //! * [`params`]: the crane, the slewing motion and their validation.
 //! * [`motion`]: the prescribed slew φ_e(t).
+//! * [`moves`]: the trapezoidal move every start–stop motion follows.
 //! * [`frames`]: boom and inertial frames (eq 22), tension, Jacobi integral.
 //! * [`linear`]: the paper's analytic solution (eqs 15–23).
 //! * [`nonlinear`]: the exact spherical pendulum with a moving pivot (eqs 12–13).
@@ -11,6 +12,7 @@
 pub mod frames;
 pub mod linear;
 pub mod motion;
+pub mod moves;
 pub mod nonlinear;
 pub mod params;
 pub mod sweep;

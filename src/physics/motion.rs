@@ -1,6 +1,7 @@
 //! The prescribed slewing motion φ_e(t) of the boom, with φ̇ and φ̈ (the Euler
 //! term of eq 12).
 
+use super::moves::Trapezoid;
 use super::params::{Params, SlewMotion};
 
 /// The boom's slew at one instant.
@@ -19,17 +20,10 @@ pub struct SlewState {
 pub enum SlewProfile {
     /// φ_e = ωt (the paper's, eq 19: already turning at t = 0).
     Uniform { omega: f64 },
-    /// Trapezoidal rate (triangular when the target is too near to reach ω):
-    /// accelerate on [0, t_accel], cruise on [t_accel, t_brake], brake on
-    /// [t_brake, t_stop], rest at `target` afterwards.
-    StartStop {
-        accel: f64,
-        peak_rate: f64,
-        t_accel: f64,
-        t_brake: f64,
-        t_stop: f64,
-        target: f64,
-    },
+    /// From rest at φ = 0 at t = 0, the trapezoidal move of PHYSICS.md to the
+    /// target angle (triangular when the target is too near to reach ω);
+    /// at rest there afterwards.
+    StartStop(Trapezoid),
 }
 
 impl SlewProfile {
@@ -42,73 +36,30 @@ impl SlewProfile {
             SlewMotion::StartStop {
                 target_angle,
                 max_accel,
-            } => {
-                // Angle used by accelerating to ω and braking from it again.
-                let ramps = params.omega * params.omega / max_accel;
-                let peak_rate = if ramps >= target_angle {
-                    (max_accel * target_angle).sqrt()
-                } else {
-                    params.omega
-                };
-                let t_accel = peak_rate / max_accel;
-                let cruise_angle = (target_angle - peak_rate * t_accel).max(0.0);
-                let t_brake = t_accel + cruise_angle / peak_rate;
-                SlewProfile::StartStop {
-                    accel: max_accel,
-                    peak_rate,
-                    t_accel,
-                    t_brake,
-                    t_stop: t_brake + t_accel,
-                    target: target_angle,
-                }
-            }
+            } => SlewProfile::StartStop(Trapezoid::new(
+                0.0,
+                target_angle,
+                0.0,
+                params.omega,
+                max_accel,
+            )),
         }
     }
 
     /// φ_e, φ̇_e, φ̈_e at time `t` (s, t ≥ 0; earlier times are the start).
     pub fn state(&self, t: f64) -> SlewState {
-        match *self {
+        match self {
             SlewProfile::Uniform { omega } => SlewState {
                 angle: omega * t,
-                rate: omega,
+                rate: *omega,
                 accel: 0.0,
             },
-            SlewProfile::StartStop {
-                accel,
-                peak_rate,
-                t_accel,
-                t_brake,
-                t_stop,
-                target,
-            } => {
-                if t <= 0.0 {
-                    SlewState::default()
-                } else if t < t_accel {
-                    SlewState {
-                        angle: 0.5 * accel * t * t,
-                        rate: accel * t,
-                        accel,
-                    }
-                } else if t < t_brake {
-                    SlewState {
-                        angle: 0.5 * peak_rate * t_accel + peak_rate * (t - t_accel),
-                        rate: peak_rate,
-                        accel: 0.0,
-                    }
-                } else if t < t_stop {
-                    // Written backwards from the stop, so that it lands on the target exactly.
-                    let left = t_stop - t;
-                    SlewState {
-                        angle: target - 0.5 * accel * left * left,
-                        rate: accel * left,
-                        accel: -accel,
-                    }
-                } else {
-                    SlewState {
-                        angle: target,
-                        rate: 0.0,
-                        accel: 0.0,
-                    }
+            SlewProfile::StartStop(m) => {
+                let s = m.state(t);
+                SlewState {
+                    angle: s.value,
+                    rate: s.rate,
+                    accel: s.accel,
                 }
             }
         }
@@ -116,42 +67,33 @@ impl SlewProfile {
 
     /// Times where φ̈_e jumps; an integrator should end a step on each.
     pub fn breakpoints(&self) -> Vec<f64> {
-        match *self {
+        match self {
             SlewProfile::Uniform { .. } => Vec::new(),
-            SlewProfile::StartStop {
-                t_accel,
-                t_brake,
-                t_stop,
-                ..
-            } => {
-                let mut v = vec![t_accel, t_brake, t_stop];
-                v.dedup();
-                v
-            }
+            SlewProfile::StartStop(m) => m.breakpoints(),
         }
     }
 
     /// Time at which the boom comes to rest, s (`None` for a slew that never stops).
     pub fn stop_time(&self) -> Option<f64> {
-        match *self {
+        match self {
             SlewProfile::Uniform { .. } => None,
-            SlewProfile::StartStop { t_stop, .. } => Some(t_stop),
+            SlewProfile::StartStop(m) => Some(m.stop_time()),
         }
     }
 
     /// The largest slew rate the motion reaches, rad/s.
     pub fn peak_rate(&self) -> f64 {
-        match *self {
-            SlewProfile::Uniform { omega } => omega,
-            SlewProfile::StartStop { peak_rate, .. } => peak_rate,
+        match self {
+            SlewProfile::Uniform { omega } => *omega,
+            SlewProfile::StartStop(m) => m.peak_rate(),
         }
     }
 
     /// The largest |φ̈_e| of the motion, rad/s².
     pub fn peak_accel(&self) -> f64 {
-        match *self {
+        match self {
             SlewProfile::Uniform { .. } => 0.0,
-            SlewProfile::StartStop { accel, .. } => accel,
+            SlewProfile::StartStop(m) => m.accel(),
         }
     }
 }
