@@ -117,7 +117,7 @@ fn samples(duration: f64) -> Vec<Sample> {
 }
 
 fn track(samples: &[Sample]) -> PayloadTrack {
-    let mut t = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
+    let mut t = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
     for s in samples {
         t.push(s);
     }

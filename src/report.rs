@@ -277,11 +277,14 @@ impl Info {
 
 /// CSV columns of `simulate` (and of the app's CSV export).
 pub const SIMULATE_HEADER: &str =
-    "t,phi,x1,y1,z1,x2,y2,z2,tension_ratio,vx1,vy1,vz1,slew_rate,jacobi,tension";
+    "t,phi,x1,y1,z1,x2,y2,z2,tension_ratio,vx1,vy1,vz1,slew_rate,jacobi,tension,\
+     length,radius,slew_accel,drive_torque,energy,energy_residual";
 
 /// Appends one CSV row of `simulate` (the columns of [`SIMULATE_HEADER`], and
 /// a newline) for sample `s`; `weight` = m g, N. Every number in shortest
-/// round-trip form.
+/// round-trip form. The columns after `tension`: l and R now (m), φ̈
+/// (rad/s²), the torque the slew needs against the cable (N·m), the payload's
+/// energy (J) and the energy balance's residual (J; empty for the linear model).
 pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
     let b = s.payload_in_boom;
     let w = s.payload_in_world;
@@ -302,12 +305,22 @@ pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
         s.slew_rate,
         s.jacobi,
         s.tension_ratio * weight,
+        s.length,
+        s.radius,
+        s.slew_accel,
+        s.drive_torque,
+        s.energy,
     ];
     for (i, &x) in values.iter().enumerate() {
         if i > 0 {
             line.push(',');
         }
         push_exact(line, x);
+    }
+    // Empty where the model keeps no record of the work (the analytic one).
+    line.push(',');
+    if let Some(r) = s.energy_residual {
+        push_exact(line, r);
     }
     line.push('\n');
 }

@@ -549,6 +549,7 @@ mod tests {
                 target_angle: 90f64.to_radians(),
                 max_accel: 0.05,
             },
+            ..Params::paper()
         };
         s.plots = PlotToggles {
             tension: false,

@@ -239,11 +239,17 @@ fn export_csv_png_and_scenario() {
     let linear = slewsway::physics::LinearModel::new(&slewsway::physics::Params::paper()).unwrap();
     let mut rows = 0;
     for line in text.lines().skip(1) {
-        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
-        let s = linear.sample(v[col("t")]);
-        assert_eq!(v[col("x1")], s.payload_in_boom.x, "{line}");
-        assert_eq!(v[col("y2")], s.payload_in_world.y, "{line}");
-        assert_eq!(v[col("tension_ratio")], s.tension_ratio, "{line}");
+        let cells: Vec<&str> = line.split(',').collect();
+        let v = |name: &str| -> f64 { cells[col(name)].parse().unwrap() };
+        let s = linear.sample(v("t"));
+        assert_eq!(v("x1"), s.payload_in_boom.x, "{line}");
+        assert_eq!(v("y2"), s.payload_in_world.y, "{line}");
+        assert_eq!(v("tension_ratio"), s.tension_ratio, "{line}");
+        assert_eq!(
+            cells[col("energy_residual")],
+            "",
+            "the linear model keeps no work record"
+        );
         rows += 1;
     }
     assert_eq!(rows, 201);

@@ -155,7 +155,8 @@ fn simulate_linear_and_nonlinear_agree_and_files_work() {
             .unwrap()
             .lines()
             .skip(1)
-            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            // The linear model leaves the energy residual empty.
+            .map(|l| l.split(',').filter_map(|x| x.parse().ok()).collect())
             .collect()
     };
     let (a, b) = (read(&lin), read(&nl));

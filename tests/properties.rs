@@ -83,6 +83,7 @@ fn valid_params() -> impl Strategy<Value = Params> {
             gravity,
             mass,
             motion,
+            ..Params::paper()
         })
 }
 

@@ -57,7 +57,7 @@ fn trails_upload_only_their_new_points() {
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, 1);
     let all = samples(12.0);
-    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
+    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
     for s in &all[..500] {
         track.push(s);
     }
@@ -204,7 +204,7 @@ fn msaa_frame_has_the_same_layout_as_the_deterministic_one() {
     let samples_per_pixel = ctx.msaa_sample_count(TARGET_FORMAT);
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let all = samples(15.0);
-    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &Params::paper());
+    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
     for s in &all {
         track.push(s);
     }

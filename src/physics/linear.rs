@@ -109,6 +109,10 @@ impl LinearModel {
             params.validate()?;
             return Err(ParamError::LinearNeedsUniform);
         }
+        if !params.is_rigid() {
+            params.validate()?;
+            return Err(ParamError::LinearNeedsRigid);
+        }
         Ok(LinearModel {
             params: *params,
             constants: LinearConstants::new(params)?,
@@ -170,6 +174,9 @@ impl LinearModel {
         let payload_in_boom = DVec3::new(x1, y1, z1);
         let velocity_in_boom = DVec3::new(vx, vy, vz);
         let from_axis = frames::axis_from_boom(p.radius, l, payload_in_boom);
+        let inertial = velocity_in_boom + p.omega * DVec3::new(-from_axis.y, from_axis.x, 0.0);
+        // The cable's direction u = (payload − tip)/l gives the torque R N u_x.
+        let cable_x = x1 / l;
         Sample {
             t,
             slew_angle: angle,
@@ -179,6 +186,12 @@ impl LinearModel {
             payload_in_world: frames::world_from_boom(angle, p.radius, l, payload_in_boom),
             tension_ratio,
             jacobi: frames::jacobi_integral(p.gravity, p.omega, from_axis, velocity_in_boom),
+            length: l,
+            radius: p.radius,
+            slew_accel: 0.0,
+            drive_torque: p.radius * tension_ratio * p.mass * p.gravity * cable_x,
+            energy: p.mass * (0.5 * inertial.length_squared() + p.gravity * from_axis.z),
+            energy_residual: None,
         }
     }
 }

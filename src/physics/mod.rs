@@ -7,10 +7,12 @@
 //! * [`frames`]: boom and inertial frames (eq 22), tension, Jacobi integral.
 //! * [`linear`]: the paper's analytic solution (eqs 15–23).
 //! * [`nonlinear`]: the exact spherical pendulum with a moving pivot (eqs 12–13).
+//! * [`machine`]: its equations for a moving pivot, a changing cable and drag.
 //! * [`sweep`]: the amplitude–frequency characteristic.
 
 pub mod frames;
 pub mod linear;
+pub mod machine;
 pub mod motion;
 pub mod moves;
 pub mod nonlinear;
@@ -20,7 +22,7 @@ pub mod sweep;
 pub use linear::{LinearConstants, LinearModel};
 pub use motion::{SlewProfile, SlewState};
 pub use nonlinear::{IntegrationError, NonlinearModel};
-pub use params::{MotionKind, ParamError, Params, SlewMotion};
+pub use params::{MotionKind, Move, ParamError, Params, SlewMotion};
 
 use glam::DVec3;
 
@@ -43,6 +45,21 @@ pub struct Sample {
     pub tension_ratio: f64,
     /// Jacobi integral E_J with the current slew rate, m²/s² (conserved for a uniform slew).
     pub jacobi: f64,
+    /// Cable length l now, m.
+    pub length: f64,
+    /// Boom radius R now (the trolley's), m.
+    pub radius: f64,
+    /// Slew acceleration φ̈, rad/s².
+    pub slew_accel: f64,
+    /// The torque the slew needs against the cable, −M_cable = R N u_x, N·m
+    /// (the boom's own inertia excluded).
+    pub drive_torque: f64,
+    /// The payload's energy ½m|v|² + m g z2, J (v inertial).
+    pub energy: f64,
+    /// E − E(0) − W, the energy balance's residual, J (W the work of the cable
+    /// and the air, integrated by the model's own steps); `None` for the
+    /// analytic model, which has no such record.
+    pub energy_residual: Option<f64>,
 }
 
 impl Sample {
@@ -54,6 +71,12 @@ impl Sample {
             self.slew_rate,
             self.tension_ratio,
             self.jacobi,
+            self.length,
+            self.radius,
+            self.slew_accel,
+            self.drive_torque,
+            self.energy,
+            self.energy_residual.unwrap_or(0.0),
         ]
         .iter()
         .all(|v| v.is_finite())

@@ -47,6 +47,7 @@
 //! output grids are exact multiples of their dt whatever the step.
 
 use super::frames;
+use super::machine::{self, Kinematics, Motions};
 use super::motion::SlewProfile;
 use super::params::{ParamError, Params};
 use super::Sample;
@@ -141,6 +142,16 @@ pub struct NonlinearModel {
     /// Sweeps the last step took: the next one runs all but the last two of
     /// them without testing for convergence.
     sweeps_hint: usize,
+    /// The slew, the hoist and the trolley.
+    motions: Motions,
+    /// Run the general step of [`machine`] (a moving pivot or cable, drag)
+    /// instead of the paper's.
+    general: bool,
+    /// Work put into the payload since t = 0, per unit mass, m²/s² (∫ P/m dt,
+    /// by the steps' own quadrature).
+    work: f64,
+    /// The payload's energy per unit mass at t = 0, m²/s².
+    energy0: f64,
 }
 
 impl NonlinearModel {
@@ -149,15 +160,19 @@ impl NonlinearModel {
     /// (φ̇_e(0) R, 0, 0).
     pub fn new(params: &Params) -> Result<Self, ParamError> {
         params.validate()?;
-        let profile = SlewProfile::new(params);
-        let max_step = default_step(params, &profile);
+        let motions = Motions::new(params);
+        let profile = motions.slew;
+        let max_step = default_step(params, &motions);
         let rate0 = profile.state(0.0).rate;
         let cable = DVec3::new(0.0, 0.0, -1.0);
-        // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0).
+        // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0)
+        // (moves start from rest: l̇ = Ṙ = 0 at t = 0).
         let spin = DVec3::new(0.0, -rate0 * params.radius / params.length, 0.0);
+        let k0 = motions.at(0.0);
+        let d0 = machine::dynamics(&k0, params.gravity, params.drag, cable, spin);
         Ok(NonlinearModel {
             params: *params,
-            breakpoints: profile.breakpoints(),
+            breakpoints: motions.breakpoints(),
             profile,
             max_step,
             t: 0.0,
@@ -166,7 +181,41 @@ impl NonlinearModel {
             steps: 0,
             predictor: Predictor::new(),
             sweeps_hint: 0,
+            general: !(motions.is_rigid() && params.drag == 0.0),
+            motions,
+            work: 0.0,
+            energy0: machine::energy_per_mass(params.gravity, &d0),
         })
+    }
+
+    /// The model for `params` following `motions` instead of those of
+    /// `params` (a boom held still: [`Motions::without_slew`]); on the
+    /// general step.
+    pub fn with_motions(params: &Params, motions: Motions) -> Result<Self, ParamError> {
+        let mut m = Self::new(params)?;
+        let rate0 = motions.at(0.0).slew.rate;
+        m.spin = DVec3::new(0.0, -rate0 * params.radius / params.length, 0.0);
+        m.breakpoints = motions.breakpoints();
+        m.profile = motions.slew;
+        m.motions = motions;
+        m.general = true;
+        let d0 = machine::dynamics(
+            &motions.at(0.0),
+            params.gravity,
+            params.drag,
+            m.cable,
+            m.spin,
+        );
+        m.energy0 = machine::energy_per_mass(params.gravity, &d0);
+        Ok(m)
+    }
+
+    /// The model for `params` on the general step of [`machine`] even where
+    /// the paper's step applies (to check one against the other).
+    pub fn general(params: &Params) -> Result<Self, ParamError> {
+        let mut m = Self::new(params)?;
+        m.general = true;
+        Ok(m)
     }
 
     /// Replaces the largest step (s); the default comes from the fastest natural motion.
@@ -200,6 +249,11 @@ impl NonlinearModel {
     /// The slewing profile this run follows.
     pub fn profile(&self) -> &SlewProfile {
         &self.profile
+    }
+
+    /// The slew, hoist and trolley motions of this run.
+    pub fn motions(&self) -> &Motions {
+        &self.motions
     }
 
     /// Unit vector from the boom tip to the payload, boom axes.
@@ -249,27 +303,53 @@ impl NonlinearModel {
     /// The state at the current time.
     pub fn sample(&self) -> Sample {
         let p = &self.params;
-        let slew = self.profile.state(self.t);
-        let l = p.length;
+        let k = self.motions.at(self.t);
+        let slew = k.slew;
+        let d = machine::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
+        let (l, r) = (k.length.value, k.radius.value);
         let payload_in_boom = frames::boom_from_cable(l, self.cable);
-        let from_axis = frames::axis_from_boom(p.radius, l, payload_in_boom);
-        let velocity = l * self.spin.cross(self.cable);
-        let applied =
-            frames::applied_acceleration(p.gravity, slew.rate, slew.accel, from_axis, velocity);
+        let (velocity, tension) = if self.general {
+            (d.velocity, d.tension)
+        } else {
+            // The paper's formulas, as they always were (eq 13, exact).
+            let from_axis = frames::axis_from_boom(r, l, payload_in_boom);
+            let velocity = l * self.spin.cross(self.cable);
+            let applied =
+                frames::applied_acceleration(p.gravity, slew.rate, slew.accel, from_axis, velocity);
+            let tension = frames::tension_per_mass(self.cable, applied, velocity, l);
+            (velocity, tension)
+        };
+        let energy = machine::energy_per_mass(p.gravity, &d);
         Sample {
             t: self.t,
             slew_angle: slew.angle,
             slew_rate: slew.rate,
             payload_in_boom,
             velocity_in_boom: velocity,
-            payload_in_world: frames::world_from_boom(slew.angle, p.radius, l, payload_in_boom),
-            tension_ratio: frames::tension_per_mass(self.cable, applied, velocity, l) / p.gravity,
-            jacobi: frames::jacobi_integral(p.gravity, slew.rate, from_axis, velocity),
+            payload_in_world: frames::world_from_boom(slew.angle, r, l, payload_in_boom),
+            tension_ratio: tension / p.gravity,
+            jacobi: frames::jacobi_integral(p.gravity, slew.rate, d.from_axis, velocity),
+            length: l,
+            radius: r,
+            slew_accel: slew.accel,
+            drive_torque: -d.cable_moment * p.mass,
+            energy: energy * p.mass,
+            energy_residual: Some((energy - self.energy0 - self.work) * p.mass),
         }
     }
 
+    /// The kinematics of the run at time `t` (s).
+    pub fn kinematics(&self, t: f64) -> Kinematics {
+        self.motions.at(t)
+    }
+
     fn step_split(&mut self, t: f64, h: f64, depth: u32) -> Result<(), IntegrationError> {
-        if self.step(t, h) {
+        let done = if self.general {
+            self.general_step(t, h)
+        } else {
+            self.step(t, h)
+        };
+        if done {
             return Ok(());
         }
         if depth >= MAX_SPLITS {
@@ -385,6 +465,75 @@ impl NonlinearModel {
         self.spin = w1;
         self.steps += 1;
         self.predictor.push(h, &fu, &fw);
+        self.work += h * slew.power(&u, &w, p.radius, p.length);
+        true
+    }
+
+    /// One Gauss–Legendre step of the general equations of [`machine`] (a
+    /// moving pivot, a changing cable, drag), by the same block Gauss–Seidel
+    /// iteration as [`NonlinearModel::step`], from f(t_i, y0) at the nodes;
+    /// the work is integrated by the same quadrature. False if the stage
+    /// equations did not converge.
+    fn general_step(&mut self, t: f64, h: f64) -> bool {
+        let p = &self.params;
+        let kin: [Kinematics; S] = std::array::from_fn(|i| self.motions.at(t + C[i] * h));
+        let (u0, w0) = (self.cable, self.spin);
+        let rate =
+            |k: &Kinematics, u: DVec3, w: DVec3| machine::dynamics(k, p.gravity, p.drag, u, w);
+        let mut fu = [w0.cross(u0); S];
+        let mut fw: [DVec3; S] = std::array::from_fn(|i| rate(&kin[i], u0, w0).spin_rate);
+        let mut fp = [0.0; S];
+        let combine = |f: &[DVec3; S]| -> [DVec3; S] {
+            std::array::from_fn(|i| h * (0..S).map(|j| A[i][j] * f[j]).sum::<DVec3>())
+        };
+        let max_diff = |a: &[DVec3; S], b: &[DVec3; S]| {
+            (0..S).fold(0.0_f64, |m, i| m.max((a[i] - b[i]).abs().max_element()))
+        };
+        let (mut zu, mut zw) = (combine(&fu), combine(&fw));
+        let tol = 4.0 * f64::EPSILON * (1.0 + h * w0.abs().max_element());
+        let mut prev_change = f64::INFINITY;
+        let mut converged = false;
+        for _ in 0..2 * MAX_ITERATIONS {
+            let w: [DVec3; S] = std::array::from_fn(|i| w0 + zw[i]);
+            let u: [DVec3; S] = std::array::from_fn(|i| u0 + zu[i]);
+            fu = std::array::from_fn(|i| w[i].cross(u[i]));
+            let z = combine(&fu);
+            let change = max_diff(&z, &zu);
+            zu = z;
+            let u: [DVec3; S] = std::array::from_fn(|i| u0 + zu[i]);
+            for i in 0..S {
+                let d = rate(&kin[i], u[i], w[i]);
+                fw[i] = d.spin_rate;
+                fp[i] = d.power;
+            }
+            let z = combine(&fw);
+            let spin_change = h * max_diff(&z, &zw);
+            zw = z;
+            let rate_of = change / prev_change;
+            if (change <= tol
+                || (rate_of > 0.0 && rate_of < 0.5 && change * rate_of <= 0.1 * tol)
+                || (rate_of >= 1.0 && change < 1e3 * tol))
+                && spin_change <= change.max(tol)
+            {
+                converged = true;
+                break;
+            }
+            prev_change = change;
+        }
+        if !converged {
+            return false;
+        }
+        let sum = |f: &[DVec3; S]| (0..S).map(|i| B[i] * f[i]).sum::<DVec3>();
+        let u1 = u0 + h * sum(&fu);
+        let w1 = w0 + h * sum(&fw);
+        let work = h * (0..S).map(|i| B[i] * fp[i]).sum::<f64>();
+        if !(u1.is_finite() && w1.is_finite() && work.is_finite()) {
+            return false;
+        }
+        self.cable = u1;
+        self.spin = w1;
+        self.work += work;
+        self.steps += 1;
         true
     }
 }
@@ -490,6 +639,25 @@ struct SlewNodes {
 }
 
 impl SlewNodes {
+    /// Σ b_i P_i/m at the stage values: the power the cable puts into the
+    /// payload per unit mass, −M_cable φ̇ / m = R N u_x φ̇ / m (a rigid crane
+    /// without drag; [`machine::dynamics`] in general), N/m = u·a + l|Ω × u|².
+    fn power(&self, u: &Nodes, w: &Nodes, radius: f64, length: f64) -> f64 {
+        let g = self.g_over_l * length;
+        let mut sum = 0.0;
+        for (i, b) in B.iter().enumerate() {
+            let c = DVec3::new(u.x[i], u.y[i], u.z[i]);
+            let udot = DVec3::new(w.x[i], w.y[i], w.z[i]).cross(c);
+            let rate = 0.5 * self.two_rate[i];
+            let from_axis = DVec3::new(0.0, radius, 0.0) + length * c;
+            let velocity = length * udot;
+            let a = frames::applied_acceleration(g, rate, self.accel[i], from_axis, velocity);
+            let tension = c.dot(a) + length * udot.length_squared();
+            sum += b * radius * tension * c.x * rate;
+        }
+        sum
+    }
+
     /// Ω̇ = u × a / l at every node, with a the applied acceleration of
     /// [`frames::applied_acceleration`] and v / l = Ω × u. Written out with two
     /// identities that hold for every u and Ω (not only on the sphere):
@@ -625,8 +793,8 @@ fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
 
 /// The default largest step, s: [`STEPS_PER_PERIOD`] steps per
 /// [`fastest_period`].
-pub fn default_step(params: &Params, profile: &SlewProfile) -> f64 {
-    fastest_period(params, profile) / STEPS_PER_PERIOD
+pub fn default_step(params: &Params, motions: &Motions) -> f64 {
+    fastest_period(params, motions) / STEPS_PER_PERIOD
 }
 
 /// The period of the fastest motion the pendulum can have, s: 2π over
@@ -634,12 +802,19 @@ pub fn default_step(params: &Params, profile: &SlewProfile) -> f64 {
 /// centrifugal and Euler accelerations at the payload, and v_max = φ̇_max (R + l)
 /// bounding its speed relative to the boom (for a uniform slew this follows
 /// from the Jacobi integral, E_J(0) = −g l).
-pub fn fastest_period(params: &Params, profile: &SlewProfile) -> f64 {
+///
+/// With hoisting and trolley travel the shortest cable and the largest
+/// radius count, the moves' accelerations join a_max and their rates v_max
+/// (and twice the hoist rate over l, the rate the cable's own speed turns
+/// it at), and drag adds its rate c.
+pub fn fastest_period(params: &Params, motions: &Motions) -> f64 {
+    let profile = &motions.slew;
+    let (l, l_max, r, move_rate, move_accel) = motions.extremes();
     let w = profile.peak_rate();
-    let reach = params.radius + params.length;
-    let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach;
-    let v_max = w * reach;
-    let fastest = (a_max / params.length).sqrt() + 2.0 * w + v_max / params.length;
+    let reach = r + l_max;
+    let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach + move_accel;
+    let v_max = w * reach + move_rate;
+    let fastest = (a_max / l).sqrt() + 2.0 * w + (v_max + 2.0 * move_rate) / l + params.drag;
     std::f64::consts::TAU / fastest
 }
 

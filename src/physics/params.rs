@@ -178,6 +178,66 @@ impl MotionKind {
     }
 }
 
+/// A trapezoidal move of the cable length (hoisting) or the boom radius
+/// (trolley travel), PHYSICS.md's "Moves": from `start` to `target` at
+/// most `speed`, accelerating and braking at `accel`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Move {
+    /// The value it ends at (m).
+    pub target: f64,
+    /// When it starts, s.
+    pub start: f64,
+    /// Its largest rate, m/s.
+    pub speed: f64,
+    /// Its acceleration and braking, m/s².
+    pub accel: f64,
+}
+
+impl Move {
+    /// A move that keeps `value` (nothing moves until a target is given).
+    pub fn hold(value: f64) -> Self {
+        Move {
+            target: value,
+            start: 0.0,
+            speed: 0.2,
+            accel: 0.2,
+        }
+    }
+}
+
+/// Start time of a move, s.
+pub const MOVE_START: Limits = Limits {
+    name: "move start",
+    symbol: "t_0",
+    unit: "s",
+    min: 0.0,
+    max: 1e5,
+};
+/// Speed of a hoist or trolley move, m/s.
+pub const MOVE_SPEED: Limits = Limits {
+    name: "move speed",
+    symbol: "v",
+    unit: "m/s",
+    min: 1e-4,
+    max: 10.0,
+};
+/// Acceleration of a hoist or trolley move, m/s².
+pub const MOVE_ACCEL: Limits = Limits {
+    name: "move acceleration",
+    symbol: "a",
+    unit: "m/s²",
+    min: 1e-4,
+    max: 20.0,
+};
+/// Linear air drag on the payload, −m c v (PHYSICS.md), 1/s.
+pub const DRAG: Limits = Limits {
+    name: "air drag",
+    symbol: "c",
+    unit: "1/s",
+    min: 0.0,
+    max: 100.0,
+};
+
 /// Everything that defines one run: the crane, gravity, the payload and the slewing motion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Params {
@@ -193,6 +253,15 @@ pub struct Params {
     pub mass: f64,
     /// The prescribed slewing motion φ_e(t).
     pub motion: SlewMotion,
+    /// Hoisting: the cable length moves to a target (`None`: l stays).
+    #[serde(default)]
+    pub hoist: Option<Move>,
+    /// Trolley travel: the boom radius moves to a target (`None`: R stays).
+    #[serde(default)]
+    pub trolley: Option<Move>,
+    /// Linear air drag c, 1/s (the payload feels −m c v in still air; 0: the paper).
+    #[serde(default)]
+    pub drag: f64,
 }
 
 impl Params {
@@ -205,7 +274,18 @@ impl Params {
             gravity: 9.81,
             mass: 1.0,
             motion: SlewMotion::Uniform,
+            hoist: None,
+            trolley: None,
+            drag: 0.0,
         }
+    }
+
+    /// True when the crane is the paper's: a fixed cable length and radius,
+    /// no drag (the exact model then runs its fast path, and the linear
+    /// model may apply).
+    pub fn is_rigid(&self) -> bool {
+        let still = |m: Option<Move>, now: f64| m.is_none_or(|m| m.target == now);
+        still(self.hoist, self.length) && still(self.trolley, self.radius) && self.drag == 0.0
     }
 
     /// Slewing period T = 2π/ω, s.
@@ -228,6 +308,23 @@ impl Params {
             TARGET_ANGLE.check(target_angle)?;
             MAX_ACCEL.check(max_accel)?;
         }
+        for (m, target) in [(self.hoist, LENGTH), (self.trolley, RADIUS)] {
+            if let Some(m) = m {
+                Limits {
+                    name: if target.symbol == "l" {
+                        "hoist target length"
+                    } else {
+                        "trolley target radius"
+                    },
+                    ..target
+                }
+                .check(m.target)?;
+                MOVE_START.check(m.start)?;
+                MOVE_SPEED.check(m.speed)?;
+                MOVE_ACCEL.check(m.accel)?;
+            }
+        }
+        DRAG.check(self.drag)?;
         Ok(())
     }
 
@@ -254,6 +351,8 @@ pub enum ParamError {
     LinearSwayNotSmall { sway: f64, length: f64 },
     /// The analytic solution is for the paper's uniform slew only.
     LinearNeedsUniform,
+    /// The analytic solution is for a fixed cable length and radius without drag.
+    LinearNeedsRigid,
 }
 
 impl fmt::Display for ParamError {
@@ -283,6 +382,11 @@ impl fmt::Display for ParamError {
                 f,
                 "the linear model (the paper's analytic solution, eqs 18–23) is for a uniform slew only; \
                  use the nonlinear model for a start–stop motion"
+            ),
+            ParamError::LinearNeedsRigid => write!(
+                f,
+                "the linear model (the paper's analytic solution, eqs 18–23) is for a fixed cable length \
+                 and boom radius in still air only; use the nonlinear model with hoisting, trolley travel or drag"
             ),
         }
     }

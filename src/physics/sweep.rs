@@ -133,7 +133,7 @@ pub fn sweep_point(
     };
     let (_, y_eq) = exact_equilibrium(params);
     // Denser than the exact model's own step, for the peak search between samples.
-    let h = fastest_period(params, model.profile()) / SAMPLES_PER_PERIOD;
+    let h = fastest_period(params, model.motions()) / SAMPLES_PER_PERIOD;
     let steps = (duration / h).ceil().max(1.0) as u64;
     let h = duration / steps as f64;
 

@@ -477,6 +477,7 @@ mod tests {
                 target_angle: 2.0,
                 max_accel: 0.05,
             },
+            ..Params::paper()
         };
         let text = Scenario::from_params(&p).to_toml();
         let back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();

@@ -55,7 +55,7 @@ fn content_points(params: &Params, tracks: &[PayloadTrack], x: f64) -> (Vec<DVec
         world.extend(t.absolute_bounds(x).corners());
         boom.extend(t.relative_bounds(x).corners());
         if let Some(s) = t.latest() {
-            world.push(drawn_payload(s, r, l, x));
+            world.push(drawn_payload(s, x));
             let b = s.payload_in_boom;
             boom.push(DVec3::new(x * b.x, x * b.y, b.z));
         }

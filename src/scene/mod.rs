@@ -120,12 +120,12 @@ pub fn world_from_boom_matrix(slew_angle: f64, radius: f64, length: f64) -> Mat4
 
 /// The payload as drawn: its boom-frame offset from A_st scaled by `x`
 /// horizontally, mapped to the world with eq 22.
-pub(super) fn drawn_payload(s: &Sample, radius: f64, length: f64, x: f64) -> DVec3 {
+pub(super) fn drawn_payload(s: &Sample, x: f64) -> DVec3 {
     let b = s.payload_in_boom;
     world_from_boom(
         s.slew_angle,
-        radius,
-        length,
+        s.radius,
+        s.length,
         DVec3::new(x * b.x, x * b.y, b.z),
     )
 }
@@ -142,6 +142,8 @@ pub(super) fn valid_exaggeration(x: f64) -> f64 {
 /// camera and the image's scale.
 struct Frame {
     d: CraneDimensions,
+    /// The boom radius now (the trolley's), m.
+    radius_now: f64,
     pal: Palette,
     /// Slew angle φ_e, rad.
     slew: f64,
@@ -181,8 +183,14 @@ pub fn build_scene(
     let (r, l) = (d.radius, d.length);
     let ground_half = 2.0 * (r + 0.5 * l) as f32;
     let scene_radius = ground_half * 1.5 + r.max(l) as f32;
+    let radius_now = tracks
+        .iter()
+        .rev()
+        .find_map(PayloadTrack::latest)
+        .map_or(d.radius, |s| s.radius);
     let f = Frame {
         camera: camera::camera_for(&options.rig, &d, slew, scene_radius),
+        radius_now,
         d,
         pal: palette(),
         slew,
@@ -205,7 +213,7 @@ pub fn build_scene(
 /// its tip, and the tip's circle (radius R at z2 = 0). Returns the boom's
 /// drawn radius, m.
 fn crane(scene: &mut render::Scene, f: &Frame) -> f32 {
-    let (r, ground_z) = (f.d.radius, f.d.ground_z as f32);
+    let (r, ground_z) = (f.radius_now, f.d.ground_z as f32);
     let tip = boom_tip_in_world(f.slew, r).as_vec3();
     let mast_r = f.at_least(f.d.mast_radius, Vec3::new(0.0, 0.0, 0.5 * ground_z), 3.0);
     let boom_r = f.at_least(f.d.boom_radius, tip, 2.0).min(mast_r);
@@ -314,13 +322,13 @@ fn payloads(
             }
         }
         let Some(s) = track.latest() else { continue };
-        let p = drawn_payload(s, r, l, f.x).as_vec3();
+        let p = drawn_payload(s, f.x).as_vec3();
         if !p.is_finite() {
             continue;
         }
         let radius = f.at_least(f.d.payload_radius, p, 5.0);
         // The cable from the tip to the ball's surface.
-        let cable_from = boom_tip_in_world(s.slew_angle, r).as_vec3();
+        let cable_from = boom_tip_in_world(s.slew_angle, s.radius).as_vec3();
         let along = p - cable_from;
         let cable_to = cable_from + along * (1.0 - radius / along.length().max(radius));
         scene.polylines.push(Polyline {
@@ -494,7 +502,7 @@ mod tests {
                 let t = 3.0;
                 let grid = TimeGrid::new(t, 0.05).unwrap();
                 let samples = sim::run(ModelKind::Nonlinear, &params, &grid).unwrap();
-                let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &params);
+                let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
                 for s in &samples {
                     assert!(track.push(s));
                 }
@@ -516,7 +524,7 @@ mod tests {
                             ("tip", boom_tip_in_world(slew, r).as_vec3()),
                             (
                                 "payload",
-                                drawn_payload(&samples[samples.len() - 1], r, l, x).as_vec3(),
+                                drawn_payload(&samples[samples.len() - 1], x).as_vec3(),
                             ),
                         ];
                         if view != View::Boom {
@@ -539,7 +547,7 @@ mod tests {
     #[test]
     fn non_finite_samples_are_dropped() {
         let params = Params::paper();
-        let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear, &params);
+        let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
         let mut s = crate::physics::NonlinearModel::new(&params)
             .unwrap()
             .sample();

@@ -9,7 +9,7 @@
 
 use super::style::TrackStyle;
 use crate::physics::frames::world_from_boom;
-use crate::physics::{ModelKind, Models, Params, Sample};
+use crate::physics::{ModelKind, Models, Sample};
 use crate::render::{TrailPoint, TrailPoints};
 use crate::sim::history::{index_at, History, Snapshot};
 use glam::DVec3;
@@ -88,8 +88,6 @@ pub struct PayloadTrack {
     pub style: TrackStyle,
     pub(super) id: u32,
     pub(super) generation: u64,
-    radius: f64,
-    length: f64,
     latest: Option<Sample>,
     /// Absolute path: anchor = the point below the tip at the payload's height (world),
     /// offset = the payload's horizontal sway from it (world axes).
@@ -103,10 +101,10 @@ pub struct PayloadTrack {
 }
 
 impl PayloadTrack {
-    /// An empty track of `kind` for the crane of `params`, with its label
+    /// An empty track of `kind`, with its label
     /// and the style it has when `models` are shown. The model tells tracks
     /// of one scene apart (it keys their GPU buffers).
-    pub fn new(kind: ModelKind, models: Models, params: &Params) -> Self {
+    pub fn new(kind: ModelKind, models: Models) -> Self {
         PayloadTrack {
             kind,
             label: match kind {
@@ -120,8 +118,6 @@ impl PayloadTrack {
                 ModelKind::Linear => 1,
             },
             generation: next_generation(),
-            radius: params.radius,
-            length: params.length,
             latest: None,
             absolute: TrailPoints::default(),
             relative: TrailPoints::default(),
@@ -141,7 +137,7 @@ impl PayloadTrack {
         let b = s.payload_in_boom;
         let rel_anchor = DVec3::new(0.0, 0.0, b.z);
         let rel_offset = DVec3::new(b.x, b.y, 0.0);
-        let abs_anchor = world_from_boom(s.slew_angle, self.radius, self.length, rel_anchor);
+        let abs_anchor = world_from_boom(s.slew_angle, s.radius, s.length, rel_anchor);
         let abs_offset = s.payload_in_world - abs_anchor;
         if !(abs_anchor.is_finite() && abs_offset.is_finite()) {
             return false;
@@ -219,11 +215,10 @@ pub struct Tracks {
 impl Tracks {
     /// Empty tracks for the run `history`; `run_generation` names the run.
     pub fn new(history: &History, run_generation: u64) -> Self {
-        let p = history.params();
         let tracks = ModelKind::ALL
             .into_iter()
             .filter(|&k| k == ModelKind::Nonlinear || history.linear_model().is_ok())
-            .map(|k| PayloadTrack::new(k, Models::Both, p))
+            .map(|k| PayloadTrack::new(k, Models::Both))
             .collect();
         Tracks {
             tracks,

@@ -8,6 +8,7 @@
 //! linear model is analytic and is evaluated exactly at any time; it is
 //! recorded on the same grid for the plots, the trails and the CSV export.
 
+use crate::physics::machine::{Kinematics, Motions};
 use crate::physics::{
     frames, LinearModel, NonlinearModel, ParamError, Params, Sample, SlewProfile,
 };
@@ -26,6 +27,8 @@ pub struct History {
     /// Longest run recorded, s.
     max_duration: f64,
     profile: SlewProfile,
+    /// The slew, hoist and trolley motions.
+    motions: Motions,
     linear: Result<LinearModel, ParamError>,
     nonlinear: NonlinearModel,
     /// Linear samples at `i · dt` (empty when the linear model does not apply).
@@ -70,6 +73,7 @@ impl History {
             params: *params,
             max_duration,
             profile: SlewProfile::new(params),
+            motions: Motions::new(params),
             linear,
             nonlinear,
             lin: Vec::new(),
@@ -208,30 +212,43 @@ impl History {
         let b = self.nl[i + 1];
         let h = b.t - a.t;
         let s = ((t - a.t) / h).clamp(0.0, 1.0);
-        let (p, v) = hermite(
+        // The boom frame's origin A_st moves with l and R: the position's rate
+        // there is the relative velocity less (0, Ṙ, −l̇).
+        let origin_rate = |k: Kinematics| DVec3::new(0.0, k.radius.rate, -k.length.rate);
+        let (ka, kb, k) = (
+            self.motions.at(a.t),
+            self.motions.at(b.t),
+            self.motions.at(t),
+        );
+        let (p, dp) = hermite(
             a.payload_in_boom,
-            a.velocity_in_boom,
+            a.velocity_in_boom - origin_rate(ka),
             b.payload_in_boom,
-            b.velocity_in_boom,
+            b.velocity_in_boom - origin_rate(kb),
             h,
             s,
         );
-        let slew = self.profile.state(t);
+        let slew = k.slew;
+        let (length, radius) = (k.length.value, k.radius.value);
         let lerp = |x: f64, y: f64| x + (y - x) * s;
         Sample {
             t,
             slew_angle: slew.angle,
             slew_rate: slew.rate,
             payload_in_boom: p,
-            velocity_in_boom: v,
-            payload_in_world: frames::world_from_boom(
-                slew.angle,
-                self.params.radius,
-                self.params.length,
-                p,
-            ),
+            velocity_in_boom: dp + origin_rate(k),
+            payload_in_world: frames::world_from_boom(slew.angle, radius, length, p),
             tension_ratio: lerp(a.tension_ratio, b.tension_ratio),
             jacobi: lerp(a.jacobi, b.jacobi),
+            length,
+            radius,
+            slew_accel: slew.accel,
+            drive_torque: lerp(a.drive_torque, b.drive_torque),
+            energy: lerp(a.energy, b.energy),
+            energy_residual: a
+                .energy_residual
+                .zip(b.energy_residual)
+                .map(|(x, y)| lerp(x, y)),
         }
     }
 }

@@ -164,7 +164,7 @@ impl From<IntegrationError> for SimError {
 #[derive(Debug, Clone)]
 pub enum Simulation {
     /// The analytic solution: any time, in any order.
-    Linear(LinearModel),
+    Linear(Box<LinearModel>),
     /// The exact model: stepped forward; going back restarts it.
     Nonlinear(Box<NonlinearModel>),
 }
@@ -173,7 +173,7 @@ impl Simulation {
     /// The model `kind` for `params`; fails saying why it does not apply.
     pub fn new(kind: ModelKind, params: &Params) -> Result<Self, ParamError> {
         Ok(match kind {
-            ModelKind::Linear => Simulation::Linear(LinearModel::new(params)?),
+            ModelKind::Linear => Simulation::Linear(Box::new(LinearModel::new(params)?)),
             ModelKind::Nonlinear => Simulation::Nonlinear(Box::new(NonlinearModel::new(params)?)),
         })
     }

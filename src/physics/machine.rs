@@ -1,0 +1,211 @@
+//! The crane as a machine (PHYSICS.md, "Beyond the paper"): the pivot B(t) =
+//! R(t)(cos φ, sin φ, 0) moves along the boom (trolley travel), the cable
+//! length l(t) changes (hoisting), and still air drags the payload (−m c v).
+//!
+//! # Equations
+//!
+//! The state stays (u, Ω): the unit cable vector from B to the payload and
+//! its angular velocity relative to the boom, boom axes. The payload is at
+//! ρ = (0, R, 0) + l u from the axis point O2, and its velocity relative to
+//! the boom is
+//!
+//! ```text
+//! v = Ṙ ŷ + l̇ u + l u̇,   u̇ = Ω × u.
+//! ```
+//!
+//! In the boom frame m(Ṙ̇ ŷ + l̈ u + 2 l̇ u̇ + l ü) = m a − N u − m c v_in,
+//! with a gravity plus the inertia forces of eq 12 at (ρ, v) and v_in = v +
+//! φ̇ ẑ × ρ the inertial velocity. Crossing with u removes the cable force
+//! and the l̈ term, and u × ü = Ω̇ for Ω ⊥ u (Ω̇ ⊥ u keeps Ω·u constant), so
+//!
+//! ```text
+//! Ω̇ = u × (a − c v_in − R̈ ŷ − 2 l̇ Ω × u) / l,
+//! N/m = u · (a − c v_in − R̈ ŷ) + l |u̇|² − l̈        (dotting with u, u·ü = −|u̇|²).
+//! ```
+//!
+//! The last is PHYSICS.md's constraint formula [d·(g + f − B̈) + |ḋ|² − l l̈ −
+//! l̇²]/l written in the boom frame. |u|² is still a quadratic invariant (u̇ =
+//! Ω × u), so the Gauss–Legendre method keeps the cable length l(t) to
+//! round-off. With Ṙ = l̇ = c = 0 these are the equations of
+//! [`super::nonlinear`] term for term.
+//!
+//! # Energy
+//!
+//! The payload's energy E/m = ½|v_in|² + g z2 changes at the power the cable
+//! and the air put into it: the constraint force −N u does work −N u · v_in =
+//! −N(−φ̇ R u_x + Ṙ u_y + l̇), so
+//!
+//! ```text
+//! dE/dt = −M_cable φ̇ + P_hoist + P_trolley − m c |v_in|²,
+//! M_cable = −R N u_x,   P_hoist = −N l̇,   P_trolley = −N Ṙ u_y,
+//! ```
+//!
+//! M_cable the moment of the cable force about the slewing axis (the torque
+//! the prescribed slew must supply against it is −M_cable). The work W = ∫ P
+//! dt is integrated by the same Gauss–Legendre quadrature as the state, step
+//! by step between corners, so E − E(0) − W is a check of the model at the
+//! method's order.
+
+use super::frames;
+use super::motion::{SlewProfile, SlewState};
+use super::moves::{MoveState, Trapezoid};
+use super::params::Params;
+use glam::DVec3;
+
+/// Where the pivot and the cable are at one instant: the slew, the cable
+/// length and the boom radius, with their rates and accelerations.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Kinematics {
+    pub slew: SlewState,
+    /// l, l̇, l̈ (m, m/s, m/s²).
+    pub length: MoveState,
+    /// R, Ṙ, R̈ (m, m/s, m/s²).
+    pub radius: MoveState,
+}
+
+/// The prescribed motions of a run: the slew, the hoist and the trolley.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motions {
+    pub slew: SlewProfile,
+    hoist: Option<Trapezoid>,
+    trolley: Option<Trapezoid>,
+    length: f64,
+    radius: f64,
+}
+
+impl Motions {
+    /// The motions of `params` (assumed validated).
+    pub fn new(params: &Params) -> Self {
+        let trapezoid = |m: Option<super::params::Move>, from: f64| -> Option<Trapezoid> {
+            m.filter(|m| m.target != from)
+                .map(|m| Trapezoid::new(from, m.target, m.start, m.speed, m.accel))
+        };
+        Motions {
+            slew: SlewProfile::new(params),
+            hoist: trapezoid(params.hoist, params.length),
+            trolley: trapezoid(params.trolley, params.radius),
+            length: params.length,
+            radius: params.radius,
+        }
+    }
+
+    /// The motions of `params` with the boom held still (φ = 0 throughout):
+    /// a crane that only hoists or moves its trolley.
+    pub fn without_slew(params: &Params) -> Self {
+        Motions {
+            slew: SlewProfile::Uniform { omega: 0.0 },
+            ..Self::new(params)
+        }
+    }
+
+    /// Where everything is at time `t` (s).
+    pub fn at(&self, t: f64) -> Kinematics {
+        let hold = |v: f64| MoveState {
+            value: v,
+            ..MoveState::default()
+        };
+        Kinematics {
+            slew: self.slew.state(t),
+            length: self.hoist.map_or(hold(self.length), |m| m.state(t)),
+            radius: self.trolley.map_or(hold(self.radius), |m| m.state(t)),
+        }
+    }
+
+    /// True when neither the cable length nor the radius moves.
+    pub fn is_rigid(&self) -> bool {
+        self.hoist.is_none() && self.trolley.is_none()
+    }
+
+    /// Every time an acceleration jumps, sorted: the corners of all the moves.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        let mut v = self.slew.breakpoints();
+        for m in [self.hoist, self.trolley].into_iter().flatten() {
+            v.extend(m.breakpoints());
+        }
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    /// The shortest and the longest cable and the largest radius of the
+    /// run, m, and the hoist's and the trolley's largest rates and
+    /// accelerations, added.
+    pub fn extremes(&self) -> (f64, f64, f64, f64, f64) {
+        let range = |m: Option<Trapezoid>, v: f64| {
+            m.map_or((v, v, 0.0, 0.0), |m| {
+                (
+                    v.min(m.target()),
+                    v.max(m.target()),
+                    m.peak_rate(),
+                    m.accel(),
+                )
+            })
+        };
+        let (l_min, l_max, hoist_rate, hoist_accel) = range(self.hoist, self.length);
+        let (_, r_max, trolley_rate, trolley_accel) = range(self.trolley, self.radius);
+        (
+            l_min,
+            l_max,
+            r_max,
+            hoist_rate + trolley_rate,
+            hoist_accel + trolley_accel,
+        )
+    }
+}
+
+/// What the equations give at one state: the spin's rate and the forces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dynamics {
+    /// Ω̇, 1/s².
+    pub spin_rate: DVec3,
+    /// The payload from O2, boom axes, m.
+    pub from_axis: DVec3,
+    /// Velocity relative to the boom, boom axes, m/s.
+    pub velocity: DVec3,
+    /// Inertial velocity, boom axes, m/s.
+    pub inertial_velocity: DVec3,
+    /// Cable tension per unit mass N/m, m/s².
+    pub tension: f64,
+    /// Moment of the cable force on the tip about the slewing axis, per unit
+    /// payload mass, M_cable/m (m²/s²).
+    pub cable_moment: f64,
+    /// Power put into the payload per unit mass, P/m (W/kg).
+    pub power: f64,
+}
+
+/// The equations of the module doc at time `k`, for `cable` u and `spin` Ω;
+/// `gravity` g (m/s²), `drag` c (1/s).
+#[inline]
+pub fn dynamics(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVec3) -> Dynamics {
+    let (l, r) = (k.length.value, k.radius.value);
+    let (ldot, rdot) = (k.length.rate, k.radius.rate);
+    let u = cable;
+    let udot = spin.cross(u);
+    let from_axis = DVec3::new(0.0, r, 0.0) + l * u;
+    let velocity = DVec3::new(0.0, rdot, 0.0) + ldot * u + l * udot;
+    let a = frames::applied_acceleration(gravity, k.slew.rate, k.slew.accel, from_axis, velocity);
+    // ẑ × ρ = (−ρ_y, ρ_x, 0)
+    let inertial_velocity = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
+    let pushed = a - drag * inertial_velocity - DVec3::new(0.0, k.radius.accel, 0.0);
+    let spin_rate = u.cross(pushed - 2.0 * ldot * udot) / l;
+    let tension = u.dot(pushed) + l * udot.length_squared() - k.length.accel;
+    let cable_moment = -r * tension * u.x;
+    let power = -cable_moment * k.slew.rate
+        - tension * ldot
+        - tension * rdot * u.y
+        - drag * inertial_velocity.length_squared();
+    Dynamics {
+        spin_rate,
+        from_axis,
+        velocity,
+        inertial_velocity,
+        tension,
+        cable_moment,
+        power,
+    }
+}
+
+/// The payload's energy per unit mass, ½|v_in|² + g z2 (z2 = ρ_z), m²/s².
+pub fn energy_per_mass(gravity: f64, d: &Dynamics) -> f64 {
+    0.5 * d.inertial_velocity.length_squared() + gravity * d.from_axis.z
+}

@@ -1,0 +1,204 @@
+//! The crane as a machine (PHYSICS.md, "Beyond the paper"): the exact model
+//! with hoisting, trolley travel and air drag, checked against the paper's
+//! model, the energy balance, the cable constraint, an independent form of
+//! the tension, and a pure hoist.
+
+use glam::DVec3;
+use slewsway::physics::machine::Motions;
+use slewsway::physics::*;
+
+fn paper() -> Params {
+    Params::paper()
+}
+
+/// Hoisting in, the trolley out, drag, and a start–stop slew.
+fn busy() -> Params {
+    Params {
+        motion: SlewMotion::StartStop {
+            target_angle: 2.0,
+            max_accel: 0.1,
+        },
+        hoist: Some(Move {
+            target: 0.5,
+            start: 3.0,
+            speed: 0.1,
+            accel: 0.2,
+        }),
+        trolley: Some(Move {
+            target: 0.7,
+            start: 6.0,
+            speed: 0.05,
+            accel: 0.1,
+        }),
+        drag: 0.05,
+        ..paper()
+    }
+}
+
+/// With nothing moving but the slew, the general equations give the paper's
+/// model's motion to round-off.
+#[test]
+fn the_general_step_is_the_papers_model() {
+    for params in [
+        paper(),
+        Params {
+            motion: SlewMotion::STOP_AT_180,
+            ..paper()
+        },
+    ] {
+        let mut fast = NonlinearModel::new(&params).unwrap();
+        let mut general = NonlinearModel::general(&params).unwrap();
+        for k in 1..=300 {
+            let t = f64::from(k) * 0.1;
+            fast.advance_to(t).unwrap();
+            general.advance_to(t).unwrap();
+            let (a, b) = (fast.sample(), general.sample());
+            let d = (a.payload_in_boom - b.payload_in_boom).length();
+            assert!(d < 1e-12, "t = {t}: {d} m apart");
+            assert!((a.tension_ratio - b.tension_ratio).abs() < 1e-12, "t = {t}");
+            assert!((a.energy - b.energy).abs() < 1e-12, "t = {t}");
+        }
+        // Both keep the energy balance: the fast path integrates the power too.
+        let r = fast.sample().energy_residual.unwrap();
+        assert!(r.abs() < 1e-12, "{r}");
+    }
+}
+
+/// E − E(0) − W stays at round-off over 600 s with hoisting, trolley travel
+/// and drag, and at a coarse step it shrinks at the method's order when the
+/// step is halved.
+#[test]
+fn energy_balance_holds() {
+    let p = busy();
+    let scale = p.mass * p.gravity * p.length;
+    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 1..=600 {
+        m.advance_to(f64::from(k)).unwrap();
+        worst = worst.max(m.sample().energy_residual.unwrap().abs());
+    }
+    assert!(worst < 1e-9 * scale, "residual {worst} J");
+    // Not a trivially zero residual: the energy did change by far more.
+    let s = m.sample();
+    assert!((s.energy - NonlinearModel::new(&p).unwrap().sample().energy).abs() > 1e-3 * scale);
+    let residual_at = |step: f64| {
+        let mut m = NonlinearModel::new(&p).unwrap().with_max_step(step);
+        m.advance_to(20.0).unwrap();
+        m.sample().energy_residual.unwrap().abs()
+    };
+    let h = 4.0 * NonlinearModel::new(&p).unwrap().max_step();
+    let (coarse, fine) = (residual_at(h), residual_at(0.5 * h));
+    eprintln!("energy balance: worst {worst:e} J over 600 s (scale {scale}); at 4h {coarse:e}, at 2h {fine:e}, ratio {}", coarse / fine);
+    assert!(coarse > 1e-13 && coarse / fine > 40.0, "{coarse} → {fine}");
+}
+
+/// The payload stays on a sphere of the current cable length about the
+/// current tip: |u| = 1 to 1e-14.
+#[test]
+fn the_cable_keeps_its_length() {
+    let p = busy();
+    let mut m = NonlinearModel::new(&p).unwrap();
+    for k in 1..=400 {
+        m.advance_to(f64::from(k) * 0.1).unwrap();
+        let s = m.sample();
+        let tip = DVec3::new(
+            s.radius * s.slew_angle.cos(),
+            s.radius * s.slew_angle.sin(),
+            0.0,
+        );
+        let d = (s.payload_in_world - tip).length();
+        assert!(
+            (d - s.length).abs() < 1e-14 * s.length.max(1.0) * 10.0,
+            "{d} vs {}",
+            s.length
+        );
+        assert!((m.cable().length() - 1.0).abs() < 1e-14);
+    }
+    // The moves arrive.
+    let s = m.sample();
+    assert_eq!(s.length, 0.5);
+    assert_eq!(s.radius, 0.7);
+}
+
+/// The tension equals PHYSICS.md's constraint formula, written out here in
+/// the inertial frame independently of the model's boom-frame form:
+/// N/m = [d·(g + f − B̈) + |ḋ|² − l l̈ − l̇²]/l.
+#[test]
+fn tension_is_the_constraint_formula() {
+    let p = busy();
+    let mut m = NonlinearModel::new(&p).unwrap();
+    for k in 1..=200 {
+        let t = f64::from(k) * 0.05;
+        m.advance_to(t).unwrap();
+        let s = m.sample();
+        let k = m.kinematics(t);
+        let (phi, w, e) = (k.slew.angle, k.slew.rate, k.slew.accel);
+        let (r, rd, rdd) = (k.radius.value, k.radius.rate, k.radius.accel);
+        let (l, ld, ldd) = (k.length.value, k.length.rate, k.length.accel);
+        let (er, et) = (
+            DVec3::new(phi.cos(), phi.sin(), 0.0),
+            DVec3::new(-phi.sin(), phi.cos(), 0.0),
+        );
+        let tip = r * er;
+        let tip_v = rd * er + r * w * et;
+        let tip_a = (rdd - r * w * w) * er + (r * e + 2.0 * rd * w) * et;
+        // The payload's inertial velocity: the boom frame's rates, rotated.
+        let v_in = (s.payload_in_world - s.payload_in_world)
+            + slewsway::physics::frames::world_from_boom_vector(phi, s.velocity_in_boom)
+            + w * DVec3::Z.cross(s.payload_in_world);
+        let d = s.payload_in_world - tip;
+        let d_dot = v_in - tip_v;
+        let g = DVec3::new(0.0, 0.0, -p.gravity);
+        let f = -p.drag * v_in;
+        let n = (d.dot(g + f - tip_a) + d_dot.length_squared() - l * ldd - ld * ld) / l;
+        assert!(
+            (n - s.tension_ratio * p.gravity).abs() < 1e-10 * p.gravity,
+            "t = {t}: {n} vs {}",
+            s.tension_ratio * p.gravity
+        );
+    }
+}
+
+/// A payload hanging still under a boom that does not slew stays on the
+/// vertical while it is hoisted in and paid out again.
+#[test]
+fn a_pure_hoist_stays_vertical() {
+    let p = Params {
+        hoist: Some(Move {
+            target: 0.3,
+            start: 1.0,
+            speed: 0.2,
+            accel: 0.5,
+        }),
+        ..paper()
+    };
+    let mut m = NonlinearModel::with_motions(&p, Motions::without_slew(&p)).unwrap();
+    for k in 1..=100 {
+        m.advance_to(f64::from(k) * 0.1).unwrap();
+        let s = m.sample();
+        let horizontal = (s.payload_in_boom.x.powi(2) + s.payload_in_boom.y.powi(2)).sqrt();
+        assert!(horizontal < 1e-15, "{horizontal}");
+        // Lifting at l̈ > 0 pulls harder: N/m = g − l̈ (l̈ < 0 while hoisting in).
+        let k = m.kinematics(s.t);
+        assert!((s.tension_ratio * p.gravity - (p.gravity - k.length.accel)).abs() < 1e-12);
+    }
+    assert_eq!(m.sample().length, 0.3);
+}
+
+/// Drag only takes energy: with it the payload ends a stopped slew with less.
+#[test]
+fn drag_damps_the_residual_swing() {
+    let stop = |drag: f64| {
+        let p = Params {
+            motion: SlewMotion::STOP_AT_180,
+            drag,
+            ..paper()
+        };
+        let mut m = NonlinearModel::new(&p).unwrap();
+        m.advance_to(60.0).unwrap();
+        let s = m.sample();
+        (s.payload_in_boom.x.powi(2) + s.payload_in_boom.y.powi(2)).sqrt()
+    };
+    let (still_air, windy) = (stop(0.0), stop(0.2));
+    assert!(windy < 0.5 * still_air, "{still_air} → {windy}");
+}
