@@ -405,7 +405,7 @@ pub fn query_from_state(settings: &Settings) -> String {
                 for row in table::section(sec) {
                     let other_rate =
                         RateInput::for_key(row.key).is_some_and(|r| r != settings.rate_input);
-                    if let (Some(v), false) = ((row.get)(p), other_rate) {
+                    if let (Some(v), false) = (row.written(p), other_rate) {
                         parts.push((row.url, format_number(v)));
                     }
                 }

@@ -210,7 +210,7 @@ fn export_csv_png_and_scenario() {
     let dir = tempfile::tempdir().unwrap();
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
     // Tall enough for the whole sidebar with the Export section open.
-    let mut h = harness_sized(paused(), [1280.0, 1400.0]);
+    let mut h = harness_sized(paused(), [1280.0, 1600.0]);
     for _ in 0..2 {
         h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
         h.run_steps(1);
@@ -356,7 +356,7 @@ fn an_exported_png_equals_slewsway_render() {
     let dir = tempfile::tempdir().unwrap();
     let app_png = dir.path().join("app.png");
     let cli_png = dir.path().join("cli.png");
-    let mut h = harness_sized(paused(), [1280.0, 1400.0]);
+    let mut h = harness_sized(paused(), [1280.0, 1600.0]);
     h.run_steps(2);
     h.state_mut().state.time = 15.0;
     h.run_steps(1);

@@ -28,13 +28,15 @@ fn config(cases: u32) -> ProptestConfig {
     }
 }
 
-/// A value inside `l`, log-uniform (the ranges span decades), ends included.
+/// A value inside `l`, log-uniform (the ranges span decades; from a tenth of
+/// the top when the range starts at 0), ends included.
 fn inside(l: Limits) -> impl Strategy<Value = f64> {
+    let low = if l.min > 0.0 { l.min } else { 1e-6 * l.max };
     prop_oneof![
         1 => Just(l.min),
         1 => Just(l.max),
         18 => (0.0..=1.0f64).prop_map(move |u| {
-            (l.min.ln() + u * (l.max.ln() - l.min.ln()))
+            (low.ln() + u * (l.max.ln() - low.ln()))
                 .exp()
                 .clamp(l.min, l.max)
         }),
@@ -53,6 +55,14 @@ fn outside(l: Limits) -> impl Strategy<Value = f64> {
         Just(f64::NEG_INFINITY),
         Just(1e300),
     ]
+    // Where 0 is allowed (a start time, no drag), below the range is negative.
+    .prop_map(move |v| {
+        if v >= l.min && v <= l.max {
+            -1.0 - v
+        } else {
+            v
+        }
+    })
 }
 
 fn motion() -> impl Strategy<Value = SlewMotion> {
@@ -67,24 +77,53 @@ fn motion() -> impl Strategy<Value = SlewMotion> {
     ]
 }
 
+/// A hoist or trolley move within `l`, or none.
+fn a_move(l: params::MoveLimits) -> impl Strategy<Value = Option<Move>> {
+    prop::option::of(
+        (
+            inside(l.target),
+            inside(l.start),
+            inside(l.speed),
+            inside(l.accel),
+        )
+            .prop_map(|(target, start, speed, accel)| Move {
+                target,
+                start,
+                speed,
+                accel,
+            }),
+    )
+}
+
 fn valid_params() -> impl Strategy<Value = Params> {
     (
-        inside(params::RADIUS),
-        inside(params::LENGTH),
-        inside(params::OMEGA),
-        inside(params::GRAVITY),
-        inside(params::MASS),
-        motion(),
+        (
+            inside(params::RADIUS),
+            inside(params::LENGTH),
+            inside(params::OMEGA),
+            inside(params::GRAVITY),
+            inside(params::MASS),
+            motion(),
+        ),
+        (
+            a_move(params::HOIST),
+            a_move(params::TROLLEY),
+            prop_oneof![Just(0.0), inside(params::DRAG)],
+        ),
     )
-        .prop_map(|(radius, length, omega, gravity, mass, motion)| Params {
-            radius,
-            length,
-            omega,
-            gravity,
-            mass,
-            motion,
-            ..Params::paper()
-        })
+        .prop_map(
+            |((radius, length, omega, gravity, mass, motion), (hoist, trolley, drag))| Params {
+                radius,
+                length,
+                omega,
+                gravity,
+                mass,
+                motion,
+                hoist,
+                trolley,
+                drag,
+            },
+        )
 }
 
 /// A value given for one row: in its range or out of it.
@@ -185,8 +224,8 @@ proptest! {
         m.advance_to(3.0 * m.max_step()).unwrap();
         let s = m.sample();
         prop_assert!(s.is_finite(), "{:?}", s);
-        let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, p.length);
-        prop_assert!((cable.length() - p.length).abs() < 1e-9 * p.length);
+        let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, s.length);
+        prop_assert!((cable.length() - s.length).abs() < 1e-9 * s.length);
         match LinearModel::new(&p) {
             Ok(m) => prop_assert!(m.sample(1.0).is_finite()),
             Err(e) => prop_assert!(e.to_string().contains("linear model"), "{}", e),
@@ -240,12 +279,12 @@ proptest! {
         for sec in Section::ALL {
             if let Some(t) = sec.toml_table() {
                 text.push_str(&format!("[{t}]\n"));
-                if let Some(k) = kind {
+                if let (Section::Motion, Some(k)) = (sec, kind) {
                     text.push_str(&format!("kind = \"{}\"\n", k.name()));
                 }
             }
             for g in given.iter().filter(|g| g.row.section == sec) {
-                text.push_str(&format!("{} = {}\n", g.row.key, toml_number(g.value)));
+                text.push_str(&format!("{} = {}\n", g.row.toml, toml_number(g.value)));
             }
         }
         let result = Scenario::parse(&text, "f.toml").unwrap().params("f.toml");
@@ -326,7 +365,8 @@ proptest! {
                 prop_assert_eq!(out.status.code(), Some(0), "{:?}: {}", args, stderr);
                 let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
                 for g in &given {
-                    let v = json[g.row.key].as_f64().unwrap();
+                    // A row at the value it is left out at (drag 0) is not written.
+                    let v = json[g.row.key].as_f64().or(g.row.omitted_at).unwrap();
                     prop_assert!((v - g.value).abs() <= 1e-12 * g.value.abs(), "{}: {} vs {}", g.row.key, v, g.value);
                 }
             }

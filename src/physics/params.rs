@@ -205,30 +205,77 @@ impl Move {
     }
 }
 
-/// Start time of a move, s.
-pub const MOVE_START: Limits = Limits {
-    name: "move start",
-    symbol: "t_0",
-    unit: "s",
-    min: 0.0,
-    max: 1e5,
-};
-/// Speed of a hoist or trolley move, m/s.
-pub const MOVE_SPEED: Limits = Limits {
-    name: "move speed",
-    symbol: "v",
-    unit: "m/s",
-    min: 1e-4,
-    max: 10.0,
-};
-/// Acceleration of a hoist or trolley move, m/s².
-pub const MOVE_ACCEL: Limits = Limits {
-    name: "move acceleration",
-    symbol: "a",
-    unit: "m/s²",
-    min: 1e-4,
-    max: 20.0,
-};
+/// The limits of a hoist's or a trolley's move: its target (the range of the
+/// quantity it moves), start (s), speed (m/s) and acceleration (m/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MoveLimits {
+    pub target: Limits,
+    pub start: Limits,
+    pub speed: Limits,
+    pub accel: Limits,
+}
+
+impl MoveLimits {
+    /// Checks every number of `m`.
+    pub fn check(&self, m: &Move) -> Result<(), ParamError> {
+        self.target.check(m.target)?;
+        self.start.check(m.start)?;
+        self.speed.check(m.speed)?;
+        self.accel.check(m.accel)?;
+        Ok(())
+    }
+}
+
+const fn move_limits(what: [&'static str; 4], target: Limits) -> MoveLimits {
+    MoveLimits {
+        target: Limits {
+            name: what[0],
+            ..target
+        },
+        start: Limits {
+            name: what[1],
+            symbol: "t_0",
+            unit: "s",
+            min: 0.0,
+            max: 1e5,
+        },
+        speed: Limits {
+            name: what[2],
+            symbol: "v",
+            unit: "m/s",
+            min: 1e-4,
+            max: 10.0,
+        },
+        accel: Limits {
+            name: what[3],
+            symbol: "a",
+            unit: "m/s²",
+            min: 1e-4,
+            max: 20.0,
+        },
+    }
+}
+
+/// Hoisting: the target cable length and the move's start, speed and acceleration.
+pub const HOIST: MoveLimits = move_limits(
+    [
+        "hoist target length",
+        "hoist start",
+        "hoist speed",
+        "hoist acceleration",
+    ],
+    LENGTH,
+);
+/// Trolley travel: the target radius and the move's start, speed and acceleration.
+pub const TROLLEY: MoveLimits = move_limits(
+    [
+        "trolley target radius",
+        "trolley start",
+        "trolley speed",
+        "trolley acceleration",
+    ],
+    RADIUS,
+);
 /// Linear air drag on the payload, −m c v (PHYSICS.md), 1/s.
 pub const DRAG: Limits = Limits {
     name: "air drag",
@@ -308,20 +355,9 @@ impl Params {
             TARGET_ANGLE.check(target_angle)?;
             MAX_ACCEL.check(max_accel)?;
         }
-        for (m, target) in [(self.hoist, LENGTH), (self.trolley, RADIUS)] {
+        for (m, limits) in [(self.hoist, HOIST), (self.trolley, TROLLEY)] {
             if let Some(m) = m {
-                Limits {
-                    name: if target.symbol == "l" {
-                        "hoist target length"
-                    } else {
-                        "trolley target radius"
-                    },
-                    ..target
-                }
-                .check(m.target)?;
-                MOVE_START.check(m.start)?;
-                MOVE_SPEED.check(m.speed)?;
-                MOVE_ACCEL.check(m.accel)?;
+                limits.check(&m)?;
             }
         }
         DRAG.check(self.drag)?;

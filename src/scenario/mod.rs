@@ -26,7 +26,7 @@ use crate::physics::{MotionKind, ParamError, Params};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
-use table::{ParamRow, Section, MOTION_KEY};
+use table::{ParamRow, Section};
 
 /// Presets shipped in `assets/`, embedded in the binary: (name, TOML text).
 pub const PRESETS: &[(&str, &str)] = &[
@@ -137,7 +137,7 @@ fn known_keys() -> String {
         if section == Section::Motion {
             keys.push(format!("{prefix}kind"));
         }
-        keys.extend(table::section(section).map(|r| format!("{prefix}{}", r.key)));
+        keys.extend(table::section(section).map(|r| format!("{prefix}{}", r.toml)));
     }
     keys.join(", ")
 }
@@ -159,8 +159,19 @@ impl Scenario {
                 ("name" | "description", _) => {
                     return Err(malformed(format!("{key} must be a string")));
                 }
-                (MOTION_KEY, toml::Value::Table(motion)) => {
-                    s.read_section(Section::Motion, motion, &malformed)?;
+                (_, toml::Value::Table(t)) => {
+                    let section = Section::ALL
+                        .into_iter()
+                        .find(|sec| sec.toml_table() == Some(key.as_str()));
+                    match section {
+                        Some(sec) => s.read_section(sec, t, &malformed)?,
+                        None => {
+                            return Err(malformed(format!(
+                                "unknown table [{key}]; the keys are {}",
+                                known_keys()
+                            )))
+                        }
+                    }
                 }
                 _ => s.read_value(Section::Crane, key, value, &malformed)?,
             }
@@ -200,7 +211,7 @@ impl Scenario {
         let place = section
             .toml_table()
             .map_or(String::new(), |t| format!("[{t}] "));
-        let Some(row) = table::section(section).find(|r| r.key == key) else {
+        let Some(row) = table::section(section).find(|r| r.toml == key) else {
             return Err(malformed(format!(
                 "unknown key '{place}{key}'; the keys are {}",
                 known_keys()
@@ -264,7 +275,7 @@ impl Scenario {
         };
         for row in table::ROWS {
             let taken = row.excludes.iter().any(|k| s.values.contains_key(k));
-            if let (Some(v), false) = ((row.get)(params), taken) {
+            if let (Some(v), false) = (row.written(params), taken) {
                 s.values.insert(row.key, v);
             }
         }
@@ -288,7 +299,7 @@ impl Scenario {
             }
             for row in table::section(section) {
                 if let Some(v) = self.get(row.key) {
-                    lines.push_str(&format!("{} = {}\n", row.key, toml_number(v)));
+                    lines.push_str(&format!("{} = {}\n", row.toml, toml_number(v)));
                 }
             }
             match section.toml_table() {

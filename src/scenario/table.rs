@@ -15,9 +15,10 @@
 //! [`super::Scenario::motion_kind`]).
 
 use crate::physics::params::{
-    Limits, GRAVITY, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS, TARGET_ANGLE,
+    Limits, DRAG, GRAVITY, HOIST, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS, TARGET_ANGLE,
+    TROLLEY,
 };
-use crate::physics::{Params, SlewMotion};
+use crate::physics::{Move, Params, SlewMotion};
 
 /// The key of the slewing motion's kind: `--motion`, `motion=`, `[motion] kind`,
 /// and `"motion"` in `info --json`.
@@ -26,21 +27,32 @@ pub const MOTION_KEY: &str = "motion";
 /// Where a row sits: a sidebar section, and the TOML table of scenario files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Section {
-    /// The crane, the payload and gravity: top-level keys.
+    /// The crane, the payload, gravity and the air: top-level keys.
     Crane,
     /// The slewing motion: keys of the `[motion]` table.
     Motion,
+    /// Hoisting (the cable length moves): keys of the `[hoist]` table.
+    Hoist,
+    /// Trolley travel (the boom radius moves): keys of the `[trolley]` table.
+    Trolley,
 }
 
 impl Section {
     /// Every section, in the order of the sidebar and of scenario files.
-    pub const ALL: [Section; 2] = [Section::Crane, Section::Motion];
+    pub const ALL: [Section; 4] = [
+        Section::Crane,
+        Section::Motion,
+        Section::Hoist,
+        Section::Trolley,
+    ];
 
     /// The sidebar's heading.
     pub fn title(self) -> &'static str {
         match self {
             Section::Crane => "Crane",
             Section::Motion => "Slewing motion",
+            Section::Hoist => "Hoist",
+            Section::Trolley => "Trolley",
         }
     }
 
@@ -49,6 +61,32 @@ impl Section {
         match self {
             Section::Crane => None,
             Section::Motion => Some(MOTION_KEY),
+            Section::Hoist => Some("hoist"),
+            Section::Trolley => Some("trolley"),
+        }
+    }
+
+    /// Whether the section can be switched off (its rows then apply to nothing).
+    pub fn optional(self) -> bool {
+        matches!(self, Section::Hoist | Section::Trolley)
+    }
+
+    /// Whether it is on for `params` (always, for a section that is not optional).
+    pub fn is_on(self, params: &Params) -> bool {
+        match self {
+            Section::Hoist => params.hoist.is_some(),
+            Section::Trolley => params.trolley.is_some(),
+            Section::Crane | Section::Motion => true,
+        }
+    }
+
+    /// Switches an optional section on (a move that holds the current value
+    /// until a target is given) or off.
+    pub fn switch(self, params: &mut Params, on: bool) {
+        match self {
+            Section::Hoist => params.hoist = on.then(|| Move::hold(params.length)),
+            Section::Trolley => params.trolley = on.then(|| Move::hold(params.radius)),
+            Section::Crane | Section::Motion => {}
         }
     }
 }
@@ -56,9 +94,10 @@ impl Section {
 /// One parameter, as every front end sees it.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamRow {
-    /// The key in scenario files and `info --json` (snake_case); it also
-    /// identifies the row.
+    /// The key in `info --json` (snake_case); it also identifies the row.
     pub key: &'static str,
+    /// The key in scenario files, inside its section's table.
+    pub toml: &'static str,
     /// The command-line flag, without the leading `--`.
     pub flag: &'static str,
     /// The key in a link's query.
@@ -77,6 +116,10 @@ pub struct ParamRow {
     pub excludes: &'static [&'static str],
     /// A detail of a start–stop motion (it implies one).
     pub start_stop: bool,
+    /// Links, scenario files and `info --json` leave the row out at this
+    /// value (drag 0: the paper's still air), so that what the paper needs
+    /// stays short.
+    pub omitted_at: Option<f64>,
     /// The value in the row's unit, where it applies to `params`.
     pub get: fn(&Params) -> Option<f64>,
     /// Sets the value (in the row's unit); does nothing where it does not
@@ -92,6 +135,12 @@ impl PartialEq for ParamRow {
 }
 
 impl ParamRow {
+    /// The value the writers (links, files, `info --json`) give for
+    /// `params`: [`ParamRow::get`] but for the value the row is left out at.
+    pub fn written(&self, params: &Params) -> Option<f64> {
+        (self.get)(params).filter(|v| Some(*v) != self.omitted_at)
+    }
+
     /// One line for `--help` and tooltips: what it is, its unit and range.
     pub fn help_line(&self) -> String {
         use crate::format::sig;
@@ -120,10 +169,35 @@ pub const STOP_ANGLE_DEG: Limits = Limits {
     max: TARGET_ANGLE.max.to_degrees(),
 };
 
+/// One row of a move (`$field`: `hoist` or `trolley`, holding `$holds`
+/// until given a target): its `$part` (target, start, speed, accel).
+macro_rules! move_row {
+    ($section:expr, $field:ident, $holds:ident, $limits:expr, $part:ident,
+     $key:literal, $toml:literal, $flag:literal, $label:literal, $unit:literal, $help:literal) => {
+        ParamRow {
+            key: $key,
+            toml: $toml,
+            flag: $flag,
+            url: $flag,
+            label: $label,
+            value_name: $unit,
+            help: $help,
+            limits: $limits.$part,
+            section: $section,
+            excludes: &[],
+            start_stop: false,
+            omitted_at: None,
+            get: |p| p.$field.map(|m| m.$part),
+            set: |p, v| p.$field.get_or_insert(Move::hold(p.$holds)).$part = v,
+        }
+    };
+}
+
 /// Every parameter, in the order of the sidebar, `--help`, links and files.
 pub const ROWS: &[ParamRow] = &[
     ParamRow {
         key: "radius",
+        toml: "radius",
         flag: "radius",
         url: "radius",
         label: "Boom radius R",
@@ -133,11 +207,13 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.radius),
         set: |p, v| p.radius = v,
     },
     ParamRow {
         key: "length",
+        toml: "length",
         flag: "length",
         url: "length",
         label: "Cable length l",
@@ -147,11 +223,13 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.length),
         set: |p, v| p.length = v,
     },
     ParamRow {
         key: "omega",
+        toml: "omega",
         flag: "omega",
         url: "omega",
         label: "Slewing rate ω",
@@ -161,11 +239,13 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &["period"],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.omega),
         set: |p, v| p.omega = v,
     },
     ParamRow {
         key: "period",
+        toml: "period",
         flag: "period",
         url: "period",
         label: "Slewing period T",
@@ -175,11 +255,13 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &["omega"],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.period()),
         set: |p, v| p.omega = std::f64::consts::TAU / v,
     },
     ParamRow {
         key: "gravity",
+        toml: "gravity",
         flag: "gravity",
         url: "gravity",
         label: "Gravity g",
@@ -189,11 +271,13 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.gravity),
         set: |p, v| p.gravity = v,
     },
     ParamRow {
         key: "mass",
+        toml: "mass",
         flag: "mass",
         url: "mass",
         label: "Payload mass m",
@@ -203,11 +287,29 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        omitted_at: None,
         get: |p| Some(p.mass),
         set: |p, v| p.mass = v,
     },
     ParamRow {
+        key: "drag",
+        toml: "drag",
+        flag: "drag",
+        url: "drag",
+        label: "Air drag c",
+        value_name: "1/S",
+        help: "linear drag on the payload, the force −m c v in still air",
+        limits: DRAG,
+        section: Section::Crane,
+        excludes: &[],
+        start_stop: false,
+        omitted_at: Some(0.0),
+        get: |p| Some(p.drag),
+        set: |p, v| p.drag = v,
+    },
+    ParamRow {
         key: "stop_angle_deg",
+        toml: "stop_angle_deg",
         flag: "stop-angle",
         url: "stop",
         label: "Stop angle",
@@ -217,6 +319,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Motion,
         excludes: &[],
         start_stop: true,
+        omitted_at: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { target_angle, .. } => Some(target_angle.to_degrees()),
             SlewMotion::Uniform => None,
@@ -229,6 +332,7 @@ pub const ROWS: &[ParamRow] = &[
     },
     ParamRow {
         key: "accel",
+        toml: "accel",
         flag: "accel",
         url: "accel",
         label: "Acceleration ε",
@@ -238,6 +342,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Motion,
         excludes: &[],
         start_stop: true,
+        omitted_at: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { max_accel, .. } => Some(max_accel),
             SlewMotion::Uniform => None,
@@ -248,6 +353,110 @@ pub const ROWS: &[ParamRow] = &[
             }
         },
     },
+    move_row!(
+        Section::Hoist,
+        hoist,
+        length,
+        HOIST,
+        target,
+        "hoist_to",
+        "to",
+        "hoist-to",
+        "Target length",
+        "M",
+        "the cable length the hoist brings the payload to"
+    ),
+    move_row!(
+        Section::Hoist,
+        hoist,
+        length,
+        HOIST,
+        start,
+        "hoist_start",
+        "start",
+        "hoist-start",
+        "Start at",
+        "S",
+        "when hoisting starts"
+    ),
+    move_row!(
+        Section::Hoist,
+        hoist,
+        length,
+        HOIST,
+        speed,
+        "hoist_speed",
+        "speed",
+        "hoist-speed",
+        "Hoist speed",
+        "M/S",
+        "the hoist's largest rate"
+    ),
+    move_row!(
+        Section::Hoist,
+        hoist,
+        length,
+        HOIST,
+        accel,
+        "hoist_accel",
+        "accel",
+        "hoist-accel",
+        "Hoist accel.",
+        "M/S²",
+        "the hoist's acceleration and braking"
+    ),
+    move_row!(
+        Section::Trolley,
+        trolley,
+        radius,
+        TROLLEY,
+        target,
+        "trolley_to",
+        "to",
+        "trolley-to",
+        "Target radius",
+        "M",
+        "the boom radius the trolley travels to"
+    ),
+    move_row!(
+        Section::Trolley,
+        trolley,
+        radius,
+        TROLLEY,
+        start,
+        "trolley_start",
+        "start",
+        "trolley-start",
+        "Start at",
+        "S",
+        "when the trolley starts"
+    ),
+    move_row!(
+        Section::Trolley,
+        trolley,
+        radius,
+        TROLLEY,
+        speed,
+        "trolley_speed",
+        "speed",
+        "trolley-speed",
+        "Trolley speed",
+        "M/S",
+        "the trolley's largest rate"
+    ),
+    move_row!(
+        Section::Trolley,
+        trolley,
+        radius,
+        TROLLEY,
+        accel,
+        "trolley_accel",
+        "accel",
+        "trolley-accel",
+        "Trolley accel.",
+        "M/S²",
+        "the trolley's acceleration and braking"
+    ),
 ];
 
 /// The row with this key.

@@ -92,7 +92,9 @@ pub fn sidebar_ui(
                 scenario_ui(ui, settings, &mut out)
             });
             for sec in Section::ALL {
-                section(ui, sec.title(), true, |ui| {
+                // Optional sections start closed unless they are on.
+                let open = !sec.optional() || sec.is_on(&settings.params);
+                section(ui, sec.title(), open, |ui| {
                     params_ui(ui, sec, settings, fields, &mut out);
                 });
             }
@@ -177,6 +179,19 @@ fn params_ui(
     let p = out.params.as_ref().map_or(settings.params, |(p, _)| *p);
     if sec == Section::Motion {
         motion_kind_ui(ui, &p, out);
+    }
+    if sec.optional() {
+        let mut on = sec.is_on(&p);
+        let label = format!("{} on", sec.title());
+        if ui
+            .checkbox(&mut on, label)
+            .on_hover_text("Off: the quantity stays at its value above")
+            .changed()
+        {
+            let mut next = p;
+            sec.switch(&mut next, on);
+            out.params = Some((next, None));
+        }
     }
     for row in table::section(sec) {
         if !shown(row, settings) {
