@@ -148,16 +148,25 @@ pub enum Plot {
     Absolute,
     /// The amplitude–frequency characteristic x_max(ω).
     Amplitude,
+    /// φ̇ and the drive torque against t (the boom as a machine, eq 8).
+    Slew,
+    /// The cable length l and the boom radius R against t (hoist, trolley).
+    Lengths,
+    /// The energy balance: E − E(0) and the work done, against t.
+    Energy,
 }
 
 impl Plot {
     /// Every plot, in the order of the panel and the menus.
-    pub const ALL: [Plot; 5] = [
+    pub const ALL: [Plot; 8] = [
         Plot::Tension,
         Plot::Sway,
         Plot::Relative,
         Plot::Absolute,
         Plot::Amplitude,
+        Plot::Slew,
+        Plot::Lengths,
+        Plot::Energy,
     ];
 
     /// Lower-case name, as in `--plots` and `plots=`.
@@ -168,6 +177,9 @@ impl Plot {
             Plot::Relative => "relative",
             Plot::Absolute => "absolute",
             Plot::Amplitude => "amplitude",
+            Plot::Slew => "slew",
+            Plot::Lengths => "lengths",
+            Plot::Energy => "energy",
         }
     }
 
@@ -179,6 +191,9 @@ impl Plot {
             Plot::Relative => "Relative path x1–y1 (Fig. 3)",
             Plot::Absolute => "Absolute path x2–y2 (Fig. 5)",
             Plot::Amplitude => "Amplitude–frequency x_max(ω)",
+            Plot::Slew => "Slew rate φ̇ and drive torque",
+            Plot::Lengths => "Cable length l and radius R",
+            Plot::Energy => "Energy balance",
         }
     }
 }
@@ -197,6 +212,12 @@ pub struct PlotToggles {
     pub absolute_path: bool,
     /// The amplitude–frequency characteristic x_max(ω).
     pub amplitude: bool,
+    /// φ̇ and the drive torque.
+    pub slew: bool,
+    /// l and R.
+    pub lengths: bool,
+    /// The energy balance.
+    pub energy: bool,
 }
 
 impl Default for PlotToggles {
@@ -217,6 +238,9 @@ impl PlotToggles {
         relative_path: true,
         absolute_path: true,
         amplitude: true,
+        slew: true,
+        lengths: true,
+        energy: true,
     };
 
     /// No plot open.
@@ -226,6 +250,9 @@ impl PlotToggles {
         relative_path: false,
         absolute_path: false,
         amplitude: false,
+        slew: false,
+        lengths: false,
+        energy: false,
     };
 
     /// The switch of `plot`.
@@ -236,6 +263,9 @@ impl PlotToggles {
             Plot::Relative => &mut self.relative_path,
             Plot::Absolute => &mut self.absolute_path,
             Plot::Amplitude => &mut self.amplitude,
+            Plot::Slew => &mut self.slew,
+            Plot::Lengths => &mut self.lengths,
+            Plot::Energy => &mut self.energy,
         }
     }
 

@@ -5,12 +5,13 @@
 //! through [`crate::format`].
 
 use crate::format::{self, push_exact};
+use crate::physics::params;
 use crate::physics::sweep::SweepPoint;
 use crate::physics::{
-    exact_equilibrium, LinearConstants, LinearModel, Models, NonlinearModel, ParamError, Params,
-    Sample, SlewMotion, SlewProfile,
+    exact_equilibrium, DriveKind, LinearConstants, LinearModel, Models, NonlinearModel, ParamError,
+    Params, Sample, SlewMotion, SlewProfile,
 };
-use crate::scenario::table::{self, MOTION_KEY};
+use crate::scenario::table::{self, DRIVE_KEY, MOTION_KEY};
 use std::fmt::Write as _;
 
 /// Which part of the report a row belongs to.
@@ -51,6 +52,78 @@ pub struct Info {
     pub tension_ratio_t0: f64,
     /// When a start–stop motion brings the boom to rest, s.
     pub stop_time: Option<f64>,
+    /// A driven boom's steady slew, measured on the exact model.
+    pub uniformity: Option<Uniformity>,
+}
+
+/// How uniform a driven boom's steady slew is (the paper's claim that the
+/// slew stays uniform, measured): over a window of the steady slew, the mean
+/// rate, the largest deviation of φ̇ from it, and how far the paper's eq 8
+/// (the payload carried round rigidly) is from the full angular momentum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uniformity {
+    /// The window, s.
+    pub from: f64,
+    pub to: f64,
+    /// Mean φ̇ over it, rad/s.
+    pub mean_rate: f64,
+    /// Largest |φ̇ − mean|, rad/s.
+    pub deviation: f64,
+    /// Largest |L_eq8 − L| over |L|, the paper's eq 8 against the full one.
+    pub eq8_gap: f64,
+}
+
+impl Uniformity {
+    /// Measures the steady slew of `params`' driven boom (`None` for a
+    /// prescribed slew, or when the run has no steady part).
+    pub fn measure(params: &Params) -> Option<Self> {
+        let drive = params.drive?;
+        let j_eff = drive.inertia + params.mass * params.radius * params.radius;
+        let (from, to) = match drive.kind {
+            DriveKind::Motor => {
+                // Five time constants of the motor's speed response, then 60 s.
+                let slope = drive.stall_torque / drive.no_load_rate + drive.friction;
+                let from = 5.0 * j_eff / slope;
+                (from, from + 60.0)
+            }
+            DriveKind::Speed => {
+                let profile = SlewProfile::new(&Params {
+                    drive: None,
+                    ..*params
+                });
+                let brake = profile.breakpoints();
+                let (accel_end, brake_start) = (*brake.first()?, *brake.get(1)?);
+                let settle = 5.0 / params::SPEED_LOOP.0;
+                (accel_end + settle, brake_start)
+            }
+        };
+        if !(to > from + 1.0 && to <= 1e4) {
+            return None;
+        }
+        let mut model = NonlinearModel::new(params).ok()?;
+        let n = 2000;
+        let (mut rates, mut gap) = (Vec::with_capacity(n + 1), 0.0_f64);
+        for i in 0..=n {
+            let t = from + (to - from) * i as f64 / n as f64;
+            model.advance_to(t).ok()?;
+            rates.push(model.sample().slew_rate);
+            let (eq8, full) = model.eq8_momenta();
+            if full.abs() > 0.0 {
+                gap = gap.max((eq8 - full).abs() / full.abs());
+            }
+        }
+        let mean_rate = rates.iter().sum::<f64>() / rates.len() as f64;
+        let deviation = rates
+            .iter()
+            .fold(0.0_f64, |m, r| m.max((r - mean_rate).abs()));
+        Some(Uniformity {
+            from,
+            to,
+            mean_rate,
+            deviation,
+            eq8_gap: gap,
+        })
+    }
 }
 
 impl Info {
@@ -70,6 +143,16 @@ impl Info {
             exact_equilibrium: exact_equilibrium(params),
             tension_ratio_t0,
             stop_time: SlewProfile::new(params).stop_time(),
+            uniformity: None,
+        }
+    }
+
+    /// The report with what takes a run of the exact model too: a driven
+    /// boom's steady slew ([`Uniformity`]).
+    pub fn measured(params: &Params) -> Self {
+        Info {
+            uniformity: Uniformity::measure(params),
+            ..Info::new(params)
         }
     }
 
@@ -193,9 +276,33 @@ impl Info {
             row(
                 "stop_time",
                 "boom at rest from",
-                self.stop_time,
+                self.stop_time.filter(|_| p.drive.is_none()),
                 "s",
                 "start–stop motion",
+                Exact,
+            ),
+            row(
+                "slew_rate_mean",
+                "mean φ̇, steady slew",
+                self.uniformity.map(|u| u.mean_rate),
+                "rad/s",
+                "driven boom (eq 8), over the steady slew",
+                Exact,
+            ),
+            row(
+                "slew_rate_deviation",
+                "largest |φ̇ − mean|",
+                self.uniformity.map(|u| u.deviation),
+                "rad/s",
+                "the paper's claim of a uniform slew, measured",
+                Exact,
+            ),
+            row(
+                "eq8_gap",
+                "eq 8 vs full L",
+                self.uniformity.map(|u| u.eq8_gap),
+                "",
+                "largest |L_eq8 − L|/|L|: the payload's relative motion left out",
                 Exact,
             ),
         ]
@@ -212,6 +319,7 @@ impl Info {
             }
         }
         o.insert(MOTION_KEY.to_string(), p.motion.kind().name().into());
+        o.insert(DRIVE_KEY.to_string(), p.drive.map(|d| d.kind.name()).into());
         for row in self.rows() {
             o.insert(row.key.to_string(), row.value.into());
         }

@@ -32,8 +32,8 @@
 use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
 use crate::format;
 use crate::physics::params::Limits;
-use crate::physics::{Models, MotionKind};
-use crate::scenario::table::{self, Section, MOTION_KEY};
+use crate::physics::{DriveKind, Models, MotionKind};
+use crate::scenario::table::{self, Section, DRIVE_KEY, MOTION_KEY};
 use crate::scenario::{self, Scenario};
 use crate::settings::{RateInput, Settings, StartUp, SPEED_RANGE, TRACE_RANGE};
 
@@ -85,6 +85,7 @@ fn keys() -> Vec<&'static str> {
     let mut k = vec!["preset"];
     k.extend(table::ROWS.iter().map(|r| r.url));
     k.push(MOTION_KEY);
+    k.push(DRIVE_KEY);
     k.extend(SETTING_KEYS);
     k
 }
@@ -334,6 +335,10 @@ impl Reading {
                 let kind = parse_choice(k, v, &MotionKind::ALL, MotionKind::name, errors);
                 self.over.motion = kind.or(self.over.motion);
             }
+            DRIVE_KEY => {
+                let kind = parse_choice(k, v, &DriveKind::ALL, DriveKind::name, errors);
+                self.over.drive = kind.or(self.over.drive);
+            }
             "paused" => {
                 if let Some(b) = parse_bool(k, v, errors) {
                     self.link.start.paused = b;
@@ -401,6 +406,9 @@ pub fn query_from_state(settings: &Settings) -> String {
             for sec in Section::ALL {
                 if sec == Section::Motion && p.motion.kind() != MotionKind::Uniform {
                     parts.push((MOTION_KEY, p.motion.kind().name().to_string()));
+                }
+                if let (Section::Drive, Some(d)) = (sec, p.drive) {
+                    parts.push((DRIVE_KEY, d.kind.name().to_string()));
                 }
                 for row in table::section(sec) {
                     let other_rate =
@@ -557,6 +565,7 @@ mod tests {
             relative_path: false,
             absolute_path: true,
             amplitude: true,
+            ..PlotToggles::NONE
         };
         let q = query_from_state(&s);
         assert_eq!(

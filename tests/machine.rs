@@ -202,3 +202,100 @@ fn drag_damps_the_residual_swing() {
     let (still_air, windy) = (stop(0.0), stop(0.2));
     assert!(windy < 0.5 * still_air, "{still_air} → {windy}");
 }
+
+fn motor(inertia: f64, stall: f64, no_load: f64) -> Drive {
+    Drive {
+        stall_torque: stall,
+        no_load_rate: no_load,
+        ..Drive::new(DriveKind::Motor, inertia, no_load)
+    }
+}
+
+/// A motor on a boom no torque of the payload can move (J = 1e12) follows
+/// its own characteristic: J φ̈ = M_stall (1 − φ̇/ω_0), φ̇ = ω_0 (1 − e^(−t/τ)),
+/// τ = J ω_0 / M_stall; the boom starts at rest.
+#[test]
+fn a_motor_on_an_immovable_boom_follows_its_characteristic() {
+    let w0 = std::f64::consts::TAU / 30.0;
+    let (j, tau) = (1e12, 0.5);
+    let p = Params {
+        drive: Some(motor(j, j * w0 / tau, w0)),
+        ..paper()
+    };
+    let mut m = NonlinearModel::new(&p).unwrap();
+    assert_eq!(m.sample().slew_rate, 0.0);
+    for k in 1..=40 {
+        let t = f64::from(k) * 0.25;
+        m.advance_to(t).unwrap();
+        let s = m.sample();
+        let want = w0 * (1.0 - (-t / tau).exp());
+        assert!(
+            (s.slew_rate - want).abs() < 1e-9 * w0,
+            "t = {t}: {} vs {want}",
+            s.slew_rate
+        );
+        let angle = w0 * (t - tau * (1.0 - (-t / tau).exp()));
+        assert!((s.slew_angle - angle).abs() < 1e-9, "t = {t}");
+    }
+}
+
+/// A driven boom with hoisting, trolley travel, friction and drag keeps the
+/// energy balance (drive work, friction and drag losses, hoist and trolley
+/// powers) and the angular momentum balance over 600 s.
+#[test]
+fn driven_boom_balances_energy_and_angular_momentum() {
+    let p = Params {
+        drive: Some(Drive {
+            friction: 2.0,
+            coulomb: 0.5,
+            ..motor(50.0, 20.0, 0.3)
+        }),
+        ..busy()
+    };
+    let mut m = NonlinearModel::new(&p).unwrap();
+    let scale = p.mass * p.gravity * p.length;
+    let (mut worst_e, mut worst_l): (f64, f64) = (0.0, 0.0);
+    for k in 1..=600 {
+        m.advance_to(f64::from(k)).unwrap();
+        worst_e = worst_e.max(m.sample().energy_residual.unwrap().abs());
+        worst_l = worst_l.max(m.momentum_residual().unwrap().abs());
+    }
+    let s = m.sample();
+    eprintln!(
+        "driven boom: energy residual {worst_e:e} J, momentum residual {worst_l:e} kg·m²/s over 600 s; rate {} rad/s",
+        s.slew_rate
+    );
+    assert!(worst_e < 1e-9 * scale, "{worst_e}");
+    assert!(worst_l < 1e-9 * 50.0 * 0.3, "{worst_l}");
+    // The motor ran: steady rate where drive and friction balance (b φ̇ + M_c = M(φ̇)).
+    let steady = (20.0 - 0.5) / (20.0 / 0.3 + 2.0);
+    assert!(
+        (s.slew_rate - steady).abs() < 1e-3 * steady,
+        "{} vs {steady}",
+        s.slew_rate
+    );
+}
+
+/// The speed-controlled drive tracks the start–stop profile and, with a high
+/// torque limit, brings the boom to rest within 1e-3 rad of its target.
+#[test]
+fn the_speed_drive_stops_at_its_target() {
+    let p = Params {
+        motion: SlewMotion::STOP_AT_180,
+        drive: Some(Drive {
+            torque_limit: 1e4,
+            ..Drive::new(DriveKind::Speed, 10.0, std::f64::consts::TAU / 30.0)
+        }),
+        ..paper()
+    };
+    let mut m = NonlinearModel::new(&p).unwrap();
+    m.advance_to(60.0).unwrap();
+    let s = m.sample();
+    assert!(
+        (s.slew_angle - std::f64::consts::PI).abs() < 1e-3,
+        "{}",
+        s.slew_angle
+    );
+    assert!(s.slew_rate.abs() < 1e-3, "{}", s.slew_rate);
+    assert!(s.energy_residual.unwrap().abs() < 1e-9 * p.mass * p.gravity * p.length);
+}

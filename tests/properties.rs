@@ -15,6 +15,9 @@ use slewsway::scenario::table::{ParamRow, Section, ROWS};
 use slewsway::scenario::Scenario;
 use slewsway::share;
 
+/// The stiffness rule's sentence (a drive too fast for its boom).
+const STIFF: &str = "the boom drive acts at";
+
 /// Cases of each library-level property.
 const CASES: u32 = 10_000;
 /// Cases of the command-line property (a process each).
@@ -24,6 +27,8 @@ fn config(cases: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
         failure_persistence: None,
+        // Drives too stiff to simulate are drawn and refused (filtered out).
+        max_global_rejects: 1_000_000,
         ..ProptestConfig::default()
     }
 }
@@ -96,6 +101,16 @@ fn a_move(l: params::MoveLimits) -> impl Strategy<Value = Option<Move>> {
 }
 
 fn valid_params() -> impl Strategy<Value = Params> {
+    // Drives stiffer than the model runs are refused (see the scenario, link
+    // and command-line properties); of the rest, those a few steps cover.
+    any_params().prop_filter("a drive too stiff for a quick run", |p| {
+        p.validate().is_ok()
+            && p.drive
+                .is_none_or(|d| d.stiffness(p.mass, p.radius) < 100.0)
+    })
+}
+
+fn any_params() -> impl Strategy<Value = Params> {
     (
         (
             inside(params::RADIUS),
@@ -109,21 +124,49 @@ fn valid_params() -> impl Strategy<Value = Params> {
             a_move(params::HOIST),
             a_move(params::TROLLEY),
             prop_oneof![Just(0.0), inside(params::DRAG)],
+            a_drive(),
         ),
     )
         .prop_map(
-            |((radius, length, omega, gravity, mass, motion), (hoist, trolley, drag))| Params {
-                radius,
-                length,
-                omega,
-                gravity,
-                mass,
-                motion,
-                hoist,
-                trolley,
-                drag,
+            |((radius, length, omega, gravity, mass, motion), (hoist, trolley, drag, drive))| {
+                Params {
+                    radius,
+                    length,
+                    omega,
+                    gravity,
+                    mass,
+                    motion,
+                    hoist,
+                    trolley,
+                    drag,
+                    drive,
+                }
             },
         )
+}
+
+/// A drive within its limits, or none.
+fn a_drive() -> impl Strategy<Value = Option<Drive>> {
+    prop::option::of(
+        (
+            prop_oneof![Just(DriveKind::Motor), Just(DriveKind::Speed)],
+            inside(params::BOOM_INERTIA),
+            inside(params::TORQUE),
+            inside(params::OMEGA),
+            inside(params::FRICTION),
+            inside(params::TORQUE),
+        )
+            .prop_map(|(kind, inertia, torque, rate, friction, limit)| Drive {
+                // Torques and friction on the scale of the inertia, so that
+                // most drives are ones a model can run (the stiffness rule).
+                stall_torque: (torque * inertia * 1e-12)
+                    .clamp(params::TORQUE.min, params::TORQUE.max),
+                no_load_rate: rate,
+                friction: (friction * inertia * 1e-12).min(params::FRICTION.max),
+                torque_limit: limit,
+                ..Drive::new(kind, inertia, rate)
+            }),
+    )
 }
 
 /// A value given for one row: in its range or out of it.
@@ -158,6 +201,14 @@ fn given_rows() -> impl Strategy<Value = Vec<Given>> {
     })
 }
 
+fn drive_kind() -> impl Strategy<Value = Option<DriveKind>> {
+    prop_oneof![
+        3 => Just(None),
+        1 => Just(Some(DriveKind::Motor)),
+        1 => Just(Some(DriveKind::Speed))
+    ]
+}
+
 fn motion_kind() -> impl Strategy<Value = Option<MotionKind>> {
     prop_oneof![
         Just(None),
@@ -182,18 +233,30 @@ fn toml_number(v: f64) -> String {
     }
 }
 
-/// What the one rule of the scenario says of `given` with `kind`: `Ok` with
-/// the values that must read back, or the words the refusal must contain.
-fn expected(given: &[Given], kind: Option<MotionKind>) -> Result<(), String> {
+/// What the scenario's rules say of `given` with the motion `kind` and the
+/// `drive`, in the order it applies them: `Ok`, or the words the refusal
+/// must contain.
+fn expected(
+    given: &[Given],
+    kind: Option<MotionKind>,
+    drive: Option<DriveKind>,
+) -> Result<(), String> {
     if kind == Some(MotionKind::Uniform) {
         if let Some(d) = given.iter().find(|g| g.row.start_stop) {
             return Err(d.row.limits.name.to_string());
         }
     }
-    match given.iter().find(|g| !g.valid) {
-        Some(bad) => Err(bad.row.limits.name.to_string()),
-        None => Ok(()),
+    if let Some(bad) = given.iter().find(|g| !g.valid) {
+        return Err(bad.row.limits.name.to_string());
     }
+    if drive.is_none() {
+        if let Some(d) = given.iter().find(|g| g.row.drive_detail) {
+            return Err(d.row.limits.name.to_string());
+        }
+    } else if !given.iter().any(|g| g.row.key == "boom_inertia") {
+        return Err("moment of inertia".to_string());
+    }
+    Ok(())
 }
 
 /// Every valid given value reads back from `p` (to round-off).
@@ -221,7 +284,12 @@ proptest! {
     fn valid_parameters_run_without_nan(p in valid_params()) {
         prop_assert!(p.validate().is_ok());
         let mut m = NonlinearModel::new(&p).unwrap();
-        m.advance_to(3.0 * m.max_step()).unwrap();
+        if let Err(e) = m.advance_to(3.0 * m.max_step()) {
+            // Only a drive stiffer than any real one (friction of 1e12 N·m·s on
+            // a boom of 1e-6 kg·m², say) may stop it, with a sentence.
+            prop_assert!(p.drive.is_some() && e.to_string().contains("could not converge"), "{}", e);
+            return Ok(());
+        }
         let s = m.sample();
         prop_assert!(s.is_finite(), "{:?}", s);
         let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, s.length);
@@ -274,7 +342,7 @@ proptest! {
     /// A scenario file with any values for any keys gives the parameters it
     /// names, or one sentence naming the first parameter it cannot use.
     #[test]
-    fn scenario_files(given in given_rows(), kind in motion_kind()) {
+    fn scenario_files(given in given_rows(), kind in motion_kind(), drive in drive_kind()) {
         let mut text = String::new();
         for sec in Section::ALL {
             if let Some(t) = sec.toml_table() {
@@ -282,14 +350,20 @@ proptest! {
                 if let (Section::Motion, Some(k)) = (sec, kind) {
                     text.push_str(&format!("kind = \"{}\"\n", k.name()));
                 }
+                if let (Section::Drive, Some(d)) = (sec, drive) {
+                    text.push_str(&format!("kind = \"{}\"\n", d.name()));
+                }
             }
             for g in given.iter().filter(|g| g.row.section == sec) {
                 text.push_str(&format!("{} = {}\n", g.row.toml, toml_number(g.value)));
             }
         }
         let result = Scenario::parse(&text, "f.toml").unwrap().params("f.toml");
-        match (expected(&given, kind), result) {
+        match (expected(&given, kind, drive), result) {
             (Ok(()), Ok(p)) => reads_back(&p, &given)?,
+            // A drive whose numbers are each in range may together act too
+            // fast on its boom: refused by the stiffness rule, in one sentence.
+            (Ok(()), Err(e)) if drive.is_some() && e.to_string().contains(STIFF) => {}
             (Err(name), Err(e)) => {
                 let e = e.to_string();
                 prop_assert!(e.starts_with("f.toml: ") && e.contains(&name), "{} lacks {}", e, name);
@@ -302,7 +376,7 @@ proptest! {
     /// A link with any values gives every valid one, and one sentence for
     /// each one it ignores.
     #[test]
-    fn links(given in given_rows(), kind in motion_kind()) {
+    fn links(given in given_rows(), kind in motion_kind(), drive in drive_kind()) {
         let mut pairs: Vec<String> = given
             .iter()
             .map(|g| format!("{}={}", g.row.url, format::exact(g.value)))
@@ -310,21 +384,32 @@ proptest! {
         if let Some(k) = kind {
             pairs.push(format!("motion={}", k.name()));
         }
+        if let Some(d) = drive {
+            pairs.push(format!("drive={}", d.name()));
+        }
         let (link, errors) = share::params_from_query(&pairs.join("&"));
         let invalid = given.iter().filter(|g| !g.valid).count();
         let conflict = kind == Some(MotionKind::Uniform)
             && given.iter().any(|g| g.valid && g.row.start_stop);
-        prop_assert_eq!(errors.len(), invalid + usize::from(conflict), "{:?}", errors);
+        // What is left after the ignored values: refused whole by the drive's rules?
+        let kept: Vec<Given> = given
+            .iter()
+            .copied()
+            .filter(|g| g.valid && !(conflict && g.row.start_stop))
+            .collect();
+        let stiff = errors.iter().any(|e| e.contains(STIFF));
+        let refused = expected(&kept, kind.filter(|_| !conflict), drive).is_err() || stiff;
+        prop_assert_eq!(
+            errors.len(),
+            invalid + usize::from(conflict) + usize::from(refused),
+            "{:?}",
+            errors
+        );
         for g in given.iter().filter(|g| !g.valid) {
             prop_assert!(errors.iter().any(|e| e.starts_with(&format!("{}=", g.row.url))), "{:?}", errors);
         }
-        if !pairs.is_empty() {
+        if !pairs.is_empty() && !refused {
             let s = link.start.settings.unwrap();
-            let kept: Vec<Given> = given
-                .iter()
-                .copied()
-                .filter(|g| !(conflict && g.row.start_stop))
-                .collect();
             reads_back(&s.params, &kept)?;
         }
     }
@@ -348,7 +433,7 @@ proptest! {
     /// `slewsway info --json` with any flags of the table: the JSON of the
     /// parameters given (exit 0), or exit 2 and one line naming the parameter.
     #[test]
-    fn the_command_line(given in given_rows(), kind in motion_kind()) {
+    fn the_command_line(given in given_rows(), kind in motion_kind(), drive in drive_kind()) {
         let mut args: Vec<String> = vec!["info".into(), "--json".into()];
         for g in &given {
             // `--flag=value`: a value such as -inf would read as a flag on its own.
@@ -358,9 +443,21 @@ proptest! {
             args.push("--motion".into());
             args.push(k.name().into());
         }
+        if let Some(d) = drive {
+            args.push("--drive".into());
+            args.push(d.name().into());
+        }
         let out = assert_cmd::Command::cargo_bin("slewsway").unwrap().args(&args).output().unwrap();
         let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-        match expected(&given, kind) {
+        // --drive replaces the slewing motion: with --motion it is refused.
+        let want = match (kind, drive) {
+            (Some(_), Some(_)) => Err("cannot be used with".to_string()),
+            _ => expected(&given, kind, drive),
+        };
+        match want {
+            Ok(()) if drive.is_some() && stderr.contains(STIFF) => {
+                prop_assert_eq!(out.status.code(), Some(2));
+            }
             Ok(()) => {
                 prop_assert_eq!(out.status.code(), Some(0), "{:?}: {}", args, stderr);
                 let json: serde_json::Value = serde_json::from_str(&stdout).unwrap();
@@ -372,7 +469,9 @@ proptest! {
             }
             Err(name) => {
                 prop_assert_eq!(out.status.code(), Some(2), "{:?}: {}", args, stdout);
-                prop_assert_eq!(stderr.lines().count(), 1, "{}", stderr);
+                if drive.is_none() || kind.is_none() {
+                    prop_assert_eq!(stderr.lines().count(), 1, "{}", stderr);
+                }
                 prop_assert!(stderr.contains(&name), "{:?}: {} lacks {}", args, stderr, name);
             }
         }

@@ -96,7 +96,7 @@ impl AppState {
             History::new(&settings.params).expect("the paper's parameters are valid")
         });
         AppState {
-            info: Info::new(&settings.params),
+            info: Info::measured(&settings.params),
             history,
             fields: Fields::default(),
             time: 0.0,
@@ -117,7 +117,7 @@ impl AppState {
         let history = History::new(&params)?;
         self.settings.params = params;
         self.settings.preset = preset;
-        self.info = Info::new(&params);
+        self.info = Info::measured(&params);
         self.history = history;
         self.time = 0.0;
         self.run_generation += 1;
@@ -206,7 +206,7 @@ impl AppState {
             recorded_until: self.history.recorded_until(),
             playing: self.playing,
             speed: self.settings.speed,
-            slew_angle: self.history.profile().state(self.time).angle,
+            slew_angle: self.history.snapshot(self.time).nonlinear.slew_angle,
         }
     }
 

@@ -10,7 +10,7 @@ pub mod render;
 
 use crate::format;
 use crate::physics::sweep::{self, SweepVariable};
-use crate::physics::{ModelKind, Models, MotionKind, Params};
+use crate::physics::{DriveKind, ModelKind, Models, MotionKind, Params};
 use crate::report::{simulate_row, sweep_csv, Info, SIMULATE_HEADER};
 use crate::scenario::table::{self, ParamRow};
 use crate::scenario::{self, Scenario, ScenarioError};
@@ -63,6 +63,11 @@ pub struct ScenarioArgs {
     /// Slewing motion: uniform (the paper's) or start-stop.
     #[arg(long, value_enum, value_name = "KIND")]
     pub motion: Option<MotionKind>,
+    /// Drive the boom through its inertia (eq 8) instead of prescribing its
+    /// slew: a motor, or a speed controller tracking the start-stop profile of
+    /// --stop-angle and --accel. The boom starts at rest; needs --boom-inertia.
+    #[arg(long, value_enum, value_name = "KIND", conflicts_with = "motion")]
+    pub drive: Option<DriveKind>,
     /// The parameter flags, one for each row of the parameter table.
     #[command(flatten)]
     pub params: ParamFlags,
@@ -220,7 +225,7 @@ impl ScenarioArgs {
 
     /// True when a single-parameter flag (or `--motion`) was given.
     pub fn overrides(&self) -> bool {
-        self.motion.is_some() || !self.params.given.is_empty()
+        self.motion.is_some() || self.drive.is_some() || !self.params.given.is_empty()
     }
 
     /// The scenario these flags describe (base, then overrides), and its name for messages.
@@ -232,6 +237,7 @@ impl ScenarioArgs {
         };
         let mut over = Scenario::default();
         over.motion = self.motion;
+        over.drive = self.drive;
         for &(row, v) in &self.params.given {
             over.set(row, v);
         }
@@ -364,7 +370,7 @@ fn sweep_cmd(a: &SweepArgs) -> Result<(), CliError> {
 
 fn info(a: &InfoArgs) -> Result<(), CliError> {
     let (params, source) = a.scenario.params()?;
-    let info = Info::new(&params);
+    let info = Info::measured(&params);
     let text = if a.json {
         format!("{}\n", info.json())
     } else {

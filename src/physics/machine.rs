@@ -49,7 +49,7 @@
 use super::frames;
 use super::motion::{SlewProfile, SlewState};
 use super::moves::{MoveState, Trapezoid};
-use super::params::Params;
+use super::params::{Drive, DriveKind, Params, SlewMotion, COULOMB_SMOOTHING};
 use glam::DVec3;
 
 /// Where the pivot and the cable are at one instant: the slew, the cable
@@ -208,4 +208,107 @@ pub fn dynamics(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVe
 /// The payload's energy per unit mass, ½|v_in|² + g z2 (z2 = ρ_z), m²/s².
 pub fn energy_per_mass(gravity: f64, d: &Dynamics) -> f64 {
     0.5 * d.inertial_velocity.length_squared() + gravity * d.from_axis.z
+}
+
+/// A boom driven through its inertia (eq 8 in full): the drive's and the
+/// friction's torques, the speed drive's reference, and φ̈ solved together
+/// with the tension.
+///
+/// With M_cable = −R N u_x and the Euler term's share of the tension, N/m =
+/// N0/m + φ̈ R u_x (u · (−φ̈ ẑ × ρ) = φ̈ R u_x), J φ̈ = M_d − M_f + M_cable is
+/// linear in φ̈:
+///
+/// ```text
+/// φ̈ (J + m R² u_x²) = M_d − M_f − m R u_x N0/m.
+/// ```
+///
+/// The paper's eq 8 writes the payload's share of the angular momentum as
+/// m (x1² + (R + y1)²) φ̇, leaving out its motion relative to the boom;
+/// [`paper_eq8_momentum`] is that form, to compare with the full one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Driven {
+    pub drive: Drive,
+    /// The rate profile a speed drive tracks (from rest to the stop angle).
+    pub reference: Trapezoid,
+    /// (kp, ki) of the speed loop.
+    pub gains: (f64, f64),
+    /// m, kg.
+    pub mass: f64,
+}
+
+impl Driven {
+    /// The drive of `params`, if the boom is driven.
+    pub fn new(params: &Params) -> Option<Self> {
+        let drive = params.drive?;
+        let (target, accel) = match params.motion {
+            SlewMotion::StartStop {
+                target_angle,
+                max_accel,
+            } => (target_angle, max_accel),
+            SlewMotion::Uniform => match SlewMotion::STOP_AT_180 {
+                SlewMotion::StartStop {
+                    target_angle,
+                    max_accel,
+                } => (target_angle, max_accel),
+                SlewMotion::Uniform => (std::f64::consts::PI, 0.1),
+            },
+        };
+        Some(Driven {
+            drive,
+            reference: Trapezoid::new(0.0, target, 0.0, params.omega, accel),
+            gains: drive.gains(params.mass, params.radius),
+            mass: params.mass,
+        })
+    }
+
+    /// M_drive at time `t` for the boom's rate `rate` and the speed loop's
+    /// integral of its rate error `integral` (rad), N·m.
+    pub fn drive_torque(&self, t: f64, rate: f64, integral: f64) -> f64 {
+        let d = &self.drive;
+        match d.kind {
+            DriveKind::Motor => d.stall_torque * (1.0 - rate / d.no_load_rate),
+            DriveKind::Speed => {
+                let (kp, ki) = self.gains;
+                let error = self.reference.state(t).rate - rate;
+                let wanted = kp * error + ki * integral;
+                d.torque_limit * (wanted / d.torque_limit).tanh()
+            }
+        }
+    }
+
+    /// M_friction = b φ̇ + M_c tanh(φ̇ / 0.01 rad/s), N·m.
+    pub fn friction_torque(&self, rate: f64) -> f64 {
+        self.drive.friction * rate + self.drive.coulomb * (rate / COULOMB_SMOOTHING).tanh()
+    }
+
+    /// φ̈ for the net torque `torque` = M_d − M_f, with the kinematics `k`
+    /// (its slew acceleration unused) and the state (u, Ω), rad/s².
+    pub fn slew_accel(
+        &self,
+        torque: f64,
+        k: &Kinematics,
+        gravity: f64,
+        drag: f64,
+        cable: DVec3,
+        spin: DVec3,
+    ) -> f64 {
+        let mut k0 = *k;
+        k0.slew.accel = 0.0;
+        let n0 = dynamics(&k0, gravity, drag, cable, spin).tension;
+        let r = k.radius.value;
+        (torque - self.mass * r * cable.x * n0)
+            / (self.drive.inertia + self.mass * r * r * cable.x * cable.x)
+    }
+}
+
+/// (ρ × v_in)_z: the payload's angular momentum about the slewing axis per
+/// unit mass, m²/s (a rotation about z keeps it).
+pub fn axial_momentum_per_mass(d: &Dynamics) -> f64 {
+    d.from_axis.x * d.inertial_velocity.y - d.from_axis.y * d.inertial_velocity.x
+}
+
+/// The paper's eq 8 form of the payload's angular momentum per unit mass,
+/// (x1² + (R + y1)²) φ̇, m²/s: the payload carried round rigidly.
+pub fn paper_eq8_momentum(d: &Dynamics, rate: f64) -> f64 {
+    (d.from_axis.x * d.from_axis.x + d.from_axis.y * d.from_axis.y) * rate
 }

@@ -22,7 +22,7 @@ pub mod sweep;
 pub use linear::{LinearConstants, LinearModel};
 pub use motion::{SlewProfile, SlewState};
 pub use nonlinear::{IntegrationError, NonlinearModel};
-pub use params::{MotionKind, Move, ParamError, Params, SlewMotion};
+pub use params::{Drive, DriveKind, MotionKind, Move, ParamError, Params, SlewMotion};
 
 use glam::DVec3;
 

@@ -60,6 +60,8 @@ const STEPS_PER_PERIOD: f64 = 10.0;
 const MAX_ITERATIONS: usize = 40;
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 16;
+/// Most halvings of a general step ([`machine`]) that does not converge.
+const MAX_SPLITS_GENERAL: u32 = 6;
 
 /// Stages of the Gauss–Legendre method.
 const S: usize = 4;
@@ -147,11 +149,22 @@ pub struct NonlinearModel {
     /// Run the general step of [`machine`] (a moving pivot or cable, drag)
     /// instead of the paper's.
     general: bool,
-    /// Work put into the payload since t = 0, per unit mass, m²/s² (∫ P/m dt,
-    /// by the steps' own quadrature).
+    /// Work done on the system since t = 0, J (∫ P dt, by the steps' own
+    /// quadrature): on the payload for a prescribed slew, on boom and
+    /// payload by the drive, friction, air, hoist and trolley for a driven one.
     work: f64,
-    /// The payload's energy per unit mass at t = 0, m²/s².
+    /// The system's energy at t = 0, J.
     energy0: f64,
+    /// The boom driven through its inertia, if it is.
+    driven: Option<machine::Driven>,
+    /// Driven: the slew angle φ (rad), its rate φ̇ (rad/s), and the speed
+    /// loop's integral of the rate error (rad).
+    boom: [f64; 3],
+    /// Driven: the angular impulse of the external torques since t = 0,
+    /// N·m·s (∫ (M_d − M_f − m c (ρ × v)_z) dt), and the total angular
+    /// momentum about the axis at t = 0, kg·m²/s.
+    impulse: f64,
+    momentum0: f64,
 }
 
 impl NonlinearModel {
@@ -162,15 +175,19 @@ impl NonlinearModel {
         params.validate()?;
         let motions = Motions::new(params);
         let profile = motions.slew;
+        let driven = machine::Driven::new(params);
         let max_step = default_step(params, &motions);
-        let rate0 = profile.state(0.0).rate;
+        // A driven boom starts at rest (PHYSICS.md).
+        let rate0 = if driven.is_some() {
+            0.0
+        } else {
+            profile.state(0.0).rate
+        };
         let cable = DVec3::new(0.0, 0.0, -1.0);
         // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0)
         // (moves start from rest: l̇ = Ṙ = 0 at t = 0).
         let spin = DVec3::new(0.0, -rate0 * params.radius / params.length, 0.0);
-        let k0 = motions.at(0.0);
-        let d0 = machine::dynamics(&k0, params.gravity, params.drag, cable, spin);
-        Ok(NonlinearModel {
+        let mut m = NonlinearModel {
             params: *params,
             breakpoints: motions.breakpoints(),
             profile,
@@ -181,11 +198,76 @@ impl NonlinearModel {
             steps: 0,
             predictor: Predictor::new(),
             sweeps_hint: 0,
-            general: !(motions.is_rigid() && params.drag == 0.0),
+            general: !(motions.is_rigid() && params.drag == 0.0 && driven.is_none()),
             motions,
             work: 0.0,
-            energy0: machine::energy_per_mass(params.gravity, &d0),
-        })
+            energy0: 0.0,
+            driven,
+            boom: [0.0; 3],
+            impulse: 0.0,
+            momentum0: 0.0,
+        };
+        if let Some(d) = &m.driven {
+            m.breakpoints.extend(d.reference.breakpoints());
+            m.breakpoints.sort_by(f64::total_cmp);
+            m.breakpoints.dedup();
+        }
+        (m.energy0, m.momentum0) = m.totals();
+        Ok(m)
+    }
+
+    /// The kinematics now: the prescribed ones, with the driven boom's slew.
+    fn kinematics_now(&self) -> Kinematics {
+        let mut k = self.motions.at(self.t);
+        if let Some(d) = &self.driven {
+            let [angle, rate, integral] = self.boom;
+            let torque = d.drive_torque(self.t, rate, integral) - d.friction_torque(rate);
+            let p = &self.params;
+            k.slew = super::motion::SlewState {
+                angle,
+                rate,
+                accel: 0.0,
+            };
+            k.slew.accel = d.slew_accel(torque, &k, p.gravity, p.drag, self.cable, self.spin);
+        }
+        k
+    }
+
+    /// The system's energy (J) and angular momentum about the axis (kg·m²/s)
+    /// now: the payload's, and the driven boom's ½Jφ̇² and Jφ̇.
+    fn totals(&self) -> (f64, f64) {
+        let p = &self.params;
+        let k = self.kinematics_now();
+        let d = machine::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
+        let mut energy = p.mass * machine::energy_per_mass(p.gravity, &d);
+        let mut momentum = p.mass * machine::axial_momentum_per_mass(&d);
+        if let Some(dr) = &self.driven {
+            let j = dr.drive.inertia;
+            energy += 0.5 * j * k.slew.rate * k.slew.rate;
+            momentum += j * k.slew.rate;
+        }
+        (energy, momentum)
+    }
+
+    /// Driven: L − L(0) − ∫ (external torques) dt, kg·m²/s, the angular
+    /// momentum balance's residual (`None` for a prescribed slew).
+    pub fn momentum_residual(&self) -> Option<f64> {
+        self.driven
+            .as_ref()
+            .map(|_| self.totals().1 - self.momentum0 - self.impulse)
+    }
+
+    /// The paper's eq 8 form of the total angular momentum next to the full
+    /// one, kg·m²/s: J φ̇ + m (x1² + (R + y1)²) φ̇ against J φ̇ + m (ρ × v)_z.
+    pub fn eq8_momenta(&self) -> (f64, f64) {
+        let p = &self.params;
+        let k = self.kinematics_now();
+        let d = machine::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
+        let j = self.driven.map_or(0.0, |dr| dr.drive.inertia) * k.slew.rate;
+        (
+            j + p.mass * machine::paper_eq8_momentum(&d, k.slew.rate),
+            j + p.mass * machine::axial_momentum_per_mass(&d),
+        )
     }
 
     /// The model for `params` following `motions` instead of those of
@@ -199,14 +281,7 @@ impl NonlinearModel {
         m.profile = motions.slew;
         m.motions = motions;
         m.general = true;
-        let d0 = machine::dynamics(
-            &motions.at(0.0),
-            params.gravity,
-            params.drag,
-            m.cable,
-            m.spin,
-        );
-        m.energy0 = machine::energy_per_mass(params.gravity, &d0);
+        (m.energy0, m.momentum0) = m.totals();
         Ok(m)
     }
 
@@ -303,7 +378,7 @@ impl NonlinearModel {
     /// The state at the current time.
     pub fn sample(&self) -> Sample {
         let p = &self.params;
-        let k = self.motions.at(self.t);
+        let k = self.kinematics_now();
         let slew = k.slew;
         let d = machine::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
         let (l, r) = (k.length.value, k.radius.value);
@@ -319,7 +394,11 @@ impl NonlinearModel {
             let tension = frames::tension_per_mass(self.cable, applied, velocity, l);
             (velocity, tension)
         };
-        let energy = machine::energy_per_mass(p.gravity, &d);
+        let (energy, _) = self.totals();
+        let drive_torque = match &self.driven {
+            Some(dr) => dr.drive_torque(self.t, slew.rate, self.boom[2]),
+            None => -d.cable_moment * p.mass,
+        };
         Sample {
             t: self.t,
             slew_angle: slew.angle,
@@ -332,15 +411,20 @@ impl NonlinearModel {
             length: l,
             radius: r,
             slew_accel: slew.accel,
-            drive_torque: -d.cable_moment * p.mass,
-            energy: energy * p.mass,
-            energy_residual: Some((energy - self.energy0 - self.work) * p.mass),
+            drive_torque,
+            energy,
+            energy_residual: Some(energy - self.energy0 - self.work),
         }
     }
 
-    /// The kinematics of the run at time `t` (s).
+    /// The kinematics of the run at time `t` (s): the prescribed motions
+    /// (for a driven boom, its slew is the state's, at the current time only).
     pub fn kinematics(&self, t: f64) -> Kinematics {
-        self.motions.at(t)
+        if self.driven.is_some() && t == self.t {
+            self.kinematics_now()
+        } else {
+            self.motions.at(t)
+        }
     }
 
     fn step_split(&mut self, t: f64, h: f64, depth: u32) -> Result<(), IntegrationError> {
@@ -352,7 +436,14 @@ impl NonlinearModel {
         if done {
             return Ok(());
         }
-        if depth >= MAX_SPLITS {
+        // The general step's iteration fails for other reasons than the step's
+        // size more often (a drive that fights the cable): it gives up sooner.
+        let most = if self.general {
+            MAX_SPLITS_GENERAL
+        } else {
+            MAX_SPLITS
+        };
+        if depth >= most {
             return Err(IntegrationError { t });
         }
         self.predictor.reset();
@@ -465,77 +556,149 @@ impl NonlinearModel {
         self.spin = w1;
         self.steps += 1;
         self.predictor.push(h, &fu, &fw);
-        self.work += h * slew.power(&u, &w, p.radius, p.length);
+        self.work += h * p.mass * slew.power(&u, &w, p.radius, p.length);
         true
     }
 
     /// One Gauss–Legendre step of the general equations of [`machine`] (a
-    /// moving pivot, a changing cable, drag), by the same block Gauss–Seidel
-    /// iteration as [`NonlinearModel::step`], from f(t_i, y0) at the nodes;
-    /// the work is integrated by the same quadrature. False if the stage
-    /// equations did not converge.
+    /// moving pivot, a changing cable, drag, a driven boom), by the same
+    /// block Gauss–Seidel iteration as [`NonlinearModel::step`] (the cable
+    /// stages, then the rest), from f(t_i, y0) at the nodes; the work (and
+    /// for a driven boom the angular impulse) is integrated by the same
+    /// quadrature. False if the stage equations did not converge.
+    ///
+    /// (Long: one step with its stage loops in place, as `step`.)
     fn general_step(&mut self, t: f64, h: f64) -> bool {
-        let p = &self.params;
-        let kin: [Kinematics; S] = std::array::from_fn(|i| self.motions.at(t + C[i] * h));
-        let (u0, w0) = (self.cable, self.spin);
-        let rate =
-            |k: &Kinematics, u: DVec3, w: DVec3| machine::dynamics(k, p.gravity, p.drag, u, w);
+        let p = self.params;
+        let driven = self.driven;
+        let prescribed: [Kinematics; S] = std::array::from_fn(|i| self.motions.at(t + C[i] * h));
+        let (u0, w0, b0) = (self.cable, self.spin, self.boom);
+        // Everything but u̇ at node i for the stage values (u, Ω, boom):
+        // (Ω̇, boom rates, power, external torque).
+        let rest = |i: usize, u: DVec3, w: DVec3, boom: [f64; 3]| {
+            let mut k = prescribed[i];
+            let mut torque = 0.0;
+            if let Some(dr) = &driven {
+                let ti = t + C[i] * h;
+                torque = dr.drive_torque(ti, boom[1], boom[2]) - dr.friction_torque(boom[1]);
+                k.slew = super::motion::SlewState {
+                    angle: boom[0],
+                    rate: boom[1],
+                    accel: 0.0,
+                };
+                k.slew.accel = dr.slew_accel(torque, &k, p.gravity, p.drag, u, w);
+            }
+            let d = machine::dynamics(&k, p.gravity, p.drag, u, w);
+            let (power, boom_rate, external) = match &driven {
+                None => (p.mass * d.power, [0.0; 3], 0.0),
+                Some(dr) => {
+                    let reference = dr.reference.state(t + C[i] * h).rate;
+                    let drag_torque = -p.mass * p.drag * machine::axial_momentum_per_mass(&d);
+                    (
+                        torque * k.slew.rate + p.mass * (d.power + d.cable_moment * k.slew.rate),
+                        [k.slew.rate, k.slew.accel, reference - k.slew.rate],
+                        torque + drag_torque,
+                    )
+                }
+            };
+            (d.spin_rate, boom_rate, power, external)
+        };
         let mut fu = [w0.cross(u0); S];
-        let mut fw: [DVec3; S] = std::array::from_fn(|i| rate(&kin[i], u0, w0).spin_rate);
+        let mut fw = [DVec3::ZERO; S];
+        let mut fb = [[0.0; 3]; S];
         let mut fp = [0.0; S];
+        let mut fh = [0.0; S];
+        for i in 0..S {
+            (fw[i], fb[i], fp[i], fh[i]) = rest(i, u0, w0, b0);
+        }
         let combine = |f: &[DVec3; S]| -> [DVec3; S] {
             std::array::from_fn(|i| h * (0..S).map(|j| A[i][j] * f[j]).sum::<DVec3>())
+        };
+        let combine_boom = |f: &[[f64; 3]; S]| -> [[f64; 3]; S] {
+            std::array::from_fn(|i| {
+                std::array::from_fn(|c| h * (0..S).map(|j| A[i][j] * f[j][c]).sum::<f64>())
+            })
         };
         let max_diff = |a: &[DVec3; S], b: &[DVec3; S]| {
             (0..S).fold(0.0_f64, |m, i| m.max((a[i] - b[i]).abs().max_element()))
         };
-        let (mut zu, mut zw) = (combine(&fu), combine(&fw));
+        let (mut zu, mut zw, mut zb) = (combine(&fu), combine(&fw), combine_boom(&fb));
         let tol = 4.0 * f64::EPSILON * (1.0 + h * w0.abs().max_element());
         let mut prev_change = f64::INFINITY;
+        let mut prev_boom = f64::INFINITY;
         let mut converged = false;
-        for _ in 0..2 * MAX_ITERATIONS {
+        for sweep in 0..2 * MAX_ITERATIONS {
             let w: [DVec3; S] = std::array::from_fn(|i| w0 + zw[i]);
             let u: [DVec3; S] = std::array::from_fn(|i| u0 + zu[i]);
             fu = std::array::from_fn(|i| w[i].cross(u[i]));
             let z = combine(&fu);
             let change = max_diff(&z, &zu);
             zu = z;
-            let u: [DVec3; S] = std::array::from_fn(|i| u0 + zu[i]);
             for i in 0..S {
-                let d = rate(&kin[i], u[i], w[i]);
-                fw[i] = d.spin_rate;
-                fp[i] = d.power;
+                let boom = std::array::from_fn(|c| b0[c] + zb[i][c]);
+                (fw[i], fb[i], fp[i], fh[i]) = rest(i, u0 + zu[i], w[i], boom);
             }
             let z = combine(&fw);
+            let zbn = combine_boom(&fb);
+            let boom_change = (0..S)
+                .flat_map(|i| (0..3).map(move |c| (i, c)))
+                .fold(0.0_f64, |m, (i, c)| m.max((zbn[i][c] - zb[i][c]).abs()));
             let spin_change = h * max_diff(&z, &zw);
             zw = z;
+            zb = zbn;
             let rate_of = change / prev_change;
+            // The boom's stages converge to round-off, or stop improving there
+            // (a drive whose torques nearly cancel leaves a floor of their size).
+            let boom_done = boom_change <= 1e3 * tol * (1.0 + boom_scale(&b0, &zb))
+                || (sweep > 2 && boom_change >= 0.5 * prev_boom);
             if (change <= tol
                 || (rate_of > 0.0 && rate_of < 0.5 && change * rate_of <= 0.1 * tol)
                 || (rate_of >= 1.0 && change < 1e3 * tol))
                 && spin_change <= change.max(tol)
+                && boom_done
             {
                 converged = true;
                 break;
             }
             prev_change = change;
+            prev_boom = boom_change;
         }
         if !converged {
             return false;
         }
         let sum = |f: &[DVec3; S]| (0..S).map(|i| B[i] * f[i]).sum::<DVec3>();
+        let quad = |f: &[f64; S]| h * (0..S).map(|i| B[i] * f[i]).sum::<f64>();
         let u1 = u0 + h * sum(&fu);
         let w1 = w0 + h * sum(&fw);
-        let work = h * (0..S).map(|i| B[i] * fp[i]).sum::<f64>();
-        if !(u1.is_finite() && w1.is_finite() && work.is_finite()) {
+        let b1: [f64; 3] =
+            std::array::from_fn(|c| b0[c] + h * (0..S).map(|i| B[i] * fb[i][c]).sum::<f64>());
+        let (work, impulse) = (quad(&fp), quad(&fh));
+        if !(u1.is_finite()
+            && w1.is_finite()
+            && work.is_finite()
+            && b1.iter().all(|v| v.is_finite()))
+        {
             return false;
         }
         self.cable = u1;
         self.spin = w1;
+        self.boom = b1;
         self.work += work;
+        self.impulse += impulse;
         self.steps += 1;
         true
     }
+}
+
+/// The size of a driven boom's state and its stage increments (rad, rad/s),
+/// against which their convergence is judged.
+fn boom_scale(b0: &[f64; 3], zb: &[[f64; 3]; S]) -> f64 {
+    let mut m: f64 = 0.0;
+    for c in 0..3 {
+        let stages = zb.iter().fold(0.0_f64, |a, z| a.max(z[c].abs()));
+        m = m.max(b0[c].abs() + stages);
+    }
+    m
 }
 
 /// Values of one vector at the [`S`] nodes of a step, by component (`x[i]` is
@@ -810,11 +973,19 @@ pub fn default_step(params: &Params, motions: &Motions) -> f64 {
 pub fn fastest_period(params: &Params, motions: &Motions) -> f64 {
     let profile = &motions.slew;
     let (l, l_max, r, move_rate, move_accel) = motions.extremes();
-    let w = profile.peak_rate();
+    // A driven boom: its rate is bounded by the faster of the reference and
+    // the motor's no-load rate.
+    let w = params.drive.map_or(profile.peak_rate(), |d| {
+        profile.peak_rate().max(d.no_load_rate)
+    });
     let reach = r + l_max;
     let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach + move_accel;
     let v_max = w * reach + move_rate;
-    let fastest = (a_max / l).sqrt() + 2.0 * w + (v_max + 2.0 * move_rate) / l + params.drag;
+    // A driven boom's own rate: friction, the motor's slope and the speed
+    // loop over the inertia they act on (J + m R²).
+    let drive_rate = params.drive.map_or(0.0, |d| d.stiffness(params.mass, r));
+    let fastest =
+        (a_max / l).sqrt() + 2.0 * w + (v_max + 2.0 * move_rate) / l + params.drag + drive_rate;
     std::f64::consts::TAU / fastest
 }
 

@@ -276,6 +276,150 @@ pub const TROLLEY: MoveLimits = move_limits(
     ],
     RADIUS,
 );
+/// How the boom is driven when it is not prescribed (PHYSICS.md, eq 8).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum DriveKind {
+    /// A motor with a linear torque–speed characteristic, M = M_stall (1 − φ̇/ω_0).
+    #[default]
+    Motor,
+    /// A PI controller on φ̇ tracking a start–stop rate profile, its torque
+    /// limited to ±M_max.
+    Speed,
+}
+
+impl DriveKind {
+    /// Both, in the order of the sidebar.
+    pub const ALL: [DriveKind; 2] = [DriveKind::Motor, DriveKind::Speed];
+
+    /// Short name, as on the command line and in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            DriveKind::Motor => "motor",
+            DriveKind::Speed => "speed",
+        }
+    }
+
+    /// The kind from its name.
+    pub fn from_name(name: &str) -> Option<DriveKind> {
+        DriveKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+/// The boom driven through its inertia: J φ̈ = M_drive − M_friction + M_cable
+/// (eq 8 in full). Torques in N·m, rates in rad/s.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Drive {
+    pub kind: DriveKind,
+    /// J, the boom's moment of inertia about the slewing axis, payload excluded, kg·m².
+    pub inertia: f64,
+    /// M_stall, the motor's torque at rest.
+    pub stall_torque: f64,
+    /// ω_0, the motor's rate without load.
+    pub no_load_rate: f64,
+    /// b, viscous friction, N·m·s: M_friction = b φ̇ + M_c tanh(φ̇ / 0.01 rad/s).
+    pub friction: f64,
+    /// M_c, Coulomb friction (smoothed over ±0.01 rad/s).
+    pub coulomb: f64,
+    /// M_max, the speed drive's torque limit (reached smoothly: M = M_max tanh(M_PI / M_max)).
+    pub torque_limit: f64,
+    /// The speed drive's proportional gain, N·m·s (`None`: 2 ζ ω_c J_eff).
+    pub gain_p: Option<f64>,
+    /// The speed drive's integral gain, N·m (`None`: ω_c² J_eff).
+    pub gain_i: Option<f64>,
+}
+
+/// The fastest a drive may act on its boom, 1/s (see [`Drive::stiffness`]):
+/// far above any crane's (a tower crane's friction acts at about 1e-2 /s,
+/// its speed loop at a few /s), below where the model would need steps of
+/// microseconds.
+pub const MAX_DRIVE_RATE: f64 = 1e4;
+
+/// Bandwidth ω_c (rad/s) and damping ζ of the speed loop the default gains give.
+pub const SPEED_LOOP: (f64, f64) = (2.0, 1.0);
+/// Rate over which Coulomb friction turns on, rad/s (tanh(φ̇ / this)).
+pub const COULOMB_SMOOTHING: f64 = 0.01;
+
+impl Drive {
+    /// A drive of `kind` for a boom of inertia `inertia` slewing at `omega`:
+    /// a motor whose stall torque starts the boom at 0.1 rad/s² and whose
+    /// no-load rate is ω; a speed drive with the same torque as its limit.
+    pub fn new(kind: DriveKind, inertia: f64, omega: f64) -> Self {
+        Drive {
+            kind,
+            inertia,
+            stall_torque: 0.1 * inertia,
+            no_load_rate: omega,
+            friction: 0.0,
+            coulomb: 0.0,
+            torque_limit: 0.1 * inertia,
+            gain_p: None,
+            gain_i: None,
+        }
+    }
+
+    /// How fast the drive acts on the boom, 1/s: friction, the motor's
+    /// slope M_stall/ω_0 or the speed loop's gains, and the Coulomb
+    /// friction's smoothing, over J (a hanging payload adds m R² u_x², next
+    /// to nothing, at the fastest time scale).
+    pub fn stiffness(&self, mass: f64, radius: f64) -> f64 {
+        let j = self.inertia;
+        let (kp, ki) = self.gains(mass, radius);
+        let drive = match self.kind {
+            DriveKind::Motor => self.stall_torque / self.no_load_rate,
+            DriveKind::Speed => kp + (ki * j).sqrt(),
+        };
+        (self.friction + drive + self.coulomb / COULOMB_SMOOTHING) / j
+    }
+
+    /// The speed loop's gains (kp, ki) for a payload `mass` at `radius`:
+    /// the given ones, else those that place the loop's poles at ω_c with
+    /// damping ζ ([`SPEED_LOOP`]) on J_eff = J + m R².
+    pub fn gains(&self, mass: f64, radius: f64) -> (f64, f64) {
+        let (wc, zeta) = SPEED_LOOP;
+        let j_eff = self.inertia + mass * radius * radius;
+        (
+            self.gain_p.unwrap_or(2.0 * zeta * wc * j_eff),
+            self.gain_i.unwrap_or(wc * wc * j_eff),
+        )
+    }
+}
+
+/// J, kg·m² (up to 1e12: a boom that no torque moves, the paper's uniform slew).
+pub const BOOM_INERTIA: Limits = Limits {
+    name: "boom inertia",
+    symbol: "J",
+    unit: "kg·m²",
+    min: 1e-6,
+    max: 1e12,
+};
+/// A drive torque (stall torque, torque limit), N·m.
+pub const TORQUE: Limits = Limits {
+    name: "drive torque",
+    symbol: "M",
+    unit: "N·m",
+    min: 1e-9,
+    max: 1e12,
+};
+/// Friction torque coefficient or Coulomb torque (0 allowed).
+pub const FRICTION: Limits = Limits {
+    name: "friction",
+    symbol: "b",
+    unit: "N·m·s",
+    min: 0.0,
+    max: 1e12,
+};
+/// A speed-loop gain (0 allowed).
+pub const GAIN: Limits = Limits {
+    name: "speed-loop gain",
+    symbol: "k",
+    unit: "",
+    min: 0.0,
+    max: 1e15,
+};
+
 /// Linear air drag on the payload, −m c v (PHYSICS.md), 1/s.
 pub const DRAG: Limits = Limits {
     name: "air drag",
@@ -309,6 +453,12 @@ pub struct Params {
     /// Linear air drag c, 1/s (the payload feels −m c v in still air; 0: the paper).
     #[serde(default)]
     pub drag: f64,
+    /// The boom driven through its inertia instead of prescribed (`None`:
+    /// the slewing motion above). A speed drive tracks the rate profile of
+    /// the start–stop motion (its stop angle and acceleration, the cruise
+    /// rate ω).
+    #[serde(default)]
+    pub drive: Option<Drive>,
 }
 
 impl Params {
@@ -324,6 +474,7 @@ impl Params {
             hoist: None,
             trolley: None,
             drag: 0.0,
+            drive: None,
         }
     }
 
@@ -332,7 +483,10 @@ impl Params {
     /// model may apply).
     pub fn is_rigid(&self) -> bool {
         let still = |m: Option<Move>, now: f64| m.is_none_or(|m| m.target == now);
-        still(self.hoist, self.length) && still(self.trolley, self.radius) && self.drag == 0.0
+        still(self.hoist, self.length)
+            && still(self.trolley, self.radius)
+            && self.drag == 0.0
+            && self.drive.is_none()
     }
 
     /// Slewing period T = 2π/ω, s.
@@ -361,6 +515,26 @@ impl Params {
             }
         }
         DRAG.check(self.drag)?;
+        if let Some(d) = self.drive {
+            BOOM_INERTIA.check(d.inertia)?;
+            let named = |name, l: Limits| Limits { name, ..l };
+            named("stall torque", TORQUE).check(d.stall_torque)?;
+            named("no-load rate", OMEGA).check(d.no_load_rate)?;
+            named("viscous friction", FRICTION).check(d.friction)?;
+            Limits {
+                unit: "N·m",
+                ..named("Coulomb friction", FRICTION)
+            }
+            .check(d.coulomb)?;
+            named("torque limit", TORQUE).check(d.torque_limit)?;
+            for g in [d.gain_p, d.gain_i].into_iter().flatten() {
+                GAIN.check(g)?;
+            }
+            let rate = d.stiffness(self.mass, self.radius);
+            if rate.is_nan() || rate > MAX_DRIVE_RATE {
+                return Err(ParamError::DriveTooStiff { rate });
+            }
+        }
         Ok(())
     }
 
@@ -389,6 +563,8 @@ pub enum ParamError {
     LinearNeedsUniform,
     /// The analytic solution is for a fixed cable length and radius without drag.
     LinearNeedsRigid,
+    /// The drive acts on the boom faster than [`MAX_DRIVE_RATE`].
+    DriveTooStiff { rate: f64 },
 }
 
 impl fmt::Display for ParamError {
@@ -418,6 +594,14 @@ impl fmt::Display for ParamError {
                 f,
                 "the linear model (the paper's analytic solution, eqs 18–23) is for a uniform slew only; \
                  use the nonlinear model for a start–stop motion"
+            ),
+            ParamError::DriveTooStiff { rate } => write!(
+                f,
+                "the boom drive acts at {} /s ((friction + stall torque/no-load rate, or the speed \
+                 loop's gains)/J), above the {} /s it may: give a larger boom inertia or \
+                 smaller torques, friction or gains",
+                format::sig(*rate, 4),
+                format::sig(MAX_DRIVE_RATE, 4)
             ),
             ParamError::LinearNeedsRigid => write!(
                 f,

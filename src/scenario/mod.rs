@@ -22,7 +22,7 @@
 
 pub mod table;
 
-use crate::physics::{MotionKind, ParamError, Params};
+use crate::physics::{Drive, DriveKind, MotionKind, ParamError, Params};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
@@ -36,6 +36,12 @@ pub const PRESETS: &[(&str, &str)] = &[
     ("fig2-c", include_str!("../../assets/fig2-c.toml")),
     ("fig2-d", include_str!("../../assets/fig2-d.toml")),
     ("stop-at-180", include_str!("../../assets/stop-at-180.toml")),
+    (
+        "hoist-while-slewing",
+        include_str!("../../assets/hoist-while-slewing.toml"),
+    ),
+    ("motor-start", include_str!("../../assets/motor-start.toml")),
+    ("tower-crane", include_str!("../../assets/tower-crane.toml")),
 ];
 
 /// A scenario as written in a TOML file, a set of flags or a link: a name,
@@ -50,6 +56,10 @@ pub struct Scenario {
     /// The slewing motion's kind; `None`: uniform, or start–stop when a
     /// start–stop detail is given ([`Scenario::motion_kind`]).
     pub motion: Option<MotionKind>,
+    /// The boom's drive (`None`: the slewing motion is prescribed). A drive
+    /// replaces the prescribed slew; a speed drive tracks the start–stop
+    /// profile its stop angle and acceleration give.
+    pub drive: Option<DriveKind>,
     /// Row key → value, in the row's unit.
     values: BTreeMap<&'static str, f64>,
 }
@@ -74,6 +84,13 @@ pub enum ScenarioError {
         source: String,
         detail: &'static ParamRow,
     },
+    /// A detail of the boom's drive was given without a drive.
+    DetailWithoutDrive {
+        source: String,
+        detail: &'static ParamRow,
+    },
+    /// A drive was given without the boom's inertia.
+    DriveNeedsInertia { source: String },
     /// A parameter is invalid.
     Param { source: String, error: ParamError },
 }
@@ -106,6 +123,15 @@ impl fmt::Display for ScenarioError {
                 "{source}: the {} describes a start-stop motion; it cannot go with a uniform slew",
                 detail.limits.name
             ),
+            ScenarioError::DetailWithoutDrive { source, detail } => write!(
+                f,
+                "{source}: the {} belongs to a driven boom; give the drive (motor or speed) too",
+                detail.limits.name
+            ),
+            ScenarioError::DriveNeedsInertia { source } => write!(
+                f,
+                "{source}: a driven boom needs its moment of inertia J (boom inertia, kg·m²), which eq 8 divides by"
+            ),
             ScenarioError::Param { source, error } => write!(f, "{source}: {error}"),
         }
     }
@@ -134,7 +160,7 @@ fn known_keys() -> String {
         let prefix = section
             .toml_table()
             .map_or(String::new(), |t| format!("{t}."));
-        if section == Section::Motion {
+        if matches!(section, Section::Motion | Section::Drive) {
             keys.push(format!("{prefix}kind"));
         }
         keys.extend(table::section(section).map(|r| format!("{prefix}{}", r.toml)));
@@ -192,6 +218,12 @@ impl Scenario {
                 let names: Vec<&str> = MotionKind::ALL.iter().map(|k| k.name()).collect();
                 self.motion = Some(kind.ok_or_else(|| {
                     malformed(format!("[motion] kind must be one of {}", names.join(", ")))
+                })?);
+            } else if section == Section::Drive && key == "kind" {
+                let kind = value.as_str().and_then(DriveKind::from_name);
+                let names: Vec<&str> = DriveKind::ALL.iter().map(|k| k.name()).collect();
+                self.drive = Some(kind.ok_or_else(|| {
+                    malformed(format!("[drive] kind must be one of {}", names.join(", ")))
                 })?);
             } else {
                 self.read_value(section, key, value, malformed)?;
@@ -263,7 +295,7 @@ impl Scenario {
 
     /// True when nothing but the name and description is given.
     pub fn is_empty(&self) -> bool {
-        self.motion.is_none() && self.values.is_empty()
+        self.motion.is_none() && self.drive.is_none() && self.values.is_empty()
     }
 
     /// The scenario describing `params` exactly: every row that applies,
@@ -271,6 +303,7 @@ impl Scenario {
     pub fn from_params(params: &Params) -> Self {
         let mut s = Scenario {
             motion: Some(params.motion.kind()),
+            drive: params.drive.map(|d| d.kind),
             ..Scenario::default()
         };
         for row in table::ROWS {
@@ -292,10 +325,13 @@ impl Scenario {
         }
         for section in Section::ALL {
             let mut lines = String::new();
-            if section == Section::Motion {
-                if let Some(kind) = self.motion {
-                    lines.push_str(&format!("kind = \"{}\"\n", kind.name()));
-                }
+            let kind = match section {
+                Section::Motion => self.motion.map(MotionKind::name),
+                Section::Drive => self.drive.map(DriveKind::name),
+                _ => None,
+            };
+            if let Some(kind) = kind {
+                lines.push_str(&format!("kind = \"{kind}\"\n"));
             }
             for row in table::section(section) {
                 if let Some(v) = self.get(row.key) {
@@ -332,6 +368,9 @@ impl Scenario {
                 self.motion = Some(MotionKind::StartStop);
             }
             None => {}
+        }
+        if over.drive.is_some() {
+            self.drive = over.drive;
         }
         for (row, v) in over.values() {
             self.set(row, v);
@@ -396,7 +435,28 @@ impl Scenario {
         };
         for (row, v) in self.values() {
             row.limits.check(v).map_err(param_error)?;
+        }
+        if let (None, Some((detail, _))) = (self.drive, self.values().find(|(r, _)| r.drive_detail))
+        {
+            return Err(ScenarioError::DetailWithoutDrive {
+                source: source.to_string(),
+                detail,
+            });
+        }
+        // The crane, the motion, the moves; then the drive, on the final ω.
+        for (row, v) in self.values().filter(|(r, _)| !r.drive_detail) {
             (row.set)(&mut params, v);
+        }
+        if let Some(kind) = self.drive {
+            let inertia =
+                self.get("boom_inertia")
+                    .ok_or_else(|| ScenarioError::DriveNeedsInertia {
+                        source: source.to_string(),
+                    })?;
+            params.drive = Some(Drive::new(kind, inertia, params.omega));
+            for (row, v) in self.values().filter(|(r, _)| r.drive_detail) {
+                (row.set)(&mut params, v);
+            }
         }
         params.validated().map_err(param_error)
     }

@@ -15,14 +15,16 @@
 //! [`super::Scenario::motion_kind`]).
 
 use crate::physics::params::{
-    Limits, DRAG, GRAVITY, HOIST, LENGTH, MASS, MAX_ACCEL, OMEGA, PERIOD, RADIUS, TARGET_ANGLE,
-    TROLLEY,
+    Limits, BOOM_INERTIA, DRAG, FRICTION, GAIN, GRAVITY, HOIST, LENGTH, MASS, MAX_ACCEL, OMEGA,
+    PERIOD, RADIUS, TARGET_ANGLE, TORQUE, TROLLEY,
 };
-use crate::physics::{Move, Params, SlewMotion};
+use crate::physics::{Drive, DriveKind, Move, Params, SlewMotion};
 
 /// The key of the slewing motion's kind: `--motion`, `motion=`, `[motion] kind`,
 /// and `"motion"` in `info --json`.
 pub const MOTION_KEY: &str = "motion";
+/// The key of the drive's kind: `--drive`, `drive=`, `[drive] kind`, `"drive"` in `info --json`.
+pub const DRIVE_KEY: &str = "drive";
 
 /// Where a row sits: a sidebar section, and the TOML table of scenario files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -35,15 +37,18 @@ pub enum Section {
     Hoist,
     /// Trolley travel (the boom radius moves): keys of the `[trolley]` table.
     Trolley,
+    /// The boom driven through its inertia (eq 8): keys of the `[drive]` table.
+    Drive,
 }
 
 impl Section {
     /// Every section, in the order of the sidebar and of scenario files.
-    pub const ALL: [Section; 4] = [
+    pub const ALL: [Section; 5] = [
         Section::Crane,
         Section::Motion,
         Section::Hoist,
         Section::Trolley,
+        Section::Drive,
     ];
 
     /// The sidebar's heading.
@@ -53,6 +58,7 @@ impl Section {
             Section::Motion => "Slewing motion",
             Section::Hoist => "Hoist",
             Section::Trolley => "Trolley",
+            Section::Drive => "Boom drive (eq 8)",
         }
     }
 
@@ -63,12 +69,13 @@ impl Section {
             Section::Motion => Some(MOTION_KEY),
             Section::Hoist => Some("hoist"),
             Section::Trolley => Some("trolley"),
+            Section::Drive => Some(DRIVE_KEY),
         }
     }
 
     /// Whether the section can be switched off (its rows then apply to nothing).
     pub fn optional(self) -> bool {
-        matches!(self, Section::Hoist | Section::Trolley)
+        matches!(self, Section::Hoist | Section::Trolley | Section::Drive)
     }
 
     /// Whether it is on for `params` (always, for a section that is not optional).
@@ -76,6 +83,7 @@ impl Section {
         match self {
             Section::Hoist => params.hoist.is_some(),
             Section::Trolley => params.trolley.is_some(),
+            Section::Drive => params.drive.is_some(),
             Section::Crane | Section::Motion => true,
         }
     }
@@ -86,6 +94,11 @@ impl Section {
         match self {
             Section::Hoist => params.hoist = on.then(|| Move::hold(params.length)),
             Section::Trolley => params.trolley = on.then(|| Move::hold(params.radius)),
+            Section::Drive => {
+                // A boom of the payload's own inertia at the tip, m R², by default.
+                let j = (params.mass * params.radius * params.radius).max(BOOM_INERTIA.min);
+                params.drive = on.then(|| Drive::new(DriveKind::Motor, j, params.omega));
+            }
             Section::Crane | Section::Motion => {}
         }
     }
@@ -116,6 +129,8 @@ pub struct ParamRow {
     pub excludes: &'static [&'static str],
     /// A detail of a start–stop motion (it implies one).
     pub start_stop: bool,
+    /// A detail of the boom's drive (it needs `--drive`).
+    pub drive_detail: bool,
     /// Links, scenario files and `info --json` leave the row out at this
     /// value (drag 0: the paper's still air), so that what the paper needs
     /// stays short.
@@ -186,9 +201,38 @@ macro_rules! move_row {
             section: $section,
             excludes: &[],
             start_stop: false,
+            drive_detail: false,
             omitted_at: None,
             get: |p| p.$field.map(|m| m.$part),
             set: |p, v| p.$field.get_or_insert(Move::hold(p.$holds)).$part = v,
+        }
+    };
+}
+
+/// One row of the boom's drive: the number `$field` of [`Drive`].
+macro_rules! drive_row {
+    ($field:ident, $key:literal, $toml:literal, $flag:literal, $label:literal, $unit:literal,
+     $limits:expr, $help:literal) => {
+        ParamRow {
+            key: $key,
+            toml: $toml,
+            flag: $flag,
+            url: $flag,
+            label: $label,
+            value_name: $unit,
+            help: $help,
+            limits: $limits,
+            section: Section::Drive,
+            excludes: &[],
+            start_stop: false,
+            drive_detail: true,
+            omitted_at: None,
+            get: |p| p.drive.map(|d| d.$field),
+            set: |p, v| {
+                if let Some(d) = &mut p.drive {
+                    d.$field = v;
+                }
+            },
         }
     };
 }
@@ -207,6 +251,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.radius),
         set: |p, v| p.radius = v,
@@ -223,6 +268,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.length),
         set: |p, v| p.length = v,
@@ -239,6 +285,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &["period"],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.omega),
         set: |p, v| p.omega = v,
@@ -255,6 +302,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &["omega"],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.period()),
         set: |p, v| p.omega = std::f64::consts::TAU / v,
@@ -271,6 +319,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.gravity),
         set: |p, v| p.gravity = v,
@@ -287,6 +336,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        drive_detail: false,
         omitted_at: None,
         get: |p| Some(p.mass),
         set: |p, v| p.mass = v,
@@ -303,6 +353,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Crane,
         excludes: &[],
         start_stop: false,
+        drive_detail: false,
         omitted_at: Some(0.0),
         get: |p| Some(p.drag),
         set: |p, v| p.drag = v,
@@ -319,6 +370,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Motion,
         excludes: &[],
         start_stop: true,
+        drive_detail: false,
         omitted_at: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { target_angle, .. } => Some(target_angle.to_degrees()),
@@ -342,6 +394,7 @@ pub const ROWS: &[ParamRow] = &[
         section: Section::Motion,
         excludes: &[],
         start_stop: true,
+        drive_detail: false,
         omitted_at: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { max_accel, .. } => Some(max_accel),
@@ -457,6 +510,132 @@ pub const ROWS: &[ParamRow] = &[
         "M/S²",
         "the trolley's acceleration and braking"
     ),
+    drive_row!(
+        inertia,
+        "boom_inertia",
+        "inertia",
+        "boom-inertia",
+        "Boom inertia J",
+        "KG·M²",
+        BOOM_INERTIA,
+        "the boom's moment of inertia about the slewing axis, payload excluded"
+    ),
+    drive_row!(
+        stall_torque,
+        "stall_torque",
+        "stall_torque",
+        "stall-torque",
+        "Stall torque",
+        "N·M",
+        Limits {
+            name: "stall torque",
+            ..TORQUE
+        },
+        "the motor's torque at rest"
+    ),
+    drive_row!(
+        no_load_rate,
+        "no_load_rate",
+        "no_load_rate",
+        "no-load-rate",
+        "No-load rate ω0",
+        "RAD/S",
+        Limits {
+            name: "no-load rate",
+            ..OMEGA
+        },
+        "the motor's rate without load"
+    ),
+    drive_row!(
+        friction,
+        "friction",
+        "friction",
+        "friction",
+        "Friction b",
+        "N·M·S",
+        Limits {
+            name: "viscous friction",
+            ..FRICTION
+        },
+        "viscous friction, M = b φ̇"
+    ),
+    drive_row!(
+        coulomb,
+        "coulomb_friction",
+        "coulomb",
+        "coulomb-friction",
+        "Coulomb friction",
+        "N·M",
+        Limits {
+            name: "Coulomb friction",
+            unit: "N·m",
+            ..FRICTION
+        },
+        "dry friction, M_c tanh(φ̇ / 0.01 rad/s)"
+    ),
+    drive_row!(
+        torque_limit,
+        "torque_limit",
+        "torque_limit",
+        "torque-limit",
+        "Torque limit",
+        "N·M",
+        Limits {
+            name: "torque limit",
+            ..TORQUE
+        },
+        "the speed drive's largest torque"
+    ),
+    ParamRow {
+        key: "gain_p",
+        toml: "gain_p",
+        flag: "gain-p",
+        url: "gain-p",
+        label: "Gain kp",
+        value_name: "N·M·S",
+        help: "the speed loop's proportional gain (default 2ζω_c(J + mR²), ω_c = 2 rad/s, ζ = 1)",
+        limits: Limits {
+            name: "proportional gain",
+            unit: "N·m·s",
+            ..GAIN
+        },
+        section: Section::Drive,
+        excludes: &[],
+        start_stop: false,
+        drive_detail: true,
+        omitted_at: None,
+        get: |p| p.drive.map(|d| d.gains(p.mass, p.radius).0),
+        set: |p, v| {
+            if let Some(d) = &mut p.drive {
+                d.gain_p = Some(v);
+            }
+        },
+    },
+    ParamRow {
+        key: "gain_i",
+        toml: "gain_i",
+        flag: "gain-i",
+        url: "gain-i",
+        label: "Gain ki",
+        value_name: "N·M",
+        help: "the speed loop's integral gain (default ω_c²(J + mR²))",
+        limits: Limits {
+            name: "integral gain",
+            unit: "N·m",
+            ..GAIN
+        },
+        section: Section::Drive,
+        excludes: &[],
+        start_stop: false,
+        drive_detail: true,
+        omitted_at: None,
+        get: |p| p.drive.map(|d| d.gains(p.mass, p.radius).1),
+        set: |p, v| {
+            if let Some(d) = &mut p.drive {
+                d.gain_i = Some(v);
+            }
+        },
+    },
 ];
 
 /// The row with this key.
@@ -498,6 +677,7 @@ mod tests {
     fn get_reads_back_set() {
         let base = Params {
             motion: SlewMotion::STOP_AT_180,
+            drive: Some(Drive::new(DriveKind::Speed, 1.0, 0.2)),
             ..Params::paper()
         };
         for r in ROWS {

@@ -82,7 +82,9 @@ pub fn default_rig(
         View::Inertial => CameraRig::Inertial(inertial_orbit(&d, &world, aspect)),
         View::Boom => CameraRig::Boom(boom_orbit(&boom, aspect)),
         View::Top => {
-            let slew = SlewProfile::new(params).state(t).angle;
+            let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
+            let slew =
+                latest.map_or_else(|| SlewProfile::new(params).state(t).angle, |s| s.slew_angle);
             top_rig(&d, slew, &world, tracks, x, aspect)
         }
     }

@@ -178,16 +178,15 @@ pub fn build_scene(
     options: &SceneOptions,
 ) -> render::Scene {
     let d = CraneDimensions::new(params);
-    let slew = SlewProfile::new(params).state(t).angle;
+    // The boom where the payloads' samples put it (a driven boom's slew is
+    // the model's state), else where the prescribed motion does.
+    let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
+    let slew = latest.map_or_else(|| SlewProfile::new(params).state(t).angle, |s| s.slew_angle);
     let size = [options.size[0].max(1), options.size[1].max(1)];
     let (r, l) = (d.radius, d.length);
     let ground_half = 2.0 * (r + 0.5 * l) as f32;
     let scene_radius = ground_half * 1.5 + r.max(l) as f32;
-    let radius_now = tracks
-        .iter()
-        .rev()
-        .find_map(PayloadTrack::latest)
-        .map_or(d.radius, |s| s.radius);
+    let radius_now = latest.map_or(d.radius, |s| s.radius);
     let f = Frame {
         camera: camera::camera_for(&options.rig, &d, slew, scene_radius),
         radius_now,

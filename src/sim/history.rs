@@ -9,6 +9,7 @@
 //! recorded on the same grid for the plots, the trails and the CSV export.
 
 use crate::physics::machine::{Kinematics, Motions};
+use crate::physics::SlewState;
 use crate::physics::{
     frames, LinearModel, NonlinearModel, ParamError, Params, Sample, SlewProfile,
 };
@@ -228,9 +229,26 @@ impl History {
             h,
             s,
         );
-        let slew = k.slew;
-        let (length, radius) = (k.length.value, k.radius.value);
         let lerp = |x: f64, y: f64| x + (y - x) * s;
+        let slew = if self.params.drive.is_some() {
+            // A driven boom's slew is the model's state: interpolated too
+            // (cubic Hermite in the angle, with the rates).
+            let h00 = (1.0 + 2.0 * s) * (1.0 - s) * (1.0 - s);
+            let h10 = s * (1.0 - s) * (1.0 - s);
+            let h01 = s * s * (3.0 - 2.0 * s);
+            let h11 = s * s * (s - 1.0);
+            SlewState {
+                angle: h00 * a.slew_angle
+                    + h10 * h * a.slew_rate
+                    + h01 * b.slew_angle
+                    + h11 * h * b.slew_rate,
+                rate: lerp(a.slew_rate, b.slew_rate),
+                accel: lerp(a.slew_accel, b.slew_accel),
+            }
+        } else {
+            k.slew
+        };
+        let (length, radius) = (k.length.value, k.radius.value);
         Sample {
             t,
             slew_angle: slew.angle,

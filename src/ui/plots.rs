@@ -90,10 +90,18 @@ fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(&'static str, Color32, f32
 pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
     let t = input.toggles;
     let paths = t.relative_path || t.absolute_path;
-    let rows = [t.tension, t.sway, paths, t.amplitude]
-        .iter()
-        .filter(|&&b| b)
-        .count();
+    let rows = [
+        t.tension,
+        t.sway,
+        paths,
+        t.amplitude,
+        t.slew,
+        t.lengths,
+        t.energy,
+    ]
+    .iter()
+    .filter(|&&b| b)
+    .count();
     if rows == 0 {
         ui.label("No plot open: tick one under Plots in the sidebar.");
         return;
@@ -128,7 +136,100 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
             if t.amplitude {
                 amplitude_ui(ui, input, per_row);
             }
+            for (open, what) in [
+                (t.slew, Machine::Slew),
+                (t.lengths, Machine::Lengths),
+                (t.energy, Machine::Energy),
+            ] {
+                if open {
+                    machine_ui(ui, input, per_row, time_group, what);
+                }
+            }
         });
+}
+
+/// The plots of the crane as a machine (the exact model's columns).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Machine {
+    Slew,
+    Lengths,
+    Energy,
+}
+
+/// φ̇ with the drive torque (scaled onto the rate's axis), l with R, or
+/// E − E(0) with the work done: two series of the exact model against t.
+fn machine_ui(
+    ui: &mut egui::Ui,
+    input: &PlotInput<'_>,
+    height: f32,
+    group: egui::Id,
+    what: Machine,
+) {
+    let samples = input.history.nonlinear_samples();
+    let until = input.history.recorded_until();
+    let e0 = samples.first().map_or(0.0, |s| s.energy);
+    let residual = samples
+        .get(index_at(samples, input.time))
+        .and_then(|s| s.energy_residual)
+        .unwrap_or(0.0);
+    let torque_scale = {
+        let (w, m) = samples.iter().fold((0.0_f64, 0.0_f64), |(w, m), s| {
+            (w.max(s.slew_rate.abs()), m.max(s.drive_torque.abs()))
+        });
+        if m > 0.0 && w > 0.0 {
+            w / m
+        } else {
+            1.0
+        }
+    };
+    let (title, tip, id): (String, &str, &str) = match what {
+        Machine::Slew => (
+            format!("Slew rate φ̇, rad/s, and drive torque (×{})", crate::format::sig(torque_scale, 3)),
+            "A driven boom's rate and its drive's torque; for a prescribed slew, the torque it needs against the cable",
+            "slew rate",
+        ),
+        Machine::Lengths => (
+            "Cable length l and boom radius R, m".to_string(),
+            "Hoisting changes l, trolley travel changes R",
+            "lengths",
+        ),
+        Machine::Energy => (
+            format!("Energy E − E(0) and work W, J (residual {} J)", crate::format::sig(residual, 2)),
+            "The energy of payload (and driven boom) against the work of the drive, hoist, trolley, friction and air; they differ by the residual",
+            "energy",
+        ),
+    };
+    title_ui(ui, &title, tip);
+    let color2 = Color32::from_rgb(0x2e, 0x9e, 0x4f);
+    time_plot(id, height, group).show(ui, |plot| {
+        let (a, b): (&str, &str) = match what {
+            Machine::Slew => ("φ̇", "torque"),
+            Machine::Lengths => ("l", "R"),
+            Machine::Energy => ("E − E(0)", "W"),
+        };
+        let f = |s: &Sample| -> [f64; 2] {
+            match what {
+                Machine::Slew => [s.slew_rate, s.drive_torque * torque_scale],
+                Machine::Lengths => [s.length, s.radius],
+                Machine::Energy => {
+                    let change = s.energy - e0;
+                    [change, change - s.energy_residual.unwrap_or(0.0)]
+                }
+            }
+        };
+        plot.line(
+            Line::new(a, series(samples, until, |s| [s.t, f(s)[0]]))
+                .color(NONLINEAR_COLOR)
+                .width(1.5),
+        );
+        plot.line(
+            Line::new(b, series(samples, until, |s| [s.t, f(s)[1]]))
+                .color(color2)
+                .width(1.5)
+                .style(LineStyle::dashed_loose()),
+        );
+        plot.vline(cursor(input.time));
+    });
 }
 
 /// The colours of the models, once for every plot.

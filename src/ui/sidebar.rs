@@ -5,7 +5,7 @@ use super::field::{param_field_ui, Commit, FieldState};
 use super::model_color;
 use crate::choices::{Paths, View, EXAGGERATION};
 use crate::format;
-use crate::physics::{ModelKind, Models, MotionKind, ParamError, Params};
+use crate::physics::{Drive, DriveKind, ModelKind, Models, MotionKind, ParamError, Params};
 use crate::report::{Info, InfoGroup};
 use crate::scenario::{
     self,
@@ -179,6 +179,27 @@ fn params_ui(
     let p = out.params.as_ref().map_or(settings.params, |(p, _)| *p);
     if sec == Section::Motion {
         motion_kind_ui(ui, &p, out);
+    }
+    if let (Section::Drive, Some(d)) = (sec, p.drive) {
+        ui.horizontal(|ui| {
+            for kind in DriveKind::ALL {
+                let tip = match kind {
+                    DriveKind::Motor => "M = M_stall (1 − φ̇/ω0): a motor on its characteristic",
+                    DriveKind::Speed => {
+                        "A PI loop on φ̇ tracking the start–stop profile, torque-limited"
+                    }
+                };
+                if ui
+                    .radio(d.kind == kind, kind.name())
+                    .on_hover_text(tip)
+                    .clicked()
+                {
+                    let mut next = p;
+                    next.drive = Some(Drive { kind, ..d });
+                    out.params = Some((next, None));
+                }
+            }
+        });
     }
     if sec.optional() {
         let mut on = sec.is_on(&p);
