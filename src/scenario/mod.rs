@@ -281,11 +281,6 @@ impl Scenario {
         self.values.insert(row.key, v);
     }
 
-    /// Forgets the value of `row`.
-    pub fn unset(&mut self, row: &ParamRow) {
-        self.values.remove(row.key);
-    }
-
     /// The values given, in table order.
     pub fn values(&self) -> impl Iterator<Item = (&'static ParamRow, f64)> + '_ {
         table::ROWS

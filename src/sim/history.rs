@@ -115,11 +115,6 @@ impl History {
         self.failure.is_some() || self.recorded_until() >= self.max_duration
     }
 
-    /// The longest run recorded, s.
-    pub fn max_duration(&self) -> f64 {
-        self.max_duration
-    }
-
     /// Why the recording stopped before its end, if it did.
     pub fn failure(&self) -> Option<&str> {
         self.failure.as_deref()

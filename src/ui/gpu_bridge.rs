@@ -101,13 +101,6 @@ pub fn texture_size(rs: &egui_wgpu::RenderState) -> Option<[u32; 2]> {
     res.target.as_ref().map(|t| t.size)
 }
 
-/// The renderer's MSAA sample count (`None` before [`install`]).
-pub fn sample_count(rs: &egui_wgpu::RenderState) -> Option<u32> {
-    let r = rs.renderer.read();
-    let res = r.callback_resources.get::<ViewResources>()?;
-    Some(res.renderer.sample_count())
-}
-
 /// A paint callback that renders `scene` into the view's texture before
 /// egui draws it; add it to the painter before the texture's image.
 pub fn paint_callback(rect: egui::Rect, scene: Scene) -> egui::PaintCallback {

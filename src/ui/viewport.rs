@@ -150,9 +150,25 @@ pub fn build_scene(
     size: [u32; 2],
     labels: bool,
 ) -> Scene {
+    let tracks = vp.prepare(
+        input.history,
+        input.settings,
+        input.now,
+        input.run_generation,
+    );
+    scene_of(vp, input, size, labels, &tracks)
+}
+
+/// The scene from tracks already brought to the clock.
+fn scene_of(
+    vp: &mut ViewportState,
+    input: &ViewportInput<'_>,
+    size: [u32; 2],
+    labels: bool,
+    tracks: &[PayloadTrack],
+) -> Scene {
     let settings = &*input.settings;
     let x = f64::from(settings.exaggeration);
-    let tracks = vp.prepare(input.history, settings, input.now, input.run_generation);
     let rig = vp.rig(settings.view, input.history.params(), input.now.t, size, x);
     let (abs, rel) = settings.paths.in_view(settings.view);
     let options = SceneOptions {
@@ -163,7 +179,7 @@ pub fn build_scene(
         exaggeration: x,
         labels,
     };
-    scene::build_scene(input.history.params(), input.now.t, &tracks, &options)
+    scene::build_scene(input.history.params(), input.now.t, tracks, &options)
 }
 
 /// What the viewport reads from the app.
@@ -199,7 +215,7 @@ pub fn viewport_ui(
     // Fit the camera first (the first frame), then let the mouse move it.
     let view = input.settings.view;
     let x = f64::from(input.settings.exaggeration);
-    vp.prepare(
+    let tracks = vp.prepare(
         input.history,
         input.settings,
         input.now,
@@ -209,7 +225,7 @@ pub fn viewport_ui(
     vp.interact(view, &response, size, ppp, span);
     let texture = rs.and_then(|rs| gpu_bridge::view_texture(rs, size));
     if let Some(id) = texture {
-        let scene = build_scene(vp, &input, size, false);
+        let scene = scene_of(vp, &input, size, false, &tracks);
         ui.painter().add(gpu_bridge::paint_callback(rect, scene));
         ui.painter().image(
             id,
