@@ -815,7 +815,7 @@ impl SlewNodes {
             let from_axis = DVec3::new(0.0, radius, 0.0) + length * c;
             let velocity = length * udot;
             let a = frames::applied_acceleration(g, rate, self.accel[i], from_axis, velocity);
-            let tension = c.dot(a) + length * udot.length_squared();
+            let tension = frames::tension_per_mass(c, a, velocity, length);
             sum += b * radius * tension * c.x * rate;
         }
         sum
