@@ -10,8 +10,17 @@ use crate::sim::history::History;
 use crate::ui::gpu_bridge;
 use crate::ui::viewport::{self, ViewportInput, ViewportState};
 
-/// The CSV of one model's recorded samples up to time `until` (s).
+/// The CSV of one model's recorded samples up to time `until` (s); a run
+/// longer than the history's full-rate window is recomputed from its start
+/// (the same numbers, bit for bit).
 pub fn csv_text(history: &History, model: ModelKind, until: f64) -> Result<String, String> {
+    let replay;
+    let history = if history.recorded_from() > 0.0 {
+        replay = history.replayed()?;
+        &replay
+    } else {
+        history
+    };
     let samples = match model {
         ModelKind::Nonlinear => history.nonlinear_samples(),
         ModelKind::Linear => {

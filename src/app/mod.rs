@@ -19,7 +19,7 @@ use crate::physics::operator::Axis;
 use crate::physics::{ParamError, Params};
 use crate::report::Info;
 use crate::settings::{self, Settings, StartUp, ANIM_FPS, ANIM_SECONDS, SPEED_RANGE};
-use crate::sim::history::{History, MAX_DURATION};
+use crate::sim::history::History;
 use crate::ui::gpu_bridge;
 use crate::ui::plots;
 use crate::ui::sidebar::{self, Export, Fields, SidebarInput};
@@ -163,7 +163,7 @@ impl AppState {
     /// Starts a new run with `params` (already validated); refuses invalid ones.
     pub fn set_params(&mut self, params: Params, preset: Option<String>) -> Result<(), ParamError> {
         let history = match self.driving {
-            Some(_) => match History::operated(&params, MAX_DURATION) {
+            Some(_) => match History::operated(&params, f64::INFINITY) {
                 Ok(h) => {
                     self.driving = Some([0.0; 3]);
                     h
@@ -217,12 +217,12 @@ impl AppState {
         }
         if input.step != 0.0 {
             self.playing = false;
-            let target = (self.time + input.step).clamp(0.0, MAX_DURATION);
+            let target = (self.time + input.step).max(self.history.recorded_from());
             self.history.extend_to(target, usize::MAX);
             self.time = target.min(self.history.recorded_until());
         }
         if let Some(t) = input.seek {
-            self.time = t.clamp(0.0, self.history.recorded_until());
+            self.time = t.clamp(self.history.recorded_from(), self.history.recorded_until());
         }
         if let Some(f) = input.speed_factor {
             self.settings.speed =
@@ -253,7 +253,7 @@ impl AppState {
             if self.history.is_complete() && self.playing {
                 self.playing = false;
                 let why = self.history.failure().map_or_else(
-                    || format!("The recording ends at {MAX_DURATION} s; press R to restart."),
+                    || "The recording has ended; press R to restart.".to_string(),
                     |f| format!("Stopped: {f}."),
                 );
                 self.message = Some((why, self.history.failure().is_some()));
@@ -266,6 +266,7 @@ impl AppState {
         Clock {
             time: self.time,
             recorded_until: self.history.recorded_until(),
+            recorded_from: self.history.recorded_from(),
             playing: self.playing,
             speed: self.settings.speed,
             slew_angle: self.history.snapshot(self.time).nonlinear.slew_angle,

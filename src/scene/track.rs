@@ -219,10 +219,8 @@ pub struct Tracks {
     /// in this order, the exact path lies on top where the two coincide.
     tracks: Vec<PayloadTrack>,
     run_generation: u64,
-    /// First history index in the tracks.
-    start: usize,
-    /// Next history index to push.
-    next: usize,
+    /// Time of the first sample in the tracks, s.
+    start: f64,
     /// Time of the last sample pushed (grid or interpolated).
     last_t: f64,
 }
@@ -244,8 +242,7 @@ impl Tracks {
         Tracks {
             tracks,
             run_generation,
-            start: 0,
-            next: 0,
+            start: 0.0,
             last_t: f64::NEG_INFINITY,
         }
     }
@@ -255,12 +252,11 @@ impl Tracks {
         self.run_generation
     }
 
-    fn clear_from(&mut self, start: usize) {
+    fn clear_from(&mut self, start: f64) {
         for t in &mut self.tracks {
             t.clear();
         }
         self.start = start;
-        self.next = start;
         self.last_t = f64::NEG_INFINITY;
     }
 
@@ -290,21 +286,21 @@ impl Tracks {
         let nl = history.nonlinear_samples();
         let lin = history.linear_samples();
         let ghost = history.ghost_samples();
-        let keep = (window / history.dt()).ceil() as usize;
+        // The window's start: the grid sample at or before now − window,
+        // within what the history holds at full rate.
+        let first = nl.partition_point(|s| s.t < history.recorded_from());
         let i_now = index_at(nl, now.t);
-        let wanted = i_now.saturating_sub(keep);
+        let keep = (window / history.dt()).ceil() as usize;
+        let wanted = nl[i_now.saturating_sub(keep).max(first).min(i_now)].t;
         // Going back in time, or the window's start a quarter behind (or ahead of) where it
         // should be: start again from the window's start. Otherwise only append.
-        let slack = keep / 4 + 1;
+        let slack = (keep / 4 + 1) as f64 * history.dt();
         if now.t < self.last_t || wanted > self.start + slack || wanted + slack < self.start {
             self.clear_from(wanted);
         }
-        while self.next <= i_now && self.next < nl.len() {
-            let i = self.next;
-            if nl[i].t > self.last_t {
-                self.push(&nl[i], lin.get(i), ghost.get(i));
-            }
-            self.next += 1;
+        let from = nl.partition_point(|s| s.t < self.start || s.t <= self.last_t);
+        for (i, s) in nl.iter().enumerate().take(i_now + 1).skip(from) {
+            self.push(s, lin.get(i), ghost.get(i));
         }
         if now.t > self.last_t {
             self.push(&now.nonlinear, now.linear.as_ref(), now.ghost.as_ref());

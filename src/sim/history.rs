@@ -20,9 +20,18 @@ use glam::DVec3;
 pub const RECORD_DT: f64 = 0.01;
 /// Samples per second, 1 / [`RECORD_DT`].
 const RECORD_RATE: f64 = 100.0;
-/// Longest run kept, s of simulated time (40 turns at the paper's rate;
-/// about 27 MB of history for both models).
-pub const MAX_DURATION: f64 = 1200.0;
+/// Seconds of full-rate samples kept behind the recording's head: the
+/// plots, the traces (at most [`crate::settings::MAX_TRACE_SECONDS`]) and
+/// the time bar's scrubbing reach back this far. Older samples are thinned
+/// (see [`MAX_OLDER`]), so that a run of hours keeps a bounded memory; the
+/// whole run stays reproducible from its parameters and command track
+/// ([`History::replayed`]).
+pub const RECENT_WINDOW: f64 = 600.0;
+/// Samples moved out of the full-rate window at a time (one minute).
+const THIN_CHUNK: usize = 6000;
+/// Most thinned samples kept before the full-rate window; beyond it their
+/// spacing doubles (so the whole run stays in the plots, ever coarser).
+pub const MAX_OLDER: usize = 4000;
 
 /// Both models over one set of parameters, recorded on the grid `i · dt`.
 #[derive(Debug, Clone)]
@@ -47,6 +56,15 @@ pub struct History {
     operator: Option<Vec<Command>>,
     /// Why the recording stopped early, if it did.
     failure: Option<String>,
+    /// Grid samples recorded so far (the next one is at `recorded / 100` s).
+    recorded: u64,
+    /// Index in `nl` (and `lin`, `gh`) of the first full-rate sample: the
+    /// samples before it are thinned, one in `older_stride` grid samples.
+    full_from: usize,
+    older_stride: u64,
+    /// Seconds of full-rate samples kept ([`RECENT_WINDOW`]; infinite for
+    /// a replay that keeps every sample).
+    window: f64,
 }
 
 /// The state of both models at one instant.
@@ -71,10 +89,11 @@ impl Snapshot {
 }
 
 impl History {
-    /// A fresh run at t = 0 that records up to [`MAX_DURATION`]; fails only
-    /// on invalid parameters.
+    /// A fresh run at t = 0 that records for as long as it is asked to,
+    /// in bounded memory (see [`RECENT_WINDOW`]); fails only on invalid
+    /// parameters.
     pub fn new(params: &Params) -> Result<Self, ParamError> {
-        Self::with_max_duration(params, MAX_DURATION)
+        Self::with_max_duration(params, f64::INFINITY)
     }
 
     /// A fresh run at t = 0 that records up to `max_duration` s.
@@ -104,7 +123,12 @@ impl History {
             gh: Vec::new(),
             operator: None,
             failure: None,
+            recorded: 0,
+            full_from: 0,
+            older_stride: 1,
+            window: RECENT_WINDOW,
         };
+        h.reserve();
         h.record_next();
         Ok(h)
     }
@@ -131,7 +155,12 @@ impl History {
             gh: Vec::new(),
             operator: None,
             failure: None,
+            recorded: 0,
+            full_from: 0,
+            older_stride: 1,
+            window: RECENT_WINDOW,
         };
+        h.reserve();
         h.record_next();
         Ok(h)
     }
@@ -158,6 +187,7 @@ impl History {
             g.advance_to(h.recorded_until())
                 .map_err(|e| e.to_string())?;
             h.ghost = Some((g, motions));
+            h.reserve();
         }
         Ok(h)
     }
@@ -307,7 +337,7 @@ impl History {
 
     /// Records the next grid sample of both models; false on failure.
     fn record_next(&mut self) -> bool {
-        let i = self.nl.len();
+        let i = self.recorded;
         // As `TimeGrid` writes i·dt (i / 100, the double nearest to it), so
         // that a recorded run and `slewsway simulate --dt 0.01` step alike.
         let t = i as f64 / RECORD_RATE;
@@ -336,6 +366,7 @@ impl History {
             }
         }
         self.nl.push(s);
+        self.recorded += 1;
         // An operated hoist or trolley stops at its bound by itself.
         if self.operator.is_some() {
             for axis in [Axis::Hoist, Axis::Trolley] {
@@ -358,7 +389,89 @@ impl History {
                 }
             }
         }
+        self.thin_older();
         true
+    }
+
+    /// Reserves the most samples a windowed run holds (the window, a chunk
+    /// and the thinned part), so that the series never reallocate to twice
+    /// that; untouched pages cost nothing.
+    fn reserve(&mut self) {
+        let window = (self.window * RECORD_RATE) as usize;
+        let most = window + THIN_CHUNK + MAX_OLDER + 1;
+        let (lin, ghost) = (self.linear.is_ok(), self.ghost.is_some());
+        for (v, used) in [
+            (&mut self.nl, true),
+            (&mut self.lin, lin),
+            (&mut self.gh, ghost),
+        ] {
+            if used {
+                v.reserve_exact(most.saturating_sub(v.len()));
+            }
+        }
+    }
+
+    /// Keeps memory bounded: once the full-rate window holds a chunk more
+    /// than [`RECENT_WINDOW`], its oldest chunk is thinned to one sample in
+    /// `older_stride`; once more than [`MAX_OLDER`] thinned samples are
+    /// kept, their stride doubles. The three series are thinned alike (they
+    /// hold the same times).
+    fn thin_older(&mut self) {
+        let window = (self.window * RECORD_RATE).min(usize::MAX as f64) as usize;
+        if self.nl.len() - self.full_from <= window.saturating_add(THIN_CHUNK) {
+            return;
+        }
+        let (from, to) = (self.full_from, self.full_from + THIN_CHUNK);
+        let stride = self.older_stride;
+        let mut end = keep_every(&mut self.nl, from, to, stride);
+        let rethin = end > MAX_OLDER;
+        if rethin {
+            self.older_stride *= 2;
+            end = keep_every(&mut self.nl, 0, end, self.older_stride);
+        }
+        for v in [&mut self.lin, &mut self.gh] {
+            if v.len() > from {
+                let kept = keep_every(v, from, to, stride);
+                if rethin {
+                    keep_every(v, 0, kept, 2 * stride);
+                }
+            }
+        }
+        self.full_from = end;
+    }
+
+    /// Time of the first full-rate sample, s: the earliest time the
+    /// snapshots, the traces and the time bar reach (0 until the run is
+    /// longer than [`RECENT_WINDOW`]).
+    pub fn recorded_from(&self) -> f64 {
+        self.nl.get(self.full_from).map_or(0.0, |s| s.t)
+    }
+
+    /// Bytes the recorded samples hold (their capacity): bounded, however
+    /// long the run. (The command track is kept whole; it grows by one
+    /// entry per change of the operator's input.)
+    pub fn sample_bytes(&self) -> usize {
+        let per = std::mem::size_of::<Sample>();
+        (self.nl.capacity() + self.lin.capacity() + self.gh.capacity()) * per
+    }
+
+    /// The same run recomputed from its start up to [`Self::recorded_until`],
+    /// keeping every sample at full rate: bit for bit the samples this
+    /// history recorded (its parameters, and an operated run's command
+    /// track, determine them), for the CSV of a run longer than its window.
+    pub fn replayed(&self) -> Result<History, String> {
+        let until = self.recorded_until();
+        let mut h = match &self.operator {
+            Some(commands) => {
+                let motions =
+                    Motions::operated(&self.params, commands).map_err(|e| e.to_string())?;
+                History::with_motions(&self.params, motions, until).map_err(|e| e.to_string())?
+            }
+            None => History::with_max_duration(&self.params, until).map_err(|e| e.to_string())?,
+        };
+        h.window = f64::INFINITY;
+        h.extend_to(until, usize::MAX);
+        Ok(h)
     }
 
     /// The unshaped run's exact samples on the grid (empty without a shaper).
@@ -372,9 +485,9 @@ impl History {
     /// recorded velocity), so playback is smooth at any speed.
     pub fn snapshot(&self, t: f64) -> Snapshot {
         let t = if t.is_finite() {
-            t.clamp(0.0, self.recorded_until())
+            t.clamp(self.recorded_from(), self.recorded_until())
         } else {
-            0.0
+            self.recorded_from()
         };
         let linear = match &self.linear {
             Ok(m) if !self.lin.is_empty() => Some(m.sample(t)),
@@ -384,10 +497,10 @@ impl History {
         Snapshot {
             t,
             linear,
-            nonlinear: interpolate(&self.nl, &self.motions, driven, t),
+            nonlinear: interpolate(&self.nl, self.full_from, &self.motions, driven, t),
             ghost: match &self.ghost {
                 Some((_, motions)) if !self.gh.is_empty() => {
-                    Some(interpolate(&self.gh, motions, driven, t))
+                    Some(interpolate(&self.gh, self.full_from, motions, driven, t))
                 }
                 _ => None,
             },
@@ -395,14 +508,22 @@ impl History {
     }
 }
 
-/// The exact model's `samples` (on the grid `i · dt`, not empty) at time
-/// `t`, interpolated between the two neighbouring samples: cubic Hermite in
+/// The exact model's `samples` (on the grid `i · dt` from index
+/// `full_from` on, not empty) at time `t` (not before `samples[full_from]`),
+/// interpolated between the two neighbouring samples: cubic Hermite in
 /// position (with the recorded velocity, less the boom frame's origin's own
 /// rate under `motions`), and in a `driven` boom's angle.
-fn interpolate(samples: &[Sample], motions: &Motions, driven: bool, t: f64) -> Sample {
+fn interpolate(
+    samples: &[Sample],
+    full_from: usize,
+    motions: &Motions,
+    driven: bool,
+    t: f64,
+) -> Sample {
     let n = samples.len();
-    let pos = t / RECORD_DT;
-    let i = (pos.floor() as usize).min(n.saturating_sub(1));
+    let base = samples.get(full_from).map_or(0, |s| grid_index(s.t));
+    let pos = (t / RECORD_DT).floor().max(0.0) as u64;
+    let i = (full_from + pos.saturating_sub(base) as usize).min(n.saturating_sub(1));
     let a = samples[i];
     if i + 1 >= n || t <= a.t {
         return a;
@@ -466,6 +587,27 @@ fn interpolate(samples: &[Sample], motions: &Motions, driven: bool, t: f64) -> S
             .zip(b.energy_residual)
             .map(|(x, y)| lerp(x, y)),
     }
+}
+
+/// The grid index of a recorded time (`i / 100` s).
+fn grid_index(t: f64) -> u64 {
+    (t * RECORD_RATE).round() as u64
+}
+
+/// Keeps, of `v[from..to]`, the samples whose grid index is a multiple of
+/// `stride` (in order, the rest of `v` after them); returns where the kept
+/// ones end.
+fn keep_every(v: &mut Vec<Sample>, from: usize, to: usize, stride: u64) -> usize {
+    let to = to.min(v.len());
+    let mut kept = from;
+    for r in from..to {
+        if grid_index(v[r].t).is_multiple_of(stride) {
+            v[kept] = v[r];
+            kept += 1;
+        }
+    }
+    v.drain(kept..to);
+    kept
 }
 
 /// Index of the last sample at or before `t` (s) in samples on the grid

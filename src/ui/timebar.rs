@@ -125,6 +125,9 @@ pub fn drive_keys(ctx: &egui::Context) -> [f64; 3] {
 pub struct Clock {
     pub time: f64,
     pub recorded_until: f64,
+    /// Earliest time still held at full rate, s (0 until a run outgrows
+    /// the history's window).
+    pub recorded_from: f64,
     pub playing: bool,
     pub speed: f64,
     /// Slew angle at `time`, rad.
@@ -170,17 +173,28 @@ pub fn timebar_ui(
             (ui.available_width() - readout_width - help_width - 3.0 * spacing).max(60.0);
         let mut t = clock.time;
         ui.spacing_mut().slider_width = slider_width;
-        let max = clock.recorded_until.max(1e-9);
+        let min = clock.recorded_from;
+        let max = clock.recorded_until.max(min + 1e-9);
+        let tip = if min > 0.0 {
+            format!(
+                "Timeline: drag to go back and forth over the last {:.0} s of the {:.2} s \
+                 simulated so far (earlier moments are replayed from the saved run)",
+                max - min,
+                clock.recorded_until
+            )
+        } else {
+            format!(
+                "Timeline: drag to go back and forth over the {:.2} s simulated so far",
+                clock.recorded_until
+            )
+        };
         let resp = ui
             .add(
-                egui::Slider::new(&mut t, 0.0..=max)
+                egui::Slider::new(&mut t, min..=max)
                     .show_value(false)
                     .smart_aim(false),
             )
-            .on_hover_text(format!(
-                "Timeline: drag to go back and forth over the {:.2} s simulated so far",
-                clock.recorded_until
-            ));
+            .on_hover_text(tip);
         if resp.changed() {
             input.seek = Some(t);
         }
