@@ -635,6 +635,60 @@ pub fn shaping_csv(curves: &[Vec<shaping::SensitivityPoint>]) -> String {
     out
 }
 
+/// A task's standing as readouts (label, value), for `slewsway info` and the
+/// app's task panel: the elapsed time (or the time it was done in), the
+/// largest sway on the way, the residual sway at arrival.
+pub fn task_rows(status: &crate::physics::task::TaskStatus) -> Vec<(&'static str, String)> {
+    let mm = |m: f64| format!("{} mm", format::sig(1e3 * m, 3));
+    match status.outcome {
+        Some(o) => vec![
+            ("task", format!("done in {:.2} s", o.time)),
+            ("largest sway on the way", mm(o.max_sway)),
+            ("residual sway at arrival", mm(o.arrival_sway)),
+        ],
+        None => vec![
+            (
+                "task",
+                if status.inside {
+                    format!(
+                        "in the zone, held still {:.2} s, at {:.2} s",
+                        status.held, status.elapsed
+                    )
+                } else {
+                    format!("not done at {:.2} s", status.elapsed)
+                },
+            ),
+            ("largest sway so far", mm(status.max_sway)),
+        ],
+    }
+}
+
+/// The task's lines of `slewsway info`'s table.
+pub fn task_text(status: &crate::physics::task::TaskStatus) -> String {
+    let mut s = String::from("\nTask (the scenario's [task] zone)\n");
+    for (label, value) in task_rows(status) {
+        let _ = writeln!(s, "  {label:<26} {value}");
+    }
+    s
+}
+
+/// The task's keys of `slewsway info --json`: `task_done`, `task_time` (s,
+/// when done), `task_max_sway` and `task_arrival_sway` (m; null until done).
+pub fn task_json(
+    status: &crate::physics::task::TaskStatus,
+) -> Vec<(&'static str, serde_json::Value)> {
+    let o = status.outcome;
+    vec![
+        ("task_done", o.is_some().into()),
+        ("task_time", o.map(|o| o.time).into()),
+        (
+            "task_max_sway",
+            o.map_or(status.max_sway, |o| o.max_sway).into(),
+        ),
+        ("task_arrival_sway", o.map(|o| o.arrival_sway).into()),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -472,10 +472,32 @@ fn info(a: &InfoArgs) -> Result<(), CliError> {
     let (params, source) = a.scenario.params()?;
     check_window(a.residual_window)?;
     let info = Info::measured_with_window(&params, a.residual_window);
+    // A scenario with a task: how its run (a command track, or the
+    // prescribed motion) does it.
+    let (scenario, _) = a.scenario.scenario()?;
+    let task = match &scenario.task {
+        Some(task) => {
+            let (_, motions) = a.scenario.run()?;
+            let status = crate::sim::task_status(&params, motions, task)
+                .map_err(|e| CliError::input(format!("{source}: {e}")))?;
+            Some(status)
+        }
+        None => None,
+    };
     let text = if a.json {
-        format!("{}\n", info.json())
+        let mut json = info.json();
+        if let (Some(status), Some(o)) = (&task, json.as_object_mut()) {
+            for (k, v) in crate::report::task_json(status) {
+                o.insert(k.to_string(), v);
+            }
+        }
+        format!("{json}\n")
     } else {
-        info.table(&source)
+        let mut t = info.table(&source);
+        if let Some(status) = &task {
+            t.push_str(&crate::report::task_text(status));
+        }
+        t
     };
     let path = None;
     let mut out = open_out(&path)?;

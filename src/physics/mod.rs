@@ -22,6 +22,7 @@ pub mod operator;
 pub mod params;
 pub mod shaping;
 pub mod sweep;
+pub mod task;
 
 pub use linear::{LinearConstants, LinearModel};
 pub use motion::{SlewProfile, SlewState};
@@ -31,7 +32,7 @@ pub use params::{Drive, DriveKind, MotionKind, Move, ParamError, Params, SlewMot
 use glam::DVec3;
 
 /// The state of the payload at one instant, as either model reports it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Sample {
     /// Time, s.
     pub t: f64,

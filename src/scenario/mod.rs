@@ -24,6 +24,7 @@ pub mod table;
 
 use crate::physics::operator::{Axis, Command};
 use crate::physics::shaping::{self, ShaperKind, Shaping};
+use crate::physics::task::{self, Task};
 use crate::physics::{Drive, DriveKind, MotionKind, ParamError, Params};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -49,6 +50,12 @@ pub const PRESETS: &[(&str, &str)] = &[
         "tower-crane-shaped",
         include_str!("../../assets/tower-crane-shaped.toml"),
     ),
+    ("task-paper", include_str!("../../assets/task-paper.toml")),
+    ("task-tower", include_str!("../../assets/task-tower.toml")),
+    (
+        "task-long-cable",
+        include_str!("../../assets/task-long-cable.toml"),
+    ),
 ];
 
 /// A scenario as written in a TOML file, a set of flags or a link: a name,
@@ -73,6 +80,9 @@ pub struct Scenario {
     /// An operator's command track (`[operator] commands = [...]`): it
     /// replaces the prescribed slewing motion.
     pub operator: Option<Vec<Command>>,
+    /// The task mode's target zone (`[task]`): bring the payload there and
+    /// hold it still.
+    pub task: Option<Task>,
     /// Row key → value, in the row's unit.
     values: BTreeMap<&'static str, f64>,
 }
@@ -212,6 +222,9 @@ impl Scenario {
                 ("operator", toml::Value::Table(t)) => {
                     s.operator = Some(read_operator(t, &malformed)?);
                 }
+                ("task", toml::Value::Table(t)) => {
+                    s.task = Some(read_task(t, &malformed)?);
+                }
                 (_, toml::Value::Table(t)) => {
                     let section = Section::ALL
                         .into_iter()
@@ -329,6 +342,7 @@ impl Scenario {
             && self.drive.is_none()
             && self.shaper.is_none()
             && self.operator.is_none()
+            && self.task.is_none()
             && self.values.is_empty()
     }
 
@@ -379,6 +393,14 @@ impl Scenario {
                 _ => out.push_str(&lines),
             }
         }
+        if let Some(task) = &self.task {
+            out.push_str(
+                "\n[task]   # the target zone: bring the payload there and hold it still\n",
+            );
+            for f in &task::FIELDS {
+                out.push_str(&format!("{} = {}\n", f.key, toml_number((f.get)(task))));
+            }
+        }
         if let Some(commands) = &self.operator {
             out.push_str(&operator_toml(commands));
         }
@@ -413,6 +435,9 @@ impl Scenario {
         }
         if over.operator.is_some() {
             self.operator.clone_from(&over.operator);
+        }
+        if over.task.is_some() {
+            self.task = over.task;
         }
         if let Some(shaper) = over.shaper {
             self.shaper = Some(shaper);
@@ -521,6 +546,32 @@ impl Scenario {
         let params = params.validated().map_err(param_error)?;
         shaping::resolve(&params).map_err(param_error)
     }
+}
+
+/// The `[task]` table: every key of [`task::FIELDS`] (those left out keep
+/// [`Task::default`]'s), each checked against its range.
+fn read_task(
+    doc: &toml::Table,
+    malformed: &impl Fn(String) -> ScenarioError,
+) -> Result<Task, ScenarioError> {
+    let mut task = Task::default();
+    for (key, value) in doc {
+        let Some(field) = task::FIELDS.iter().find(|f| f.key == key) else {
+            let keys: Vec<_> = task::FIELDS.iter().map(|f| f.key).collect();
+            return Err(malformed(format!(
+                "unknown key '[task] {key}'; the keys are {}",
+                keys.join(", ")
+            )));
+        };
+        let v = match value {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(x) => *x as f64,
+            _ => return Err(malformed(format!("[task] {key} must be a number"))),
+        };
+        (field.set)(&mut task, v);
+    }
+    task.validate().map_err(malformed)?;
+    Ok(task)
 }
 
 /// The `[operator]` table: `commands`, an array of tables with `t` and any

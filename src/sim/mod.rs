@@ -243,6 +243,29 @@ pub fn run_motions_with(
     Ok(())
 }
 
+/// How long a task is watched for (`slewsway info` on a scenario with a
+/// `[task]`), s.
+pub const TASK_HORIZON: f64 = 600.0;
+
+/// Where the task `task` stands after [`TASK_HORIZON`] s (or when done) of
+/// the exact model of `params`, following `motions` (a command track) or
+/// the prescribed motion when `None`: sampled on the 0.01 s grid, as the
+/// app watches it.
+pub fn task_status(
+    params: &Params,
+    motions: Option<crate::physics::machine::Motions>,
+    task: &crate::physics::task::Task,
+) -> Result<crate::physics::task::TaskStatus, SimError> {
+    let mut run = crate::physics::task::TaskRun::new(*task);
+    let grid = TimeGrid::new(TASK_HORIZON, 0.01)?;
+    let push = |s: &Sample| run.push(s);
+    match motions {
+        Some(m) => run_motions_with(params, m, &grid, push)?,
+        None => run_with(ModelKind::Nonlinear, params, &grid, push)?,
+    }
+    Ok(run.status())
+}
+
 /// Runs `kind` on `params` over `grid` and keeps every sample.
 pub fn run(kind: ModelKind, params: &Params, grid: &TimeGrid) -> Result<Vec<Sample>, SimError> {
     let mut out = Vec::with_capacity(grid.len().min(1 << 24) as usize);
