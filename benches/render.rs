@@ -133,6 +133,7 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         relative_paths: true,
         exaggeration: 1.0,
         labels: true,
+        zone: None,
     }
 }
 

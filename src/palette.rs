@@ -17,6 +17,8 @@ pub const EXACT: Rgb = [0x3d, 0x8b, 0xe0];
 pub const LINEAR: Rgb = [0xf2, 0x8e, 0x2b];
 /// The unshaped run's ghost, beside the shaped payload (a pale grey).
 pub const GHOST: Rgb = [0xa4, 0xab, 0xb4];
+/// The task mode's target zone: outside it, inside it, the task done.
+pub const ZONE: [Rgb; 3] = [[0x7d, 0x8c, 0x7f], [0x2e, 0xa0, 0x4a], [0x13, 0x7a, 0x2f]];
 /// What a relative path's colour is mixed with (and how much), so that it
 /// tells itself apart from the absolute path of the same model.
 pub const RELATIVE_SHADE: (Rgb, f32) = ([0x20, 0x20, 0x20], 0.35);

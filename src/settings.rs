@@ -9,8 +9,10 @@
 //! defaults and the user is told why; the app never fails to start over it.
 
 use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
+use crate::physics::task::{Task, TaskOutcome};
 use crate::physics::{Models, Params};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Key of the settings in eframe's storage.
 pub const STORAGE_KEY: &str = "slewsway.settings";
@@ -76,6 +78,10 @@ pub struct Settings {
     pub anim_path: String,
     pub anim_seconds: f64,
     pub anim_fps: f64,
+    /// The task mode's target zone (`None`: no task).
+    pub task: Option<Task>,
+    /// The best result of each task, by its scenario's name (the shortest time).
+    pub task_best: BTreeMap<String, TaskOutcome>,
 }
 
 /// Trace length range, s.
@@ -111,6 +117,8 @@ impl Default for Settings {
             anim_path: "slewsway.gif".to_string(),
             anim_seconds: 10.0,
             anim_fps: 15.0,
+            task: None,
+            task_best: BTreeMap::new(),
         }
     }
 }
@@ -140,6 +148,10 @@ impl Settings {
         };
         self.trace_seconds = clamp_f64(self.trace_seconds, &TRACE_RANGE);
         self.speed = clamp_f64(self.speed, &SPEED_RANGE);
+        if let Some(Err(e)) = self.task.map(|t| t.validate()) {
+            why = Some(format!("the stored task was refused ({e})"));
+            self.task = None;
+        }
         for side in &mut self.png_size {
             *side = (*side).clamp(*PNG_SIDE_RANGE.start(), *PNG_SIDE_RANGE.end());
         }
@@ -184,6 +196,8 @@ pub struct StartUp {
     pub settings: Option<Settings>,
     /// These parameters, and the preset they are (`None`: custom).
     pub params: Option<(Params, Option<String>)>,
+    /// With the parameters: their scenario's task (`None`: no task).
+    pub task: Option<Task>,
     pub view: Option<View>,
     pub models: Option<Models>,
     pub plots: Option<PlotToggles>,
@@ -201,12 +215,14 @@ impl StartUp {
                 png_size: stored.png_size,
                 scenario_path: std::mem::take(&mut stored.scenario_path),
                 anim_path: std::mem::take(&mut stored.anim_path),
+                task_best: std::mem::take(&mut stored.task_best),
                 ..s.clone()
             };
         }
         if let Some((p, preset)) = &self.params {
             stored.params = *p;
             stored.preset = preset.clone();
+            stored.task = self.task;
         }
         if let Some(v) = self.view {
             stored.view = v;

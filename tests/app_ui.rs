@@ -620,3 +620,56 @@ fn the_app_exports_an_animation() {
     }
     assert_eq!(frames, 11, "2 s at 5 fps, both ends");
 }
+
+/// The task mode: the paper's task driven with the keys (the ZVD assist
+/// on), done, its result kept as the best; the zone drawn in the view.
+#[test]
+fn a_task_driven_with_the_keys_is_done_and_kept() {
+    let s = slewsway::scenario::preset("task-paper").unwrap();
+    let mut params = s.params("task-paper").unwrap();
+    params.shaper = Some(slewsway::physics::shaping::Shaping::new(
+        slewsway::physics::shaping::ShaperKind::Zvd,
+    ));
+    let mut h = harness_sized(
+        AppOptions {
+            start: StartUp {
+                params: Some((params, Some("task-paper".to_string()))),
+                task: s.task,
+                ..StartUp::default()
+            },
+            ..AppOptions::default()
+        },
+        [1280.0, 1400.0],
+    );
+    h.run_steps(1);
+    assert!(h.state().state.driving.is_some(), "a task is driven");
+    // Slew left a quarter turn (7.5 s at ω), pay out 12.5 cm (2.5 s at
+    // 5 cm/s), run the trolley out 11 cm (2.25 s): each key held as long as
+    // its axis must travel, in frames of a quarter second.
+    for (key, frames) in [(Key::A, 30), (Key::S, 10), (Key::E, 9)] {
+        h.key_down(key);
+        h.run_steps(frames);
+        h.key_up(key);
+        h.run_steps(1);
+    }
+    let mut steps = 0;
+    while h.state().state.task.as_ref().unwrap().outcome().is_none() && steps < 60 {
+        h.run_steps(1);
+        steps += 1;
+    }
+    let st = &h.state().state;
+    let o = st.task.as_ref().unwrap().outcome();
+    let o = o.unwrap_or_else(|| {
+        panic!(
+            "not done: {:?}, t = {}, {:?}, {:?}",
+            st.task.as_ref().unwrap().status(),
+            st.time,
+            st.history.commands(),
+            st.history.nonlinear_samples().last()
+        )
+    });
+    assert!(o.arrival_sway <= 0.01 && o.time < 20.0, "{o:?}");
+    assert_eq!(st.settings.task_best.get("task-paper"), Some(&o));
+    assert!(st.message.as_ref().unwrap().0.contains("Task done"));
+    h.snapshot("app_task_done");
+}

@@ -34,6 +34,7 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         relative_paths: true,
         exaggeration: 10.0,
         labels: true,
+        zone: None,
     }
 }
 

@@ -106,9 +106,11 @@ pub fn scenario_text(
     params: &Params,
     name: Option<&str>,
     commands: Option<&[crate::physics::operator::Command]>,
+    task: Option<crate::physics::task::Task>,
 ) -> String {
     let mut s = Scenario::from_params(params);
     s.operator = commands.map(<[_]>::to_vec);
+    s.task = task;
     s.name = name.map(str::to_string);
     s.to_toml()
 }
@@ -132,7 +134,7 @@ pub fn write_file(path: &str, text: &[u8]) -> Result<String, String> {
 }
 
 /// Reads the scenario file at `path` into validated parameters.
-pub fn load_scenario(path: &str) -> Result<(Params, Option<String>), String> {
+pub fn load_scenario(path: &str) -> Result<(Scenario, Params), String> {
     let path = path.trim();
     if path.is_empty() {
         return Err("enter a file name first".to_string());
@@ -141,7 +143,7 @@ pub fn load_scenario(path: &str) -> Result<(Params, Option<String>), String> {
     {
         let s = Scenario::load(std::path::Path::new(path)).map_err(|e| e.to_string())?;
         let p = s.params(path).map_err(|e| e.to_string())?;
-        Ok((p, s.name))
+        Ok((s, p))
     }
     #[cfg(target_arch = "wasm32")]
     {
@@ -189,10 +191,16 @@ mod tests {
             length: 0.5,
             ..Params::paper()
         };
-        write_file(path, scenario_text(&p, Some("mine"), None).as_bytes()).unwrap();
-        let (back, name) = load_scenario(path).unwrap();
+        let task = crate::physics::task::Task::for_crane(0.492, 0.5);
+        write_file(
+            path,
+            scenario_text(&p, Some("mine"), None, Some(task)).as_bytes(),
+        )
+        .unwrap();
+        let (s, back) = load_scenario(path).unwrap();
         assert_eq!(back, p);
-        assert_eq!(name.as_deref(), Some("mine"));
+        assert_eq!(s.name.as_deref(), Some("mine"));
+        assert_eq!(s.task, Some(task));
         assert!(load_scenario("/nonexistent/x.toml")
             .unwrap_err()
             .contains("cannot read"));

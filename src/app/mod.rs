@@ -16,6 +16,7 @@ pub mod gamepad;
 
 use crate::choices::{PlotToggles, View};
 use crate::physics::operator::Axis;
+use crate::physics::task::{Task, TaskRun};
 use crate::physics::{ParamError, Params};
 use crate::report::Info;
 use crate::settings::{self, Settings, StartUp, ANIM_FPS, ANIM_SECONDS, SPEED_RANGE};
@@ -87,6 +88,11 @@ pub struct AppState {
     gamepads: gamepad::Gamepads,
     pad_connected: bool,
     persist: bool,
+    /// The task watched over this run (when the settings have one).
+    pub task: Option<TaskRun>,
+    /// The name the task's best result is kept under: the preset or
+    /// scenario it came with, "custom" for one made or edited in the sidebar.
+    pub task_key: String,
 }
 
 /// The eframe app.
@@ -128,9 +134,67 @@ impl AppState {
             held: [0.0; 3],
             gamepads: gamepad::Gamepads::default(),
             pad_connected: false,
+            task: settings.task.map(TaskRun::new),
+            task_key: settings
+                .preset
+                .clone()
+                .unwrap_or_else(|| "custom".to_string()),
             settings,
             persist,
         }
+    }
+
+    /// The task's zone as the view draws it.
+    pub fn zone(&self) -> Option<crate::scene::Zone> {
+        self.task.as_ref().map(|run| {
+            let status = run.status();
+            crate::scene::Zone {
+                task: run.task,
+                inside: status.inside,
+                done: status.outcome.is_some(),
+            }
+        })
+    }
+
+    /// Sets the task (or none), kept under `key`, and watches the run from
+    /// its start again; a task is driven.
+    pub fn set_task(&mut self, task: Option<Task>, key: &str) {
+        self.settings.task = task;
+        self.task = task.map(TaskRun::new);
+        self.task_key = key.to_string();
+        if task.is_some() && self.driving.is_none() {
+            self.set_driving(true);
+        }
+    }
+
+    /// Brings the task up to the recording's head; when it is done for the
+    /// first time, says so and keeps the result if it is the best.
+    fn watch_task(&mut self) {
+        let Some(run) = &mut self.task else { return };
+        let was_done = run.outcome().is_some();
+        run.extend(self.history.nonlinear_samples());
+        let Some(o) = run.outcome().filter(|_| !was_done) else {
+            return;
+        };
+        let key = self.task_key.clone();
+        let best = self.settings.task_best.get(&key).copied();
+        let text = match best {
+            Some(b) if b.time <= o.time => format!(
+                "Task done in {:.2} s (best {:.2} s); residual sway {:.1} mm.",
+                o.time,
+                b.time,
+                1e3 * o.arrival_sway
+            ),
+            _ => {
+                self.settings.task_best.insert(key, o);
+                format!(
+                    "Task done in {:.2} s, a best; residual sway {:.1} mm.",
+                    o.time,
+                    1e3 * o.arrival_sway
+                )
+            }
+        };
+        self.message = Some((text, false));
     }
 
     /// Drives the crane live (the run restarts at rest, no command yet) or
@@ -179,6 +243,7 @@ impl AppState {
         };
         self.settings.params = params;
         self.settings.preset = preset;
+        self.task = self.settings.task.map(TaskRun::new);
         self.info = Info::measured(&params);
         self.history = history;
         self.time = 0.0;
@@ -247,6 +312,7 @@ impl AppState {
             self.time += dt * self.settings.speed;
         }
         self.history.extend_to(self.time, RECORD_BUDGET);
+        self.watch_task();
         let end = self.history.recorded_until();
         if self.time >= end {
             self.time = end;
@@ -292,6 +358,7 @@ impl AppState {
                         .clamp(*ANIM_SECONDS.start(), *ANIM_SECONDS.end());
                     let end = self.time;
                     let mut vp = self.viewport.clone();
+                    let zone = self.zone();
                     let history = &self.history;
                     let settings = &mut self.settings;
                     let generation = self.run_generation;
@@ -303,6 +370,7 @@ impl AppState {
                             now: &now,
                             run_generation: generation,
                             linear_unavailable: None,
+                            zone,
                         };
                         let scene = viewport::build_scene(&mut vp, &input, size, true);
                         gpu_bridge::render_image(rs, &scene, size)
@@ -315,12 +383,15 @@ impl AppState {
                     &self.settings.params,
                     self.settings.preset.as_deref(),
                     self.history.commands(),
+                    self.settings.task,
                 );
                 export::write_file(&self.settings.scenario_path, text.as_bytes())
             }
             Export::LoadScenario => match export::load_scenario(&self.settings.scenario_path) {
-                Ok((p, name)) => {
+                Ok((s, p)) => {
+                    let name = s.name.clone();
                     self.fields = Fields::default();
+                    self.set_task(s.task, name.as_deref().unwrap_or("custom"));
                     self.set_params(
                         p,
                         name.filter(|n| crate::scenario::preset_names().contains(&n.as_str())),
@@ -333,12 +404,14 @@ impl AppState {
             Export::Png => match render_state {
                 Some(rs) => {
                     let now = self.history.snapshot(self.time);
+                    let zone = self.zone();
                     let input = ViewportInput {
                         history: &self.history,
                         settings: &mut self.settings,
                         now: &now,
                         run_generation: self.run_generation,
                         linear_unavailable: None,
+                        zone,
                     };
                     export::png(&self.viewport, &input, rs)
                 }
@@ -383,6 +456,10 @@ impl AppState {
                     now: &now,
                     message: self.message.as_ref(),
                     driving: self.driving,
+                    task: self
+                        .task
+                        .as_ref()
+                        .map(|r| (r.status(), self.task_key.clone())),
                 };
                 sidebar::sidebar_ui(ui, &mut self.settings, &mut self.fields, &input)
             })
@@ -391,9 +468,18 @@ impl AppState {
             self.set_driving(on);
         }
         self.held = out.held;
+        if let Some(task) = out.task {
+            self.set_task(task, "custom");
+        }
+        if let Some(key) = out.forget_best {
+            self.settings.task_best.remove(&key);
+        }
         if let Some((p, preset)) = out.params {
-            if preset.is_some() {
+            if let Some(name) = &preset {
                 self.fields = Fields::default();
+                // A preset brings its task (or none).
+                let task = crate::scenario::preset(name).ok().and_then(|s| s.task);
+                self.set_task(task, name);
             }
             if let Err(e) = self.set_params(p, preset) {
                 self.message = Some((e.to_string(), true));
@@ -474,6 +560,7 @@ impl AppState {
     fn view_panel(&mut self, ui: &mut egui::Ui, render_state: Option<&egui_wgpu::RenderState>) {
         let now = self.history.snapshot(self.time);
         let linear_unavailable = self.linear_unavailable().map(ToString::to_string);
+        let zone = self.zone();
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let input = ViewportInput {
                 history: &self.history,
@@ -481,6 +568,7 @@ impl AppState {
                 now: &now,
                 run_generation: self.run_generation,
                 linear_unavailable,
+                zone,
             };
             viewport::viewport_ui(ui, &mut self.viewport, input, render_state);
         });
@@ -498,6 +586,10 @@ impl SlewswayApp {
         };
         let settings = options.start.settings_from(stored);
         let mut state = AppState::new(settings, message, !options.fresh);
+        if state.settings.task.is_some() {
+            // A task is driven: the crane at rest, waiting for the operator.
+            state.set_driving(true);
+        }
         state.playing = !options.start.paused;
         let render_state = cc.wgpu_render_state.clone();
         if let Some(rs) = &render_state {

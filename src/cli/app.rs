@@ -55,9 +55,15 @@ impl AppArgs {
         } else {
             None
         };
+        let task = if s.names_parameters() {
+            s.scenario()?.0.task
+        } else {
+            None
+        };
         Ok(StartUp {
             settings: None,
             params,
+            task,
             view: self.view,
             models: self.models,
             plots: self.plots,

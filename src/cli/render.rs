@@ -270,6 +270,7 @@ fn render_frame(
         relative_paths: job.trails && relative,
         exaggeration: job.exaggeration,
         labels: true,
+        zone: None,
     };
     let scene = scene::build_scene(&job.params, t, tracks, &options);
     renderer

@@ -15,7 +15,7 @@ use crate::format;
 use glam::DVec2;
 
 /// A target zone and what "still" means there.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Task {
     /// Slew angle of the zone's centre, rad (counterclockwise from +x2).
     pub angle: f64,
@@ -124,6 +124,21 @@ impl Default for Task {
 }
 
 impl Task {
+    /// A task for the crane of boom radius `radius` and cable `length` (m):
+    /// the payload a quarter turn round, at its radius and height, within a
+    /// zone of a twentieth of the cable, swaying under a third of that.
+    pub fn for_crane(radius: f64, length: f64) -> Self {
+        let size = (0.05 * length).clamp(1e-3, 50.0);
+        Task {
+            angle: std::f64::consts::FRAC_PI_2,
+            radius,
+            height: -length,
+            size,
+            sway: size / 3.0,
+            hold: 2.0,
+        }
+    }
+
     /// Checks every number against its field's range; the error names the
     /// key and the range.
     pub fn validate(&self) -> Result<(), String> {
@@ -167,7 +182,7 @@ pub fn sway(s: &Sample) -> f64 {
 }
 
 /// How a finished task went.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TaskOutcome {
     /// When the task was done (the hold completed), s from the start.
     pub time: f64,

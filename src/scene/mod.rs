@@ -50,6 +50,19 @@ pub struct SceneOptions {
     pub exaggeration: f64,
     /// Time, angle, view, legend and scale labels on the image.
     pub labels: bool,
+    /// The task mode's target zone, if a task is on.
+    pub zone: Option<Zone>,
+}
+
+/// The task mode's target zone as drawn: a wire cylinder, its colour saying
+/// whether the payload is inside and whether the task is done.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Zone {
+    pub task: crate::physics::task::Task,
+    /// The payload is inside now.
+    pub inside: bool,
+    /// The task is done.
+    pub done: bool,
 }
 
 /// The crane's drawn sizes for boom radius R and cable length l (m): one place
@@ -200,6 +213,9 @@ pub fn build_scene(
     let mut scene = render::Scene::empty(f.camera, f.pal.background);
     let boom_r = crane(&mut scene, &f);
     axes(&mut scene, &f, boom_r, options.labels);
+    if let Some(zone) = &options.zone {
+        zone_lines(&mut scene, &f, zone);
+    }
     let shadows = payloads(&mut scene, &f, tracks, options);
     scene.ground = Some(ground(&f, &options.rig, ground_half, shadows));
     if options.labels {
@@ -368,6 +384,30 @@ fn ring(center: Vec3, radius: f32, color: Color, width_px: f32) -> Polyline {
     }
 }
 
+/// The target zone: its top and bottom circles (radius `size` about the
+/// centre, `size` above and below it) and eight verticals.
+fn zone_lines(scene: &mut render::Scene, f: &Frame, zone: &Zone) {
+    let k = usize::from(zone.inside) + usize::from(zone.done);
+    let [r, g, b] = crate::palette::ZONE[k.min(2)];
+    let color = Color::srgb(r, g, b);
+    let c = zone.task.centre().as_vec3();
+    let s = zone.task.size as f32;
+    let width = f.px(if zone.done { 3.0 } else { 2.0 });
+    for dz in [-s, s] {
+        scene
+            .polylines
+            .push(ring(c + Vec3::Z * dz, s, color, width));
+    }
+    for i in 0..8 {
+        let a = std::f32::consts::TAU * i as f32 / 8.0;
+        let p = c + s * Vec3::new(a.cos(), a.sin(), 0.0);
+        scene.polylines.push(Polyline {
+            points: vec![p - Vec3::Z * s, p + Vec3::Z * s],
+            style: LineStyle::solid(color, 0.6 * width),
+        });
+    }
+}
+
 /// The ground with its grid, under the crane (or under the top view's
 /// centre, wide enough to fill it).
 fn ground(f: &Frame, rig: &CameraRig, ground_half: f32, shadows: Vec<Shadow>) -> Ground {
@@ -516,6 +556,7 @@ mod tests {
                             relative_paths: true,
                             exaggeration: x,
                             labels: true,
+                            zone: None,
                         };
                         let scene = build_scene(&params, t, &tracks, &options);
                         let slew = SlewProfile::new(&params).state(t).angle;
@@ -572,6 +613,7 @@ mod tests {
                 relative_paths: true,
                 exaggeration: x,
                 labels: true,
+                zone: None,
             };
             build_scene(&params, 0.0, &tracks, &options)
                 .labels

@@ -6,6 +6,7 @@ use super::model_color;
 use crate::choices::{Paths, View, EXAGGERATION};
 use crate::format;
 use crate::physics::shaping::{self, ShaperKind, Shaping};
+use crate::physics::task::{self, Task, TaskStatus};
 use crate::physics::{Drive, DriveKind, ModelKind, Models, MotionKind, ParamError, Params};
 use crate::report::{Info, InfoGroup};
 use crate::scenario::{
@@ -41,6 +42,10 @@ pub struct SidebarOutput {
     pub driving: Option<bool>,
     /// The deflections the on-screen buttons hold (slew, hoist, trolley).
     pub held: [f64; 3],
+    /// A new task (`Some(None)`: the task switched off).
+    pub task: Option<Option<Task>>,
+    /// Forget the best result of the task under this name.
+    pub forget_best: Option<String>,
 }
 
 /// An export or import button.
@@ -64,6 +69,8 @@ pub struct SidebarInput<'a> {
     pub message: Option<&'a (String, bool)>,
     /// The crane is driven live, with these deflections now (slew, hoist, trolley).
     pub driving: Option<[f64; 3]>,
+    /// The task's standing (with a task on), and the name its best result is kept under.
+    pub task: Option<(TaskStatus, String)>,
 }
 
 fn section(ui: &mut egui::Ui, title: &str, open: bool, add: impl FnOnce(&mut egui::Ui)) {
@@ -102,6 +109,9 @@ pub fn sidebar_ui(
             });
             section(ui, "Drive it yourself", input.driving.is_some(), |ui| {
                 drive_ui(ui, settings, input, &mut out)
+            });
+            section(ui, "Task", settings.task.is_some(), |ui| {
+                task_ui(ui, settings, input, &mut out)
             });
             for sec in Section::ALL {
                 // Optional sections start closed unless they are on.
@@ -173,6 +183,84 @@ fn scenario_ui(ui: &mut egui::Ui, settings: &mut Settings, out: &mut SidebarOutp
 }
 
 /// Live driving: the switch, the keys, hold-to-move buttons, the deflections.
+/// The task mode: on or off, the zone's numbers, where the task stands,
+/// the best result.
+fn task_ui(
+    ui: &mut egui::Ui,
+    settings: &Settings,
+    input: &SidebarInput<'_>,
+    out: &mut SidebarOutput,
+) {
+    let mut on = settings.task.is_some();
+    if ui
+        .checkbox(&mut on, "Bring the payload into the zone, hold it still")
+        .on_hover_text(
+            "The green cylinder is the target zone: the task is done once the payload has \
+             stayed inside it, its sway under the threshold, for the hold time",
+        )
+        .changed()
+    {
+        let p = &settings.params;
+        out.task = Some(on.then(|| Task::for_crane(p.radius, p.length)));
+    }
+    let Some(task) = settings.task else {
+        ui.weak("The task presets (task-paper, task-tower, task-long-cable) come with a zone.");
+        return;
+    };
+    egui::Grid::new("task fields")
+        .num_columns(2)
+        .spacing([6.0, 3.0])
+        .show(ui, |ui| {
+            for f in &task::FIELDS {
+                ui.label(f.label);
+                let mut v = (f.get)(&task);
+                let speed = ((f.max - f.min) * 1e-4).min(0.01 * v.abs().max(f.min.abs()).max(1e-3));
+                let r = ui.add(
+                    egui::DragValue::new(&mut v)
+                        .range(f.min..=f.max)
+                        .speed(speed)
+                        .max_decimals(4)
+                        .suffix(format!(" {}", f.unit)),
+                );
+                if r.changed() {
+                    let mut t = task;
+                    (f.set)(&mut t, v);
+                    if t.validate().is_ok() {
+                        out.task = Some(Some(t));
+                    }
+                }
+                ui.end_row();
+            }
+        });
+    if let Some((status, key)) = &input.task {
+        for (label, value) in crate::report::task_rows(status) {
+            ui.horizontal(|ui| {
+                ui.label(format!("{label}:"));
+                ui.strong(value);
+            });
+        }
+        match settings.task_best.get(key) {
+            Some(best) => {
+                ui.label(format!(
+                    "best ({key}): {:.2} s, residual {:.1} mm",
+                    best.time,
+                    1e3 * best.arrival_sway
+                ));
+                if ui
+                    .small_button("Forget the best result")
+                    .on_hover_text("Forget this task's best result (kept between sessions)")
+                    .clicked()
+                {
+                    out.forget_best = Some(key.clone());
+                }
+            }
+            None => {
+                ui.weak(format!("no best result yet ({key})"));
+            }
+        }
+    }
+}
+
 fn drive_ui(
     ui: &mut egui::Ui,
     settings: &Settings,
@@ -199,12 +287,12 @@ fn drive_ui(
     let p = &settings.params;
     // (label, axis, direction, available)
     let buttons = [
-        ("⟲ slew left (A)", 0, 1.0, true),
-        ("slew right (D) ⟳", 0, -1.0, true),
-        ("▲ hoist up (W)", 1, -1.0, p.hoist.is_some()),
-        ("hoist down (S) ▼", 1, 1.0, p.hoist.is_some()),
-        ("◀ trolley in (Q)", 2, -1.0, p.trolley.is_some()),
-        ("trolley out (E) ▶", 2, 1.0, p.trolley.is_some()),
+        ("slew left (A)", 0, 1.0, true),
+        ("slew right (D)", 0, -1.0, true),
+        ("hoist up (W)", 1, -1.0, p.hoist.is_some()),
+        ("hoist down (S)", 1, 1.0, p.hoist.is_some()),
+        ("trolley in (Q)", 2, -1.0, p.trolley.is_some()),
+        ("trolley out (E)", 2, 1.0, p.trolley.is_some()),
     ];
     for pair in buttons.chunks(2) {
         ui.horizontal(|ui| {

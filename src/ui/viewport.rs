@@ -178,6 +178,7 @@ fn scene_of(
         relative_paths: settings.traces && rel,
         exaggeration: x,
         labels,
+        zone: input.zone,
     };
     scene::build_scene(input.history.params(), input.now.t, tracks, &options)
 }
@@ -190,6 +191,8 @@ pub struct ViewportInput<'a> {
     pub run_generation: u64,
     /// Why the linear model does not apply, if it does not.
     pub linear_unavailable: Option<String>,
+    /// The task's target zone, if a task is on.
+    pub zone: Option<crate::scene::Zone>,
 }
 
 /// The central panel: the view, the camera controls, the overlays. Without
