@@ -268,3 +268,69 @@ fn a_live_history_equals_its_replay() {
         .zip(live)
         .any(|(g, s)| g.payload_in_boom != s.payload_in_boom));
 }
+
+/// A speed-controlled drive (eq 8) follows the operator's lever: its
+/// reference is the limited rate command. The boom reaches the commanded
+/// rate and stops when the lever is back at 0; energy and angular momentum
+/// balance; a live run and its replay agree bit for bit; a motor drive,
+/// which has no rate to command, is refused with a sentence.
+#[test]
+fn a_speed_drive_tracks_the_operators_commands() {
+    use slewsway::sim::history::History;
+    let text = format!(
+        "{}\n[operator]\ncommands = [ {{ t = 0.0, slew = 1.0 }}, {{ t = 40.0, slew = -0.5 }}, {{ t = 70.0, slew = 0.0 }} ]\n",
+        slewsway::scenario::preset("tower-crane").unwrap().to_toml()
+    );
+    let s = Scenario::parse(&text, "test").unwrap();
+    let p = s.params("test").unwrap();
+    let commands = s.operator.clone().unwrap();
+    let motions = Motions::operated(&p, &commands).unwrap();
+    let mut m = NonlinearModel::operated(&p, motions.clone()).unwrap();
+    let at = |m: &mut NonlinearModel, t: f64| {
+        m.advance_to(t).unwrap();
+        m.sample()
+    };
+    let scale = p.mass * p.gravity * p.length;
+    // Up to ω = 0.06 rad/s by 12 s (0.005 rad/s²); held.
+    let s = at(&mut m, 35.0);
+    assert!(
+        (s.slew_rate - p.omega).abs() < 0.01 * p.omega,
+        "{}",
+        s.slew_rate
+    );
+    // The lever at −0.5: the boom turns back at half the rate.
+    let s = at(&mut m, 65.0);
+    assert!(
+        (s.slew_rate + 0.5 * p.omega).abs() < 0.02 * p.omega,
+        "{}",
+        s.slew_rate
+    );
+    // Lever at 0: the boom comes to rest.
+    let s = at(&mut m, 120.0);
+    assert!(s.slew_rate.abs() < 0.01 * p.omega, "{}", s.slew_rate);
+    assert!(s.energy_residual.unwrap().abs() < 1e-9 * scale);
+    assert!(m.momentum_residual().unwrap().abs() < 1e-9 * p.drive.unwrap().inertia * p.omega);
+    // Driven live, command by command, it is its replay.
+    let mut h = History::operated(&p, 120.0).unwrap();
+    for c in &commands {
+        h.extend_to(c.t, usize::MAX);
+        h.command(slewsway::physics::operator::Axis::Slew, c.slew.unwrap())
+            .unwrap();
+    }
+    h.extend_to(120.0, usize::MAX);
+    let grid = slewsway::sim::TimeGrid::new(120.0, 0.01).unwrap();
+    let mut replay = Vec::new();
+    slewsway::sim::run_motions_with(&p, motions, &grid, |s| replay.push(*s)).unwrap();
+    assert_eq!(h.nonlinear_samples(), &replay[..]);
+    // A motor drive cannot follow a rate command.
+    let motor = Scenario::parse(
+        &format!(
+            "{}\n[operator]\ncommands = [ {{ t = 0.0, slew = 1.0 }} ]\n",
+            slewsway::scenario::preset("motor-start").unwrap().to_toml()
+        ),
+        "motor",
+    )
+    .unwrap();
+    let e = Motions::operated(&motor.params("motor").unwrap(), &[Command::default()]).unwrap_err();
+    assert!(e.to_string().contains("--drive speed"), "{e}");
+}

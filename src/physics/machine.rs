@@ -129,7 +129,7 @@ pub enum OperatorError {
         value: f64,
         limits: Limits,
     },
-    /// A driven boom (eq 8): not driven by commands.
+    /// A motor drive (eq 8) has no rate to command.
     DrivenBoom,
     /// The exact shaper: it is designed for one prescribed stop.
     Shaped,
@@ -173,7 +173,7 @@ impl fmt::Display for OperatorError {
             ),
             OperatorError::DrivenBoom => write!(
                 f,
-                "operator commands drive a prescribed slew; with a driven boom (--drive) they are not supported"
+                "operator commands set a slew rate, which a motor drive (--drive motor) cannot follow: give --drive speed (its speed loop then tracks the commanded rate) or no drive"
             ),
         }
     }
@@ -218,7 +218,7 @@ impl Motions {
     /// accelerations. An axis no command names stays still.
     pub fn operated(params: &Params, commands: &[Command]) -> Result<Self, OperatorError> {
         validate(commands).map_err(OperatorError::Track)?;
-        if params.drive.is_some() {
+        if params.drive.is_some_and(|d| d.kind == DriveKind::Motor) {
             return Err(OperatorError::DrivenBoom);
         }
         if params
@@ -488,11 +488,12 @@ pub fn energy_per_mass(gravity: f64, d: &Dynamics) -> f64 {
 /// The paper's eq 8 writes the payload's share of the angular momentum as
 /// m (x1² + (R + y1)²) φ̇, leaving out its motion relative to the boom;
 /// [`paper_eq8_momentum`] is that form, to compare with the full one.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Driven {
     pub drive: Drive,
-    /// The rate profile a speed drive tracks (from rest to the stop angle).
-    pub reference: Trapezoid,
+    /// The rate profile a speed drive tracks: from rest to the stop angle,
+    /// or an operator's limited rate command ([`Driven::operated_by`]).
+    pub reference: SlewProfile,
     /// (kp, ki) of the speed loop.
     pub gains: (f64, f64),
     /// m, kg.
@@ -518,11 +519,22 @@ impl Driven {
         };
         Some(Driven {
             drive,
-            reference: Trapezoid::new(0.0, target, 0.0, params.omega, accel)
-                .shaped(params.impulses()),
+            reference: SlewProfile::StartStop(
+                Trapezoid::new(0.0, target, 0.0, params.omega, accel).shaped(params.impulses()),
+            ),
             gains: drive.gains(params.mass, params.radius),
             mass: params.mass,
         })
+    }
+
+    /// The same drive tracking the slew of `motions` when an operator's
+    /// commands give it (a speed drive's reference is then the limited,
+    /// maybe shaped, rate command).
+    pub fn operated_by(mut self, motions: &Motions) -> Self {
+        if let SlewProfile::Operated(r) = &motions.slew {
+            self.reference = SlewProfile::Operated(Arc::clone(r));
+        }
+        self
     }
 
     /// M_drive at time `t` for the boom's rate `rate` and the speed loop's

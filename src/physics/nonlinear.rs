@@ -269,7 +269,7 @@ impl NonlinearModel {
         let p = &self.params;
         let k = self.kinematics_now();
         let d = machine::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
-        let j = self.driven.map_or(0.0, |dr| dr.drive.inertia) * k.slew.rate;
+        let j = self.driven.as_ref().map_or(0.0, |dr| dr.drive.inertia) * k.slew.rate;
         (
             j + p.mass * machine::paper_eq8_momentum(&d, k.slew.rate),
             j + p.mass * machine::axial_momentum_per_mass(&d),
@@ -288,6 +288,8 @@ impl NonlinearModel {
         // A step no longer than these motions need (an operator's hoist may
         // shorten the cable below what `params` alone says).
         m.max_step = m.max_step.min(default_step(params, &motions));
+        // A speed drive tracks the operator's command, if one gives it.
+        m.driven = m.driven.take().map(|d| d.operated_by(&motions));
         m.motions = motions;
         m.general = true;
         (m.energy0, _, m.momentum0) = m.totals();
@@ -309,6 +311,7 @@ impl NonlinearModel {
     /// The new motions must agree with the old ones up to now.
     pub fn set_motions(&mut self, motions: Motions) {
         self.breakpoints = motions.breakpoints();
+        self.driven = self.driven.take().map(|d| d.operated_by(&motions));
         self.profile = motions.slew.clone();
         self.motions = motions;
     }
@@ -602,7 +605,7 @@ impl NonlinearModel {
     /// (Long: one step with its stage loops in place, as `step`.)
     fn general_step(&mut self, t: f64, h: f64) -> bool {
         let p = self.params;
-        let driven = self.driven;
+        let driven = self.driven.clone();
         let prescribed: [Kinematics; S] = std::array::from_fn(|i| self.motions.at(t + C[i] * h));
         let (u0, w0, b0) = (self.cable, self.spin, self.boom);
         // Everything but u̇ at node i for the stage values (u, Ω, boom):

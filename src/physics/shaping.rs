@@ -388,7 +388,7 @@ pub fn rest_time(params: &Params) -> Option<f64> {
     let motions = Motions::new(params);
     let slew_end = match params.drive {
         Some(d) if d.kind == super::DriveKind::Speed => {
-            super::machine::Driven::new(params).map(|d| d.reference.stop_time())
+            super::machine::Driven::new(params).and_then(|d| d.reference.stop_time())
         }
         Some(_) => None,
         None => motions.slew.stop_time(),
