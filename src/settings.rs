@@ -78,6 +78,8 @@ pub struct Settings {
     pub anim_path: String,
     pub anim_seconds: f64,
     pub anim_fps: f64,
+    /// The animation's frame size, px.
+    pub anim_size: [u32; 2],
     /// The task mode's target zone (`None`: no task).
     pub task: Option<Task>,
     /// The best result of each task, by its scenario's name (the shortest time).
@@ -117,6 +119,7 @@ impl Default for Settings {
             anim_path: "slewsway.gif".to_string(),
             anim_seconds: 10.0,
             anim_fps: 15.0,
+            anim_size: [640, 360],
             task: None,
             task_best: BTreeMap::new(),
         }
@@ -152,7 +155,7 @@ impl Settings {
             why = Some(format!("the stored task was refused ({e})"));
             self.task = None;
         }
-        for side in &mut self.png_size {
+        for side in self.png_size.iter_mut().chain(&mut self.anim_size) {
             *side = (*side).clamp(*PNG_SIDE_RANGE.start(), *PNG_SIDE_RANGE.end());
         }
         why
@@ -213,6 +216,7 @@ impl StartUp {
                 csv_path: std::mem::take(&mut stored.csv_path),
                 png_path: std::mem::take(&mut stored.png_path),
                 png_size: stored.png_size,
+                anim_size: stored.anim_size,
                 scenario_path: std::mem::take(&mut stored.scenario_path),
                 anim_path: std::mem::take(&mut stored.anim_path),
                 task_best: std::mem::take(&mut stored.task_best),

@@ -602,10 +602,19 @@ fn the_app_exports_an_animation() {
         s.anim_path = gif_path.to_str().unwrap().to_string();
         s.anim_seconds = 2.0;
         s.anim_fps = 5.0;
-        s.png_size = [160, 90];
+        s.anim_size = [160, 90];
     }
     click(&mut h, "Export");
     click(&mut h, "Save animation");
+    // A frame an app frame (the window stays live), with the progress shown.
+    h.run_steps(3);
+    let message = h.state().state.message.clone().unwrap();
+    assert!(message.0.starts_with("Saving"), "{message:?}");
+    let mut steps = 0;
+    while h.state().state.animation.is_some() && steps < 100 {
+        h.run_steps(1);
+        steps += 1;
+    }
     let message = h.state().state.message.clone().unwrap();
     assert!(message.0.starts_with("Wrote") && !message.1, "{message:?}");
     let mut options = gif::DecodeOptions::new();

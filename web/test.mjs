@@ -16,8 +16,9 @@
 //   3. a URL with parameters sets them (read back from the app, and from the
 //      address bar it rewrites), and invalid values are shown and ignored;
 //   4. "Copy link" puts the page's address on the clipboard;
+//   5. "Save animation" offers the last seconds of the view as a GIF download;
 // and fail on any console error, page error or failed request.
-import { mkdir, writeFile } from "node:fs/promises";
+import { mkdir, readFile, writeFile } from "node:fs/promises";
 import { join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 import { PATHS, decodePng, launch, newPage, waitRunning } from "./browser.mjs";
@@ -427,6 +428,54 @@ async function runPath(base, path) {
       );
       results.push(`     ${path}: longest update while the curve was computed: ${s.longest_update_ms.toFixed(1)} ms`);
       check(s.longest_update_ms < UPDATE_LIMIT_MS, `an update took ${s.longest_update_ms.toFixed(1)} ms`);
+    });
+
+    await step('"Save animation" offers the last seconds as a GIF download', async () => {
+      await page.goto(`${base}/?preset=paper&plots=none&paused=1&${expected.query}`);
+      await waitRunning(page);
+      await until(page, (s) => s.frames >= 2, "two frames");
+      // Two seconds on (shift + right arrow, one press a frame), so that the
+      // animation has 2 s at 15 fps: 31 frames at 640×360.
+      const box = sceneStats(await shot(page, `${path}-6-before`)).box;
+      await page.mouse.click(box.x0 + 40, box.y1 - 40);
+      for (let i = 0; i < 6 && (await state(page)).time < 1.99; i++) {
+        const t = (await state(page)).time;
+        await page.keyboard.press("Shift+ArrowRight");
+        await until(page, (s) => s.time > t, `a step from t = ${t}`, 5_000);
+      }
+      // Export is the sidebar's last section: scroll to the bottom, open it,
+      // scroll to the bottom again.
+      const toBottom = async () => {
+        await page.mouse.move(60, page.viewportSize().height / 2);
+        for (let i = 0; i < 10; i++) await page.mouse.wheel(0, 600);
+        await sleep(500);
+        await nextFrame(page);
+      };
+      await toBottom();
+      const header = await find(page, (w) => /^Export$/.test(w.name ?? ""), "the Export section");
+      await page.mouse.click(header.x + 10, header.y + header.h / 2);
+      await nextFrame(page);
+      await toBottom();
+      const button = await find(page, (w) => w.role === "Button" && /^Save animation$/.test(w.name ?? ""), "Save animation");
+      const started = Date.now();
+      const [download] = await Promise.all([
+        page.waitForEvent("download", { timeout: 120_000 }),
+        page.mouse.click(button.x + button.w / 2, button.y + button.h / 2),
+      ]);
+      const seconds = (Date.now() - started) / 1000;
+      check(download.suggestedFilename() === "slewsway.gif", `download named ${download.suggestedFilename()}`);
+      const bytes = await readFile(await download.path());
+      check(bytes.subarray(0, 6).toString("latin1") === "GIF89a", "the download is not a GIF");
+      const [w, h] = [bytes.readUInt16LE(6), bytes.readUInt16LE(8)];
+      check(w === 640 && h === 360, `a ${w}×${h} GIF`);
+      // Frames: one graphic control extension (0x21 0xF9 0x04) each.
+      let frames = 0;
+      for (let i = 0; i + 2 < bytes.length; i++) {
+        if (bytes[i] === 0x21 && bytes[i + 1] === 0xf9 && bytes[i + 2] === 0x04) frames++;
+      }
+      check(frames >= 31, `${frames} frames, expected 31`);
+      const s = await until(page, (s) => /^Offered slewsway.gif/.test(s.message ?? ""), "the download's message");
+      results.push(`     ${path}: ${frames}-frame GIF download (${(bytes.length / 1024).toFixed(0)} kB) in ${seconds.toFixed(1)} s: ${s.message}`);
     });
 
     await step("no console error, page error or failed request", async () => {

@@ -4,6 +4,7 @@
 //! the web these return a sentence saying so.
 
 use crate::physics::{ModelKind, Params};
+use crate::render::video::VideoKind;
 use crate::report::simulate_csv;
 use crate::scenario::Scenario;
 use crate::sim::history::History;
@@ -63,41 +64,207 @@ pub fn png(
     }
 }
 
-/// Writes the animation `path` (.gif, .mp4, .webm) of `size` px frames at
-/// `fps`, from `start` to `end` s of simulated time, each frame drawn by
-/// `frame_at` (the view at that time); its palette from the last frame.
-pub fn animation(
-    path: &str,
+/// The most frames one animation may have (8 minutes at 15 fps).
+const MAX_ANIMATION_FRAMES: usize = 7200;
+
+/// An animation being saved, one frame an app frame so that the window
+/// stays live: the view at each time rendered off-screen by the view's
+/// renderer and read back without blocking (in a browser the GPU hands a
+/// frame back between frames), written as a looping GIF, or through ffmpeg
+/// (.mp4, .webm; native). In the browser the GIF is offered as a download.
+pub struct AnimationJob {
+    path: String,
+    kind: VideoKind,
     size: [u32; 2],
-    (start, end): (f64, f64),
     fps: f64,
-    mut frame_at: impl FnMut(f64) -> Result<crate::render::RgbaImage, String>,
-) -> Result<String, String> {
-    use crate::render::video::{VideoKind, VideoWriter};
-    let path = path.trim();
-    let file = std::path::Path::new(path);
-    let kind = VideoKind::of(file)
-        .ok_or_else(|| "give the animation a .gif, .mp4 or .webm file name".to_string())?;
-    if cfg!(target_arch = "wasm32") {
-        return Err("saving files is not available in the browser".to_string());
+    times: Vec<f64>,
+    /// Frames written so far.
+    written: usize,
+    /// The view drawn: its own camera and traces, so the live one is not disturbed.
+    pub viewport: ViewportState,
+    sink: Option<Sink>,
+    pending: Option<gpu_bridge::PendingImage>,
+}
+
+/// Where the frames go.
+enum Sink {
+    File(crate::render::video::VideoWriter),
+    /// The GIF's bytes, for a browser download.
+    Memory(crate::render::video::GifWriter<Vec<u8>>),
+}
+
+/// Where a saving animation stands after a frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobStatus {
+    /// Still saving: what to tell the user.
+    Working(String),
+    /// Done (what was written) or failed (why).
+    Finished(Result<String, String>),
+}
+
+impl AnimationJob {
+    /// An animation of the view from `start` to `end` s of simulated time at
+    /// `fps`, `size` px a frame, to `path` (.gif; .mp4 or .webm through
+    /// ffmpeg, natively; in the browser a GIF download named after it).
+    pub fn new(
+        path: &str,
+        size: [u32; 2],
+        (start, end): (f64, f64),
+        fps: f64,
+        viewport: ViewportState,
+    ) -> Result<Self, String> {
+        let path = path.trim().to_string();
+        let kind = VideoKind::of(std::path::Path::new(&path))
+            .ok_or_else(|| "give the animation a .gif, .mp4 or .webm file name".to_string())?;
+        if cfg!(target_arch = "wasm32") && kind != VideoKind::Gif {
+            return Err("in the browser an animation is a GIF: give a .gif file name".to_string());
+        }
+        let n = (((end - start) * fps).floor().max(0.0) as usize)
+            .saturating_add(1)
+            .min(MAX_ANIMATION_FRAMES);
+        Ok(AnimationJob {
+            path,
+            kind,
+            size,
+            fps,
+            times: (0..n).map(|k| start + k as f64 / fps).collect(),
+            written: 0,
+            viewport,
+            sink: None,
+            pending: None,
+        })
     }
-    let n = (((end - start) * fps).floor() as usize)
-        .saturating_add(1)
-        .min(7200);
-    let times: Vec<f64> = (0..n).map(|k| start + k as f64 / fps).collect();
-    let last = frame_at(*times.last().unwrap_or(&end))?;
-    let mut writer =
-        VideoWriter::create(kind, file, size, fps, &last).map_err(|e| e.to_string())?;
-    for &t in &times {
-        writer.push(&frame_at(t)?).map_err(|e| e.to_string())?;
+
+    /// Takes the frame the GPU has handed back, if it has, and starts the
+    /// next; `scene_at` draws the view at a time and size (with the job's
+    /// viewport).
+    pub fn step(
+        &mut self,
+        rs: &egui_wgpu::RenderState,
+        scene_at: impl FnOnce(&mut ViewportState, f64, [u32; 2]) -> crate::render::Scene,
+    ) -> JobStatus {
+        match self.advance(rs, scene_at) {
+            Ok(false) => JobStatus::Working(format!(
+                "Saving {}: frame {} of {}…",
+                self.path,
+                self.written,
+                self.times.len()
+            )),
+            Ok(true) => JobStatus::Finished(self.finish()),
+            Err(e) => JobStatus::Finished(Err(e)),
+        }
     }
-    writer.finish().map_err(|e| e.to_string())?;
-    Ok(format!(
-        "Wrote {path} ({n} frames, {}×{} px, {} fps).",
-        size[0],
-        size[1],
-        crate::format::sig(fps, 3)
-    ))
+
+    /// True when every frame is written.
+    fn advance(
+        &mut self,
+        rs: &egui_wgpu::RenderState,
+        scene_at: impl FnOnce(&mut ViewportState, f64, [u32; 2]) -> crate::render::Scene,
+    ) -> Result<bool, String> {
+        if let Some(pending) = &mut self.pending {
+            let Some(image) = pending.poll(rs) else {
+                return Ok(false);
+            };
+            self.pending = None;
+            let image = image?;
+            match &mut self.sink {
+                // The first frame drawn is the last one: its colours (the
+                // whole paths drawn) make the GIF's palette.
+                None => self.sink = Some(self.open(&image)?),
+                Some(sink) => {
+                    match sink {
+                        Sink::File(w) => w.push(&image),
+                        Sink::Memory(g) => g.push(&image),
+                    }
+                    .map_err(|e| e.to_string())?;
+                    self.written += 1;
+                }
+            }
+        }
+        let t = match (&self.sink, self.times.get(self.written)) {
+            (None, _) => *self.times.last().unwrap_or(&0.0),
+            (Some(_), Some(&t)) => t,
+            (Some(_), None) => return Ok(true),
+        };
+        let scene = scene_at(&mut self.viewport, t, self.size);
+        self.pending = Some(gpu_bridge::start_image(rs, &scene, self.size)?);
+        Ok(false)
+    }
+
+    fn open(&self, sample: &crate::render::RgbaImage) -> Result<Sink, String> {
+        use crate::render::video::{GifWriter, VideoWriter};
+        if cfg!(target_arch = "wasm32") {
+            GifWriter::new(Vec::new(), self.size, self.fps, sample)
+                .map(Sink::Memory)
+                .map_err(|e| e.to_string())
+        } else {
+            let file = std::path::Path::new(&self.path);
+            VideoWriter::create(self.kind, file, self.size, self.fps, sample)
+                .map(Sink::File)
+                .map_err(|e| e.to_string())
+        }
+    }
+
+    fn finish(&mut self) -> Result<String, String> {
+        let what = format!(
+            "{} frames, {}×{} px, {} fps",
+            self.written,
+            self.size[0],
+            self.size[1],
+            crate::format::sig(self.fps, 3)
+        );
+        match self.sink.take() {
+            Some(Sink::File(w)) => {
+                w.finish().map_err(|e| e.to_string())?;
+                Ok(format!("Wrote {} ({what}).", self.path))
+            }
+            Some(Sink::Memory(g)) => {
+                let bytes = g.finish().map_err(|e| e.to_string())?;
+                let name = std::path::Path::new(&self.path)
+                    .file_name()
+                    .and_then(|n| n.to_str())
+                    .unwrap_or("slewsway.gif")
+                    .to_string();
+                download(&bytes, &name, "image/gif")?;
+                Ok(format!(
+                    "Offered {name} as a download ({what}, {} kB).",
+                    bytes.len().div_ceil(1024)
+                ))
+            }
+            None => Err("no frame was rendered".to_string()),
+        }
+    }
+}
+
+/// Offers `bytes` to the browser's user as the download `name`.
+#[cfg(target_arch = "wasm32")]
+fn download(bytes: &[u8], name: &str, mime: &str) -> Result<(), String> {
+    use wasm_bindgen::JsCast;
+    let js = |e: wasm_bindgen::JsValue| format!("the browser refused the download: {e:?}");
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options).map_err(js)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(js)?;
+    let document = web_sys::window()
+        .and_then(|w| w.document())
+        .ok_or("no document to download from")?;
+    let a: web_sys::HtmlAnchorElement = document
+        .create_element("a")
+        .map_err(js)?
+        .dyn_into()
+        .map_err(|_| "no anchor element".to_string())?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(js)?;
+    Ok(())
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn download(_bytes: &[u8], _name: &str, _mime: &str) -> Result<(), String> {
+    Err("downloads are for the browser; natively the animation is written to its file".to_string())
 }
 
 /// The TOML text of a scenario with these parameters (and an operator's

@@ -7,6 +7,18 @@
 /// Seconds skipped before counting (start-up, shader compilation, first layouts).
 pub const WARMUP: f64 = 2.0;
 
+/// The benchmark's operator at frame `frame`: every 7 frames one axis gets
+/// the next deflection of a cycle (slew, hoist, trolley in turn), so that
+/// live input, its command track and the replanned motions cost what they
+/// cost while the app is measured.
+pub fn scripted_input(frame: u64) -> [f64; 3] {
+    const CYCLE: [f64; 4] = [1.0, 0.0, -1.0, 0.0];
+    let k = frame / 7;
+    let mut d = [0.0; 3];
+    d[(k % 3) as usize] = CYCLE[((k / 3) % 4) as usize];
+    d
+}
+
 /// The outcome of a measurement.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FpsReport {

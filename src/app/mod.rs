@@ -52,6 +52,8 @@ pub struct AppOptions {
     /// Benchmark: play with every plot open, without vsync, print the frame
     /// rate over this many seconds and close.
     pub fps_seconds: Option<f64>,
+    /// Benchmark: meanwhile drive the crane live, a new deflection every few frames.
+    pub fps_input: bool,
 }
 
 /// Everything the app knows, as plain data (no GPU objects).
@@ -88,6 +90,8 @@ pub struct AppState {
     gamepads: gamepad::Gamepads,
     pad_connected: bool,
     persist: bool,
+    /// An animation being saved, a frame an app frame.
+    pub animation: Option<export::AnimationJob>,
     /// The task watched over this run (when the settings have one).
     pub task: Option<TaskRun>,
     /// The name the task's best result is kept under: the preset or
@@ -101,6 +105,8 @@ pub struct SlewswayApp {
     /// eframe's wgpu handles (the renderer itself is in their callback resources).
     render_state: Option<egui_wgpu::RenderState>,
     fps: Option<fps::FpsMeter>,
+    /// The benchmark's scripted operator: frames counted so far.
+    fps_input: Option<u64>,
     opaque_panels: bool,
 }
 
@@ -134,6 +140,7 @@ impl AppState {
             held: [0.0; 3],
             gamepads: gamepad::Gamepads::default(),
             pad_connected: false,
+            animation: None,
             task: settings.task.map(TaskRun::new),
             task_key: settings
                 .preset
@@ -339,45 +346,69 @@ impl AppState {
         }
     }
 
+    /// Saves the next frame of the animation being saved, if one is.
+    fn step_animation(&mut self, render_state: Option<&egui_wgpu::RenderState>) {
+        let zone = self.zone();
+        let (Some(job), Some(rs)) = (&mut self.animation, render_state) else {
+            return;
+        };
+        let history = &self.history;
+        let settings = &mut self.settings;
+        let generation = self.run_generation;
+        let status = job.step(rs, |vp, t, size| {
+            let now = history.snapshot(t);
+            let input = ViewportInput {
+                history,
+                settings: &mut *settings,
+                now: &now,
+                run_generation: generation,
+                linear_unavailable: None,
+                zone,
+            };
+            viewport::build_scene(vp, &input, size, true)
+        });
+        self.message = Some(match status {
+            export::JobStatus::Working(m) => (m, false),
+            export::JobStatus::Finished(r) => {
+                self.animation = None;
+                match r {
+                    Ok(m) => (m, false),
+                    Err(e) => (format!("Export failed: {e}."), true),
+                }
+            }
+        });
+    }
+
     /// Carries out an export button.
     fn export(&mut self, what: Export, render_state: Option<&egui_wgpu::RenderState>) {
         let result = match what {
             Export::Csv(model) => export::csv_text(&self.history, model, self.time)
                 .and_then(|text| export::write_file(&self.settings.csv_path, text.as_bytes())),
-            Export::Animation => match render_state {
-                Some(rs) => {
-                    let size = self.settings.png_size;
-                    let path = self.settings.anim_path.clone();
-                    let fps = self
-                        .settings
-                        .anim_fps
-                        .clamp(*ANIM_FPS.start(), *ANIM_FPS.end());
-                    let seconds = self
-                        .settings
-                        .anim_seconds
-                        .clamp(*ANIM_SECONDS.start(), *ANIM_SECONDS.end());
-                    let end = self.time;
-                    let mut vp = self.viewport.clone();
-                    let zone = self.zone();
-                    let history = &self.history;
-                    let settings = &mut self.settings;
-                    let generation = self.run_generation;
-                    export::animation(&path, size, ((end - seconds).max(0.0), end), fps, |t| {
-                        let now = history.snapshot(t);
-                        let input = ViewportInput {
-                            history,
-                            settings: &mut *settings,
-                            now: &now,
-                            run_generation: generation,
-                            linear_unavailable: None,
-                            zone,
-                        };
-                        let scene = viewport::build_scene(&mut vp, &input, size, true);
-                        gpu_bridge::render_image(rs, &scene, size)
-                    })
+            Export::Animation => {
+                let fps = self
+                    .settings
+                    .anim_fps
+                    .clamp(*ANIM_FPS.start(), *ANIM_FPS.end());
+                let seconds = self
+                    .settings
+                    .anim_seconds
+                    .clamp(*ANIM_SECONDS.start(), *ANIM_SECONDS.end());
+                let end = self.time;
+                match export::AnimationJob::new(
+                    &self.settings.anim_path,
+                    self.settings.anim_size,
+                    ((end - seconds).max(self.history.recorded_from()), end),
+                    fps,
+                    self.viewport.clone(),
+                ) {
+                    Ok(job) if render_state.is_some() => {
+                        self.animation = Some(job);
+                        Ok("Saving the animation…".to_string())
+                    }
+                    Ok(_) => Err("no GPU: the animation cannot be rendered".to_string()),
+                    Err(e) => Err(e),
                 }
-                None => Err("no GPU: the animation cannot be rendered".to_string()),
-            },
+            }
             Export::SaveScenario => {
                 let text = export::scenario_text(
                     &self.settings.params,
@@ -605,7 +636,14 @@ impl SlewswayApp {
             state.playing = true;
             fps::FpsMeter::new(secs)
         });
+        let fps_input = (options.fps_input && fps.is_some()).then(|| {
+            if state.driving.is_none() {
+                state.set_driving(true);
+            }
+            0
+        });
         SlewswayApp {
+            fps_input,
             state,
             render_state,
             fps,
@@ -636,12 +674,16 @@ impl eframe::App for SlewswayApp {
             let pad = st.gamepads.read();
             st.pad_connected = pad.is_some();
             let pad = pad.unwrap_or([0.0; 3]);
-            let wanted = std::array::from_fn(|i| {
+            let mut wanted = std::array::from_fn(|i| {
                 [st.held[i], pad[i], keys[i]]
                     .into_iter()
                     .find(|&d| d != 0.0)
                     .unwrap_or(0.0)
             });
+            if let Some(frame) = &mut self.fps_input {
+                *frame += 1;
+                wanted = fps::scripted_input(*frame);
+            }
             st.drive(wanted);
         }
         let wall_dt = f64::from(ctx.input(|i| i.stable_dt));
@@ -662,6 +704,7 @@ impl eframe::App for SlewswayApp {
         if let Some(what) = export {
             st.export(what, render_state);
         }
+        st.step_animation(render_state);
 
         let mut open = st.help_open;
         timebar::help_ui(&ctx, &mut open);
@@ -669,7 +712,7 @@ impl eframe::App for SlewswayApp {
 
         // Playing, or driving with a gamepad (its stick is read every frame;
         // keys and buttons wake the app themselves).
-        if st.playing || (st.driving.is_some() && st.pad_connected) {
+        if st.playing || (st.driving.is_some() && st.pad_connected) || st.animation.is_some() {
             ctx.request_repaint();
         }
         if let Some(meter) = &mut self.fps {

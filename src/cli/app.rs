@@ -39,6 +39,10 @@ pub struct AppArgs {
     /// print the frame rate over this many seconds and close. Implies --fresh.
     #[arg(long, hide = true, value_name = "S")]
     pub fps: Option<f64>,
+    /// With --fps: drive the crane live meanwhile, a new deflection on one
+    /// axis every few frames (the cost of live input, scripts/app-fps.sh).
+    #[arg(long, hide = true, requires = "fps")]
+    pub fps_input: bool,
 }
 
 impl AppArgs {
@@ -77,6 +81,7 @@ impl AppArgs {
             start: self.start_up()?,
             fresh: self.fresh || self.fps.is_some(),
             fps_seconds: self.fps,
+            fps_input: self.fps_input,
             ..AppOptions::default()
         })
     }

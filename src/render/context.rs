@@ -209,16 +209,46 @@ impl HeadlessTarget {
     /// Waits for the GPU and returns the pixels copied by
     /// [`HeadlessTarget::copy_to_readback`]: RGBA, 8 bits, sRGB-encoded, rows top to bottom.
     pub fn read(&self, device: &wgpu::Device) -> Result<RgbaImage, String> {
-        let (tx, rx) = std::sync::mpsc::channel();
-        self.readback.map_async(wgpu::MapMode::Read, .., move |r| {
-            let _ = tx.send(r);
-        });
+        let request = self.request_read();
         device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(|e| format!("waiting for the GPU failed: {e}"))?;
-        rx.recv()
-            .map_err(|e| format!("reading the frame back failed: {e}"))?
-            .map_err(|e| format!("reading the frame back failed: {e}"))?;
+        self.take_read(device, &request)
+            .unwrap_or_else(|| Err("the GPU did not hand the frame back".to_string()))
+    }
+
+    /// Asks for the pixels copied by [`HeadlessTarget::copy_to_readback`]
+    /// without waiting (in a browser the GPU answers between frames): poll
+    /// [`HeadlessTarget::take_read`] until it has them.
+    pub fn request_read(&self) -> ReadRequest {
+        let request = ReadRequest::default();
+        let answer = std::sync::Arc::clone(&request.0);
+        self.readback.map_async(wgpu::MapMode::Read, .., move |r| {
+            if let Ok(mut slot) = answer.lock() {
+                *slot = Some(r.map_err(|e| e.to_string()));
+            }
+        });
+        request
+    }
+
+    /// The pixels of `request`, once the GPU has handed them back (`None`
+    /// until then); as [`HeadlessTarget::read`].
+    pub fn take_read(
+        &self,
+        device: &wgpu::Device,
+        request: &ReadRequest,
+    ) -> Option<Result<RgbaImage, String>> {
+        // Native: runs the callback if the copy is done; a browser runs it itself.
+        let _ = device.poll(wgpu::PollType::Poll);
+        let answer = request.0.lock().ok()?.take()?;
+        Some(
+            answer
+                .map_err(|e| format!("reading the frame back failed: {e}"))
+                .and_then(|()| self.mapped_pixels()),
+        )
+    }
+
+    fn mapped_pixels(&self) -> Result<RgbaImage, String> {
         let [w, h] = self.size;
         let mut rgba = Vec::with_capacity(w as usize * h as usize * 4);
         {
@@ -238,3 +268,8 @@ impl HeadlessTarget {
         })
     }
 }
+
+/// A read-back asked for ([`HeadlessTarget::request_read`]): the GPU's
+/// answer, once it has come.
+#[derive(Debug, Clone, Default)]
+pub struct ReadRequest(std::sync::Arc<std::sync::Mutex<Option<Result<(), String>>>>);

@@ -32,7 +32,9 @@ pub mod scene;
 pub mod video;
 
 pub use camera::{Camera, Orbit, Projection};
-pub use context::{target_texture, GpuContext, GpuError, HeadlessTarget, TARGET_FORMAT};
+pub use context::{
+    target_texture, GpuContext, GpuError, HeadlessTarget, ReadRequest, TARGET_FORMAT,
+};
 pub use image::RgbaImage;
 pub use scene::{
     Color, Corner, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline, Scene,
@@ -468,6 +470,21 @@ impl Renderer {
         target: &HeadlessTarget,
         scene: &Scene,
     ) -> Result<RgbaImage, String> {
+        self.render_for_readback(device, queue, target, scene);
+        target.read(device)
+    }
+
+    /// Renders `scene` into `target` and records its copy into the readback
+    /// buffer, without waiting: read it with [`HeadlessTarget::read`], or
+    /// ask for it with [`HeadlessTarget::request_read`] and poll
+    /// [`HeadlessTarget::take_read`] (a browser, where nothing may block).
+    pub fn render_for_readback(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        target: &HeadlessTarget,
+        scene: &Scene,
+    ) {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("headless frame"),
         });
@@ -481,7 +498,6 @@ impl Renderer {
         );
         target.copy_to_readback(&mut encoder);
         queue.submit([encoder.finish()]);
-        target.read(device)
     }
 
     fn globals_uniform(&self, scene: &Scene, size: [u32; 2], encode_srgb: bool) -> GlobalsUniform {

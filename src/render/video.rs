@@ -53,7 +53,7 @@ impl VideoKind {
 
 /// An animation being written, frame after frame.
 pub enum VideoWriter {
-    Gif(GifWriter),
+    Gif(GifWriter<std::io::BufWriter<std::fs::File>>),
     Ffmpeg { child: Child, stdin: ChildStdin },
 }
 
@@ -69,9 +69,15 @@ impl VideoWriter {
         sample: &RgbaImage,
     ) -> Result<Self, VideoError> {
         match kind {
-            VideoKind::Gif => Ok(VideoWriter::Gif(GifWriter::create(
-                path, size, fps, sample,
-            )?)),
+            VideoKind::Gif => {
+                let cannot = |e: &dyn std::fmt::Display| {
+                    failed(format!("cannot write {}: {e}", path.display()))
+                };
+                let file = std::fs::File::create(path).map_err(|e| cannot(&e))?;
+                let gif = GifWriter::new(std::io::BufWriter::new(file), size, fps, sample)
+                    .map_err(|e| cannot(&e))?;
+                Ok(VideoWriter::Gif(gif))
+            }
             VideoKind::Mp4 | VideoKind::Webm => {
                 let missing = || {
                     VideoError {
@@ -133,7 +139,7 @@ impl VideoWriter {
     /// Finishes the file.
     pub fn finish(self) -> Result<(), VideoError> {
         match self {
-            VideoWriter::Gif(g) => g.finish(),
+            VideoWriter::Gif(g) => g.finish().map(|_| ()),
             VideoWriter::Ffmpeg { mut child, stdin } => {
                 drop(stdin);
                 let status = child
@@ -156,8 +162,8 @@ impl VideoWriter {
 /// (the last one, with the whole paths drawn), so colours do not flicker
 /// between frames; each pixel takes the nearest palette colour, looked up
 /// through a cache of 15-bit colours.
-pub struct GifWriter {
-    encoder: gif::Encoder<std::io::BufWriter<std::fs::File>>,
+pub struct GifWriter<W: Write> {
+    encoder: gif::Encoder<W>,
     size: [u16; 2],
     /// Hundredths of a second a frame, and the rounding carried to the next
     /// frame so that the animation keeps its frame rate on average.
@@ -170,14 +176,10 @@ pub struct GifWriter {
     previous: Vec<u8>,
 }
 
-impl GifWriter {
-    /// A GIF at `path` of `size` px frames at `fps`, its palette from `sample`.
-    pub fn create(
-        path: &Path,
-        size: [u32; 2],
-        fps: f64,
-        sample: &RgbaImage,
-    ) -> Result<Self, VideoError> {
+impl<W: Write> GifWriter<W> {
+    /// A GIF written to `out` (a file, or memory for a download) of `size`
+    /// px frames at `fps`, its palette from `sample`.
+    pub fn new(out: W, size: [u32; 2], fps: f64, sample: &RgbaImage) -> Result<Self, VideoError> {
         let side = |v: u32| {
             u16::try_from(v)
                 .map_err(|_| failed(format!("a GIF is at most 65535 px a side, not {v} px")))
@@ -186,11 +188,8 @@ impl GifWriter {
         let quant = color_quant::NeuQuant::new(10, 256, &sample.rgba);
         let map = quant.color_map_rgb();
         let palette: Vec<[u8; 3]> = map.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
-        let cannot =
-            |e: &dyn std::fmt::Display| failed(format!("cannot write {}: {e}", path.display()));
-        let file = std::fs::File::create(path).map_err(|e| cannot(&e))?;
-        let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), size[0], size[1], &map)
-            .map_err(|e| cannot(&e))?;
+        let cannot = |e: &dyn std::fmt::Display| failed(format!("cannot write the GIF: {e}"));
+        let mut encoder = gif::Encoder::new(out, size[0], size[1], &map).map_err(|e| cannot(&e))?;
         encoder
             .set_repeat(gif::Repeat::Infinite)
             .map_err(|e| cannot(&e))?;
@@ -230,7 +229,7 @@ impl GifWriter {
     /// Appends `image`: after the first frame, only the rectangle where it
     /// differs from the previous one (drawn over it), which keeps the file
     /// small where little moves.
-    fn push(&mut self, image: &RgbaImage) -> Result<(), VideoError> {
+    pub fn push(&mut self, image: &RgbaImage) -> Result<(), VideoError> {
         let indices: Vec<u8> = image
             .rgba
             .chunks_exact(4)
@@ -280,9 +279,11 @@ impl GifWriter {
         result.map_err(|e| failed(format!("cannot write the GIF: {e}")))
     }
 
-    fn finish(self) -> Result<(), VideoError> {
+    /// Ends the GIF; returns where it was written (the bytes, for memory).
+    pub fn finish(self) -> Result<W, VideoError> {
         let cannot = |e: &dyn std::fmt::Display| failed(format!("cannot finish the GIF: {e}"));
         let mut w = self.encoder.into_inner().map_err(|e| cannot(&e))?;
-        w.flush().map_err(|e| cannot(&e))
+        w.flush().map_err(|e| cannot(&e))?;
+        Ok(w)
     }
 }

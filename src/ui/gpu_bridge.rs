@@ -158,6 +158,34 @@ pub fn render_image(
     scene: &Scene,
     size: [u32; 2],
 ) -> Result<RgbaImage, String> {
+    let pending = start_image(rs, scene, size)?;
+    pending.target.read(&rs.device)
+}
+
+/// An image being rendered off-screen and read back ([`start_image`]).
+pub struct PendingImage {
+    target: HeadlessTarget,
+    request: Option<crate::render::ReadRequest>,
+}
+
+impl PendingImage {
+    /// The pixels, once the GPU has handed them back (`None` until then;
+    /// in a browser that is a frame or more later).
+    pub fn poll(&mut self, rs: &egui_wgpu::RenderState) -> Option<Result<RgbaImage, String>> {
+        let request = self
+            .request
+            .get_or_insert_with(|| self.target.request_read());
+        self.target.take_read(&rs.device, request)
+    }
+}
+
+/// Renders `scene` at `size` off-screen with the view's renderer and asks
+/// for its pixels without waiting for them ([`PendingImage::poll`]).
+pub fn start_image(
+    rs: &egui_wgpu::RenderState,
+    scene: &Scene,
+    size: [u32; 2],
+) -> Result<PendingImage, String> {
     let max = rs.device.limits().max_texture_dimension_2d;
     if size[0] > max || size[1] > max {
         return Err(format!(
@@ -172,5 +200,9 @@ pub fn render_image(
         .ok_or("the 3D view has no renderer")?;
     let target = HeadlessTarget::new(&rs.device, size);
     res.renderer
-        .render_to_image(&rs.device, &rs.queue, &target, scene)
+        .render_for_readback(&rs.device, &rs.queue, &target, scene);
+    Ok(PendingImage {
+        target,
+        request: None,
+    })
 }

@@ -697,25 +697,36 @@ fn export_ui(
     ui.separator();
     path_row(ui, "Animation", &mut settings.anim_path);
     ui.horizontal(|ui| {
+        for (i, name) in ["width", "height"].into_iter().enumerate() {
+            ui.add(
+                egui::DragValue::new(&mut settings.anim_size[i])
+                    .range(PNG_SIDE_RANGE)
+                    .suffix(" px"),
+            )
+            .on_hover_text(format!("frame {name}"));
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("last");
         ui.add(
             egui::DragValue::new(&mut settings.anim_seconds)
                 .range(ANIM_SECONDS)
                 .suffix(" s"),
         )
         .on_hover_text("the last seconds up to now");
+        ui.label("at");
         ui.add(
             egui::DragValue::new(&mut settings.anim_fps)
                 .range(ANIM_FPS)
                 .suffix(" fps"),
         )
-        .on_hover_text("frames per second, at the PNG size above");
-        let native = cfg!(not(target_arch = "wasm32"));
-        if ui
-            .add_enabled(native, egui::Button::new("Save animation"))
-            .on_hover_text("A looping GIF (or .mp4 / .webm through ffmpeg) of the view")
-            .on_disabled_hover_text("saving files is not available in the browser")
-            .clicked()
-        {
+        .on_hover_text("frames per second");
+        let tip = if cfg!(target_arch = "wasm32") {
+            "A looping GIF of the view, offered as a download"
+        } else {
+            "A looping GIF (or .mp4 / .webm through ffmpeg) of the view"
+        };
+        if ui.button("Save animation").on_hover_text(tip).clicked() {
             out.export = Some(Export::Animation);
         }
     });
