@@ -12,7 +12,7 @@
 # $DISPLAY an Xvfb server is started
 # (Debian: apt-get install xvfb), so on a machine without a GPU both render on
 # lavapipe (mesa-vulkan-drivers). The target is app ≥ 0.6 × bare. Then the
-# cost of live input: the app driven with and without a scripted operator.
+# cost of live input: a scripted operator live, against its track replayed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-10}"
@@ -34,14 +34,15 @@ cargo bench --locked --quiet --bench app_fps_bare --no-run 2>/dev/null
 
 bare_out=$(cargo bench --locked --quiet --bench app_fps_bare -- "$seconds" 2>/dev/null | grep fps)
 app_out=$(target/release/slewsway app --fps "$seconds" 2>/dev/null | grep fps)
-# Live input: the same app driven (task-paper: slew, hoist and trolley), with
-# and without a scripted operator giving a new deflection every 7 frames.
-idle_out=$(target/release/slewsway app --preset task-paper --fps "$seconds" 2>/dev/null | grep fps)
+# Live input: a scripted operator (task-paper: slew, hoist and trolley, one
+# lever moved every 0.25 s) driving live, against the same operator's track
+# replayed as prescribed motions: the same motion, without the live input.
+idle_out=$(target/release/slewsway app --preset task-paper --fps "$seconds" --fps-replay 2>/dev/null | grep fps)
 input_out=$(target/release/slewsway app --preset task-paper --fps "$seconds" --fps-input 2>/dev/null | grep fps)
 echo "$bare_out"
 echo "$app_out"
-echo "driving, no input: $idle_out"
-echo "driving, input:    $input_out"
+echo "replayed track: $idle_out"
+echo "live input:     $input_out"
 field() { echo "$1" | grep -oE "[0-9]+\.[0-9]+ $2" | cut -d' ' -f1; }
 awk -v a="$(field "$app_out" fps)" -v b="$(field "$bare_out" fps)" \
     -v ac="$(field "$app_out" frames)" -v bc="$(field "$bare_out" frames)" 'BEGIN {
@@ -54,6 +55,6 @@ awk -v a="$(field "$app_out" fps)" -v b="$(field "$bare_out" fps)" \
 }'
 awk -v a="$(field "$input_out" fps)" -v b="$(field "$idle_out" fps)" \
     -v ac="$(field "$input_out" frames)" -v bc="$(field "$idle_out" frames)" 'BEGIN {
-    printf "ratio live input / no input, frames per wall second: %.2f\n", a / b
-    if (ac != "" && bc != "") printf "ratio live input / no input, frames per CPU-second:  %.2f\n", ac / bc
+    printf "ratio live input / replayed track, frames per wall second: %.2f\n", a / b
+    if (ac != "" && bc != "") printf "ratio live input / replayed track, frames per CPU-second:  %.2f\n", ac / bc
 }'

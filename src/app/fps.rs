@@ -7,16 +7,42 @@
 /// Seconds skipped before counting (start-up, shader compilation, first layouts).
 pub const WARMUP: f64 = 2.0;
 
-/// The benchmark's operator at frame `frame`: every 7 frames one axis gets
-/// the next deflection of a cycle (slew, hoist, trolley in turn), so that
-/// live input, its command track and the replanned motions cost what they
-/// cost while the app is measured.
-pub fn scripted_input(frame: u64) -> [f64; 3] {
-    const CYCLE: [f64; 4] = [1.0, 0.0, -1.0, 0.0];
-    let k = frame / 7;
-    let mut d = [0.0; 3];
-    d[(k % 3) as usize] = CYCLE[((k / 3) % 4) as usize];
-    d
+/// How often the benchmark's operator moves a lever, s of simulated time.
+pub const SCRIPT_STEP: f64 = 0.25;
+/// The deflections each lever goes through in turn.
+const CYCLE: [f64; 4] = [1.0, 0.0, -1.0, 0.0];
+
+/// The benchmark's operator at simulated time `t` (slew, hoist, trolley):
+/// every [`SCRIPT_STEP`] one axis (slew, hoist, trolley in turn) moves to
+/// the next deflection of a cycle, so that live input costs what it costs
+/// while the app is measured.
+pub fn scripted_input(t: f64) -> [f64; 3] {
+    let k = (t / SCRIPT_STEP).floor().max(0.0) as u64;
+    std::array::from_fn(|axis| {
+        // The last step at or before k that moved this axis.
+        let axis = axis as u64;
+        match k.checked_sub((k + 3 - axis) % 3) {
+            Some(j) if j >= 1 => CYCLE[((j / 3) % 4) as usize],
+            _ => 0.0,
+        }
+    })
+}
+
+/// The same operator as a command track up to `until` s: the motion the
+/// live benchmark drives, for the baseline that replays it.
+pub fn scripted_track(until: f64) -> Vec<crate::physics::operator::Command> {
+    use crate::physics::operator::{Axis, Command};
+    let n = (until / SCRIPT_STEP).floor() as u64;
+    (1..=n)
+        .map(|k| {
+            let mut c = Command {
+                t: k as f64 * SCRIPT_STEP,
+                ..Command::default()
+            };
+            c.set(Axis::ALL[(k % 3) as usize], CYCLE[((k / 3) % 4) as usize]);
+            c
+        })
+        .collect()
 }
 
 /// The outcome of a measurement.
@@ -112,6 +138,18 @@ pub fn cpu_seconds() -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::operator::{deflection, Axis};
+
+    #[test]
+    fn the_scripted_track_is_the_scripted_input() {
+        let track = scripted_track(20.0);
+        for i in 0..2000 {
+            let t = f64::from(i) * 0.01;
+            let upto = track.partition_point(|c| c.t <= t + 1e-12);
+            let held = Axis::ALL.map(|a| deflection(&track[..upto], a));
+            assert_eq!(held, scripted_input(t), "t = {t}");
+        }
+    }
 
     #[test]
     fn counts_after_the_warmup() {

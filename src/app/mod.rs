@@ -52,8 +52,11 @@ pub struct AppOptions {
     /// Benchmark: play with every plot open, without vsync, print the frame
     /// rate over this many seconds and close.
     pub fps_seconds: Option<f64>,
-    /// Benchmark: meanwhile drive the crane live, a new deflection every few frames.
+    /// Benchmark: meanwhile drive the crane live ([`fps::scripted_input`]).
     pub fps_input: bool,
+    /// Benchmark: play the same operator's track, replayed as prescribed
+    /// motions (the baseline of `fps_input`).
+    pub fps_replay: bool,
 }
 
 /// Everything the app knows, as plain data (no GPU objects).
@@ -105,8 +108,8 @@ pub struct SlewswayApp {
     /// eframe's wgpu handles (the renderer itself is in their callback resources).
     render_state: Option<egui_wgpu::RenderState>,
     fps: Option<fps::FpsMeter>,
-    /// The benchmark's scripted operator: frames counted so far.
-    fps_input: Option<u64>,
+    /// The benchmark's scripted operator drives live.
+    fps_input: bool,
     opaque_panels: bool,
 }
 
@@ -636,12 +639,27 @@ impl SlewswayApp {
             state.playing = true;
             fps::FpsMeter::new(secs)
         });
-        let fps_input = (options.fps_input && fps.is_some()).then(|| {
-            if state.driving.is_none() {
-                state.set_driving(true);
+        let fps_input = options.fps_input && fps.is_some();
+        if fps_input && state.driving.is_none() {
+            state.set_driving(true);
+        }
+        if options.fps_replay && fps.is_some() {
+            // The live benchmark's motion, as a prescribed track.
+            let p = state.settings.params;
+            let track = fps::scripted_track(600.0);
+            let replay = crate::physics::machine::Motions::operated(&p, &track)
+                .map_err(|e| e.to_string())
+                .and_then(|m| {
+                    History::with_motions(&p, m, f64::INFINITY).map_err(|e| e.to_string())
+                });
+            match replay {
+                Ok(h) => {
+                    state.driving = None;
+                    state.history = h;
+                }
+                Err(e) => state.message = Some((format!("No replay: {e}."), true)),
             }
-            0
-        });
+        }
         SlewswayApp {
             fps_input,
             state,
@@ -680,9 +698,8 @@ impl eframe::App for SlewswayApp {
                     .find(|&d| d != 0.0)
                     .unwrap_or(0.0)
             });
-            if let Some(frame) = &mut self.fps_input {
-                *frame += 1;
-                wanted = fps::scripted_input(*frame);
+            if self.fps_input {
+                wanted = fps::scripted_input(st.history.recorded_until());
             }
             st.drive(wanted);
         }

@@ -43,6 +43,10 @@ pub struct AppArgs {
     /// axis every few frames (the cost of live input, scripts/app-fps.sh).
     #[arg(long, hide = true, requires = "fps")]
     pub fps_input: bool,
+    /// With --fps: play the --fps-input operator's track as prescribed
+    /// motions (its baseline).
+    #[arg(long, hide = true, requires = "fps", conflicts_with = "fps_input")]
+    pub fps_replay: bool,
 }
 
 impl AppArgs {
@@ -82,6 +86,7 @@ impl AppArgs {
             fresh: self.fresh || self.fps.is_some(),
             fps_seconds: self.fps,
             fps_input: self.fps_input,
+            fps_replay: self.fps_replay,
             ..AppOptions::default()
         })
     }
