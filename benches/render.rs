@@ -134,6 +134,8 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         exaggeration: 1.0,
         labels: true,
         zone: None,
+        crane: slewsway::choices::CraneModel::Auto,
+        payload_size: None,
     }
 }
 

@@ -12,6 +12,52 @@
 use crate::physics::params::Limits;
 use serde::{Deserialize, Serialize};
 
+/// What the crane in the 3D view looks like (drawing only: the mechanics
+/// are the scenario's).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum CraneModel {
+    /// The lab crane below 5 m (boom radius and cable), the tower crane above.
+    #[default]
+    Auto,
+    /// The paper's experimental crane (Section 7): a slewing beam on a post.
+    Lab,
+    /// A tower crane: lattice mast and jib, counter-jib with counterweight,
+    /// slewing unit, cab, trolley, hook block, a container on the hook.
+    Tower,
+}
+
+impl CraneModel {
+    /// Every model, in the order of the sidebar's switch.
+    pub const ALL: [CraneModel; 3] = [CraneModel::Auto, CraneModel::Lab, CraneModel::Tower];
+
+    /// Lower-case name, as on the command line, in scenario files and links.
+    pub fn name(self) -> &'static str {
+        match self {
+            CraneModel::Auto => "auto",
+            CraneModel::Lab => "lab",
+            CraneModel::Tower => "tower",
+        }
+    }
+
+    /// The model from its name.
+    pub fn from_name(name: &str) -> Option<Self> {
+        CraneModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The model drawn for a crane of boom radius `radius` and cable
+    /// `length` (m): [`CraneModel::Auto`] resolved.
+    pub fn resolve(self, radius: f64, length: f64) -> CraneModel {
+        match self {
+            CraneModel::Auto if radius.max(length) >= 5.0 => CraneModel::Tower,
+            CraneModel::Auto => CraneModel::Lab,
+            m => m,
+        }
+    }
+}
+
 /// Where the camera is.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize, clap::ValueEnum,

@@ -80,6 +80,8 @@ pub struct Settings {
     pub anim_fps: f64,
     /// The animation's frame size, px.
     pub anim_size: [u32; 2],
+    /// The crane model drawn.
+    pub crane: crate::choices::CraneModel,
     /// The task mode's target zone (`None`: no task).
     pub task: Option<Task>,
     /// The best result of each task, by its scenario's name (the shortest time).
@@ -120,6 +122,7 @@ impl Default for Settings {
             anim_seconds: 10.0,
             anim_fps: 15.0,
             anim_size: [640, 360],
+            crane: crate::choices::CraneModel::Auto,
             task: None,
             task_best: BTreeMap::new(),
         }
@@ -201,6 +204,8 @@ pub struct StartUp {
     pub params: Option<(Params, Option<String>)>,
     /// With the parameters: their scenario's task (`None`: no task).
     pub task: Option<Task>,
+    /// The scenario's crane model, if it names one.
+    pub crane: Option<crate::choices::CraneModel>,
     pub view: Option<View>,
     pub models: Option<Models>,
     pub plots: Option<PlotToggles>,
@@ -227,6 +232,9 @@ impl StartUp {
             stored.params = *p;
             stored.preset = preset.clone();
             stored.task = self.task;
+        }
+        if let Some(m) = self.crane {
+            stored.crane = m;
         }
         if let Some(v) = self.view {
             stored.view = v;

@@ -29,7 +29,7 @@
 //! value that does not parse or is out of range is reported, one sentence
 //! each, and ignored; so is an unknown key. Nothing here panics on input.
 
-use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, PlotToggles, View, EXAGGERATION};
 use crate::format;
 use crate::physics::params::Limits;
 use crate::physics::shaping::ShaperKind;
@@ -78,7 +78,8 @@ pub struct LinkState {
 /// The keys that are not rows of the parameter table, in the order
 /// [`query_from_state`] writes them.
 const SETTING_KEYS: &[&str] = &[
-    "model", "view", "sway", "traces", "trace", "paths", "speed", "plots", "paused", "backend",
+    "model", "view", "crane", "sway", "traces", "trace", "paths", "speed", "plots", "paused",
+    "backend",
 ];
 
 /// Every key a link may hold.
@@ -210,6 +211,11 @@ fn display_setting(k: &str, v: &str, s: &mut Settings, errors: &mut Errors) -> b
         "view" => {
             if let Some(view) = parse_choice(k, v, &View::ALL, View::name, errors) {
                 s.view = view;
+            }
+        }
+        "crane" => {
+            if let Some(m) = parse_choice(k, v, &CraneModel::ALL, CraneModel::name, errors) {
+                s.crane = m;
             }
         }
         "sway" => {
@@ -438,6 +444,9 @@ pub fn query_from_state(settings: &Settings) -> String {
     }
     if settings.view != d.view {
         parts.push(("view", settings.view.name().to_string()));
+    }
+    if settings.crane != d.crane {
+        parts.push(("crane", settings.crane.name().to_string()));
     }
     if settings.exaggeration != d.exaggeration {
         parts.push(("sway", format_number(f64::from(settings.exaggeration))));

@@ -17,7 +17,7 @@ fn allowed(module: &str) -> Option<&'static [&'static str]> {
         "palette" | "choices" => &["physics", "format"],
         "render" => &["format"],
         "sim" => &["physics", "format"],
-        "scenario" => &["physics", "format"],
+        "scenario" => &["physics", "choices", "format"],
         "settings" => &["physics", "choices", "format", "scenario"],
         "report" => &["physics", "sim", "scenario", "format"],
         "share" => &["physics", "choices", "scenario", "settings", "format"],

@@ -35,6 +35,8 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         exaggeration: 10.0,
         labels: true,
         zone: None,
+        crane: slewsway::choices::CraneModel::Auto,
+        payload_size: None,
     }
 }
 

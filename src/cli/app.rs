@@ -63,15 +63,17 @@ impl AppArgs {
         } else {
             None
         };
-        let task = if s.names_parameters() {
-            s.scenario()?.0.task
+        let (task, crane) = if s.names_parameters() {
+            let scenario = s.scenario()?.0;
+            (scenario.task, scenario.crane)
         } else {
-            None
+            (None, None)
         };
         Ok(StartUp {
             settings: None,
             params,
             task,
+            crane,
             view: self.view,
             models: self.models,
             plots: self.plots,

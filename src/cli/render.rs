@@ -9,7 +9,7 @@
 //! VK_ICD_FILENAMES=/nonexistent` simulates a machine without a driver.
 
 use super::{CliError, ScenarioArgs};
-use crate::choices::{Paths, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
 use crate::physics::machine::Motions;
 use crate::physics::{Models, Params};
@@ -84,6 +84,10 @@ pub struct RenderArgs {
     /// No anti-aliasing: the same bytes on every run on the same driver (for tests).
     #[arg(long)]
     pub deterministic: bool,
+    /// The crane model drawn (default: the scenario's, else auto: the lab
+    /// crane below 5 m, the tower crane above).
+    #[arg(long, value_enum, value_name = "MODEL")]
+    pub crane: Option<CraneModel>,
     /// The PNG file to write; with --frames, the directory for the sequence,
     /// or an animation: FILE.gif (looping), FILE.mp4 or FILE.webm (through ffmpeg).
     #[arg(long, value_name = "PATH")]
@@ -107,10 +111,13 @@ struct Job {
     /// With --frames: an animation file instead of a directory of PNGs.
     video: Option<VideoKind>,
     fps: f64,
+    crane: CraneModel,
+    payload_size: Option<[f64; 3]>,
 }
 
 fn check(a: &RenderArgs) -> Result<Job, CliError> {
     let (params, motions) = a.scenario.run()?;
+    let (scenario, _) = a.scenario.scenario()?;
     let in_range = |name: &str, v: f64, unit: &str, min: f64, max: f64| {
         if v.is_finite() && (min..=max).contains(&v) {
             Ok(())
@@ -186,6 +193,8 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
         sequence: a.frames.is_some(),
         video: VideoKind::of(&a.out),
         fps: a.fps,
+        crane: a.crane.or(scenario.crane).unwrap_or_default(),
+        payload_size: scenario.payload_size,
     })
 }
 
@@ -271,6 +280,8 @@ fn render_frame(
         exaggeration: job.exaggeration,
         labels: true,
         zone: None,
+        crane: job.crane,
+        payload_size: job.payload_size,
     };
     let scene = scene::build_scene(&job.params, t, tracks, &options);
     renderer

@@ -1,7 +1,8 @@
-//! Lit meshes: a unit sphere and a unit cylinder, drawn instanced with one
-//! model matrix per sphere or cylinder of the scene (`shaders/mesh.wgsl`).
+//! Lit meshes: a unit sphere, a unit cylinder and a unit cube, drawn
+//! instanced with one model matrix per sphere, cylinder or box of the scene
+//! (`shaders/mesh.wgsl`): a lattice of hundreds of members is one draw.
 
-use super::scene::{Color, Cylinder, Scene, Sphere};
+use super::scene::{Color, Cuboid, Cylinder, Scene, Sphere};
 use super::{depth_state, shader_module, GrowBuffer, PipelineShared, PipelineSpec};
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat3, Mat4, Vec3};
@@ -96,6 +97,58 @@ fn unit_cylinder(slices: u32) -> (Vec<MeshVertex>, Vec<u32>) {
     (v, idx)
 }
 
+/// Unit cube: from −1 to 1 on each axis, flat-shaded (four vertices a face).
+fn unit_cube() -> (Vec<MeshVertex>, Vec<u32>) {
+    let mut v = Vec::new();
+    let mut idx = Vec::new();
+    for axis in 0..3 {
+        for sign in [-1.0_f32, 1.0] {
+            let mut n = [0.0; 3];
+            n[axis] = sign;
+            let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
+            let base = v.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                let mut p = n;
+                p[u] = a;
+                p[w] = b;
+                v.push(MeshVertex {
+                    position: p,
+                    normal: n,
+                });
+            }
+            // Counter-clockwise seen from outside: u × w is +axis.
+            if sign > 0.0 {
+                idx.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+            } else {
+                idx.extend_from_slice(&[base, base + 2, base + 1, base, base + 3, base + 2]);
+            }
+        }
+    }
+    (v, idx)
+}
+
+fn cuboid_instance(b: &Cuboid) -> Option<MeshInstance> {
+    let [x, y, z] = b.half_axes;
+    let ok = b.center.is_finite()
+        && [x, y, z]
+            .iter()
+            .all(|a| a.is_finite() && a.length_squared() > 0.0);
+    ok.then(|| {
+        let linear = Mat3::from_cols(x, y, z);
+        // Perpendicular axes: the inverse transpose scales each by 1/|a|².
+        let normal = Mat3::from_cols(
+            x / x.length_squared(),
+            y / y.length_squared(),
+            z / z.length_squared(),
+        );
+        instance(
+            Mat4::from_translation(b.center) * Mat4::from_mat3(linear),
+            normal,
+            b.color,
+        )
+    })
+}
+
 fn instance(world_from_mesh: Mat4, normal_from_mesh: Mat3, color: Color) -> MeshInstance {
     MeshInstance {
         world_from_mesh: world_from_mesh.to_cols_array_2d(),
@@ -167,6 +220,7 @@ pub(super) struct MeshDraws {
     small_spheres: u32,
     spheres: u32,
     cylinders: u32,
+    cuboids: u32,
 }
 
 /// Spheres under this radius on screen (px) use the coarser mesh.
@@ -177,6 +231,7 @@ pub(super) struct MeshPass {
     small_sphere: Mesh,
     sphere: Mesh,
     cylinder: Mesh,
+    cube: Mesh,
     instances: GrowBuffer,
 }
 
@@ -223,6 +278,7 @@ impl MeshPass {
             small_sphere: Mesh::new(device, "unit sphere, coarse", unit_sphere(10, 20)),
             sphere: Mesh::new(device, "unit sphere", unit_sphere(24, 48)),
             cylinder: Mesh::new(device, "unit cylinder", unit_cylinder(40)),
+            cube: Mesh::new(device, "unit cube", unit_cube()),
             instances: GrowBuffer::new(
                 device,
                 "mesh instances",
@@ -255,17 +311,20 @@ impl MeshPass {
         let spheres = all.len() as u32 - small_spheres;
         all.extend(scene.cylinders.iter().filter_map(cylinder_instance));
         let cylinders = all.len() as u32 - small_spheres - spheres;
+        all.extend(scene.cuboids.iter().filter_map(cuboid_instance));
+        let cuboids = all.len() as u32 - small_spheres - spheres - cylinders;
         self.instances
             .write(device, queue, bytemuck::cast_slice(&all));
         MeshDraws {
             small_spheres,
             spheres,
             cylinders,
+            cuboids,
         }
     }
 
     pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
-        if draws.small_spheres + draws.spheres + draws.cylinders == 0 {
+        if draws.small_spheres + draws.spheres + draws.cylinders + draws.cuboids == 0 {
             return;
         }
         pass.set_pipeline(&self.pipeline);
@@ -278,6 +337,11 @@ impl MeshPass {
                 &self.cylinder,
                 draws.small_spheres + draws.spheres,
                 draws.cylinders,
+            ),
+            (
+                &self.cube,
+                draws.small_spheres + draws.spheres + draws.cylinders,
+                draws.cuboids,
             ),
         ] {
             if count == 0 {

@@ -37,8 +37,8 @@ pub use context::{
 };
 pub use image::RgbaImage;
 pub use scene::{
-    Color, Corner, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline, Scene,
-    Shadow, Sphere, Trail, TrailKey, TrailPoint, TrailPoints,
+    Color, Corner, Cuboid, Cylinder, Ground, Label, LabelPlace, Lighting, LineStyle, Polyline,
+    Scene, Shadow, Sphere, Trail, TrailKey, TrailPoint, TrailPoints,
 };
 
 use bytemuck::{Pod, Zeroable};

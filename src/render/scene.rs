@@ -156,6 +156,17 @@ pub struct Cylinder {
     pub color: Color,
 }
 
+/// A lit box: a centre and three perpendicular half-extent vectors (its
+/// local x, y and z, m; their lengths are the half sizes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cuboid {
+    /// Centre, world (m).
+    pub center: Vec3,
+    /// Half-extents along the box's own axes, world (m); perpendicular.
+    pub half_axes: [Vec3; 3],
+    pub color: Color,
+}
+
 /// How a line looks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LineStyle {
@@ -271,6 +282,7 @@ pub struct Scene {
     pub ground: Option<Ground>,
     pub spheres: Vec<Sphere>,
     pub cylinders: Vec<Cylinder>,
+    pub cuboids: Vec<Cuboid>,
     pub polylines: Vec<Polyline>,
     pub trails: Vec<Trail>,
     pub labels: Vec<Label>,
@@ -288,6 +300,7 @@ impl Scene {
             ground: None,
             spheres: Vec::new(),
             cylinders: Vec::new(),
+            cuboids: Vec::new(),
             polylines: Vec::new(),
             trails: Vec::new(),
             labels: Vec::new(),

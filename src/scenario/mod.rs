@@ -22,6 +22,7 @@
 
 pub mod table;
 
+use crate::choices::CraneModel;
 use crate::physics::operator::{Axis, Command};
 use crate::physics::shaping::{self, ShaperKind, Shaping};
 use crate::physics::task::{self, Task};
@@ -83,6 +84,10 @@ pub struct Scenario {
     /// The task mode's target zone (`[task]`): bring the payload there and
     /// hold it still.
     pub task: Option<Task>,
+    /// The crane model drawn (`crane = "tower"`).
+    pub crane: Option<CraneModel>,
+    /// The load's size on a tower crane, m (`payload_size = [l, w, h]`).
+    pub payload_size: Option<[f64; 3]>,
     /// Row key → value, in the row's unit.
     values: BTreeMap<&'static str, f64>,
 }
@@ -219,6 +224,35 @@ impl Scenario {
                 ("name" | "description", _) => {
                     return Err(malformed(format!("{key} must be a string")));
                 }
+                ("crane", v) => {
+                    let names = CraneModel::ALL.map(CraneModel::name).join(", ");
+                    let m = v
+                        .as_str()
+                        .and_then(CraneModel::from_name)
+                        .ok_or_else(|| malformed(format!("crane must be one of {names}")))?;
+                    s.crane = Some(m);
+                }
+                ("payload_size", v) => {
+                    let bad = || {
+                        malformed(
+                            "payload_size must be [length, width, height] in m, each from 0.01 to 50"
+                                .to_string(),
+                        )
+                    };
+                    let a = v.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
+                    let mut size = [0.0; 3];
+                    for (i, x) in a.iter().enumerate() {
+                        let x = x
+                            .as_float()
+                            .or_else(|| x.as_integer().map(|i| i as f64))
+                            .ok_or_else(bad)?;
+                        if !(0.01..=50.0).contains(&x) {
+                            return Err(bad());
+                        }
+                        size[i] = x;
+                    }
+                    s.payload_size = Some(size);
+                }
                 ("operator", toml::Value::Table(t)) => {
                     s.operator = Some(read_operator(t, &malformed)?);
                 }
@@ -343,6 +377,8 @@ impl Scenario {
             && self.shaper.is_none()
             && self.operator.is_none()
             && self.task.is_none()
+            && self.crane.is_none()
+            && self.payload_size.is_none()
             && self.values.is_empty()
     }
 
@@ -371,6 +407,17 @@ impl Scenario {
             if let Some(t) = text {
                 out.push_str(&format!("{key} = {}\n", toml::Value::from(t.as_str())));
             }
+        }
+        if let Some(m) = self.crane {
+            out.push_str(&format!("crane = \"{}\"\n", m.name()));
+        }
+        if let Some([l, w, h]) = self.payload_size {
+            out.push_str(&format!(
+                "payload_size = [{}, {}, {}]   # m: length, width, height\n",
+                toml_number(l),
+                toml_number(w),
+                toml_number(h)
+            ));
         }
         for section in Section::ALL {
             let mut lines = String::new();
@@ -438,6 +485,12 @@ impl Scenario {
         }
         if over.task.is_some() {
             self.task = over.task;
+        }
+        if over.crane.is_some() {
+            self.crane = over.crane;
+        }
+        if over.payload_size.is_some() {
+            self.payload_size = over.payload_size;
         }
         if let Some(shaper) = over.shaper {
             self.shaper = Some(shaper);

@@ -19,6 +19,7 @@
 //! the payload, its cable and both paths; the frame then says "SWAY ×X".
 
 pub mod camera;
+pub mod crane;
 pub mod style;
 pub mod track;
 
@@ -30,8 +31,8 @@ use crate::format;
 use crate::physics::frames::{boom_tip_in_world, world_from_boom};
 use crate::physics::{Params, Sample, SlewProfile};
 use crate::render::{
-    self, Camera, Color, Corner, Cylinder, Ground, Label, LabelPlace, LineStyle, Polyline, Shadow,
-    Sphere, Trail, TrailKey,
+    self, Camera, Color, Corner, Ground, Label, LabelPlace, LineStyle, Polyline, Shadow, Sphere,
+    Trail, TrailKey,
 };
 use glam::{DVec3, Mat4, Vec3};
 use style::{length_text, palette, Palette};
@@ -52,6 +53,11 @@ pub struct SceneOptions {
     pub labels: bool,
     /// The task mode's target zone, if a task is on.
     pub zone: Option<Zone>,
+    /// The crane model drawn.
+    pub crane: crate::choices::CraneModel,
+    /// The load's size on a tower crane (length, width, height, m; `None`:
+    /// a 20 ft container, scaled down on a smaller crane).
+    pub payload_size: Option<[f64; 3]>,
 }
 
 /// The task mode's target zone as drawn: a wire cylinder, its colour saying
@@ -155,6 +161,10 @@ pub(super) fn valid_exaggeration(x: f64) -> f64 {
 /// camera and the image's scale.
 struct Frame {
     d: CraneDimensions,
+    /// The crane model drawn (resolved).
+    model: crate::choices::CraneModel,
+    /// The load's size (tower), m.
+    payload_size: [f32; 3],
     /// The boom radius now (the trolley's), m.
     radius_now: f64,
     pal: Palette,
@@ -200,7 +210,14 @@ pub fn build_scene(
     let ground_half = 2.0 * (r + 0.5 * l) as f32;
     let scene_radius = ground_half * 1.5 + r.max(l) as f32;
     let radius_now = latest.map_or(d.radius, |s| s.radius);
+    let model = options.crane.resolve(d.radius, d.length);
+    let span = d.radius.max(d.length);
+    let payload_size = options
+        .payload_size
+        .unwrap_or_else(|| crane::CONTAINER.map(|c| c * (span / 20.0).min(1.0)));
     let f = Frame {
+        model,
+        payload_size: payload_size.map(|v| v as f32),
         camera: camera::camera_for(&options.rig, &d, slew, scene_radius),
         radius_now,
         d,
@@ -211,7 +228,11 @@ pub fn build_scene(
         ui: (size[1] as f32 / 720.0).clamp(0.75, 3.0),
     };
     let mut scene = render::Scene::empty(f.camera, f.pal.background);
-    let boom_r = crane(&mut scene, &f);
+    let boom_r = match f.model {
+        crate::choices::CraneModel::Tower => crane::tower(&mut scene, &f),
+        _ => crane::lab(&mut scene, &f),
+    };
+    tip_circle(&mut scene, &f);
     axes(&mut scene, &f, boom_r, options.labels);
     if let Some(zone) = &options.zone {
         zone_lines(&mut scene, &f, zone);
@@ -224,31 +245,9 @@ pub fn build_scene(
     scene
 }
 
-/// The mast (the slewing axis) from the ground to the boom, the boom O2 → B,
-/// its tip, and the tip's circle (radius R at z2 = 0). Returns the boom's
-/// drawn radius, m.
-fn crane(scene: &mut render::Scene, f: &Frame) -> f32 {
-    let (r, ground_z) = (f.radius_now, f.d.ground_z as f32);
-    let tip = boom_tip_in_world(f.slew, r).as_vec3();
-    let mast_r = f.at_least(f.d.mast_radius, Vec3::new(0.0, 0.0, 0.5 * ground_z), 3.0);
-    let boom_r = f.at_least(f.d.boom_radius, tip, 2.0).min(mast_r);
-    scene.cylinders.push(Cylinder {
-        start: Vec3::new(0.0, 0.0, ground_z),
-        end: Vec3::new(0.0, 0.0, boom_r * 1.5),
-        radius: mast_r,
-        color: f.pal.mast,
-    });
-    scene.cylinders.push(Cylinder {
-        start: -tip.normalize_or(Vec3::X) * mast_r,
-        end: tip,
-        radius: boom_r,
-        color: f.pal.boom,
-    });
-    scene.spheres.push(Sphere {
-        center: tip,
-        radius: boom_r * 1.25,
-        color: f.pal.pivot,
-    });
+/// The tip's circle: radius R at z2 = 0.
+fn tip_circle(scene: &mut render::Scene, f: &Frame) {
+    let r = f.radius_now;
     let n = 256;
     scene.polylines.push(Polyline {
         points: (0..=n)
@@ -259,7 +258,6 @@ fn crane(scene: &mut render::Scene, f: &Frame) -> f32 {
             .collect(),
         style: LineStyle::solid(f.pal.tip_circle, f.px(1.5)),
     });
-    boom_r
 }
 
 /// The inertial axes at the foot of the mast: x2 red, y2 green, z2 blue (up
@@ -342,8 +340,21 @@ fn payloads(
             continue;
         }
         let radius = f.at_least(f.d.payload_radius, p, 5.0);
-        // The cable from the tip to the ball's surface.
         let cable_from = boom_tip_in_world(s.slew_angle, s.radius).as_vec3();
+        if f.model == crate::choices::CraneModel::Tower && !track.style.ring && !track.unshaped {
+            // The load of its real size, never under 8 px across.
+            let big = f.payload_size.iter().fold(0.0_f32, |m, &v| m.max(v));
+            let k = (f.at_least(f64::from(big), p, 8.0) / big.max(1e-6)).max(1.0);
+            let size = f.payload_size.map(|v| v * k);
+            crane::hook_and_load(scene, f, cable_from, p, size, track.style.payload);
+            shadows.push(Shadow {
+                center: [p.x, p.y],
+                radius: 0.6 * size[0].max(size[1]),
+                darkness: 0.45,
+            });
+            continue;
+        }
+        // The cable from the tip to the ball's surface.
         let along = p - cable_from;
         let cable_to = cable_from + along * (1.0 - radius / along.length().max(radius));
         scene.polylines.push(Polyline {
@@ -557,6 +568,8 @@ mod tests {
                             exaggeration: x,
                             labels: true,
                             zone: None,
+                            crane: crate::choices::CraneModel::Auto,
+                            payload_size: None,
                         };
                         let scene = build_scene(&params, t, &tracks, &options);
                         let slew = SlewProfile::new(&params).state(t).angle;
@@ -614,6 +627,8 @@ mod tests {
                 exaggeration: x,
                 labels: true,
                 zone: None,
+                crane: crate::choices::CraneModel::Auto,
+                payload_size: None,
             };
             build_scene(&params, 0.0, &tracks, &options)
                 .labels

@@ -3,7 +3,7 @@
 
 use super::field::{param_field_ui, Commit, FieldState};
 use super::model_color;
-use crate::choices::{Paths, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
 use crate::physics::shaping::{self, ShaperKind, Shaping};
 use crate::physics::task::{self, Task, TaskStatus};
@@ -586,11 +586,22 @@ fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>)
 }
 
 fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         ui.label("View");
         for v in View::ALL {
             ui.selectable_value(&mut settings.view, v, v.label())
                 .on_hover_text(v.description());
+        }
+    });
+    ui.horizontal(|ui| {
+        ui.label("Crane");
+        for m in CraneModel::ALL {
+            ui.selectable_value(&mut settings.crane, m, m.name())
+                .on_hover_text(match m {
+                    CraneModel::Auto => "the lab crane below 5 m, the tower crane above",
+                    CraneModel::Lab => "the paper's experimental crane: a slewing beam on a post",
+                    CraneModel::Tower => "a tower crane: lattice mast and jib, counter-jib, cab, trolley, hook block, a container",
+                });
         }
     });
     ui.horizontal(|ui| {

@@ -179,6 +179,8 @@ fn scene_of(
         exaggeration: x,
         labels,
         zone: input.zone,
+        crane: settings.crane,
+        payload_size: None,
     };
     scene::build_scene(input.history.params(), input.now.t, tracks, &options)
 }
