@@ -71,11 +71,24 @@ pub enum View {
     Boom,
     /// Orthographic, straight down on the x2 y2 plane (Figs 3 and 5).
     Top,
+    /// Keeps the payload framed: an orbit about it, in the inertial frame.
+    Follow,
+    /// The operator's view from the cab, looking along the jib and down.
+    Cab,
+    /// The trolley camera, looking straight down the cable at the payload.
+    Hook,
 }
 
 impl View {
     /// Every view, in the order of the switch (and the keys 1, 2, 3).
-    pub const ALL: [View; 3] = [View::Inertial, View::Boom, View::Top];
+    pub const ALL: [View; 6] = [
+        View::Inertial,
+        View::Boom,
+        View::Top,
+        View::Follow,
+        View::Cab,
+        View::Hook,
+    ];
 
     /// Lower-case name, as on the command line and in links.
     pub fn name(self) -> &'static str {
@@ -83,6 +96,9 @@ impl View {
             View::Inertial => "inertial",
             View::Boom => "boom",
             View::Top => "top",
+            View::Follow => "follow",
+            View::Cab => "cab",
+            View::Hook => "hook",
         }
     }
 
@@ -92,6 +108,9 @@ impl View {
             View::Inertial => "Inertial",
             View::Boom => "Boom",
             View::Top => "Top",
+            View::Follow => "Follow",
+            View::Cab => "Cab",
+            View::Hook => "Hook",
         }
     }
 
@@ -101,6 +120,9 @@ impl View {
             View::Inertial => "Camera fixed to the ground (frame O2 x2 y2 z2): the boom slews, the swing line stays put",
             View::Boom => "Camera riding on the boom (frame x1 y1 z1): the boom stands still, the swing line turns at −ω",
             View::Top => "Straight down from above, to scale (orthographic)",
+            View::Follow => "Keeps the payload framed: drag to orbit about it, wheel to zoom",
+            View::Cab => "The operator's seat in the cab: along the jib and down; drag to look round, wheel to zoom",
+            View::Hook => "The trolley camera: straight down the cable at the payload (as on real tower cranes); wheel to zoom",
         }
     }
 
@@ -110,6 +132,9 @@ impl View {
             View::Inertial => "inertial view",
             View::Boom => "boom view (turns with the boom)",
             View::Top => "top view: x2 right, y2 up",
+            View::Follow => "follow view",
+            View::Cab => "cab view",
+            View::Hook => "hook view (from the trolley)",
         }
     }
 

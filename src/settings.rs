@@ -82,6 +82,8 @@ pub struct Settings {
     pub anim_size: [u32; 2],
     /// The crane model drawn.
     pub crane: crate::choices::CraneModel,
+    /// Draw the paper's Fig. 1 quantities on the 3D view.
+    pub annotate: bool,
     /// The task mode's target zone (`None`: no task).
     pub task: Option<Task>,
     /// The best result of each task, by its scenario's name (the shortest time).
@@ -123,6 +125,7 @@ impl Default for Settings {
             anim_fps: 15.0,
             anim_size: [640, 360],
             crane: crate::choices::CraneModel::Auto,
+            annotate: false,
             task: None,
             task_best: BTreeMap::new(),
         }

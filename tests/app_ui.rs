@@ -203,6 +203,9 @@ fn paused_and_untouched_it_stops_repainting() {
 fn click(h: &mut Harness<'_, SlewswayApp>, label: &str) {
     h.get_by_label(label).scroll_to_me();
     h.run_steps(2);
+    // The pointer there first, a frame before the press (as a mouse does).
+    h.get_by_label(label).hover();
+    h.run_steps(1);
     h.get_by_label(label).click();
     h.run_steps(2);
 }
@@ -369,7 +372,7 @@ fn an_exported_png_equals_slewsway_render() {
     h.state_mut().state.time = 15.0;
     h.run_steps(1);
     // The default camera, fitted at t = 15 s as `render` fits it.
-    h.state_mut().state.viewport.rigs = [None; 3];
+    h.state_mut().state.viewport.rigs = [None; 6];
     h.run_steps(1);
     let size = h.state().viewport_texture_size().unwrap();
     {
@@ -552,9 +555,10 @@ fn a_run_driven_live_replays_bit_for_bit() {
         s.csv_path = path("run.csv");
     }
     click(&mut h, "Export");
-    click(&mut h, "Save run");
     click(&mut h, "Save exact CSV");
-    let app_csv = std::fs::read_to_string(path("run.csv")).unwrap();
+    click(&mut h, "Save run");
+    let app_csv = std::fs::read_to_string(path("run.csv"))
+        .unwrap_or_else(|e| panic!("{e}: {:?}", h.state().state.message));
     let last_t = app_csv
         .lines()
         .last()

@@ -37,6 +37,7 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         zone: None,
         crane: slewsway::choices::CraneModel::Auto,
         payload_size: None,
+        annotate: false,
     }
 }
 

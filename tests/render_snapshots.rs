@@ -258,3 +258,47 @@ fn long_boom_is_framed() {
         ],
     );
 }
+
+/// Each crane model in each camera, late in the run (the boom past 90°),
+/// and Fig. 1's annotations on both models.
+#[test]
+fn each_crane_model_in_each_camera_and_annotated() {
+    for (model, preset, time, sway) in [
+        ("lab", "stop-at-180", "22", "5"),
+        ("tower", "tower-crane", "70", "3"),
+    ] {
+        for view in ["inertial", "boom", "top", "follow", "cab", "hook"] {
+            check_snapshot(
+                &format!("{model}_{view}"),
+                &[
+                    "--preset",
+                    preset,
+                    "--crane",
+                    model,
+                    "--time",
+                    time,
+                    "--view",
+                    view,
+                    "--exaggerate",
+                    sway,
+                ],
+            );
+        }
+        check_snapshot(
+            &format!("{model}_annotated"),
+            &[
+                "--preset",
+                preset,
+                "--crane",
+                model,
+                "--time",
+                "4.28",
+                "--view",
+                "inertial",
+                "--exaggerate",
+                sway,
+                "--annotate",
+            ],
+        );
+    }
+}

@@ -88,6 +88,10 @@ pub struct RenderArgs {
     /// crane below 5 m, the tower crane above).
     #[arg(long, value_enum, value_name = "MODEL")]
     pub crane: Option<CraneModel>,
+    /// Draw the paper's Fig. 1 on the scene: R, l, φ_e, the cable angle α,
+    /// the frames x1 y1 z1 and x2 y2 z2, A_st and A_dyn.
+    #[arg(long)]
+    pub annotate: bool,
     /// The PNG file to write; with --frames, the directory for the sequence,
     /// or an animation: FILE.gif (looping), FILE.mp4 or FILE.webm (through ffmpeg).
     #[arg(long, value_name = "PATH")]
@@ -113,6 +117,7 @@ struct Job {
     fps: f64,
     crane: CraneModel,
     payload_size: Option<[f64; 3]>,
+    annotate: bool,
 }
 
 fn check(a: &RenderArgs) -> Result<Job, CliError> {
@@ -195,6 +200,7 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
         fps: a.fps,
         crane: a.crane.or(scenario.crane).unwrap_or_default(),
         payload_size: scenario.payload_size,
+        annotate: a.annotate,
     })
 }
 
@@ -282,6 +288,7 @@ fn render_frame(
         zone: None,
         crane: job.crane,
         payload_size: job.payload_size,
+        annotate: job.annotate,
     };
     let scene = scene::build_scene(&job.params, t, tracks, &options);
     renderer

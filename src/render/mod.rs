@@ -401,7 +401,7 @@ impl Renderer {
         let line_draws = self.lines.prepare(device, queue, scene, size, &mut stats);
         let text_scale = scene
             .text_scale
-            .unwrap_or_else(|| overlay::default_text_scale(size[1]));
+            .unwrap_or_else(|| overlay::default_text_scale(size));
         let rects = self.overlay.prepare(device, queue, scene, size, text_scale);
         self.stats = stats;
 

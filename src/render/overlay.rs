@@ -169,8 +169,11 @@ const MARGIN: u32 = 5;
 /// Legend swatch width and gap after it, font pixels.
 const SWATCH: u32 = 10;
 
-/// Font pixel size for an image `height` pixels tall: 1 up to 360 px, 2 at 720 px, ….
-pub(super) fn default_text_scale(height: u32) -> u32 {
+/// Font pixel size for an image `size` px large: 1 up to 360 px tall, 2 at
+/// 720 px, …, as for a 16:9 image of the same width when the image is
+/// narrower than that (a portrait image keeps its labels within its width).
+pub(super) fn default_text_scale(size: [u32; 2]) -> u32 {
+    let height = size[1].min(size[0].saturating_mul(9) / 16);
     height.div_ceil(360).max(1)
 }
 
@@ -238,7 +241,9 @@ fn draw_label(out: &mut Vec<RectInstance>, label: &Label, x: f32, y: f32, s: u32
 }
 
 /// Lays the labels out: corner labels stacked from their corner inward in
-/// the order given, world labels beside their projected point.
+/// the order given, world labels beside their projected point, moved down
+/// (then up) by a row at a time, up to a few rows, where they would overlap
+/// a label placed before them; so labels never overlap where there is room.
 pub(super) fn layout(
     labels: &[Label],
     camera: &Camera,
@@ -249,6 +254,8 @@ pub(super) fn layout(
     let (w, h) = (size[0] as f32, size[1] as f32);
     let margin = (MARGIN * s) as f32;
     let gap = (GAP * s) as f32;
+    // Every label's rectangle so far (x, y, width, height), px.
+    let mut placed: Vec<[f32; 4]> = Vec::new();
     for corner in [
         Corner::TopLeft,
         Corner::TopRight,
@@ -274,15 +281,29 @@ pub(super) fn layout(
                 Corner::TopLeft | Corner::BottomLeft => margin,
                 Corner::TopRight | Corner::BottomRight => w - margin - lw as f32,
             };
+            placed.push([x, y, lw as f32, lh as f32]);
             draw_label(&mut out, l, x, y, s);
             y += lh as f32 + gap;
         }
     }
+    let overlaps = |r: [f32; 4], placed: &[[f32; 4]]| {
+        placed.iter().any(|q| {
+            r[0] < q[0] + q[2] && q[0] < r[0] + r[2] && r[1] < q[1] + q[3] && q[1] < r[1] + r[3]
+        })
+    };
     for l in labels {
         if let LabelPlace::World(p) = l.place {
             if let Some([px, py]) = camera.pixel_from_world(size, p) {
-                let lh = label_size(l, s)[1] as f32;
-                draw_label(&mut out, l, px + 2.0 * s as f32, py - lh, s);
+                let [lw, lh] = label_size(l, s).map(|v| v as f32);
+                let (x, y0) = (px + 2.0 * s as f32, py - lh);
+                let step = lh + gap;
+                let y = [0.0, 1.0, -1.0, 2.0, -2.0, 3.0, -3.0]
+                    .into_iter()
+                    .map(|k| y0 + k * step)
+                    .find(|&y| !overlaps([x, y, lw, lh], &placed))
+                    .unwrap_or(y0);
+                placed.push([x, y, lw, lh]);
+                draw_label(&mut out, l, x, y, s);
             }
         }
     }

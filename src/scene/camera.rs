@@ -24,6 +24,15 @@ pub enum CameraRig {
         /// Half the image height, m.
         half_height: f32,
     },
+    /// An orbit about the payload (its target an offset from the payload,
+    /// angles in the inertial frame): the payload stays framed.
+    Follow(Orbit),
+    /// From the cab (it turns with the jib): the line of sight's angle from
+    /// the jib (`yaw`, rad, counterclockwise) and below the horizontal
+    /// (`pitch`, rad), and the field of view (rad).
+    Cab { yaw: f32, pitch: f32, fov: f32 },
+    /// From the trolley, straight down; the field of view (rad).
+    Hook { fov: f32 },
 }
 
 impl CameraRig {
@@ -32,6 +41,9 @@ impl CameraRig {
             CameraRig::Inertial(_) => View::Inertial,
             CameraRig::Boom(_) => View::Boom,
             CameraRig::Top { .. } => View::Top,
+            CameraRig::Follow(_) => View::Follow,
+            CameraRig::Cab { .. } => View::Cab,
+            CameraRig::Hook { .. } => View::Hook,
         }
     }
 }
@@ -87,6 +99,26 @@ pub fn default_rig(
                 latest.map_or_else(|| SlewProfile::new(params).state(t).angle, |s| s.slew_angle);
             top_rig(&d, slew, &world, tracks, x, aspect)
         }
+        View::Follow => CameraRig::Follow(Orbit {
+            target: Vec3::ZERO,
+            yaw: -1.05,
+            pitch: 0.3,
+            // The payload, its swing and some cable in the picture.
+            distance: (0.9 * d.length + 4.0 * d.payload_radius) as f32 / aspect.min(1.0),
+        }),
+        View::Cab => {
+            // Down toward the hook at rest: R out, l below.
+            let pitch = (d.length / d.radius.max(1e-6)).atan() as f32;
+            CameraRig::Cab {
+                yaw: 0.0,
+                pitch: 0.75 * pitch,
+                fov: 1.1,
+            }
+        }
+        View::Hook => CameraRig::Hook {
+            // About ±0.3 l at the payload's depth across the smaller side.
+            fov: 2.0 * (0.3 / aspect.min(1.0)).atan(),
+        },
     }
 }
 
@@ -149,6 +181,13 @@ fn top_rig(
     let mut b = Bounds::default();
     b.add(DVec3::ZERO);
     b.add(boom_tip_in_world(slew, d.radius));
+    // The whole circle the tip sweeps (and the payload hanging under it):
+    // the boom may slew anywhere after the camera is fitted.
+    let reach = d.radius + 0.1 * d.length;
+    for i in 0..16 {
+        let a = std::f64::consts::TAU * f64::from(i) / 16.0;
+        b.add(DVec3::new(reach * a.cos(), reach * a.sin(), 0.0));
+    }
     for p in world {
         b.add(*p);
     }
@@ -171,28 +210,58 @@ fn top_rig(
     }
 }
 
-/// A camera (with near and far planes) for a rig at slew angle φ_e.
+/// A camera (with near and far planes) for a rig at slew angle φ_e, with
+/// the trolley at `radius_now` (m) and the payload drawn at `payload`.
 pub(super) fn camera_for(
     rig: &CameraRig,
     d: &CraneDimensions,
-    slew_angle: f64,
+    (slew_angle, radius_now): (f64, f64),
+    payload: Vec3,
     scene_radius: f32,
 ) -> Camera {
     let (r, l) = (d.radius, d.length);
-    let perspective = |eye: Vec3, target: Vec3| {
+    let looking = |eye: Vec3, target: Vec3, up: Vec3, fov_y: f32| {
         let dist = (eye - target).length().max(1e-6);
         Camera {
             eye,
             target,
-            up: Vec3::Z,
+            up,
             projection: Projection::Perspective {
-                fov_y: FOV_Y,
+                fov_y,
                 near: (0.01 * dist).max(1e-5),
                 far: dist + 3.0 * scene_radius,
             },
         }
     };
+    let perspective = |eye: Vec3, target: Vec3| looking(eye, target, Vec3::Z, FOV_Y);
+    let (sin, cos) = (slew_angle as f32).sin_cos();
+    let e_r = Vec3::new(cos, sin, 0.0);
     match *rig {
+        CameraRig::Follow(o) => {
+            let target = payload + o.target;
+            perspective(target + o.distance * o.direction_to_eye(), target)
+        }
+        CameraRig::Cab { yaw, pitch, fov } => {
+            let side = super::crane::TowerSizes::new(r.max(radius_now), l).side;
+            let eye = super::crane::cab_position(slew_angle, side) + e_r * (0.6 * side);
+            let (sy, cy) = (slew_angle as f32 + yaw).sin_cos();
+            let (sp, cp) = pitch.clamp(-1.5, 1.5).sin_cos();
+            let dir = Vec3::new(cp * cy, cp * sy, -sp);
+            let mut cam = looking(eye, eye + dir * (r.max(l) as f32), Vec3::Z, fov);
+            if let Projection::Perspective { near, .. } = &mut cam.projection {
+                *near = 0.02 * side;
+            }
+            cam
+        }
+        CameraRig::Hook { fov } => {
+            // Just under the trolley, looking down; the jib points up the image.
+            let eye = e_r * radius_now as f32 - Vec3::Z * (0.05 * l as f32);
+            let mut cam = looking(eye, eye - Vec3::Z * l as f32, e_r, fov);
+            if let Projection::Perspective { near, .. } = &mut cam.projection {
+                *near = 0.005 * l as f32;
+            }
+            cam
+        }
         CameraRig::Inertial(o) => perspective(o.eye(), o.target),
         CameraRig::Boom(o) => {
             let w = |p: Vec3| world_from_boom(slew_angle, r, l, p.as_dvec3()).as_vec3();

@@ -18,6 +18,7 @@
 //! from the point straight below the tip (A_st) is drawn X times larger, for
 //! the payload, its cable and both paths; the frame then says "SWAY ×X".
 
+mod annotate;
 pub mod camera;
 pub mod crane;
 pub mod style;
@@ -58,6 +59,8 @@ pub struct SceneOptions {
     /// The load's size on a tower crane (length, width, height, m; `None`:
     /// a 20 ft container, scaled down on a smaller crane).
     pub payload_size: Option<[f64; 3]>,
+    /// Draw the paper's Fig. 1 on the scene: R, l, φ_e, α, the frames, A_st, A_dyn.
+    pub annotate: bool,
 }
 
 /// The task mode's target zone as drawn: a wire cylinder, its colour saying
@@ -218,7 +221,15 @@ pub fn build_scene(
     let f = Frame {
         model,
         payload_size: payload_size.map(|v| v as f32),
-        camera: camera::camera_for(&options.rig, &d, slew, scene_radius),
+        camera: camera::camera_for(
+            &options.rig,
+            &d,
+            (slew, radius_now),
+            latest.map_or(Vec3::new(0.0, 0.0, -d.length as f32), |s| {
+                drawn_payload(s, valid_exaggeration(options.exaggeration)).as_vec3()
+            }),
+            scene_radius,
+        ),
         radius_now,
         d,
         pal: palette(),
@@ -238,6 +249,12 @@ pub fn build_scene(
         zone_lines(&mut scene, &f, zone);
     }
     let shadows = payloads(&mut scene, &f, tracks, options);
+    if options.annotate {
+        // On the exact model's payload (the last track drawn).
+        if let Some(s) = tracks.iter().rev().find_map(PayloadTrack::latest) {
+            annotate::fig1(&mut scene, &f, s, params.gravity);
+        }
+    }
     scene.ground = Some(ground(&f, &options.rig, ground_half, shadows));
     if options.labels {
         labels(&mut scene, &f, t, tracks, options);
@@ -505,9 +522,11 @@ fn labels(
             ));
         }
     }
+    // Top right, under the exaggeration's warning: the legend's rows along
+    // the bottom can be as wide as a narrow image.
     scene.labels.push(panel(
         format!("grid {}", length_text(f.d.grid_spacing)),
-        Corner::BottomRight,
+        Corner::TopRight,
     ));
 }
 
@@ -570,6 +589,7 @@ mod tests {
                             zone: None,
                             crane: crate::choices::CraneModel::Auto,
                             payload_size: None,
+                            annotate: false,
                         };
                         let scene = build_scene(&params, t, &tracks, &options);
                         let slew = SlewProfile::new(&params).state(t).angle;
@@ -629,6 +649,7 @@ mod tests {
                 zone: None,
                 crane: crate::choices::CraneModel::Auto,
                 payload_size: None,
+                annotate: false,
             };
             build_scene(&params, 0.0, &tracks, &options)
                 .labels

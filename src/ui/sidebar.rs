@@ -604,6 +604,11 @@ fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
                 });
         }
     });
+    ui.checkbox(&mut settings.annotate, "Fig. 1 on the view")
+        .on_hover_text(
+            "The paper's Fig. 1, live: R, l, φe, the cable angle α, the frames x1 y1 z1 and \
+             x2 y2 z2, A_st and A_dyn, tracking the motion",
+        );
     ui.horizontal(|ui| {
         ui.label("Sway ×");
         ui.add(

@@ -37,7 +37,7 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Up / Down arrow", "play faster / slower (×2)"),
     ("Home / End", "go to the start / the latest time"),
     ("R", "reset: restart the run from t = 0"),
-    ("1 / 2 / 3", "inertial / boom / top view"),
+    ("1 … 6", "inertial / boom / top / follow / cab / hook view"),
     ("A / D", "driving: slew left / right"),
     ("W / S", "driving: hoist up / down"),
     ("Q / E", "driving: trolley in / out"),
@@ -91,7 +91,17 @@ pub fn shortcuts(ctx: &egui::Context, recorded_until: f64) -> TimeInput {
         if i.consume_key(Modifiers::NONE, Key::F1) || i.consume_key(Modifiers::NONE, Key::H) {
             input.toggle_help = true;
         }
-        for (n, key) in [Key::Num1, Key::Num2, Key::Num3].into_iter().enumerate() {
+        for (n, key) in [
+            Key::Num1,
+            Key::Num2,
+            Key::Num3,
+            Key::Num4,
+            Key::Num5,
+            Key::Num6,
+        ]
+        .into_iter()
+        .enumerate()
+        {
             if i.consume_key(Modifiers::NONE, key) {
                 input.view = Some(n);
             }

@@ -25,10 +25,73 @@ const MAX_DISTANCE: f32 = 400.0;
 /// default, computed on the next frame) and the payload tracks.
 #[derive(Debug, Clone, Default)]
 pub struct ViewportState {
-    pub rigs: [Option<CameraRig>; 3],
+    pub rigs: [Option<CameraRig>; View::ALL.len()],
     tracks: Option<Tracks>,
     /// The parameters the cameras were fitted for.
     fitted_for: Option<Params>,
+    /// The view shown on the last frame and its camera, and a transition
+    /// under way from another view's camera (its camera, its start time, s).
+    shown: Option<(View, crate::render::Camera)>,
+    transition: Option<(crate::render::Camera, f64)>,
+}
+
+/// How long a switch between views takes on screen, s.
+const TRANSITION: f64 = 0.45;
+
+impl ViewportState {
+    /// The camera to draw `view` with at time `now` (egui's clock, s): its
+    /// own camera `target`, blended from the last view's over
+    /// [`TRANSITION`] after a switch (smoothstep on eye, target and up;
+    /// not to or from the orthographic top view, which cuts).
+    fn transitioned(
+        &mut self,
+        view: View,
+        target: crate::render::Camera,
+        now: f64,
+    ) -> crate::render::Camera {
+        use crate::render::Projection;
+        if let Some((v, from)) = self.shown {
+            if v != view {
+                let perspective = |c: &crate::render::Camera| {
+                    matches!(c.projection, Projection::Perspective { .. })
+                };
+                self.transition =
+                    (perspective(&from) && perspective(&target)).then_some((from, now));
+            }
+        }
+        self.shown = Some((view, target));
+        let Some((from, start)) = self.transition else {
+            return target;
+        };
+        let s = ((now - start) / TRANSITION).clamp(0.0, 1.0) as f32;
+        if s >= 1.0 {
+            self.transition = None;
+            return target;
+        }
+        let k = s * s * (3.0 - 2.0 * s);
+        let mut c = target;
+        c.eye = from.eye.lerp(target.eye, k);
+        c.target = from.target.lerp(target.target, k);
+        c.up = from.up.lerp(target.up, k).normalize_or(glam::Vec3::Z);
+        if let (
+            Projection::Perspective {
+                fov_y: a, near: n0, ..
+            },
+            Projection::Perspective {
+                fov_y: b, near: n1, ..
+            },
+        ) = (from.projection, &mut c.projection)
+        {
+            *b = a + (*b - a) * k;
+            *n1 = n0.min(*n1);
+        }
+        c
+    }
+
+    /// Whether a view transition is under way (the view keeps repainting).
+    pub fn in_transition(&self) -> bool {
+        self.transition.is_some()
+    }
 }
 
 impl ViewportState {
@@ -42,7 +105,7 @@ impl ViewportState {
     ) -> Vec<PayloadTrack> {
         if self.fitted_for != Some(*history.params()) {
             // Another crane: the cameras are fitted again.
-            self.rigs = [None; 3];
+            self.rigs = [None; View::ALL.len()];
             self.fitted_for = Some(*history.params());
         }
         let window = if settings.traces {
@@ -112,6 +175,23 @@ impl ViewportState {
         let orbit = response.dragged_by(egui::PointerButton::Primary) && !shift;
         let h = size[1].max(1) as f32;
         match rig {
+            CameraRig::Follow(o) => {
+                if orbit {
+                    o.yaw -= d.x * 0.008 / ppp;
+                    o.pitch = (o.pitch + d.y * 0.008 / ppp).clamp(-0.3, Orbit::MAX_PITCH);
+                }
+                o.distance = (o.distance * factor).clamp(MIN_DISTANCE * span, MAX_DISTANCE * span);
+            }
+            CameraRig::Cab { yaw, pitch, fov } => {
+                if orbit || pan {
+                    *yaw -= d.x * 0.004 / ppp;
+                    *pitch = (*pitch - d.y * 0.004 / ppp).clamp(-0.5, 1.5);
+                }
+                *fov = (*fov * factor).clamp(0.1, 2.0);
+            }
+            CameraRig::Hook { fov } => {
+                *fov = (*fov * factor).clamp(0.05, 2.0);
+            }
             CameraRig::Inertial(o) | CameraRig::Boom(o) => {
                 if orbit {
                     o.yaw -= d.x * 0.008 / ppp;
@@ -181,6 +261,7 @@ fn scene_of(
         zone: input.zone,
         crane: settings.crane,
         payload_size: None,
+        annotate: settings.annotate,
     };
     scene::build_scene(input.history.params(), input.now.t, tracks, &options)
 }
@@ -230,7 +311,12 @@ pub fn viewport_ui(
     vp.interact(view, &response, size, ppp, span);
     let texture = rs.and_then(|rs| gpu_bridge::view_texture(rs, size));
     if let Some(id) = texture {
-        let scene = scene_of(vp, &input, size, false, &tracks);
+        let mut scene = scene_of(vp, &input, size, false, &tracks);
+        let now = ui.ctx().input(|i| i.time);
+        scene.camera = vp.transitioned(view, scene.camera, now);
+        if vp.in_transition() {
+            ui.ctx().request_repaint();
+        }
         ui.painter().add(gpu_bridge::paint_callback(rect, scene));
         ui.painter().image(
             id,
