@@ -5,6 +5,9 @@
 //!   `clear_only` (the same target, nothing drawn) — target: at most 3×;
 //! * trails of 1,000 against 100,000 points — target: at most 1.2×, because
 //!   trails stay on the GPU and only new points are uploaded;
+//! * `tower_crane` (the tower-crane preset drawn as a tower crane: lattice,
+//!   cab, counterweight, hook block, container) against `tower_preset_as_lab`
+//!   (the same run, the lab crane's post and beam) — target: at most 2.5×;
 //! * `trail_100k_appending`: 100,000 points plus one new point per frame (the
 //!   app's steady state: one small upload each frame).
 //!
@@ -19,7 +22,7 @@
 
 use criterion::measurement::{Measurement, ValueFormatter};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use slewsway::choices::View;
+use slewsway::choices::{CraneModel, View};
 use slewsway::physics::{ModelKind, Models, Params, Sample};
 use slewsway::render::{GpuContext, HeadlessTarget, Renderer, Scene, TARGET_FORMAT};
 use slewsway::scene::{self, PayloadTrack, SceneOptions};
@@ -134,7 +137,7 @@ fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
         exaggeration: 1.0,
         labels: true,
         zone: None,
-        crane: slewsway::choices::CraneModel::Auto,
+        crane: CraneModel::Auto,
         payload_size: None,
         annotate: false,
     }
@@ -161,6 +164,15 @@ fn render(c: &mut Criterion<CpuTime>) {
     let full = [track(&thirty)];
     let t1k = [track(&short[..1000])];
     let t100k = [track(&long[..100_000])];
+    let tower = slewsway::scenario::preset("tower-crane")
+        .and_then(|s| s.params("tower-crane"))
+        .expect("the tower-crane preset");
+    let tower_track = {
+        let grid = TimeGrid::new(30.0, 0.01).expect("valid grid");
+        [track(
+            &sim::run(ModelKind::Nonlinear, &tower, &grid).expect("tower crane runs"),
+        )]
+    };
 
     for samples_per_pixel in [ctx.msaa_sample_count(TARGET_FORMAT), 1] {
         let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, samples_per_pixel);
@@ -175,6 +187,21 @@ fn render(c: &mut Criterion<CpuTime>) {
         g.bench_function("full_scene", |b| {
             b.iter(|| frame(&ctx, &mut renderer, &target, &full_scene))
         });
+
+        // The tower crane (its lattice, cab, counterweight, hook block and
+        // container) against the same run drawn as the lab crane.
+        for (name, model) in [
+            ("tower_preset_as_lab", CraneModel::Lab),
+            ("tower_crane", CraneModel::Tower),
+        ] {
+            let opts = SceneOptions {
+                rig: scene::default_rig(View::Inertial, &tower, 30.0, &tower_track, SIZE, 1.0),
+                crane: model,
+                ..options(&tower_track, 30.0)
+            };
+            let s = scene::build_scene(&tower, 30.0, &tower_track, &opts);
+            g.bench_function(name, |b| b.iter(|| frame(&ctx, &mut renderer, &target, &s)));
+        }
 
         for (name, tracks, t) in [("trail_1k", &t1k, 10.0), ("trail_100k", &t100k, 1000.0)] {
             let s = scene::build_scene(&params, t, tracks, &options(tracks, t));

@@ -21,8 +21,10 @@ struct Globals {
     background: vec4<f32>,
     // x, y: target size in pixels; z, w: 1/x, 1/y.
     viewport: vec4<f32>,
-    // x: 1 = encode sRGB in the shader.
+    // x: 1 = encode sRGB in the shader; y: 1 = the ground reads the shadow map.
     flags: vec4<f32>,
+    // The sun's orthographic camera: world to its clip space (the shadow map's).
+    light_clip_from_world: mat4x4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;

@@ -19,6 +19,24 @@ struct Ground {
 };
 
 @group(0) @binding(1) var<uniform> ground: Ground;
+@group(0) @binding(2) var shadow_map: texture_depth_2d;
+@group(0) @binding(3) var shadow_sampler: sampler_comparison;
+
+// How much of the sun reaches the ground point `world` (1 lit, 0 in the
+// shadow of a mesh): four comparisons a texel apart, filtered.
+fn sunlit(world: vec3<f32>) -> f32 {
+    let c = globals.light_clip_from_world * vec4<f32>(world, 1.0);
+    let uv = vec2<f32>(0.5 + 0.5 * c.x, 0.5 - 0.5 * c.y);
+    let depth = c.z - 0.002;
+    let texel = 1.0 / vec2<f32>(textureDimensions(shadow_map));
+    var lit = 0.0;
+    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(-0.5, -0.5) * texel, depth);
+    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(0.5, -0.5) * texel, depth);
+    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(-0.5, 0.5) * texel, depth);
+    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(0.5, 0.5) * texel, depth);
+    let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && c.z <= 1.0;
+    return select(1.0, 0.25 * lit, inside);
+}
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
@@ -65,6 +83,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let major_density = clamp(1.5 - 0.6 * spread, 0.0, 1.0);
         let on = max(0.55 * on_minor * minor_density, on_major * major_density);
         rgb = mix(rgb, ground.line_color.rgb, on);
+    }
+    if (globals.flags.y > 0.5) {
+        // In the shadow the sun's share of the ground's light is gone.
+        rgb = rgb * mix(ground.grid.w, 1.0, sunlit(in.world));
     }
     let count = i32(ground.grid.z);
     for (var i = 0; i < count; i = i + 1) {

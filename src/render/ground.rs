@@ -66,13 +66,22 @@ impl GroundUniform {
             ];
         }
         let spacing = g.grid_spacing.filter(|s| s.is_finite() && *s > 0.0);
+        // In a shadow only the sky lights the ground: the share of its light
+        // left (the colours are mixed as the target holds them: encoded).
+        let sky = (lighting.sky.r + lighting.sky.g + lighting.sky.b) / 3.0;
+        let shade = sky / (sky + light).max(1e-6);
+        let shade = if encode_srgb {
+            shade.powf(1.0 / 2.4)
+        } else {
+            shade
+        };
         GroundUniform {
             square: [g.center.x, g.center.y, g.center.z, g.half_extent],
             grid: [
                 spacing.unwrap_or(1.0),
                 if spacing.is_some() { 1.0 } else { 0.0 },
                 count as f32,
-                0.0,
+                shade,
             ],
             color: out(lit(g.color)),
             line_color: out(lit(g.line_color)),

@@ -228,6 +228,8 @@ const SMALL_SPHERE_PX: f32 = 24.0;
 
 pub(super) struct MeshPass {
     pipeline: wgpu::RenderPipeline,
+    /// Depth only, from the sun: the shadow map (`shaders/shadow.wgsl`).
+    shadow_pipeline: wgpu::RenderPipeline,
     small_sphere: Mesh,
     sphere: Mesh,
     cylinder: Mesh,
@@ -236,8 +238,59 @@ pub(super) struct MeshPass {
 }
 
 impl MeshPass {
-    pub(super) fn new(device: &wgpu::Device, shared: &PipelineShared<'_>) -> Self {
+    pub(super) fn new(
+        device: &wgpu::Device,
+        shared: &PipelineShared<'_>,
+        shadow_layout: &wgpu::BindGroupLayout,
+    ) -> Self {
         let module = shader_module(device, "mesh.wgsl", include_str!("../../shaders/mesh.wgsl"));
+        let shadow_module = shader_module(
+            device,
+            "shadow.wgsl",
+            include_str!("../../shaders/shadow.wgsl"),
+        );
+        let shadow_pipeline_layout =
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("shadow"),
+                bind_group_layouts: &[Some(shadow_layout)],
+                immediate_size: 0,
+            });
+        let shadow_attrs = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4
+        ];
+        let shadow_vertex = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("shadow"),
+            layout: Some(&shadow_pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &shadow_module,
+                entry_point: Some("vs_shadow"),
+                compilation_options: Default::default(),
+                buffers: &[
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &shadow_vertex,
+                    }),
+                    Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<MeshInstance>() as u64,
+                        step_mode: wgpu::VertexStepMode::Instance,
+                        attributes: &shadow_attrs,
+                    }),
+                ],
+            },
+            primitive: wgpu::PrimitiveState {
+                front_face: wgpu::FrontFace::Ccw,
+                // Both faces: thin members and open ends still cast.
+                cull_mode: None,
+                ..Default::default()
+            },
+            depth_stencil: Some(depth_state(true, wgpu::CompareFunction::Less)),
+            multisample: wgpu::MultisampleState::default(),
+            fragment: None,
+            multiview_mask: None,
+            cache: None,
+        });
         let layout = shared.layout(device, "mesh", &[]);
         let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let instance_attrs = wgpu::vertex_attr_array![
@@ -275,6 +328,7 @@ impl MeshPass {
         );
         MeshPass {
             pipeline,
+            shadow_pipeline,
             small_sphere: Mesh::new(device, "unit sphere, coarse", unit_sphere(10, 20)),
             sphere: Mesh::new(device, "unit sphere", unit_sphere(24, 48)),
             cylinder: Mesh::new(device, "unit cylinder", unit_cylinder(40)),
@@ -324,10 +378,24 @@ impl MeshPass {
     }
 
     pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
+        self.draw_with(pass, draws, &self.pipeline);
+    }
+
+    /// The same instances into the shadow map, from the sun.
+    pub(super) fn draw_shadow(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
+        self.draw_with(pass, draws, &self.shadow_pipeline);
+    }
+
+    fn draw_with(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        draws: MeshDraws,
+        pipeline: &wgpu::RenderPipeline,
+    ) {
         if draws.small_spheres + draws.spheres + draws.cylinders + draws.cuboids == 0 {
             return;
         }
-        pass.set_pipeline(&self.pipeline);
+        pass.set_pipeline(pipeline);
         let stride = std::mem::size_of::<MeshInstance>() as u64;
         let instances = &self.instances.buffer;
         for (mesh, first, count) in [

@@ -70,6 +70,51 @@ struct GlobalsUniform {
     background: [f32; 4],
     viewport: [f32; 4],
     flags: [f32; 4],
+    light_clip_from_world: [[f32; 4]; 4],
+}
+
+/// Side of the sun's shadow map, texels.
+pub const SHADOW_MAP_SIZE: u32 = 2048;
+
+/// The sun's orthographic camera for a scene: it looks along −`toward_light`
+/// at everything the meshes cover and the ground under them where their
+/// shadows fall (so every shadow lands inside the map). World to its clip space.
+fn light_clip_from_world(scene: &Scene) -> glam::Mat4 {
+    use glam::{Mat4, Vec3};
+    let d = scene.lighting.toward_light.normalize_or(Vec3::Z);
+    let ground_z = scene.ground.as_ref().map(|g| g.center.z);
+    let mut pts: Vec<Vec3> = Vec::new();
+    for s in &scene.spheres {
+        pts.extend([
+            s.center - Vec3::splat(s.radius),
+            s.center + Vec3::splat(s.radius),
+        ]);
+    }
+    for c in &scene.cylinders {
+        pts.extend([c.start, c.end]);
+    }
+    for b in &scene.cuboids {
+        let e = b.half_axes[0].abs() + b.half_axes[1].abs() + b.half_axes[2].abs();
+        pts.extend([b.center - e, b.center + e]);
+    }
+    pts.retain(|p| p.is_finite());
+    if let (Some(z), true) = (ground_z, d.z > 0.05) {
+        let shadows: Vec<Vec3> = pts.iter().map(|p| *p - d * ((p.z - z) / d.z)).collect();
+        pts.extend(shadows);
+    }
+    if pts.is_empty() {
+        return Mat4::IDENTITY;
+    }
+    let (lo, hi) = pts.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let center = 0.5 * (lo + hi);
+    let radius = (0.5 * (hi - lo).length()).max(1e-3) * 1.02;
+    let up = if d.z.abs() > 0.99 { Vec3::Y } else { Vec3::Z };
+    let view = Mat4::look_at_rh(center + d * (2.0 * radius), center, up);
+    let proj = Mat4::orthographic_rh(-radius, radius, -radius, radius, radius, 3.0 * radius);
+    proj * view
 }
 
 /// What one frame cost in uploads (for tests and benchmarks).
@@ -278,6 +323,10 @@ pub struct Renderer {
     ground_uniform: wgpu::Buffer,
     globals_bind_group: wgpu::BindGroup,
     mesh: mesh::MeshPass,
+    /// The sun's shadow map (depth, [`SHADOW_MAP_SIZE`]²) and the bind
+    /// group its pass draws with.
+    shadow_map: wgpu::TextureView,
+    shadow_bind_group: wgpu::BindGroup,
     ground: ground::GroundPass,
     lines: lines::LinePass,
     overlay: overlay::OverlayPass,
@@ -301,7 +350,55 @@ impl Renderer {
         };
         let globals_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
-            entries: &[uniform_entry(0), uniform_entry(1)],
+            entries: &[
+                uniform_entry(0),
+                uniform_entry(1),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                    count: None,
+                },
+            ],
+        });
+        // The shadow pass binds the globals alone (the map is its target).
+        let shadow_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("shadow globals"),
+            entries: &[uniform_entry(0)],
+        });
+        let shadow_map = device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: Some("shadow map"),
+                size: wgpu::Extent3d {
+                    width: SHADOW_MAP_SIZE,
+                    height: SHADOW_MAP_SIZE,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: DEPTH_FORMAT,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING,
+                view_formats: &[],
+            })
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let shadow_sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("shadow comparison"),
+            mag_filter: wgpu::FilterMode::Linear,
+            min_filter: wgpu::FilterMode::Linear,
+            compare: Some(wgpu::CompareFunction::LessEqual),
+            ..Default::default()
         });
         let uniform = |label, size: usize| {
             device.create_buffer(&wgpu::BufferDescriptor {
@@ -325,7 +422,23 @@ impl Renderer {
                     binding: 1,
                     resource: ground_uniform.as_entire_binding(),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(&shadow_map),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: wgpu::BindingResource::Sampler(&shadow_sampler),
+                },
             ],
+        });
+        let shadow_bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("shadow globals"),
+            layout: &shadow_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
         });
         let shared = PipelineShared {
             format,
@@ -338,7 +451,9 @@ impl Renderer {
             globals,
             ground_uniform,
             globals_bind_group,
-            mesh: mesh::MeshPass::new(device, &shared),
+            mesh: mesh::MeshPass::new(device, &shared, &shadow_layout),
+            shadow_map,
+            shadow_bind_group,
             ground: ground::GroundPass::new(device, &shared),
             lines: lines::LinePass::new(device, &shared),
             overlay: overlay::OverlayPass::new(device, &shared),
@@ -425,6 +540,26 @@ impl Renderer {
         let Some(targets) = self.targets.as_ref() else {
             return;
         };
+        if scene.ground.is_some() {
+            // The sun's view of the meshes, for the shadows on the ground.
+            let mut shadow = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("shadow map"),
+                color_attachments: &[],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &self.shadow_map,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            shadow.set_bind_group(0, &self.shadow_bind_group, &[]);
+            self.mesh.draw_shadow(&mut shadow, meshes);
+        }
         let (view, resolve_target, store) = match &targets.msaa {
             Some(msaa) => (msaa, Some(target), wgpu::StoreOp::Discard),
             None => (target, None, wgpu::StoreOp::Store),
@@ -522,7 +657,13 @@ impl Renderer {
             ground_bounce: rgb(l.ground_bounce),
             background: rgb(scene.background),
             viewport: [w, h, 1.0 / w, 1.0 / h],
-            flags: [if encode_srgb { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+            flags: [
+                if encode_srgb { 1.0 } else { 0.0 },
+                if scene.ground.is_some() { 1.0 } else { 0.0 },
+                0.0,
+                0.0,
+            ],
+            light_clip_from_world: light_clip_from_world(scene).to_cols_array_2d(),
         }
     }
 }

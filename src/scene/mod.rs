@@ -364,11 +364,6 @@ fn payloads(
             let k = (f.at_least(f64::from(big), p, 8.0) / big.max(1e-6)).max(1.0);
             let size = f.payload_size.map(|v| v * k);
             crane::hook_and_load(scene, f, cable_from, p, size, track.style.payload);
-            shadows.push(Shadow {
-                center: [p.x, p.y],
-                radius: 0.6 * size[0].max(size[1]),
-                darkness: 0.45,
-            });
             continue;
         }
         // The cable from the tip to the ball's surface.
@@ -388,10 +383,12 @@ fn payloads(
                 radius,
                 color: track.style.payload,
             });
+            // A faint blob straight below, a cue to the payload's height
+            // (the sun's shadow falls aside).
             shadows.push(Shadow {
                 center: [p.x, p.y],
-                radius: 2.5 * radius,
-                darkness: 0.45,
+                radius: 2.0 * radius,
+                darkness: 0.2,
             });
         }
     }
