@@ -37,10 +37,13 @@ app_out=$(target/release/slewsway app --fps "$seconds" 2>/dev/null | grep fps)
 # Live input: a scripted operator (task-paper: slew, hoist and trolley, one
 # lever moved every 0.25 s) driving live, against the same operator's track
 # replayed as prescribed motions: the same motion, without the live input.
+# The tower crane (lattice, shadows): target >= 0.5 x bare.
+tower_out=$(target/release/slewsway app --preset tower-crane --fps "$seconds" 2>/dev/null | grep fps)
 idle_out=$(target/release/slewsway app --preset task-paper --fps "$seconds" --fps-replay 2>/dev/null | grep fps)
 input_out=$(target/release/slewsway app --preset task-paper --fps "$seconds" --fps-input 2>/dev/null | grep fps)
 echo "$bare_out"
 echo "$app_out"
+echo "tower crane:    $tower_out"
 echo "replayed track: $idle_out"
 echo "live input:     $input_out"
 field() { echo "$1" | grep -oE "[0-9]+\.[0-9]+ $2" | cut -d' ' -f1; }
@@ -52,6 +55,10 @@ awk -v a="$(field "$app_out" fps)" -v b="$(field "$bare_out" fps)" \
         c = ac / bc
         printf "ratio app / bare, frames per CPU-second:  %.2f (the cost of a frame; steady on a busy machine)\n", c
     }
+}'
+awk -v a="$(field "$tower_out" fps)" -v b="$(field "$bare_out" fps)" 'BEGIN {
+    r = a / b
+    printf "ratio tower crane / bare, frames per wall second: %.2f (target >= 0.50: %s)\n", r, (r >= 0.5 ? "met" : "NOT met")
 }'
 awk -v a="$(field "$input_out" fps)" -v b="$(field "$idle_out" fps)" \
     -v ac="$(field "$input_out" frames)" -v bc="$(field "$idle_out" frames)" 'BEGIN {

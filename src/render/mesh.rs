@@ -219,12 +219,17 @@ impl Mesh {
 pub(super) struct MeshDraws {
     small_spheres: u32,
     spheres: u32,
+    /// Cylinders under [`THIN_CYLINDER_PX`] in radius on screen (lattice
+    /// members), drawn with the coarse mesh, then the others.
+    thin_cylinders: u32,
     cylinders: u32,
     cuboids: u32,
 }
 
 /// Spheres under this radius on screen (px) use the coarser mesh.
 const SMALL_SPHERE_PX: f32 = 24.0;
+/// Cylinders under this radius on screen (px) use the coarser mesh.
+const THIN_CYLINDER_PX: f32 = 4.0;
 
 pub(super) struct MeshPass {
     pipeline: wgpu::RenderPipeline,
@@ -233,6 +238,7 @@ pub(super) struct MeshPass {
     small_sphere: Mesh,
     sphere: Mesh,
     cylinder: Mesh,
+    thin_cylinder: Mesh,
     cube: Mesh,
     instances: GrowBuffer,
 }
@@ -332,6 +338,7 @@ impl MeshPass {
             small_sphere: Mesh::new(device, "unit sphere, coarse", unit_sphere(10, 20)),
             sphere: Mesh::new(device, "unit sphere", unit_sphere(24, 48)),
             cylinder: Mesh::new(device, "unit cylinder", unit_cylinder(40)),
+            thin_cylinder: Mesh::new(device, "unit cylinder, coarse", unit_cylinder(8)),
             cube: Mesh::new(device, "unit cube", unit_cube()),
             instances: GrowBuffer::new(
                 device,
@@ -363,27 +370,53 @@ impl MeshPass {
         let small_spheres = all.len() as u32;
         all.extend(spheres.into_iter().filter_map(sphere_instance));
         let spheres = all.len() as u32 - small_spheres;
-        all.extend(scene.cylinders.iter().filter_map(cylinder_instance));
-        let cylinders = all.len() as u32 - small_spheres - spheres;
+        let thin = |c: &&Cylinder| {
+            let mid = 0.5 * (c.start + c.end);
+            c.radius < THIN_CYLINDER_PX * scene.camera.metres_per_pixel(size[1], mid)
+        };
+        let (thin_cylinders, cylinders): (Vec<&Cylinder>, Vec<&Cylinder>) =
+            scene.cylinders.iter().partition(thin);
+        let before = all.len() as u32;
+        all.extend(thin_cylinders.into_iter().filter_map(cylinder_instance));
+        let thin_cylinders = all.len() as u32 - before;
+        all.extend(cylinders.into_iter().filter_map(cylinder_instance));
+        let cylinders = all.len() as u32 - before - thin_cylinders;
+        let before = all.len() as u32;
         all.extend(scene.cuboids.iter().filter_map(cuboid_instance));
-        let cuboids = all.len() as u32 - small_spheres - spheres - cylinders;
+        let cuboids = all.len() as u32 - before;
         self.instances
             .write(device, queue, bytemuck::cast_slice(&all));
         MeshDraws {
             small_spheres,
             spheres,
+            thin_cylinders,
             cylinders,
             cuboids,
         }
     }
 
     pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
-        self.draw_with(pass, draws, &self.pipeline);
+        let meshes = [
+            &self.small_sphere,
+            &self.sphere,
+            &self.thin_cylinder,
+            &self.cylinder,
+            &self.cube,
+        ];
+        self.draw_with(pass, draws, &self.pipeline, meshes);
     }
 
-    /// The same instances into the shadow map, from the sun.
+    /// The same instances into the shadow map, from the sun: every sphere and
+    /// cylinder with the coarse meshes (the map's texels are coarser still).
     pub(super) fn draw_shadow(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
-        self.draw_with(pass, draws, &self.shadow_pipeline);
+        let meshes = [
+            &self.small_sphere,
+            &self.small_sphere,
+            &self.thin_cylinder,
+            &self.thin_cylinder,
+            &self.cube,
+        ];
+        self.draw_with(pass, draws, &self.shadow_pipeline, meshes);
     }
 
     fn draw_with(
@@ -391,32 +424,30 @@ impl MeshPass {
         pass: &mut wgpu::RenderPass<'_>,
         draws: MeshDraws,
         pipeline: &wgpu::RenderPipeline,
+        meshes: [&Mesh; 5],
     ) {
-        if draws.small_spheres + draws.spheres + draws.cylinders + draws.cuboids == 0 {
+        let counts = [
+            draws.small_spheres,
+            draws.spheres,
+            draws.thin_cylinders,
+            draws.cylinders,
+            draws.cuboids,
+        ];
+        if counts.iter().sum::<u32>() == 0 {
             return;
         }
         pass.set_pipeline(pipeline);
         let stride = std::mem::size_of::<MeshInstance>() as u64;
         let instances = &self.instances.buffer;
-        for (mesh, first, count) in [
-            (&self.small_sphere, 0, draws.small_spheres),
-            (&self.sphere, draws.small_spheres, draws.spheres),
-            (
-                &self.cylinder,
-                draws.small_spheres + draws.spheres,
-                draws.cylinders,
-            ),
-            (
-                &self.cube,
-                draws.small_spheres + draws.spheres + draws.cylinders,
-                draws.cuboids,
-            ),
-        ] {
+        // The instances are in the order of `counts`, one run per mesh.
+        let mut first = 0;
+        for (mesh, count) in meshes.into_iter().zip(counts) {
+            // An offset slice instead of a first instance: WebGL2 has no base instance.
+            let start = u64::from(first) * stride;
+            first += count;
             if count == 0 {
                 continue;
             }
-            // An offset slice instead of a first instance: WebGL2 has no base instance.
-            let start = u64::from(first) * stride;
             let end = start + u64::from(count) * stride;
             pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_vertex_buffer(1, instances.slice(start..end));

@@ -74,7 +74,7 @@ struct GlobalsUniform {
 }
 
 /// Side of the sun's shadow map, texels.
-pub const SHADOW_MAP_SIZE: u32 = 2048;
+pub const SHADOW_MAP_SIZE: u32 = 1024;
 
 /// The sun's orthographic camera for a scene: it looks along −`toward_light`
 /// at everything the meshes cover and the ground under them where their

@@ -383,6 +383,12 @@ fn payloads(
                 radius,
                 color: track.style.payload,
             });
+            if f.d.payload_radius < 0.95 * f64::from(radius) {
+                // Drawn larger than it is, so as not to vanish: outlined, to say so.
+                scene
+                    .polylines
+                    .push(ring(p, 1.35 * radius, f.pal.cable, 1.5 * f.ui));
+            }
             // A faint blob straight below, a cue to the payload's height
             // (the sun's shadow falls aside).
             shadows.push(Shadow {
