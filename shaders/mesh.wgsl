@@ -39,3 +39,12 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let rgb = shade(in.color.rgb, in.normal, in.world, 48.0, 0.25);
     return encode_output(vec4<f32>(rgb, in.color.a));
 }
+
+// The sun's shadow map: the same instances from the directional light
+// (globals.light_clip_from_world), depth only; the ground shader compares
+// its points with it (ground.wgsl).
+@vertex
+fn vs_shadow(v: VertexIn) -> @builtin(position) vec4<f32> {
+    let world_from_mesh = mat4x4<f32>(v.model_0, v.model_1, v.model_2, v.model_3);
+    return globals.light_clip_from_world * (world_from_mesh * vec4<f32>(v.position, 1.0));
+}

@@ -233,7 +233,7 @@ const THIN_CYLINDER_PX: f32 = 4.0;
 
 pub(super) struct MeshPass {
     pipeline: wgpu::RenderPipeline,
-    /// Depth only, from the sun: the shadow map (`shaders/shadow.wgsl`).
+    /// Depth only, from the sun: the shadow map (`vs_shadow` in `shaders/mesh.wgsl`).
     shadow_pipeline: wgpu::RenderPipeline,
     small_sphere: Mesh,
     sphere: Mesh,
@@ -250,38 +250,34 @@ impl MeshPass {
         shadow_layout: &wgpu::BindGroupLayout,
     ) -> Self {
         let module = shader_module(device, "mesh.wgsl", include_str!("../../shaders/mesh.wgsl"));
-        let shadow_module = shader_module(
-            device,
-            "shadow.wgsl",
-            include_str!("../../shaders/shadow.wgsl"),
-        );
+        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let instance_attrs = wgpu::vertex_attr_array![
+            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
+        ];
         let shadow_pipeline_layout =
             device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("shadow"),
                 bind_group_layouts: &[Some(shadow_layout)],
                 immediate_size: 0,
             });
-        let shadow_attrs = wgpu::vertex_attr_array![
-            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4
-        ];
-        let shadow_vertex = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
         let shadow_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("shadow"),
             layout: Some(&shadow_pipeline_layout),
             vertex: wgpu::VertexState {
-                module: &shadow_module,
+                module: &module,
                 entry_point: Some("vs_shadow"),
                 compilation_options: Default::default(),
                 buffers: &[
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<MeshVertex>() as u64,
                         step_mode: wgpu::VertexStepMode::Vertex,
-                        attributes: &shadow_vertex,
+                        attributes: &vertex_attrs,
                     }),
                     Some(wgpu::VertexBufferLayout {
                         array_stride: std::mem::size_of::<MeshInstance>() as u64,
                         step_mode: wgpu::VertexStepMode::Instance,
-                        attributes: &shadow_attrs,
+                        attributes: &instance_attrs,
                     }),
                 ],
             },
@@ -298,11 +294,6 @@ impl MeshPass {
             cache: None,
         });
         let layout = shared.layout(device, "mesh", &[]);
-        let vertex_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-        let instance_attrs = wgpu::vertex_attr_array![
-            2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
-            6 => Float32x3, 7 => Float32x3, 8 => Float32x3, 9 => Float32x4
-        ];
         let pipeline = shared.pipeline(
             device,
             PipelineSpec {
