@@ -14,6 +14,8 @@ struct Ground {
     color: vec4<f32>,
     line_color: vec4<f32>,
     background: vec4<f32>,
+    // The sky's colour at the top of the image (the background is its horizon).
+    zenith: vec4<f32>,
     // Up to 4 shadows: xy centre (world, m), z radius (m), w darkness (0–1).
     shadows: array<vec4<f32>, 4>,
 };
@@ -99,4 +101,31 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let e = (p - ground.square.xy) / ground.square.w;
     let fade = smoothstep(0.3, 1.0, dot(e, e));
     return vec4<f32>(mix(rgb, ground.background.rgb, fade), 1.0);
+}
+
+// The sky behind everything, in a perspective view: the background at and
+// below the horizon (where the ground fades into it), deepening to the
+// zenith colour overhead, by each pixel's ray's elevation. One triangle over
+// the whole target.
+struct SkyOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) ndc: vec2<f32>,
+};
+
+@vertex
+fn vs_sky(@builtin(vertex_index) vertex: u32) -> SkyOut {
+    let x = f32((vertex << 1u) & 2u) * 2.0 - 1.0;
+    let y = f32(vertex & 2u) * 2.0 - 1.0;
+    var out: SkyOut;
+    out.clip = vec4<f32>(x, y, 1.0, 1.0);
+    out.ndc = vec2<f32>(x, y);
+    return out;
+}
+
+@fragment
+fn fs_sky(in: SkyOut) -> @location(0) vec4<f32> {
+    let far = globals.world_from_clip * vec4<f32>(in.ndc, 1.0, 1.0);
+    let ray = normalize(far.xyz / far.w - globals.eye.xyz);
+    let t = clamp(ray.z / 0.7, 0.0, 1.0);
+    return vec4<f32>(mix(ground.background.rgb, ground.zenith.rgb, sqrt(t)), 1.0);
 }

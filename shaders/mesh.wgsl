@@ -36,7 +36,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let rgb = shade(in.color.rgb, in.normal, in.world, 48.0, 0.25);
+    let rgb = fogged(shade(in.color.rgb, in.normal, in.world, 0.6), in.world);
     return encode_output(vec4<f32>(rgb, in.color.a));
 }
 

@@ -445,16 +445,19 @@ async function runPath(base, path) {
       }
       // Export is the sidebar's last section: scroll to the bottom, open it,
       // scroll to the bottom again.
+      // (A paused app draws a frame only when an event changes something:
+      // a wheel at the end of the scroll range may not, so no frame is awaited.)
       const toBottom = async () => {
         await page.mouse.move(60, page.viewportSize().height / 2);
         for (let i = 0; i < 10; i++) await page.mouse.wheel(0, 600);
         await sleep(500);
-        await nextFrame(page);
+        await page.mouse.move(61, page.viewportSize().height / 2 + 1);
+        await sleep(500);
       };
       await toBottom();
       const header = await find(page, (w) => /^Export$/.test(w.name ?? ""), "the Export section");
       await page.mouse.click(header.x + 10, header.y + header.h / 2);
-      await nextFrame(page);
+      await sleep(500);
       await toBottom();
       const button = await find(page, (w) => w.role === "Button" && /^Save animation$/.test(w.name ?? ""), "Save animation");
       const started = Date.now();

@@ -13,6 +13,7 @@ pub(super) struct GroundUniform {
     color: [f32; 4],
     line_color: [f32; 4],
     background: [f32; 4],
+    zenith: [f32; 4],
     shadows: [[f32; 4]; Ground::MAX_SHADOWS],
 }
 
@@ -86,6 +87,13 @@ impl GroundUniform {
             color: out(lit(g.color)),
             line_color: out(lit(g.line_color)),
             background: out(background.to_array()),
+            // A deeper, bluer sky overhead than at the horizon.
+            zenith: out([
+                0.55 * background.r,
+                0.68 * background.g,
+                0.92 * background.b,
+                1.0,
+            ]),
             shadows,
         }
     }
@@ -93,6 +101,8 @@ impl GroundUniform {
 
 pub(super) struct GroundPass {
     pipeline: wgpu::RenderPipeline,
+    /// The sky's gradient behind everything (perspective views).
+    sky: wgpu::RenderPipeline,
 }
 
 impl GroundPass {
@@ -119,10 +129,29 @@ impl GroundPass {
                 blend: None,
             },
         );
-        GroundPass { pipeline }
+        let sky = shared.pipeline(
+            device,
+            PipelineSpec {
+                label: "sky",
+                layout: &layout,
+                module: &module,
+                vertex_entry: "vs_sky",
+                fragment_entry: "fs_sky",
+                buffers: &[],
+                primitive: wgpu::PrimitiveState::default(),
+                depth: depth_state(false, wgpu::CompareFunction::Always),
+                blend: None,
+            },
+        );
+        GroundPass { pipeline, sky }
     }
 
-    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+    /// The sky (when `sky`: a perspective view), then the ground.
+    pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, sky: bool) {
+        if sky {
+            pass.set_pipeline(&self.sky);
+            pass.draw(0..3, 0..1);
+        }
         pass.set_pipeline(&self.pipeline);
         pass.draw(0..48, 0..1);
     }

@@ -71,6 +71,7 @@ struct GlobalsUniform {
     viewport: [f32; 4],
     flags: [f32; 4],
     light_clip_from_world: [[f32; 4]; 4],
+    world_from_clip: [[f32; 4]; 4],
 }
 
 /// Side of the sun's shadow map, texels.
@@ -589,7 +590,8 @@ impl Renderer {
         });
         pass.set_bind_group(0, &self.globals_bind_group, &[]);
         if scene.ground.is_some() {
-            self.ground.draw(&mut pass);
+            let perspective = matches!(scene.camera.projection, Projection::Perspective { .. });
+            self.ground.draw(&mut pass, perspective);
         }
         self.mesh.draw(&mut pass, meshes);
         self.lines.draw(&mut pass, &line_draws);
@@ -660,10 +662,12 @@ impl Renderer {
             flags: [
                 if encode_srgb { 1.0 } else { 0.0 },
                 if scene.ground.is_some() { 1.0 } else { 0.0 },
-                0.0,
+                // Fog over a few times the ground's size (none without a ground).
+                scene.ground.as_ref().map_or(0.0, |g| 3.0 * g.half_extent),
                 0.0,
             ],
             light_clip_from_world: light_clip_from_world(scene).to_cols_array_2d(),
+            world_from_clip: cam.clip_from_world(w / h).inverse().to_cols_array_2d(),
         }
     }
 }
