@@ -224,6 +224,8 @@ pub(super) struct MeshDraws {
     thin_cylinders: u32,
     cylinders: u32,
     cuboids: u32,
+    /// Drawn into the shadow map only ([`Scene::shadow_casters`]).
+    shadow_only: u32,
 }
 
 /// Spheres under this radius on screen (px) use the coarser mesh.
@@ -375,6 +377,9 @@ impl MeshPass {
         let before = all.len() as u32;
         all.extend(scene.cuboids.iter().filter_map(cuboid_instance));
         let cuboids = all.len() as u32 - before;
+        let before = all.len() as u32;
+        all.extend(scene.shadow_casters.iter().filter_map(cylinder_instance));
+        let shadow_only = all.len() as u32 - before;
         self.instances
             .write(device, queue, bytemuck::cast_slice(&all));
         MeshDraws {
@@ -383,48 +388,44 @@ impl MeshPass {
             thin_cylinders,
             cylinders,
             cuboids,
+            shadow_only,
         }
     }
 
     pub(super) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
-        let meshes = [
-            &self.small_sphere,
-            &self.sphere,
-            &self.thin_cylinder,
-            &self.cylinder,
-            &self.cube,
+        let runs = [
+            (&self.small_sphere, draws.small_spheres),
+            (&self.sphere, draws.spheres),
+            (&self.thin_cylinder, draws.thin_cylinders),
+            (&self.cylinder, draws.cylinders),
+            (&self.cube, draws.cuboids),
         ];
-        self.draw_with(pass, draws, &self.pipeline, meshes);
+        self.draw_with(pass, &self.pipeline, &runs);
     }
 
     /// The same instances into the shadow map, from the sun: every sphere and
     /// cylinder with the coarse meshes (the map's texels are coarser still).
     pub(super) fn draw_shadow(&self, pass: &mut wgpu::RenderPass<'_>, draws: MeshDraws) {
-        let meshes = [
-            &self.small_sphere,
-            &self.small_sphere,
-            &self.thin_cylinder,
-            &self.thin_cylinder,
-            &self.cube,
+        let runs = [
+            (&self.small_sphere, draws.small_spheres),
+            (&self.small_sphere, draws.spheres),
+            (&self.thin_cylinder, draws.thin_cylinders),
+            (&self.thin_cylinder, draws.cylinders),
+            (&self.cube, draws.cuboids),
+            (&self.thin_cylinder, draws.shadow_only),
         ];
-        self.draw_with(pass, draws, &self.shadow_pipeline, meshes);
+        self.draw_with(pass, &self.shadow_pipeline, &runs);
     }
 
+    /// Draws `runs` (a mesh and its count of instances, in the instance
+    /// buffer's order from its start) with `pipeline`.
     fn draw_with(
         &self,
         pass: &mut wgpu::RenderPass<'_>,
-        draws: MeshDraws,
         pipeline: &wgpu::RenderPipeline,
-        meshes: [&Mesh; 5],
+        runs: &[(&Mesh, u32)],
     ) {
-        let counts = [
-            draws.small_spheres,
-            draws.spheres,
-            draws.thin_cylinders,
-            draws.cylinders,
-            draws.cuboids,
-        ];
-        if counts.iter().sum::<u32>() == 0 {
+        if runs.iter().all(|&(_, n)| n == 0) {
             return;
         }
         pass.set_pipeline(pipeline);
@@ -432,7 +433,7 @@ impl MeshPass {
         let instances = &self.instances.buffer;
         // The instances are in the order of `counts`, one run per mesh.
         let mut first = 0;
-        for (mesh, count) in meshes.into_iter().zip(counts) {
+        for &(mesh, count) in runs {
             // An offset slice instead of a first instance: WebGL2 has no base instance.
             let start = u64::from(first) * stride;
             first += count;

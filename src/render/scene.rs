@@ -283,6 +283,9 @@ pub struct Scene {
     pub spheres: Vec<Sphere>,
     pub cylinders: Vec<Cylinder>,
     pub cuboids: Vec<Cuboid>,
+    /// Cylinders that only cast a shadow (what the scene draws as lines:
+    /// the cables), not drawn themselves.
+    pub shadow_casters: Vec<Cylinder>,
     pub polylines: Vec<Polyline>,
     pub trails: Vec<Trail>,
     pub labels: Vec<Label>,
@@ -301,6 +304,7 @@ impl Scene {
             spheres: Vec::new(),
             cylinders: Vec::new(),
             cuboids: Vec::new(),
+            shadow_casters: Vec::new(),
             polylines: Vec::new(),
             trails: Vec::new(),
             labels: Vec::new(),

@@ -289,7 +289,14 @@ pub(super) fn hook_and_load(
             style: sling,
         });
     }
-    // Two falls: from the trolley's sheaves down to the block's.
+    // Two falls: from the trolley's sheaves down to the block's (lines, with
+    // their shadow cast by one cylinder).
+    scene.shadow_casters.push(Cylinder {
+        start: tip,
+        end: hook,
+        radius: 0.004 * (f.d.radius.max(f.d.length)) as f32,
+        color: f.pal.cable,
+    });
     let fall = LineStyle::solid(f.pal.cable, f.px(1.5));
     for side in [-1.0, 1.0] {
         let off = y * (0.35 * block * side);

@@ -32,8 +32,8 @@ use crate::format;
 use crate::physics::frames::{boom_tip_in_world, world_from_boom};
 use crate::physics::{Params, Sample, SlewProfile};
 use crate::render::{
-    self, Camera, Color, Corner, Ground, Label, LabelPlace, LineStyle, Polyline, Shadow, Sphere,
-    Trail, TrailKey,
+    self, Camera, Color, Corner, Cylinder, Ground, Label, LabelPlace, LineStyle, Polyline, Shadow,
+    Sphere, Trail, TrailKey,
 };
 use glam::{DVec3, Mat4, Vec3};
 use style::{length_text, palette, Palette};
@@ -366,6 +366,13 @@ fn payloads(
             crane::hook_and_load(scene, f, cable_from, p, size, track.style.payload);
             continue;
         }
+        // The cable's shadow (it is drawn as a line).
+        scene.shadow_casters.push(Cylinder {
+            start: cable_from,
+            end: p,
+            radius: (0.004 * f.d.radius.max(f.d.length)) as f32,
+            color: f.pal.cable,
+        });
         // The cable from the tip to the ball's surface.
         let along = p - cable_from;
         let cable_to = cable_from + along * (1.0 - radius / along.length().max(radius));
