@@ -25,19 +25,14 @@ struct Ground {
 @group(0) @binding(3) var shadow_sampler: sampler_comparison;
 
 // How much of the sun reaches the ground point `world` (1 lit, 0 in the
-// shadow of a mesh): four comparisons a texel apart, filtered.
+// shadow of a mesh): one comparison, filtered over the 2 × 2 texels around
+// it by the linear comparison sampler.
 fn sunlit(world: vec3<f32>) -> f32 {
     let c = globals.light_clip_from_world * vec4<f32>(world, 1.0);
     let uv = vec2<f32>(0.5 + 0.5 * c.x, 0.5 - 0.5 * c.y);
-    let depth = c.z - 0.002;
-    let texel = 1.0 / vec2<f32>(textureDimensions(shadow_map));
-    var lit = 0.0;
-    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(-0.5, -0.5) * texel, depth);
-    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(0.5, -0.5) * texel, depth);
-    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(-0.5, 0.5) * texel, depth);
-    lit = lit + textureSampleCompare(shadow_map, shadow_sampler, uv + vec2<f32>(0.5, 0.5) * texel, depth);
+    let lit = textureSampleCompare(shadow_map, shadow_sampler, uv, c.z - 0.002);
     let inside = all(uv >= vec2<f32>(0.0)) && all(uv <= vec2<f32>(1.0)) && c.z <= 1.0;
-    return select(1.0, 0.25 * lit, inside);
+    return select(1.0, lit, inside);
 }
 
 struct VertexOut {
