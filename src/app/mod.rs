@@ -351,6 +351,9 @@ impl AppState {
 
     /// Saves the next frame of the animation being saved, if one is.
     fn step_animation(&mut self, render_state: Option<&egui_wgpu::RenderState>) {
+        if self.animation.is_none() {
+            return;
+        }
         let zone = self.zone();
         let (Some(job), Some(rs)) = (&mut self.animation, render_state) else {
             return;

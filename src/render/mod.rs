@@ -83,33 +83,40 @@ pub const SHADOW_MAP_SIZE: u32 = 1024;
 fn light_clip_from_world(scene: &Scene) -> glam::Mat4 {
     use glam::{Mat4, Vec3};
     let d = scene.lighting.toward_light.normalize_or(Vec3::Z);
-    let ground_z = scene.ground.as_ref().map(|g| g.center.z);
-    let mut pts: Vec<Vec3> = Vec::new();
+    // Where a point's shadow falls on the ground, when the sun is up.
+    let ground_z = scene
+        .ground
+        .as_ref()
+        .map(|g| g.center.z)
+        .filter(|_| d.z > 0.05);
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    let mut add = |p: Vec3| {
+        if p.is_finite() {
+            lo = lo.min(p);
+            hi = hi.max(p);
+            if let Some(z) = ground_z {
+                let shadow = p - d * ((p.z - z) / d.z);
+                lo = lo.min(shadow);
+                hi = hi.max(shadow);
+            }
+        }
+    };
     for s in &scene.spheres {
-        pts.extend([
-            s.center - Vec3::splat(s.radius),
-            s.center + Vec3::splat(s.radius),
-        ]);
+        add(s.center - Vec3::splat(s.radius));
+        add(s.center + Vec3::splat(s.radius));
     }
-    for c in &scene.cylinders {
-        pts.extend([c.start, c.end]);
+    for c in scene.cylinders.iter().chain(&scene.shadow_casters) {
+        add(c.start);
+        add(c.end);
     }
     for b in &scene.cuboids {
         let e = b.half_axes[0].abs() + b.half_axes[1].abs() + b.half_axes[2].abs();
-        pts.extend([b.center - e, b.center + e]);
+        add(b.center - e);
+        add(b.center + e);
     }
-    pts.retain(|p| p.is_finite());
-    if let (Some(z), true) = (ground_z, d.z > 0.05) {
-        let shadows: Vec<Vec3> = pts.iter().map(|p| *p - d * ((p.z - z) / d.z)).collect();
-        pts.extend(shadows);
-    }
-    if pts.is_empty() {
+    if lo.x > hi.x {
         return Mat4::IDENTITY;
     }
-    let (lo, hi) = pts.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
     let center = 0.5 * (lo + hi);
     let radius = (0.5 * (hi - lo).length()).max(1e-3) * 1.02;
     let up = if d.z.abs() > 0.99 { Vec3::Y } else { Vec3::Z };

@@ -110,11 +110,31 @@ impl History {
             }
             None => None,
         };
+        Ok(Self::start(
+            params,
+            max_duration,
+            Motions::new(params),
+            (linear, nonlinear, ghost),
+        ))
+    }
+
+    /// A run of `params` following `motions` with these models, its first
+    /// sample (t = 0) recorded.
+    fn start(
+        params: &Params,
+        max_duration: f64,
+        motions: Motions,
+        (linear, nonlinear, ghost): (
+            Result<LinearModel, ParamError>,
+            NonlinearModel,
+            Option<(NonlinearModel, Motions)>,
+        ),
+    ) -> Self {
         let mut h = History {
             params: *params,
             max_duration,
-            profile: SlewProfile::new(params),
-            motions: Motions::new(params),
+            profile: motions.slew.clone(),
+            motions,
             linear,
             nonlinear,
             lin: Vec::new(),
@@ -130,7 +150,7 @@ impl History {
         };
         h.reserve();
         h.record_next();
-        Ok(h)
+        h
     }
 
     /// A fresh run of the crane of `params` following `motions` (an
@@ -142,27 +162,13 @@ impl History {
         max_duration: f64,
     ) -> Result<Self, ParamError> {
         let nonlinear = NonlinearModel::operated(params, motions.clone())?;
-        let mut h = History {
-            params: *params,
+        let linear = Err(ParamError::LinearNeedsUniform);
+        Ok(Self::start(
+            params,
             max_duration,
-            profile: motions.slew.clone(),
             motions,
-            linear: Err(ParamError::LinearNeedsUniform),
-            nonlinear,
-            lin: Vec::new(),
-            nl: Vec::new(),
-            ghost: None,
-            gh: Vec::new(),
-            operator: None,
-            failure: None,
-            recorded: 0,
-            full_from: 0,
-            older_stride: 1,
-            window: RECENT_WINDOW,
-        };
-        h.reserve();
-        h.record_next();
-        Ok(h)
+            (linear, nonlinear, None),
+        ))
     }
 
     /// A fresh run driven live by an operator: the crane at rest, no command
