@@ -7,13 +7,14 @@
 //! `benches/scipy_reference.py`, prints the ratios).
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use slewsway::physics::antisway;
 use slewsway::physics::{NonlinearModel, Params};
 use std::hint::black_box;
 
 const SIMULATED: f64 = 1000.0;
 
 fn model(step_factor: f64) -> NonlinearModel {
-    let m = NonlinearModel::new(&Params::paper()).expect("the paper preset is valid");
+    let m = antisway::model(&Params::paper()).expect("the paper preset is valid");
     let h = m.max_step() * step_factor;
     m.with_max_step(h)
 }
@@ -267,13 +268,15 @@ fn machine(c: &mut Criterion) {
     g.sample_size(20);
     // The general step on the plain crane splits the ratio into the cost of
     // a general step and the number of steps.
-    let general = NonlinearModel::general(&plain).expect("valid");
+    let general = antisway::model(&plain)
+        .map(NonlinearModel::on_general_step)
+        .expect("valid");
     for (name, m) in [
-        ("plain_100s", NonlinearModel::new(&plain).expect("valid")),
+        ("plain_100s", antisway::model(&plain).expect("valid")),
         ("plain_general_step_100s", general),
         (
             "driven_hoist_100s",
-            NonlinearModel::new(&driven).expect("valid"),
+            antisway::model(&driven).expect("valid"),
         ),
     ] {
         let mut probe = m.clone();

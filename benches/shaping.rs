@@ -4,8 +4,8 @@
 //! `bash scripts/bench-ratios.sh` prints the ratios.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use slewsway::physics::shaping::{self, ShaperKind, Shaping};
-use slewsway::physics::{NonlinearModel, Params, SlewMotion};
+use slewsway::physics::antisway;
+use slewsway::physics::{Motions, NonlinearModel, Params, ShaperKind, Shaping, SlewMotion};
 use std::hint::black_box;
 
 fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Params {
@@ -14,7 +14,7 @@ fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Para
         length,
         omega,
         motion: SlewMotion::StartStop {
-            target_angle: degrees.to_radians(),
+            stop_angle: degrees.to_radians(),
             max_accel: accel,
         },
         ..Params::paper()
@@ -30,30 +30,31 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (name, p) in cases {
         // One simulation of the slew to its rest and through the window.
-        let t_end = shaping::rest_time(&p).expect("a stop") + shaping::RESIDUAL_WINDOW;
+        let motions = Motions::unshaped(&p);
+        let t_end = motions.rest_time().expect("a stop") + antisway::RESIDUAL_WINDOW;
         g.bench_function(format!("{name}/one_simulation"), |b| {
             b.iter(|| {
-                let mut m = NonlinearModel::new(black_box(&p)).expect("valid");
+                let mut m = NonlinearModel::new(black_box(&p), motions.clone()).expect("valid");
                 m.advance_to(t_end).expect("converges");
                 black_box(m.sample())
             })
         });
         let exact = Params {
-            shaper: Some(Shaping::new(ShaperKind::Exact)),
+            shaper: Shaping::new(ShaperKind::Exact),
             ..p
         };
-        let designed = shaping::exact(&exact).expect("designs");
+        let designed = antisway::exact(&exact).expect("designs");
         eprintln!(
             "{name}: exact shaper in {} iterations, |state at rest| {:.2e} m",
             designed.iterations, designed.state_norm
         );
         g.bench_function(format!("{name}/exact_design"), |b| {
-            b.iter(|| black_box(shaping::exact(black_box(&exact)).expect("designs")))
+            b.iter(|| black_box(antisway::exact(black_box(&exact)).expect("designs")))
         });
         let ratios = slewsway::physics::sweep::linspace(0.6, 1.5, 256);
         g.bench_function(format!("{name}/zvd_curve_256"), |b| {
             b.iter(|| {
-                shaping::sensitivity(&p, ShaperKind::Zvd, black_box(&ratios), 20.0)
+                antisway::sensitivity(&p, ShaperKind::Zvd, black_box(&ratios), 20.0)
                     .expect("a curve")
             })
         });

@@ -5,12 +5,12 @@
 //! through [`crate::format`].
 
 use crate::format::{self, push_exact};
+use crate::physics::antisway::{self, Residual};
 use crate::physics::params;
-use crate::physics::shaping::{self, Residual};
 use crate::physics::sweep::SweepPoint;
 use crate::physics::{
-    exact_equilibrium, DriveKind, LinearConstants, LinearModel, Models, NonlinearModel, ParamError,
-    Params, Sample, SlewMotion, SlewProfile,
+    exact_equilibrium, DriveKind, LinearConstants, LinearModel, Models, Motions, NonlinearModel,
+    ParamError, Params, Sample, SlewMotion,
 };
 use crate::scenario::table::{self, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
 use std::fmt::Write as _;
@@ -58,6 +58,9 @@ pub struct Info {
     /// What a motion that comes to rest leaves swinging, measured on the
     /// exact model, shaped and unshaped.
     pub rest: Option<RestReport>,
+    /// The motions the run plans (its shaper's impulses resolved), or why
+    /// they cannot be planned (the exact shaper's design failed).
+    pub planned: Result<Motions, ParamError>,
 }
 
 /// The residual sway of a motion that comes to rest (PHYSICS.md), with and
@@ -73,12 +76,13 @@ pub struct RestReport {
 }
 
 impl RestReport {
-    /// Measures `params` over `window` s (`None` for a motion that never
-    /// stops, or when the exact model fails).
-    pub fn measure(params: &Params, window: f64) -> Option<Self> {
-        let shaped = shaping::residual(params, window).ok()??;
-        let unshaped = if params.shaper.is_some() {
-            shaping::residual(&shaping::unshaped(params), window).ok()??
+    /// Measures `params` following `motions` (its planned ones) over
+    /// `window` s (`None` for a motion that never stops, or when the exact
+    /// model fails).
+    pub fn measure(params: &Params, motions: &Motions, window: f64) -> Option<Self> {
+        let shaped = antisway::residual(params, motions, window).ok()??;
+        let unshaped = if params.shaper.is_on() {
+            antisway::residual(params, &Motions::unshaped(params), window).ok()??
         } else {
             shaped
         };
@@ -123,9 +127,10 @@ pub struct Uniformity {
 }
 
 impl Uniformity {
-    /// Measures the steady slew of `params`' driven boom (`None` for a
-    /// prescribed slew, or when the run has no steady part).
-    pub fn measure(params: &Params) -> Option<Self> {
+    /// Measures the steady slew of `params`' driven boom following
+    /// `motions` (its planned ones; `None` for a prescribed slew, or when
+    /// the run has no steady part).
+    pub fn measure(params: &Params, motions: &Motions) -> Option<Self> {
         let drive = params.drive?;
         let j_eff = drive.inertia + params.mass * params.radius * params.radius;
         let (from, to) = match drive.kind {
@@ -136,11 +141,7 @@ impl Uniformity {
                 (from, from + 60.0)
             }
             DriveKind::Speed => {
-                let profile = SlewProfile::new(&Params {
-                    drive: None,
-                    ..*params
-                });
-                let brake = profile.breakpoints();
+                let brake = motions.reference.breakpoints();
                 let (accel_end, brake_start) = (*brake.first()?, *brake.get(1)?);
                 let settle = 5.0 / params::SPEED_LOOP.0;
                 (accel_end + settle, brake_start)
@@ -149,7 +150,7 @@ impl Uniformity {
         if !(to > from + 1.0 && to <= 1e4) {
             return None;
         }
-        let mut model = NonlinearModel::new(params).ok()?;
+        let mut model = NonlinearModel::new(params, motions.clone()).ok()?;
         let n = 2000;
         let (mut rates, mut gap) = (Vec::with_capacity(n + 1), 0.0_f64);
         for i in 0..=n {
@@ -183,7 +184,10 @@ impl Info {
             SlewMotion::Uniform => LinearModel::new(params).map(|m| *m.constants()),
             SlewMotion::StartStop { .. } => LinearConstants::new(params),
         };
-        let tension_ratio_t0 = NonlinearModel::new(params)
+        let planned = antisway::planned(params);
+        let tension_ratio_t0 = planned
+            .clone()
+            .and_then(|m| NonlinearModel::new(params, m))
             .map(|m| m.sample().tension_ratio)
             .unwrap_or(1.0);
         Info {
@@ -191,24 +195,27 @@ impl Info {
             linear,
             exact_equilibrium: exact_equilibrium(params),
             tension_ratio_t0,
-            stop_time: SlewProfile::new(params).stop_time(),
+            stop_time: planned.as_ref().ok().and_then(|m| m.slew.stop_time()),
             uniformity: None,
             rest: None,
+            planned,
         }
     }
 
     /// The report with what takes a run of the exact model too: a driven
     /// boom's steady slew ([`Uniformity`]).
     pub fn measured(params: &Params) -> Self {
-        Self::measured_with_window(params, shaping::RESIDUAL_WINDOW)
+        Self::measured_with_window(params, antisway::RESIDUAL_WINDOW)
     }
 
     /// [`Info::measured`] with the residual sway taken over `window` s.
     pub fn measured_with_window(params: &Params, window: f64) -> Self {
+        let info = Info::new(params);
+        let planned = info.planned.as_ref().ok();
         Info {
-            uniformity: Uniformity::measure(params),
-            rest: RestReport::measure(params, window),
-            ..Info::new(params)
+            uniformity: planned.and_then(|m| Uniformity::measure(params, m)),
+            rest: planned.and_then(|m| RestReport::measure(params, m, window)),
+            ..info
         }
     }
 
@@ -381,7 +388,7 @@ impl Info {
                 "residual_sway_unshaped",
                 "residual, unshaped",
                 self.rest
-                    .filter(|_| p.shaper.is_some())
+                    .filter(|_| p.shaper.is_on())
                     .map(|r| r.unshaped.sway),
                 "m",
                 "the same stop without the shaper",
@@ -390,7 +397,7 @@ impl Info {
             row(
                 "residual_ratio",
                 "shaped / unshaped",
-                self.rest.filter(|_| p.shaper.is_some()).map(|r| r.ratio()),
+                self.rest.filter(|_| p.shaper.is_on()).map(|r| r.ratio()),
                 "",
                 "residual sway left by the shaper",
                 Exact,
@@ -398,9 +405,7 @@ impl Info {
             row(
                 "shaper_time_penalty",
                 "shaper time penalty",
-                self.rest
-                    .filter(|_| p.shaper.is_some())
-                    .map(|r| r.penalty()),
+                self.rest.filter(|_| p.shaper.is_on()).map(|r| r.penalty()),
                 "s",
                 "t_rest shaped − unshaped",
                 Exact,
@@ -420,18 +425,18 @@ impl Info {
         }
         o.insert(MOTION_KEY.to_string(), p.motion.kind().name().into());
         o.insert(DRIVE_KEY.to_string(), p.drive.map(|d| d.kind.name()).into());
-        o.insert(
-            SHAPER_KEY.to_string(),
-            table::shaper_name(p.shaper.map(|s| s.kind)).into(),
-        );
-        if let Some(s) = p.shaper {
-            let impulses: Vec<serde_json::Value> = s
-                .impulses
+        o.insert(SHAPER_KEY.to_string(), p.shaper.kind.name().into());
+        if let (true, Ok(motions)) = (p.shaper.is_on(), &self.planned) {
+            let impulses: Vec<serde_json::Value> = motions
+                .impulses()
                 .iter()
                 .map(|(t, a)| serde_json::json!({ "t": t, "a": a }))
                 .collect();
             o.insert("shaper_impulses".to_string(), impulses.into());
-            o.insert("shaper_design_length".to_string(), s.length(p).into());
+            o.insert(
+                "shaper_design_length".to_string(),
+                p.shaper.length(p.length).into(),
+            );
         }
         if let Some(r) = &self.rest {
             o.insert("residual_window".to_string(), r.window.into());
@@ -456,11 +461,11 @@ impl Info {
         let motion = match p.motion {
             SlewMotion::Uniform => "uniform slew from t = 0".to_string(),
             SlewMotion::StartStop {
-                target_angle,
+                stop_angle,
                 max_accel,
             } => format!(
                 "start–stop to {:.1}° at {} rad/s²",
-                target_angle.to_degrees(),
+                stop_angle.to_degrees(),
                 format::short(max_accel)
             ),
         };
@@ -614,7 +619,7 @@ pub const SHAPING_HEADER: &str =
     "ratio,design_length,length,shaper,residual_sway,residual_ratio,linear_v,t_rest";
 
 /// The CSV of sensitivity curves (header and rows, curve after curve).
-pub fn shaping_csv(curves: &[Vec<shaping::SensitivityPoint>]) -> String {
+pub fn shaping_csv(curves: &[Vec<antisway::SensitivityPoint>]) -> String {
     let mut out = String::from(SHAPING_HEADER);
     out.push('\n');
     for p in curves.iter().flatten() {

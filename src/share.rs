@@ -32,8 +32,7 @@
 use crate::choices::{CraneModel, Paths, PlotToggles, View, EXAGGERATION};
 use crate::format;
 use crate::physics::params::Limits;
-use crate::physics::shaping::ShaperKind;
-use crate::physics::{DriveKind, Models, MotionKind};
+use crate::physics::{DriveKind, Models, MotionKind, ShaperKind};
 use crate::scenario::table::{self, Section, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
 use crate::scenario::{self, Scenario};
 use crate::settings::{RateInput, Settings, StartUp, SPEED_RANGE, TRACE_RANGE};
@@ -348,10 +347,7 @@ impl Reading {
                 self.over.drive = kind.or(self.over.drive);
             }
             SHAPER_KEY => {
-                let choices: Vec<Option<ShaperKind>> = std::iter::once(None)
-                    .chain(ShaperKind::ALL.map(Some))
-                    .collect();
-                let kind = parse_choice(k, v, &choices, table::shaper_name, errors);
+                let kind = parse_choice(k, v, &ShaperKind::ALL, ShaperKind::name, errors);
                 self.over.shaper = kind.or(self.over.shaper);
             }
             "paused" => {
@@ -425,8 +421,8 @@ pub fn query_from_state(settings: &Settings) -> String {
                 if let (Section::Drive, Some(d)) = (sec, p.drive) {
                     parts.push((DRIVE_KEY, d.kind.name().to_string()));
                 }
-                if let (Section::Shaper, Some(sh)) = (sec, p.shaper) {
-                    parts.push((SHAPER_KEY, sh.kind.name().to_string()));
+                if sec == Section::Shaper && p.shaper.is_on() {
+                    parts.push((SHAPER_KEY, p.shaper.kind.name().to_string()));
                 }
                 for row in table::section(sec) {
                     let other_rate =
@@ -575,7 +571,7 @@ mod tests {
             gravity: 1.62,
             mass: 250.0,
             motion: SlewMotion::StartStop {
-                target_angle: 90f64.to_radians(),
+                stop_angle: 90f64.to_radians(),
                 max_accel: 0.05,
             },
             ..Params::paper()
@@ -672,10 +668,10 @@ mod tests {
         assert!(errors.is_empty(), "{errors:?}");
         match s.params.motion {
             SlewMotion::StartStop {
-                target_angle,
+                stop_angle,
                 max_accel,
             } => {
-                assert!((target_angle - 90f64.to_radians()).abs() < 1e-15);
+                assert!((stop_angle - 90f64.to_radians()).abs() < 1e-15);
                 assert_eq!(SlewMotion::STOP_AT_180.kind(), MotionKind::StartStop);
                 assert_eq!(max_accel, 0.1);
             }
@@ -688,10 +684,10 @@ mod tests {
         assert!(errors.is_empty());
         match s.params.motion {
             SlewMotion::StartStop {
-                target_angle,
+                stop_angle,
                 max_accel,
             } => {
-                assert!((target_angle - std::f64::consts::PI).abs() < 1e-12);
+                assert!((stop_angle - std::f64::consts::PI).abs() < 1e-12);
                 assert_eq!(max_accel, 0.2);
             }
             SlewMotion::Uniform => panic!("the preset's motion is kept"),

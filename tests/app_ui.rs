@@ -640,9 +640,7 @@ fn the_app_exports_an_animation() {
 fn a_task_driven_with_the_keys_is_done_and_kept() {
     let s = slewsway::scenario::preset("task-paper").unwrap();
     let mut params = s.params("task-paper").unwrap();
-    params.shaper = Some(slewsway::physics::shaping::Shaping::new(
-        slewsway::physics::shaping::ShaperKind::Zvd,
-    ));
+    params.shaper = slewsway::physics::Shaping::new(slewsway::physics::ShaperKind::Zvd);
     let mut h = harness_sized(
         AppOptions {
             start: StartUp {

@@ -174,3 +174,150 @@ fn the_check_sees_a_broken_rule() {
     );
     assert!(!allowed("physics").unwrap().contains(&"ui"));
 }
+
+/// The layers inside `src/physics`, from the bottom up: a file may use
+/// files of its own layer or below, never above, and no files may reach
+/// each other in a circle (ARCHITECTURE.md, "physics").
+const PHYSICS_LAYERS: &[&[&str]] = &[
+    // Plain data and geometry.
+    &["kinematics", "frames", "sample", "task"],
+    // Input shapers as impulses: pure formulas.
+    &["shaper"],
+    // The crane and its validation, the trapezoidal move, the paper's
+    // analytic solution.
+    &["params", "moves", "linear"],
+    // Operator command tracks through the rate limiter.
+    &["operator"],
+    // The motions a run follows, shaped.
+    &["motions"],
+    // The equations of motion.
+    &["dynamics"],
+    // The integrator: the method, the step size, the two steps, the model.
+    &[
+        "gauss_legendre",
+        "step_size",
+        "paper_step",
+        "general_step",
+        "nonlinear",
+    ],
+    // Analyses that simulate.
+    &["antisway", "sweep"],
+];
+
+/// The files of `src/physics` that `code` names (`super::x`,
+/// `crate::physics::x`, and the names inside `super::{...}` groups).
+fn physics_modules_named(code: &str, files: &BTreeSet<String>) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for prefix in ["super::", "crate::physics::"] {
+        for (i, _) in code.match_indices(prefix) {
+            let rest = &code[i + prefix.len()..];
+            let names: Vec<&str> = match rest.strip_prefix('{') {
+                Some(group) => group[..group.find('}').unwrap_or(group.len())]
+                    .split(',')
+                    .map(|e| e.trim().split("::").next().unwrap_or(""))
+                    .collect(),
+                None => vec![rest
+                    .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                    .next()
+                    .unwrap_or("")],
+            };
+            for n in names {
+                if files.contains(n) {
+                    out.insert(n.to_string());
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Each physics file and the physics files it uses.
+fn physics_graph() -> Vec<(String, BTreeSet<String>)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/physics");
+    let mut paths = Vec::new();
+    rust_files(&dir, &mut paths);
+    let stem = |p: &Path| p.file_stem().unwrap().to_string_lossy().to_string();
+    let files: BTreeSet<String> = paths.iter().map(|p| stem(p)).collect();
+    paths
+        .iter()
+        .filter(|p| stem(p) != "mod")
+        .map(|p| {
+            let text = code(&std::fs::read_to_string(p).unwrap());
+            let mut used = physics_modules_named(&text, &files);
+            used.remove(&stem(p));
+            used.remove("mod");
+            (stem(p), used)
+        })
+        .collect()
+}
+
+fn layer_of(file: &str) -> Option<usize> {
+    PHYSICS_LAYERS.iter().position(|l| l.contains(&file))
+}
+
+/// The files of `graph` that reach themselves through their imports.
+fn circles(graph: &[(String, BTreeSet<String>)]) -> Vec<String> {
+    fn reaches(
+        graph: &[(String, BTreeSet<String>)],
+        from: &str,
+        to: &str,
+        seen: &mut BTreeSet<String>,
+    ) -> bool {
+        let Some((_, next)) = graph.iter().find(|(f, _)| f == from) else {
+            return false;
+        };
+        next.iter()
+            .any(|n| n == to || (seen.insert(n.clone()) && reaches(graph, n, to, seen)))
+    }
+    graph
+        .iter()
+        .filter(|(f, _)| reaches(graph, f, f, &mut BTreeSet::new()))
+        .map(|(f, _)| f.clone())
+        .collect()
+}
+
+#[test]
+fn physics_files_import_one_way() {
+    let graph = physics_graph();
+    let mut broken = Vec::new();
+    for (file, used) in &graph {
+        let Some(mine) = layer_of(file) else {
+            broken.push(format!(
+                "src/physics/{file}.rs is in no layer: add it to PHYSICS_LAYERS and ARCHITECTURE.md"
+            ));
+            continue;
+        };
+        for u in used {
+            if layer_of(u).is_some_and(|theirs| theirs > mine) {
+                broken.push(format!("src/physics/{file}.rs uses {u}, a layer above it"));
+            }
+        }
+    }
+    let circle = circles(&graph);
+    assert!(circle.is_empty(), "physics files in a circle: {circle:?}");
+    assert!(broken.is_empty(), "{}", broken.join("\n"));
+}
+
+#[test]
+fn the_physics_check_sees_a_circle_and_an_upward_import() {
+    let files: BTreeSet<String> = ["shaper", "moves", "antisway"]
+        .map(String::from)
+        .into_iter()
+        .collect();
+    let named = physics_modules_named(
+        &code("use super::{moves::Trapezoid, antisway};\nfn f() { crate::physics::shaper::x(); } // super::zz"),
+        &files,
+    );
+    assert_eq!(
+        named.into_iter().collect::<Vec<_>>(),
+        ["antisway", "moves", "shaper"]
+    );
+    let set = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<BTreeSet<_>>();
+    let graph = vec![
+        ("moves".to_string(), set(&["shaper"])),
+        ("shaper".to_string(), set(&["moves"])),
+        ("antisway".to_string(), set(&["moves"])),
+    ];
+    assert_eq!(circles(&graph), ["moves", "shaper"]);
+    assert!(layer_of("shaper") < layer_of("moves"));
+}

@@ -4,7 +4,8 @@
 //! the tension, and a pure hoist.
 
 use glam::DVec3;
-use slewsway::physics::machine::Motions;
+use slewsway::physics::antisway;
+use slewsway::physics::Motions;
 use slewsway::physics::*;
 
 fn paper() -> Params {
@@ -15,7 +16,7 @@ fn paper() -> Params {
 fn busy() -> Params {
     Params {
         motion: SlewMotion::StartStop {
-            target_angle: 2.0,
+            stop_angle: 2.0,
             max_accel: 0.1,
         },
         hoist: Some(Move {
@@ -46,8 +47,10 @@ fn the_general_step_is_the_papers_model() {
             ..paper()
         },
     ] {
-        let mut fast = NonlinearModel::new(&params).unwrap();
-        let mut general = NonlinearModel::general(&params).unwrap();
+        let mut fast = antisway::model(&params).unwrap();
+        let mut general = antisway::model(&params)
+            .map(NonlinearModel::on_general_step)
+            .unwrap();
         for k in 1..=300 {
             let t = f64::from(k) * 0.1;
             fast.advance_to(t).unwrap();
@@ -71,7 +74,7 @@ fn the_general_step_is_the_papers_model() {
 fn energy_balance_holds() {
     let p = busy();
     let scale = p.mass * p.gravity * p.length;
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     let mut worst: f64 = 0.0;
     for k in 1..=600 {
         m.advance_to(f64::from(k)).unwrap();
@@ -80,13 +83,13 @@ fn energy_balance_holds() {
     assert!(worst < 1e-9 * scale, "residual {worst} J");
     // Not a trivially zero residual: the energy did change by far more.
     let s = m.sample();
-    assert!((s.energy - NonlinearModel::new(&p).unwrap().sample().energy).abs() > 1e-3 * scale);
+    assert!((s.energy - antisway::model(&p).unwrap().sample().energy).abs() > 1e-3 * scale);
     let residual_at = |step: f64| {
-        let mut m = NonlinearModel::new(&p).unwrap().with_max_step(step);
+        let mut m = antisway::model(&p).unwrap().with_max_step(step);
         m.advance_to(20.0).unwrap();
         m.sample().energy_residual.unwrap().abs()
     };
-    let h = 4.0 * NonlinearModel::new(&p).unwrap().max_step();
+    let h = 4.0 * antisway::model(&p).unwrap().max_step();
     let (coarse, fine) = (residual_at(h), residual_at(0.5 * h));
     eprintln!("energy balance: worst {worst:e} J over 600 s (scale {scale}); at 4h {coarse:e}, at 2h {fine:e}, ratio {}", coarse / fine);
     assert!(coarse > 1e-13 && coarse / fine > 40.0, "{coarse} → {fine}");
@@ -97,7 +100,7 @@ fn energy_balance_holds() {
 #[test]
 fn the_cable_keeps_its_length() {
     let p = busy();
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     for k in 1..=400 {
         m.advance_to(f64::from(k) * 0.1).unwrap();
         let s = m.sample();
@@ -126,13 +129,13 @@ fn the_cable_keeps_its_length() {
 #[test]
 fn tension_is_the_constraint_formula() {
     let p = busy();
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     for k in 1..=200 {
         let t = f64::from(k) * 0.05;
         m.advance_to(t).unwrap();
         let s = m.sample();
         let k = m.kinematics(t);
-        let (phi, w, e) = (k.slew.angle, k.slew.rate, k.slew.accel);
+        let (phi, w, e) = (k.slew.value, k.slew.rate, k.slew.accel);
         let (r, rd, rdd) = (k.radius.value, k.radius.rate, k.radius.accel);
         let (l, ld, ldd) = (k.length.value, k.length.rate, k.length.accel);
         let (er, et) = (
@@ -172,7 +175,7 @@ fn a_pure_hoist_stays_vertical() {
         }),
         ..paper()
     };
-    let mut m = NonlinearModel::with_motions(&p, Motions::without_slew(&p)).unwrap();
+    let mut m = NonlinearModel::new(&p, Motions::without_slew(&p)).unwrap();
     for k in 1..=100 {
         m.advance_to(f64::from(k) * 0.1).unwrap();
         let s = m.sample();
@@ -194,7 +197,7 @@ fn drag_damps_the_residual_swing() {
             drag,
             ..paper()
         };
-        let mut m = NonlinearModel::new(&p).unwrap();
+        let mut m = antisway::model(&p).unwrap();
         m.advance_to(60.0).unwrap();
         let s = m.sample();
         (s.payload_in_boom.x.powi(2) + s.payload_in_boom.y.powi(2)).sqrt()
@@ -222,7 +225,7 @@ fn a_motor_on_an_immovable_boom_follows_its_characteristic() {
         drive: Some(motor(j, j * w0 / tau, w0)),
         ..paper()
     };
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     assert_eq!(m.sample().slew_rate, 0.0);
     for k in 1..=40 {
         let t = f64::from(k) * 0.25;
@@ -252,7 +255,7 @@ fn driven_boom_balances_energy_and_angular_momentum() {
         }),
         ..busy()
     };
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     let scale = p.mass * p.gravity * p.length;
     let (mut worst_e, mut worst_l): (f64, f64) = (0.0, 0.0);
     for k in 1..=600 {
@@ -288,7 +291,7 @@ fn the_speed_drive_stops_at_its_target() {
         }),
         ..paper()
     };
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     m.advance_to(60.0).unwrap();
     let s = m.sample();
     assert!(
@@ -316,7 +319,7 @@ fn the_energy_ledger_books_each_power() {
         }),
         ..paper()
     };
-    let mut m = NonlinearModel::with_motions(&p, Motions::without_slew(&p)).unwrap();
+    let mut m = NonlinearModel::new(&p, Motions::without_slew(&p)).unwrap();
     m.advance_to(10.0).unwrap();
     let w = m.sample().work.unwrap();
     let lift = p.mass * p.gravity * (p.length - 0.3);
@@ -337,7 +340,7 @@ fn the_energy_ledger_books_each_power() {
         drive: Some(d),
         ..busy()
     };
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     let n = 20_000;
     let dt = 20.0 / f64::from(n);
     let (mut friction, mut drag) = (Vec::new(), Vec::new());

@@ -5,8 +5,8 @@
 #![allow(clippy::unwrap_used)] // a test crate: an unwrap that fails is a failing test
 
 use assert_cmd::Command as Cli;
-use slewsway::physics::machine::Motions;
 use slewsway::physics::operator::Command;
+use slewsway::physics::Motions;
 use slewsway::physics::*;
 use slewsway::scenario::Scenario;
 
@@ -151,10 +151,9 @@ fn bad_tracks_exit_2_naming_the_entry() {
 /// unassisted slew ends, one period later.
 #[test]
 fn the_anti_sway_assist_shapes_the_commands() {
-    use slewsway::physics::shaping::{self, ShaperKind, Shaping};
     let base = Params {
         motion: SlewMotion::StartStop {
-            target_angle: std::f64::consts::PI,
+            stop_angle: std::f64::consts::PI,
             max_accel: 0.1,
         },
         ..Params::paper()
@@ -171,11 +170,10 @@ fn the_anti_sway_assist_shapes_the_commands() {
             ..Command::default()
         },
     ];
-    let assisted = shaping::resolve(&Params {
-        shaper: Some(Shaping::new(ShaperKind::Zvd)),
+    let assisted = Params {
+        shaper: Shaping::new(ShaperKind::Zvd),
         ..base
-    })
-    .unwrap();
+    };
     let residual = |p: &Params| {
         let motions = Motions::operated(p, &commands).unwrap();
         let rest = motions.slew.stop_time().unwrap();
@@ -202,7 +200,7 @@ fn the_anti_sway_assist_shapes_the_commands() {
     );
     // The exact shaper is for one prescribed stop only.
     let exact = Params {
-        shaper: Some(Shaping::new(ShaperKind::Exact)),
+        shaper: Shaping::new(ShaperKind::Exact),
         ..base
     };
     assert!(Motions::operated(&exact, &commands).is_err());
@@ -214,11 +212,10 @@ fn the_anti_sway_assist_shapes_the_commands() {
 #[test]
 fn a_live_history_equals_its_replay() {
     use slewsway::physics::operator::Axis;
-    use slewsway::physics::shaping::{ShaperKind, Shaping};
     use slewsway::sim::history::History;
     let p = Params {
         motion: SlewMotion::StartStop {
-            target_angle: 1.0,
+            stop_angle: 1.0,
             max_accel: 0.1,
         },
         hoist: Some(Move {
@@ -227,7 +224,7 @@ fn a_live_history_equals_its_replay() {
             speed: 0.1,
             accel: 0.2,
         }),
-        shaper: Some(Shaping::new(ShaperKind::Zvd)),
+        shaper: Shaping::new(ShaperKind::Zvd),
         ..Params::paper()
     };
     let mut h = History::operated(&p, 60.0).unwrap();
@@ -247,15 +244,11 @@ fn a_live_history_equals_its_replay() {
     assert_eq!(commands[3].hoist, Some(0.0), "stopped at the bound");
     let live = h.nonlinear_samples();
     assert!(live.iter().all(|s| s.length >= 0.3 - 1e-12));
-    let resolved = slewsway::physics::shaping::resolve(&p).unwrap();
     let grid = slewsway::sim::TimeGrid::new(30.0, 0.01).unwrap();
     let mut replay = Vec::new();
-    slewsway::sim::run_motions_with(
-        &resolved,
-        Motions::operated(&resolved, &commands).unwrap(),
-        &grid,
-        |s| replay.push(*s),
-    )
+    slewsway::sim::run_motions_with(&p, Motions::operated(&p, &commands).unwrap(), &grid, |s| {
+        replay.push(*s)
+    })
     .unwrap();
     assert_eq!(live.len(), replay.len());
     for (a, b) in live.iter().zip(&replay) {

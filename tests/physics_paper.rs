@@ -3,7 +3,8 @@
 //! Reference numbers: ../shared/PHYSICS.md.
 
 use glam::DVec3;
-use slewsway::physics::motion::SlewProfile;
+use slewsway::physics::antisway;
+use slewsway::physics::SlewProfile;
 use slewsway::physics::*;
 use slewsway::sim::{run, TimeGrid};
 
@@ -55,16 +56,13 @@ fn tension_at_start_is_one_plus_vb2_over_gl() {
     ] {
         let want = 1.0 + (p.omega * p.radius).powi(2) / (p.gravity * p.length);
         let lin = LinearModel::new(&p).unwrap().sample(0.0).tension_ratio;
-        let nl = NonlinearModel::new(&p).unwrap().sample().tension_ratio;
+        let nl = antisway::model(&p).unwrap().sample().tension_ratio;
         close("linear N/mg(0)", lin, want, 1e-14);
         close("nonlinear N/mg(0)", nl, want, 1e-14);
     }
     close(
         "paper N/mg(0)",
-        NonlinearModel::new(&paper())
-            .unwrap()
-            .sample()
-            .tension_ratio,
+        antisway::model(&paper()).unwrap().sample().tension_ratio,
         1.0013120,
         5e-8,
     );
@@ -171,7 +169,7 @@ fn jacobi_integral_and_cable_length_are_conserved() {
             ..paper()
         },
     ] {
-        let mut m = NonlinearModel::new(&p).unwrap();
+        let mut m = antisway::model(&p).unwrap();
         let s0 = m.sample();
         close("E_J(0) = -g l", s0.jacobi, -p.gravity * p.length, 1e-12);
         // The size of the terms of E_J: gravity and the swing's kinetic energy.
@@ -292,10 +290,10 @@ fn start_stop_ends_at_target_at_rest_and_keeps_swinging() {
         motion: SlewMotion::STOP_AT_180,
         ..paper()
     };
-    let prof = SlewProfile::new(&p);
+    let prof = SlewProfile::designed(&p);
     let stop = prof.stop_time().unwrap();
     assert!(stop > 15.0 && stop < 20.0, "stop time {stop}");
-    let mut m = NonlinearModel::new(&p).unwrap();
+    let mut m = antisway::model(&p).unwrap();
     m.advance_to(stop).unwrap();
     let at_stop = m.sample();
     assert_eq!(at_stop.slew_angle, std::f64::consts::PI);
@@ -313,7 +311,7 @@ fn start_stop_ends_at_target_at_rest_and_keeps_swinging() {
     assert!(swing > 1e-3, "residual sway after the stop: {swing} m");
     assert!(de < 1e-12, "energy after the stop drifts by {de:e}");
     // Start–stop starts from rest: no relative velocity at t = 0.
-    let s0 = NonlinearModel::new(&p).unwrap().sample();
+    let s0 = antisway::model(&p).unwrap().sample();
     assert_eq!(s0.velocity_in_boom, DVec3::ZERO);
     close("N/mg(0) at rest", s0.tension_ratio, 1.0, 1e-15);
 }

@@ -8,6 +8,7 @@
 
 use proptest::prelude::*;
 use slewsway::format;
+use slewsway::physics::antisway;
 use slewsway::physics::params::{self, Limits};
 use slewsway::physics::*;
 use slewsway::report::Info;
@@ -73,9 +74,9 @@ fn outside(l: Limits) -> impl Strategy<Value = f64> {
 fn motion() -> impl Strategy<Value = SlewMotion> {
     prop_oneof![
         Just(SlewMotion::Uniform),
-        (inside(params::TARGET_ANGLE), inside(params::MAX_ACCEL)).prop_map(|(a, e)| {
+        (inside(params::STOP_ANGLE), inside(params::MAX_ACCEL)).prop_map(|(a, e)| {
             SlewMotion::StartStop {
-                target_angle: a,
+                stop_angle: a,
                 max_accel: e,
             }
         }),
@@ -146,21 +147,18 @@ fn any_params() -> impl Strategy<Value = Params> {
                     drive,
                     shaper,
                 };
-                // A shaper only where there is a command to shape, its
-                // impulses designed.
-                let p = Params {
-                    shaper: shaper.filter(|_| slewsway::physics::shaping::can_shape(&p)),
+                // A shaper only where there is a command to shape.
+                Params {
+                    shaper: if p.can_shape() { shaper } else { Shaping::NONE },
                     ..p
-                };
-                slewsway::physics::shaping::resolve(&p).unwrap_or(p)
+                }
             },
         )
 }
 
 /// A linear input shaper (the exact one iterates on the model: too slow for
 /// thousands of cases; tests/shaping.rs checks it), or none.
-fn a_shaper() -> impl Strategy<Value = Option<slewsway::physics::shaping::Shaping>> {
-    use slewsway::physics::shaping::{ShaperKind, Shaping};
+fn a_shaper() -> impl Strategy<Value = Shaping> {
     prop::option::of(
         (
             prop_oneof![
@@ -178,6 +176,7 @@ fn a_shaper() -> impl Strategy<Value = Option<slewsway::physics::shaping::Shapin
                 ..Shaping::new(kind)
             }),
     )
+    .prop_map(Option::unwrap_or_default)
 }
 
 /// A drive within its limits, or none.
@@ -186,18 +185,18 @@ fn a_drive() -> impl Strategy<Value = Option<Drive>> {
         (
             prop_oneof![Just(DriveKind::Motor), Just(DriveKind::Speed)],
             inside(params::BOOM_INERTIA),
-            inside(params::TORQUE),
-            inside(params::OMEGA),
-            inside(params::FRICTION),
-            inside(params::TORQUE),
+            inside(params::STALL_TORQUE),
+            inside(params::NO_LOAD_RATE),
+            inside(params::VISCOUS_FRICTION),
+            inside(params::TORQUE_LIMIT),
         )
             .prop_map(|(kind, inertia, torque, rate, friction, limit)| Drive {
                 // Torques and friction on the scale of the inertia, so that
                 // most drives are ones a model can run (the stiffness rule).
                 stall_torque: (torque * inertia * 1e-12)
-                    .clamp(params::TORQUE.min, params::TORQUE.max),
+                    .clamp(params::STALL_TORQUE.min, params::STALL_TORQUE.max),
                 no_load_rate: rate,
-                friction: (friction * inertia * 1e-12).min(params::FRICTION.max),
+                friction: (friction * inertia * 1e-12).min(params::VISCOUS_FRICTION.max),
                 torque_limit: limit,
                 ..Drive::new(kind, inertia, rate)
             }),
@@ -321,7 +320,7 @@ proptest! {
     #[test]
     fn valid_parameters_run_without_nan(p in valid_params()) {
         prop_assert!(p.validate().is_ok());
-        let mut m = NonlinearModel::new(&p).unwrap();
+        let mut m = antisway::model(&p).unwrap();
         if let Err(e) = m.advance_to(3.0 * m.max_step()) {
             // Only a drive stiffer than any real one (friction of 1e12 N·m·s on
             // a boom of 1e-6 kg·m², say) may stop it, with a sentence.
@@ -355,7 +354,7 @@ proptest! {
         bad_w in outside(params::OMEGA),
         bad_g in outside(params::GRAVITY),
         bad_m in outside(params::MASS),
-        bad_a in outside(params::TARGET_ANGLE),
+        bad_a in outside(params::STOP_ANGLE),
         bad_e in outside(params::MAX_ACCEL),
     ) {
         let mut q = p;
@@ -365,15 +364,15 @@ proptest! {
             2 => { q.omega = bad_w; params::OMEGA }
             3 => { q.gravity = bad_g; params::GRAVITY }
             4 => { q.mass = bad_m; params::MASS }
-            5 => { q.motion = SlewMotion::StartStop { target_angle: bad_a, max_accel: 0.1 }; params::TARGET_ANGLE }
-            _ => { q.motion = SlewMotion::StartStop { target_angle: 1.0, max_accel: bad_e }; params::MAX_ACCEL }
+            5 => { q.motion = SlewMotion::StartStop { stop_angle: bad_a, max_accel: 0.1 }; params::STOP_ANGLE }
+            _ => { q.motion = SlewMotion::StartStop { stop_angle: 1.0, max_accel: bad_e }; params::MAX_ACCEL }
         };
         let msg = q.validate().unwrap_err().to_string();
         prop_assert!(msg.starts_with(&format!("{} {} = ", limits.name, limits.symbol)), "{}", msg);
         prop_assert!(msg.contains("it must be between"), "{}", msg);
         // Numbers in messages stay short (1e300, not three hundred digits).
         prop_assert!(msg.len() < 200, "{}", msg);
-        prop_assert!(NonlinearModel::new(&q).is_err());
+        prop_assert!(antisway::model(&q).is_err());
         prop_assert!(LinearModel::new(&q).is_err());
     }
 

@@ -5,7 +5,9 @@
 
 #![allow(clippy::unwrap_used)] // a test crate: an unwrap that fails is a failing test
 
-use slewsway::physics::shaping::{self, design, Residual, ShaperKind, Shaping};
+use slewsway::physics::antisway;
+use slewsway::physics::antisway::{Residual, RESIDUAL_WINDOW};
+use slewsway::physics::shaper::design;
 use slewsway::physics::*;
 
 fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Params {
@@ -14,7 +16,7 @@ fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Para
         length,
         omega,
         motion: SlewMotion::StartStop {
-            target_angle: degrees.to_radians(),
+            stop_angle: degrees.to_radians(),
             max_accel: accel,
         },
         ..Params::paper()
@@ -22,15 +24,19 @@ fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Para
 }
 
 fn shaped(p: &Params, kind: ShaperKind) -> Params {
-    let p = Params {
-        shaper: Some(Shaping::new(kind)),
+    Params {
+        shaper: Shaping::new(kind),
         ..*p
-    };
-    shaping::resolve(&p).unwrap()
+    }
+}
+
+/// The motions `p` plans (its shaper's impulses resolved).
+fn planned(p: &Params) -> Motions {
+    antisway::planned(p).unwrap()
 }
 
 fn residual(p: &Params) -> Residual {
-    shaping::residual(p, shaping::RESIDUAL_WINDOW)
+    antisway::residual(p, &planned(p), RESIDUAL_WINDOW)
         .unwrap()
         .unwrap()
 }
@@ -39,12 +45,12 @@ fn residual(p: &Params) -> Residual {
 fn a_shaped_stop_lands_on_the_same_angle() {
     let p = crane(0.492, 0.825, 0.2, 0.1, 180.0);
     for kind in ShaperKind::ALL {
-        let s = shaped(&p, kind);
-        let t = shaping::rest_time(&s).unwrap();
-        let profile = SlewProfile::new(&s);
-        assert_eq!(profile.state(t).angle, std::f64::consts::PI, "{kind:?}");
+        let s = planned(&shaped(&p, kind));
+        let t = s.rest_time().unwrap();
+        let profile = &s.slew;
+        assert_eq!(profile.state(t).value, std::f64::consts::PI, "{kind:?}");
         assert_eq!(profile.state(t + 5.0).rate, 0.0);
-        let unshaped_rest = shaping::rest_time(&p).unwrap();
+        let unshaped_rest = planned(&p).rest_time().unwrap();
         let penalty = t - unshaped_rest;
         let period = std::f64::consts::TAU * (p.length / p.gravity).sqrt();
         assert!(penalty <= 1.5 * period + 1e-9, "{kind:?}: {penalty}");
@@ -65,17 +71,18 @@ fn small_slews_follow_the_linear_theory() {
                 length: design_length / (ratio * ratio),
                 ..p
             };
-            let s = shaping::resolve(&Params {
-                shaper: Some(Shaping {
+            let s = Params {
+                shaper: Shaping {
                     design_length: Some(design_length),
                     ..Shaping::new(kind)
-                }),
+                },
                 ..actual
-            })
-            .unwrap();
+            };
             let got = residual(&s).sway / residual(&actual).sway;
             let omega_n = (p.gravity / design_length).sqrt();
-            let v = s.impulses().residual_vibration(ratio * omega_n, 0.0);
+            let v = planned(&s)
+                .impulses()
+                .residual_vibration(ratio * omega_n, 0.0);
             assert!(
                 (got - v).abs() < 0.02 * v.max(0.05),
                 "{kind:?} at ratio {ratio}: exact {got}, V = {v}"
@@ -95,6 +102,7 @@ fn the_exact_shaper_cancels_what_zv_leaves() {
         let zv = residual(&shaped(&p, ShaperKind::Zv));
         let exact_params = shaped(&p, ShaperKind::Exact);
         let exact = residual(&exact_params);
+        let exact_impulses = *planned(&exact_params).impulses();
         let period = std::f64::consts::TAU * (p.length / p.gravity).sqrt();
         eprintln!(
             "R = {} m, l = {} m: unshaped {:.4e} m, ZV {:.3} %, exact {:.4} % of unshaped; penalty {:.3} periods; impulses {:?} at {:?}",
@@ -104,8 +112,8 @@ fn the_exact_shaper_cancels_what_zv_leaves() {
             100.0 * zv.sway / plain.sway,
             100.0 * exact.sway / plain.sway,
             (exact.t_rest - plain.t_rest) / period,
-            exact_params.impulses().amps(),
-            exact_params.impulses().times()
+            exact_impulses.amps(),
+            exact_impulses.times()
         );
         assert!(
             zv.sway > 0.1 * plain.sway,
@@ -142,17 +150,16 @@ fn hoist_trolley_and_speed_drive_are_shaped_too() {
         }),
         ..crane(0.492, 0.825, 0.2, 0.1, 180.0)
     };
-    let s = shaped(&p, ShaperKind::Zvd);
-    let motions = slewsway::physics::machine::Motions::new(&s);
-    let plain = slewsway::physics::machine::Motions::new(&p);
-    let t_end = shaping::rest_time(&s).unwrap();
+    let motions = planned(&shaped(&p, ShaperKind::Zvd));
+    let plain = planned(&p);
+    let t_end = motions.rest_time().unwrap();
     let k = motions.at(t_end);
     assert_eq!(k.length.value, 0.5);
     assert_eq!(k.radius.value, 0.6);
     assert_eq!(k.length.rate, 0.0);
     // Shaped: later, and smoother (its acceleration steps are a quarter of
     // the unshaped ones at the first corner).
-    assert!(t_end > shaping::rest_time(&p).unwrap());
+    assert!(t_end > plain.rest_time().unwrap());
     let a0 = motions.at(3.0 + 1e-9).length.accel;
     let b0 = plain.at(3.0 + 1e-9).length.accel;
     assert!((a0 - 0.25 * b0).abs() < 1e-12, "{a0} vs {b0}");
@@ -167,8 +174,8 @@ fn hoist_trolley_and_speed_drive_are_shaped_too() {
         ..p
     };
     let d = shaped(&driven, ShaperKind::Zvd);
-    let mut m = NonlinearModel::new(&d).unwrap();
-    m.advance_to(shaping::rest_time(&d).unwrap() + 30.0)
+    let mut m = antisway::model(&d).unwrap();
+    m.advance_to(planned(&d).rest_time().unwrap() + 30.0)
         .unwrap();
     let end = m.sample();
     assert!(

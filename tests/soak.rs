@@ -14,7 +14,7 @@ use slewsway::sim::history::{History, RECENT_WINDOW};
 fn crane() -> Params {
     Params {
         motion: SlewMotion::StartStop {
-            target_angle: 1.0,
+            stop_angle: 1.0,
             max_accel: 0.1,
         },
         hoist: Some(Move {

@@ -74,7 +74,7 @@ pub struct AppState {
     /// The shaper's sensitivity curve, for the parameters it was computed for.
     pub sensitivity: Option<(
         Params,
-        Result<Vec<crate::physics::shaping::SensitivityPoint>, String>,
+        Result<Vec<crate::physics::antisway::SensitivityPoint>, String>,
     )>,
     /// The last message for the user, and whether it is an error.
     pub message: Option<(String, bool)>,
@@ -536,20 +536,20 @@ impl AppState {
     /// range allows).
     fn update_sensitivity(&mut self) {
         let p = *self.history.params();
-        if p.shaper.is_none() || self.sensitivity.as_ref().is_some_and(|(q, _)| *q == p) {
+        let s = p.shaper;
+        if !s.is_on() || self.sensitivity.as_ref().is_some_and(|(q, _)| *q == p) {
             return;
         }
-        let Some(s) = p.shaper else { return };
-        let l_d = s.length(&p);
+        let l_d = s.length(p.length);
         let limits = crate::physics::params::LENGTH;
         let lo = (l_d / limits.max).sqrt().max(0.5);
         let hi = (l_d / limits.min).sqrt().min(1.5);
         let ratios = crate::physics::sweep::linspace(lo, hi, 41);
-        let curve = crate::physics::shaping::sensitivity(
+        let curve = crate::physics::antisway::sensitivity(
             &p,
             s.kind,
             &ratios,
-            crate::physics::shaping::RESIDUAL_WINDOW,
+            crate::physics::antisway::RESIDUAL_WINDOW,
         )
         .map_err(|e| e.to_string());
         self.sensitivity = Some((p, curve));
@@ -650,7 +650,7 @@ impl SlewswayApp {
             // The live benchmark's motion, as a prescribed track.
             let p = state.settings.params;
             let track = fps::scripted_track(600.0);
-            let replay = crate::physics::machine::Motions::operated(&p, &track)
+            let replay = crate::physics::Motions::operated(&p, &track)
                 .map_err(|e| e.to_string())
                 .and_then(|m| {
                     History::with_motions(&p, m, f64::INFINITY).map_err(|e| e.to_string())

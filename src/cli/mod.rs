@@ -9,10 +9,9 @@ pub mod app;
 pub mod render;
 
 use crate::format;
-use crate::physics::machine::Motions;
-use crate::physics::shaping::{self, ShaperKind};
+use crate::physics::antisway;
 use crate::physics::sweep::{self, SweepVariable};
-use crate::physics::{DriveKind, ModelKind, Models, MotionKind, Params};
+use crate::physics::{DriveKind, ModelKind, Models, MotionKind, Motions, Params, ShaperKind};
 use crate::report::{simulate_row, sweep_csv, Info, SIMULATE_HEADER};
 use crate::scenario::table::{self, ParamRow};
 use crate::scenario::{self, Scenario, ScenarioError};
@@ -75,26 +74,22 @@ pub struct ScenarioArgs {
     #[arg(long, value_enum, value_name = "KIND", conflicts_with = "motion")]
     pub drive: Option<DriveKind>,
     /// Input shaper on the start-stop slew's rate command (and the hoist's,
-    /// the trolley's and a speed drive's reference): none, zv, zvd, zvdd, ei
-    /// or exact (ZVD refined on the exact model), designed at
-    /// --shaper-length (default: the actual cable length) and --shaper-zeta.
+    /// the trolley's and a speed drive's reference; exact: ZVD refined on
+    /// the exact model), designed at --shaper-length (default: the actual
+    /// cable length) and --shaper-zeta.
     #[arg(long, value_name = "KIND", value_parser = parse_shaper)]
-    pub shaper: Option<ShaperChoice>,
+    pub shaper: Option<ShaperKind>,
     /// The parameter flags, one for each row of the parameter table.
     #[command(flatten)]
     pub params: ParamFlags,
 }
 
-/// `--shaper`'s value: a shaper, or none (`None`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct ShaperChoice(pub Option<ShaperKind>);
-
 /// `--shaper`'s value: a shaper's name or `none`.
-fn parse_shaper(s: &str) -> Result<ShaperChoice, String> {
-    table::shaper_from_name(s).map(ShaperChoice).ok_or_else(|| {
+fn parse_shaper(s: &str) -> Result<ShaperKind, String> {
+    ShaperKind::from_name(s).ok_or_else(|| {
         format!(
             "unknown shaper '{s}': it must be one of {}",
-            table::shaper_names().join(", ")
+            ShaperKind::ALL.map(ShaperKind::name).join(", ")
         )
     })
 }
@@ -162,7 +157,7 @@ pub struct InfoArgs {
     #[arg(long)]
     pub json: bool,
     /// Window of the residual sway after the crane comes to rest, s.
-    #[arg(long, default_value_t = shaping::RESIDUAL_WINDOW, value_name = "S")]
+    #[arg(long, default_value_t = antisway::RESIDUAL_WINDOW, value_name = "S")]
     pub residual_window: f64,
 }
 
@@ -184,7 +179,7 @@ pub struct ShapingArgs {
     #[arg(long, default_value_t = 101)]
     pub points: usize,
     /// Window of the residual sway after the crane comes to rest, s.
-    #[arg(long, default_value_t = shaping::RESIDUAL_WINDOW, value_name = "S")]
+    #[arg(long, default_value_t = antisway::RESIDUAL_WINDOW, value_name = "S")]
     pub residual_window: f64,
     /// Write the CSV here instead of to standard output.
     #[arg(long, value_name = "FILE")]
@@ -295,7 +290,7 @@ impl ScenarioArgs {
         let mut over = Scenario::default();
         over.motion = self.motion;
         over.drive = self.drive;
-        over.shaper = self.shaper.map(|c| c.0);
+        over.shaper = self.shaper;
         for &(row, v) in &self.params.given {
             over.set(row, v);
         }
@@ -384,18 +379,16 @@ fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
     let (params, motions) = a.scenario.run()?;
     let grid = TimeGrid::new(a.duration, a.dt).map_err(CliError::input)?;
     // Check that the model applies before creating the output file.
-    match &motions {
+    let simulation = match &motions {
         Some(_) if a.model == ModelKind::Linear => {
             return Err(CliError::input(
                 "the linear model (the paper's analytic solution) is for a uniform slew; \
                  an operator's command track drives this run: use --model nonlinear",
             ))
         }
-        Some(_) => {}
-        None => {
-            sim::Simulation::new(a.model, &params).map_err(CliError::input)?;
-        }
-    }
+        Some(_) => None,
+        None => Some(sim::Simulation::new(a.model, &params).map_err(CliError::input)?),
+    };
     let mut out = open_out(&a.out)?;
     let mut io_result = writeln!(out, "{SIMULATE_HEADER}");
     let mut line = String::with_capacity(320);
@@ -408,9 +401,10 @@ fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
         simulate_row(&mut line, s, weight);
         io_result = out.write_all(line.as_bytes());
     };
-    match motions {
-        Some(m) => sim::run_motions_with(&params, m, &grid, &mut row)?,
-        None => sim::run_with(a.model, &params, &grid, &mut row)?,
+    match (motions, simulation) {
+        (Some(m), _) => sim::run_motions_with(&params, m, &grid, &mut row)?,
+        (None, Some(s)) => s.run(&grid, &mut row)?,
+        (None, None) => {}
     }
     finish(io_result.and_then(|()| out.flush()), &a.out)
 }
@@ -472,6 +466,9 @@ fn info(a: &InfoArgs) -> Result<(), CliError> {
     let (params, source) = a.scenario.params()?;
     check_window(a.residual_window)?;
     let info = Info::measured_with_window(&params, a.residual_window);
+    if let Err(e) = &info.planned {
+        return Err(CliError::input(format!("{source}: {e}")));
+    }
     // A scenario with a task: how its run (a command track, or the
     // prescribed motion) does it.
     let (scenario, _) = a.scenario.scenario()?;
@@ -517,12 +514,12 @@ fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
         .map(str::trim)
         .filter(|n| !n.is_empty())
     {
-        match ShaperKind::from_name(name) {
+        match ShaperKind::from_name(name).filter(|k| *k != ShaperKind::None) {
             Some(k) => kinds.push(k),
             None => {
                 return Err(CliError::input(format!(
                     "--shapers: unknown shaper '{name}': each must be one of {}",
-                    ShaperKind::ALL.map(ShaperKind::name).join(", ")
+                    ShaperKind::SHAPERS.map(ShaperKind::name).join(", ")
                 )))
             }
         }
@@ -548,7 +545,7 @@ fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let design_length = params.shaper.map_or(params.length, |s| s.length(&params));
+    let design_length = params.shaper.length(params.length);
     for (flag, r) in [("--ratio-from", a.ratio_from), ("--ratio-to", a.ratio_to)] {
         let l = design_length / (r * r);
         let limits = crate::physics::params::LENGTH;
@@ -569,13 +566,13 @@ fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
     let ratios = sweep::linspace(a.ratio_from, a.ratio_to, a.points);
     let mut curves = Vec::new();
     for kind in kinds {
-        let curve = crate::physics::shaping::sensitivity(&params, kind, &ratios, a.residual_window)
+        let curve = antisway::sensitivity(&params, kind, &ratios, a.residual_window)
             .map_err(CliError::input)?;
         curves.push(curve);
     }
     for curve in &curves {
         if let Some(first) = curve.first() {
-            let band = shaping::robust_band(curve, 0.05).map_or(
+            let band = antisway::robust_band(curve, 0.05).map_or(
                 "over 5 % at the design point".to_string(),
                 |(lo, hi)| {
                     format!(

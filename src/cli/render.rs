@@ -11,7 +11,7 @@
 use super::{CliError, ScenarioArgs};
 use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
-use crate::physics::machine::Motions;
+use crate::physics::Motions;
 use crate::physics::{Models, Params};
 use crate::render::video::{VideoError, VideoKind, VideoWriter};
 use crate::render::{GpuContext, GpuError, HeadlessTarget, Renderer, RgbaImage, TARGET_FORMAT};

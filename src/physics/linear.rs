@@ -4,7 +4,7 @@
 
 use super::frames;
 use super::params::{ParamError, Params, SlewMotion};
-use super::Sample;
+use super::sample::Sample;
 use glam::DVec3;
 use std::f64::consts::{PI, TAU};
 

@@ -1,154 +1,53 @@
 //! The mechanics of a payload on a cable under a slewing boom, after Perig,
 //! Stadnik & Deriglazov (2014). Nothing graphical lives here.
 //!
-//! * [`params`]: the crane, the slewing motion and their validation.
-//! * [`motion`]: the prescribed slew φ_e(t).
-//! * [`moves`]: the trapezoidal move every start–stop motion follows.
-//! * [`frames`]: boom and inertial frames (eq 22), tension, Jacobi integral.
-//! * [`linear`]: the paper's analytic solution (eqs 15–23).
-//! * [`nonlinear`]: the exact spherical pendulum with a moving pivot (eqs 12–13).
-//! * [`machine`]: its equations for a moving pivot, a changing cable and drag.
-//! * [`operator`]: operator command tracks through a rate limiter.
-//! * [`shaping`]: input shapers, residual sway and the exact shaper.
-//! * [`sweep`]: the amplitude–frequency characteristic.
+//! The files import each other one way (`tests/architecture.rs` checks it),
+//! from the bottom up:
+//!
+//! * plain data and geometry: [`kinematics`] (the one move state, the
+//!   pivot's kinematics), [`frames`] (eq 22, tension, Jacobi), [`sample`]
+//!   (what a model reports, the energy ledger), [`task`] (the task mode's
+//!   zone);
+//! * [`shaper`]: input shapers as impulses, pure formulas;
+//! * [`params`] (the crane, its motion and their validation), [`moves`]
+//!   (the trapezoidal move), [`linear`] (the paper's analytic solution,
+//!   eqs 15–23);
+//! * [`operator`]: command tracks through a rate limiter;
+//! * [`motions`]: the slew, hoist and trolley a run follows, shaped;
+//! * [`dynamics`]: the equations of motion (eqs 8, 12–13 and beyond);
+//! * the integrator: [`gauss_legendre`] (the method) ← [`step_size`],
+//!   [`paper_step`], [`general_step`] ← [`nonlinear`] (the exact model);
+//! * analyses that simulate: [`antisway`] (impulses resolved, residual sway,
+//!   the exact shaper, sensitivity) and [`sweep`] (the amplitude–frequency
+//!   characteristic).
 
+pub mod antisway;
+pub mod dynamics;
 pub mod frames;
+pub mod gauss_legendre;
+pub mod general_step;
+pub mod kinematics;
 pub mod linear;
-pub mod machine;
-pub mod motion;
+pub mod motions;
 pub mod moves;
 pub mod nonlinear;
 pub mod operator;
+pub mod paper_step;
 pub mod params;
-pub mod shaping;
+pub mod sample;
+pub mod shaper;
+pub mod step_size;
 pub mod sweep;
 pub mod task;
 
+pub use dynamics::exact_equilibrium;
+pub use kinematics::{Kinematics, MoveState};
 pub use linear::{LinearConstants, LinearModel};
-pub use motion::{SlewProfile, SlewState};
+pub use motions::{Motions, SlewProfile};
 pub use nonlinear::{IntegrationError, NonlinearModel};
 pub use params::{Drive, DriveKind, MotionKind, Move, ParamError, Params, SlewMotion};
-
-use glam::DVec3;
-
-/// The state of the payload at one instant, as either model reports it.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Sample {
-    /// Time, s.
-    pub t: f64,
-    /// Slew angle φ_e, rad.
-    pub slew_angle: f64,
-    /// Slew rate φ̇_e, rad/s.
-    pub slew_rate: f64,
-    /// Payload (x1, y1, z1) in the boom frame, origin A_st, m.
-    pub payload_in_boom: DVec3,
-    /// Payload velocity relative to the boom, in boom axes, m/s.
-    pub velocity_in_boom: DVec3,
-    /// Payload (x2, y2, z2) in the inertial frame, origin O2, z2 from the pivot height, m.
-    pub payload_in_world: DVec3,
-    /// Cable tension over payload weight, N/(m g).
-    pub tension_ratio: f64,
-    /// Jacobi integral E_J with the current slew rate, m²/s² (conserved for a uniform slew).
-    pub jacobi: f64,
-    /// Cable length l now, m.
-    pub length: f64,
-    /// Boom radius R now (the trolley's), m.
-    pub radius: f64,
-    /// Slew acceleration φ̈, rad/s².
-    pub slew_accel: f64,
-    /// The torque the slew needs against the cable, −M_cable = R N u_x, N·m
-    /// (the boom's own inertia excluded).
-    pub drive_torque: f64,
-    /// The system's energy, J: the payload's ½m|v|² + m g z2 (v inertial),
-    /// and a driven boom's ½Jφ̇².
-    pub energy: f64,
-    /// Its kinetic part, ½m|v|² (+ ½Jφ̇²), J; the rest is potential.
-    pub kinetic: f64,
-    /// The work done on the system since t = 0 (`None` for the analytic
-    /// model, which keeps no record).
-    pub work: Option<Work>,
-    /// E − E(0) − W, the energy balance's residual, J (W the work of the cable
-    /// and the air, integrated by the model's own steps); `None` for the
-    /// analytic model, which has no such record.
-    pub energy_residual: Option<f64>,
-}
-
-impl Sample {
-    /// True when every number in the sample is finite.
-    pub fn is_finite(&self) -> bool {
-        [
-            self.t,
-            self.slew_angle,
-            self.slew_rate,
-            self.tension_ratio,
-            self.jacobi,
-            self.length,
-            self.radius,
-            self.slew_accel,
-            self.drive_torque,
-            self.energy,
-            self.kinetic,
-            self.energy_residual.unwrap_or(0.0),
-        ]
-        .iter()
-        .chain(self.work.unwrap_or_default().as_array().iter())
-        .all(|v| v.is_finite())
-            && self.payload_in_boom.is_finite()
-            && self.velocity_in_boom.is_finite()
-            && self.payload_in_world.is_finite()
-    }
-}
-
-/// The energy ledger of a run since t = 0, J: each power of PHYSICS.md's
-/// energy balance integrated by the model's own steps. The balance is E −
-/// E(0) = [`Work::net`], up to [`Sample::energy_residual`].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Work {
-    /// Done on the payload by a prescribed slew, −∫ M_cable φ̇ dt.
-    pub slew: f64,
-    /// Done by a driven boom's drive, ∫ M_drive φ̇ dt.
-    pub drive: f64,
-    /// Lost to the slewing friction, ∫ M_friction φ̇ dt (≥ 0).
-    pub friction: f64,
-    /// Lost to the air, ∫ m c |v|² dt (≥ 0).
-    pub drag: f64,
-    /// Done by the hoist, −∫ N l̇ dt.
-    pub hoist: f64,
-    /// Done by the trolley drive, −∫ N Ṙ (d·e_r)/l dt.
-    pub trolley: f64,
-}
-
-impl Work {
-    /// The net work put into the system: what went in less what was lost.
-    pub fn net(&self) -> f64 {
-        self.slew + self.drive + self.hoist + self.trolley - self.friction - self.drag
-    }
-
-    /// The powers of one instant (W), in the ledger's order and signs.
-    pub fn as_array(&self) -> [f64; 6] {
-        [
-            self.slew,
-            self.drive,
-            self.friction,
-            self.drag,
-            self.hoist,
-            self.trolley,
-        ]
-    }
-
-    /// The ledger from its entries in the order of [`Work::as_array`].
-    pub fn from_array(a: [f64; 6]) -> Self {
-        let [slew, drive, friction, drag, hoist, trolley] = a;
-        Work {
-            slew,
-            drive,
-            friction,
-            drag,
-            hoist,
-            trolley,
-        }
-    }
-}
+pub use sample::{Sample, Work};
+pub use shaper::{ShaperKind, Shaping};
 
 /// Which model computes the motion (one of them).
 #[derive(
@@ -254,38 +153,4 @@ impl Models {
             .into_iter()
             .filter(move |k| self.includes(*k))
     }
-}
-
-/// The exact relative equilibrium of the payload under a uniform slew at rate
-/// ω: the cable at angle α from the vertical with tan α = ω²(R + l sin α)/g
-/// (the conical pendulum about the slewing axis). Returns (α, l sin α), the
-/// exact counterparts of α_dyn and y_dyn; valid for every ω, also ω ≥ k.
-pub fn exact_equilibrium(params: &Params) -> (f64, f64) {
-    let (r, l, g) = (params.radius, params.length, params.gravity);
-    let w2 = params.omega * params.omega;
-    // f(α) = g sin α − ω² (R + l sin α) cos α, increasing on [0, π/2): Newton from the
-    // linear estimate, bisection-safeguarded.
-    let f = |a: f64| g * a.sin() - w2 * (r + l * a.sin()) * a.cos();
-    let df = |a: f64| g * a.cos() + w2 * r * a.sin() - w2 * l * (2.0 * a).cos();
-    let (mut lo, mut hi) = (0.0_f64, std::f64::consts::FRAC_PI_2);
-    let mut a = (w2 * r / g).atan().min(1.5);
-    for _ in 0..100 {
-        let fa = f(a);
-        if fa > 0.0 {
-            hi = a;
-        } else {
-            lo = a;
-        }
-        let d = df(a);
-        let mut next = a - fa / d;
-        if !(next > lo && next < hi && d.is_finite()) {
-            next = 0.5 * (lo + hi);
-        }
-        if (next - a).abs() <= 1e-16 * a.max(1e-300) {
-            a = next;
-            break;
-        }
-        a = next;
-    }
-    (a, l * a.sin())
 }

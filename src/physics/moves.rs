@@ -5,18 +5,8 @@
 //! value. One shape for the start–stop slew (angle), hoisting (cable length)
 //! and trolley travel (boom radius).
 
-pub use super::shaping::Impulses;
-
-/// The state of a moving quantity at one instant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct MoveState {
-    /// The value (rad, or m).
-    pub value: f64,
-    /// Its rate (rad/s, or m/s).
-    pub rate: f64,
-    /// Its acceleration (rad/s², or m/s²).
-    pub accel: f64,
-}
+use super::kinematics::MoveState;
+use super::shaper::Impulses;
 
 /// A trapezoidal move from `from` to `to`, resolved: cheap to evaluate at any t.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -224,6 +214,20 @@ mod tests {
                 })
                 .sum();
             assert!((moved - (to - from)).abs() < 1e-6, "{from} → {to}: {moved}");
+        }
+    }
+
+    #[test]
+    fn a_shaped_move_ends_on_its_target() {
+        use super::super::shaper::{design, ShaperKind};
+        for kind in ShaperKind::ALL {
+            let m = Trapezoid::new(0.0, 2.0, 0.0, 0.2, 0.1).shaped(design(kind, 3.0, 0.1));
+            let end = m.state(m.stop_time());
+            assert_eq!(end.value, 2.0);
+            assert_eq!(end.rate, 0.0);
+            // And just before, it is there to round-off (continuity).
+            let before = m.state(m.stop_time() - 1e-9);
+            assert!((before.value - 2.0).abs() < 1e-12);
         }
     }
 

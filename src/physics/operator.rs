@@ -16,8 +16,8 @@
 //! come ([`RateLimited::push`], live input) are the same numbers, so a run
 //! driven live replays bit for bit.
 
-use super::moves::MoveState;
-use super::shaping::Impulses;
+use super::kinematics::MoveState;
+use super::shaper::Impulses;
 use crate::format;
 use std::fmt;
 

@@ -5,6 +5,7 @@
 //! sidebar) checks against, so that a user is told, in one sentence, which
 //! parameter is wrong, what value it had and what it may be.
 
+use super::shaper::Shaping;
 use crate::format;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -87,7 +88,7 @@ pub const MASS: Limits = Limits {
     max: 1e6,
 };
 /// Target slew angle of a start–stop motion, rad (up to ten turns).
-pub const TARGET_ANGLE: Limits = Limits {
+pub const STOP_ANGLE: Limits = Limits {
     name: "stop angle",
     symbol: "φ_stop",
     unit: "rad",
@@ -112,10 +113,10 @@ pub enum SlewMotion {
     #[default]
     Uniform,
     /// Start from rest, accelerate at `max_accel` up to ω, cruise, brake at
-    /// `max_accel` and come to rest exactly at `target_angle`, then stay.
+    /// `max_accel` and come to rest exactly at `stop_angle`, then stay.
     StartStop {
         /// Angle at which the boom stops, rad.
-        target_angle: f64,
+        stop_angle: f64,
         /// Bounded angular acceleration (and deceleration), rad/s².
         max_accel: f64,
     },
@@ -124,7 +125,7 @@ pub enum SlewMotion {
 impl SlewMotion {
     /// The paper's experiment: stop at 180° (Section 7, Fig. 5).
     pub const STOP_AT_180: SlewMotion = SlewMotion::StartStop {
-        target_angle: std::f64::consts::PI,
+        stop_angle: std::f64::consts::PI,
         max_accel: 0.1,
     };
 
@@ -395,29 +396,74 @@ pub const BOOM_INERTIA: Limits = Limits {
     min: 1e-6,
     max: 1e12,
 };
-/// A drive torque (stall torque, torque limit), N·m.
-pub const TORQUE: Limits = Limits {
+/// A drive torque, N·m: the pattern of [`STALL_TORQUE`] and [`TORQUE_LIMIT`].
+const TORQUE: Limits = Limits {
     name: "drive torque",
     symbol: "M",
     unit: "N·m",
     min: 1e-9,
     max: 1e12,
 };
-/// Friction torque coefficient or Coulomb torque (0 allowed).
-pub const FRICTION: Limits = Limits {
-    name: "friction",
+/// M_stall, the motor's torque at rest, N·m.
+pub const STALL_TORQUE: Limits = Limits {
+    name: "stall torque",
+    symbol: "M",
+    ..TORQUE
+};
+/// M_max, the speed drive's torque limit, N·m.
+pub const TORQUE_LIMIT: Limits = Limits {
+    name: "torque limit",
+    symbol: "M",
+    ..TORQUE
+};
+/// ω_0, the motor's rate without load, rad/s (the range of [`OMEGA`]).
+pub const NO_LOAD_RATE: Limits = Limits {
+    name: "no-load rate",
+    ..OMEGA
+};
+/// b, viscous friction, N·m·s (0 allowed).
+pub const VISCOUS_FRICTION: Limits = Limits {
+    name: "viscous friction",
     symbol: "b",
     unit: "N·m·s",
     min: 0.0,
     max: 1e12,
 };
-/// A speed-loop gain (0 allowed).
-pub const GAIN: Limits = Limits {
-    name: "speed-loop gain",
+/// M_c, Coulomb friction, N·m (0 allowed).
+pub const COULOMB_FRICTION: Limits = Limits {
+    name: "Coulomb friction",
+    symbol: "b",
+    unit: "N·m",
+    ..VISCOUS_FRICTION
+};
+/// The speed loop's proportional gain k_p, N·m·s (0 allowed).
+pub const GAIN_P: Limits = Limits {
+    name: "proportional gain",
     symbol: "k",
-    unit: "",
+    unit: "N·m·s",
     min: 0.0,
     max: 1e15,
+};
+/// The speed loop's integral gain k_i, N·m (0 allowed).
+pub const GAIN_I: Limits = Limits {
+    name: "integral gain",
+    symbol: "k",
+    unit: "N·m",
+    ..GAIN_P
+};
+/// The cable length an input shaper is designed for, l_d, m.
+pub const SHAPER_LENGTH: Limits = Limits {
+    name: "shaper design length",
+    symbol: "l_d",
+    ..LENGTH
+};
+/// The damping ratio ζ a shaper is designed for (an underdamped mode).
+pub const SHAPER_ZETA: Limits = Limits {
+    name: "shaper damping ratio",
+    symbol: "ζ",
+    unit: "",
+    min: 0.0,
+    max: 0.99,
 };
 
 /// Linear air drag on the payload, −m c v (PHYSICS.md), 1/s.
@@ -460,9 +506,9 @@ pub struct Params {
     #[serde(default)]
     pub drive: Option<Drive>,
     /// An input shaper on the start–stop moves' rate commands (and a speed
-    /// drive's reference); `None`: unshaped.
-    #[serde(default)]
-    pub shaper: Option<super::shaping::Shaping>,
+    /// drive's reference); [`Shaping::NONE`]: unshaped.
+    #[serde(default, deserialize_with = "super::shaper::deserialize_shaping")]
+    pub shaper: Shaping,
 }
 
 impl Params {
@@ -479,7 +525,7 @@ impl Params {
             trolley: None,
             drag: 0.0,
             drive: None,
-            shaper: None,
+            shaper: Shaping::NONE,
         }
     }
 
@@ -507,11 +553,11 @@ impl Params {
         GRAVITY.check(self.gravity)?;
         MASS.check(self.mass)?;
         if let SlewMotion::StartStop {
-            target_angle,
+            stop_angle,
             max_accel,
         } = self.motion
         {
-            TARGET_ANGLE.check(target_angle)?;
+            STOP_ANGLE.check(stop_angle)?;
             MAX_ACCEL.check(max_accel)?;
         }
         for (m, limits) in [(self.hoist, HOIST), (self.trolley, TROLLEY)] {
@@ -522,48 +568,41 @@ impl Params {
         DRAG.check(self.drag)?;
         if let Some(d) = self.drive {
             BOOM_INERTIA.check(d.inertia)?;
-            let named = |name, l: Limits| Limits { name, ..l };
-            named("stall torque", TORQUE).check(d.stall_torque)?;
-            named("no-load rate", OMEGA).check(d.no_load_rate)?;
-            named("viscous friction", FRICTION).check(d.friction)?;
-            Limits {
-                unit: "N·m",
-                ..named("Coulomb friction", FRICTION)
+            STALL_TORQUE.check(d.stall_torque)?;
+            NO_LOAD_RATE.check(d.no_load_rate)?;
+            VISCOUS_FRICTION.check(d.friction)?;
+            COULOMB_FRICTION.check(d.coulomb)?;
+            TORQUE_LIMIT.check(d.torque_limit)?;
+            if let Some(g) = d.gain_p {
+                GAIN_P.check(g)?;
             }
-            .check(d.coulomb)?;
-            named("torque limit", TORQUE).check(d.torque_limit)?;
-            for g in [d.gain_p, d.gain_i].into_iter().flatten() {
-                GAIN.check(g)?;
+            if let Some(g) = d.gain_i {
+                GAIN_I.check(g)?;
             }
             let rate = d.stiffness(self.mass, self.radius);
             if rate.is_nan() || rate > MAX_DRIVE_RATE {
                 return Err(ParamError::DriveTooStiff { rate });
             }
         }
-        if let Some(s) = self.shaper {
-            if let Some(l) = s.design_length {
-                Limits {
-                    name: "shaper design length",
-                    symbol: "l_d",
-                    ..LENGTH
-                }
-                .check(l)?;
+        if self.shaper.is_on() {
+            if let Some(l) = self.shaper.design_length {
+                SHAPER_LENGTH.check(l)?;
             }
-            if !(s.zeta.is_finite() && (0.0..1.0).contains(&s.zeta)) {
-                return Err(ParamError::ShaperZeta { zeta: s.zeta });
-            }
-            if !super::shaping::can_shape(self) {
+            SHAPER_ZETA.check(self.shaper.zeta)?;
+            if !self.can_shape() {
                 return Err(ParamError::ShaperNeedsStartStop);
             }
         }
         Ok(())
     }
 
-    /// The shaper's impulses (the unit impulse without a shaper, or before
-    /// [`super::shaping::resolve`] computed them).
-    pub fn impulses(&self) -> super::shaping::Impulses {
-        self.shaper
-            .map_or(super::shaping::Impulses::UNIT, |s| s.impulses)
+    /// Whether the motion can be shaped: a start–stop slew, or a speed
+    /// drive (which tracks one).
+    pub fn can_shape(&self) -> bool {
+        match self.drive {
+            Some(d) => d.kind == DriveKind::Speed,
+            None => matches!(self.motion, SlewMotion::StartStop { .. }),
+        }
     }
 
     /// Validated copy: `Ok(self)` when every parameter is in range.
@@ -595,8 +634,6 @@ pub enum ParamError {
     DriveTooStiff { rate: f64 },
     /// An input shaper on a motion that has no rate command to shape.
     ShaperNeedsStartStop,
-    /// A shaper's damping ratio outside [0, 1).
-    ShaperZeta { zeta: f64 },
     /// The exact shaper's design failed (the exact model did not converge
     /// on a candidate command).
     ShaperFailed { reason: String },
@@ -639,11 +676,6 @@ impl fmt::Display for ParamError {
             ParamError::ShaperFailed { reason } => {
                 write!(f, "the exact shaper could not be designed: {reason}")
             }
-            ParamError::ShaperZeta { zeta } => write!(
-                f,
-                "shaper damping ratio ζ = {} is out of range: it must be at least 0 and below 1",
-                format::short(*zeta)
-            ),
             ParamError::DriveTooStiff { rate } => write!(
                 f,
                 "the boom drive acts at {} /s ((friction + stall torque/no-load rate, or the speed \

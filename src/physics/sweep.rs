@@ -3,10 +3,13 @@
 //! the cable length l, from the linear model (eq 23 and the analytic solution
 //! over the same window) and from the exact model.
 
+use super::dynamics::exact_equilibrium;
 use super::linear::LinearModel;
-use super::nonlinear::{fastest_period, IntegrationError, NonlinearModel};
+use super::nonlinear::IntegrationError;
 use super::params::{ParamError, Params};
-use super::{exact_equilibrium, Models, Sample};
+use super::sample::Sample;
+use super::step_size::fastest_period;
+use super::Models;
 use rayon::prelude::*;
 
 /// Samples of each window per period of the fastest motion
@@ -125,7 +128,7 @@ pub fn sweep_point(
     models: Models,
 ) -> Result<SweepPoint, SweepError> {
     params.validate().map_err(SweepError::Param)?;
-    let mut model = NonlinearModel::new(params).map_err(SweepError::Param)?;
+    let mut model = super::antisway::model(params).map_err(SweepError::Param)?;
     let linear = if models.linear() {
         LinearModel::new(params).ok()
     } else {

@@ -10,7 +10,7 @@
 //! is PHYSICS.md's: the horizontal distance between the payload and the
 //! tip's vertical.
 
-use super::Sample;
+use super::sample::Sample;
 use crate::format;
 use glam::DVec2;
 

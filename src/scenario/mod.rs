@@ -24,9 +24,8 @@ pub mod table;
 
 use crate::choices::CraneModel;
 use crate::physics::operator::{Axis, Command};
-use crate::physics::shaping::{self, ShaperKind, Shaping};
 use crate::physics::task::{self, Task};
-use crate::physics::{Drive, DriveKind, MotionKind, ParamError, Params};
+use crate::physics::{Drive, DriveKind, MotionKind, ParamError, Params, ShaperKind, Shaping};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
@@ -75,9 +74,9 @@ pub struct Scenario {
     /// replaces the prescribed slew; a speed drive tracks the start–stop
     /// profile its stop angle and acceleration give.
     pub drive: Option<DriveKind>,
-    /// The input shaper: `Some(None)` switches a base's shaper off
-    /// (`--shaper none`), `None` leaves it as the base has it.
-    pub shaper: Option<Option<ShaperKind>>,
+    /// The input shaper: `Some(ShaperKind::None)` switches a base's shaper
+    /// off (`--shaper none`), `None` leaves it as the base has it.
+    pub shaper: Option<ShaperKind>,
     /// An operator's command track (`[operator] commands = [...]`): it
     /// replaces the prescribed slewing motion.
     pub operator: Option<Vec<Command>>,
@@ -164,8 +163,9 @@ impl fmt::Display for ScenarioError {
             ),
             ScenarioError::DetailWithoutShaper { source, detail } => write!(
                 f,
-                "{source}: the {} belongs to an input shaper; give the shaper too (--shaper zv, zvd, zvdd, ei or exact)",
-                detail.limits.name
+                "{source}: the {} belongs to an input shaper; give the shaper too (--shaper {})",
+                detail.limits.name,
+                ShaperKind::listed(&ShaperKind::SHAPERS)
             ),
             ScenarioError::DriveNeedsInertia { source } => write!(
                 f,
@@ -300,11 +300,11 @@ impl Scenario {
                     malformed(format!("[drive] kind must be one of {}", names.join(", ")))
                 })?);
             } else if section == Section::Shaper && key == "kind" {
-                let kind = value.as_str().and_then(table::shaper_from_name);
+                let kind = value.as_str().and_then(ShaperKind::from_name);
                 self.shaper = Some(kind.ok_or_else(|| {
                     malformed(format!(
                         "[shaper] kind must be one of {}",
-                        table::shaper_names().join(", ")
+                        ShaperKind::ALL.map(ShaperKind::name).join(", ")
                     ))
                 })?);
             } else {
@@ -388,7 +388,7 @@ impl Scenario {
         let mut s = Scenario {
             motion: Some(params.motion.kind()),
             drive: params.drive.map(|d| d.kind),
-            shaper: params.shaper.map(|s| Some(s.kind)),
+            shaper: params.shaper.is_on().then_some(params.shaper.kind),
             ..Scenario::default()
         };
         for row in table::ROWS {
@@ -424,7 +424,7 @@ impl Scenario {
             let kind = match section {
                 Section::Motion => self.motion.map(MotionKind::name),
                 Section::Drive => self.drive.map(DriveKind::name),
-                Section::Shaper => self.shaper.map(table::shaper_name),
+                Section::Shaper => self.shaper.map(ShaperKind::name),
                 _ => None,
             };
             if let Some(kind) = kind {
@@ -494,7 +494,7 @@ impl Scenario {
         }
         if let Some(shaper) = over.shaper {
             self.shaper = Some(shaper);
-            if shaper.is_none() {
+            if shaper == ShaperKind::None {
                 self.values
                     .retain(|k, _| !table::row(k).is_some_and(|r| r.section == Section::Shaper));
             }
@@ -570,8 +570,8 @@ impl Scenario {
                 detail,
             });
         }
-        let shaper = self.shaper.flatten();
-        if let (None, Some((detail, _))) = (
+        let shaper = self.shaper.unwrap_or_default();
+        if let (ShaperKind::None, Some((detail, _))) = (
             shaper,
             self.values().find(|(r, _)| r.section == Section::Shaper),
         ) {
@@ -580,7 +580,7 @@ impl Scenario {
                 detail,
             });
         }
-        params.shaper = shaper.map(Shaping::new);
+        params.shaper = Shaping::new(shaper);
         // The crane, the motion, the moves, the shaper; then the drive, on the final ω.
         for (row, v) in self.values().filter(|(r, _)| !r.drive_detail) {
             (row.set)(&mut params, v);
@@ -596,8 +596,7 @@ impl Scenario {
                 (row.set)(&mut params, v);
             }
         }
-        let params = params.validated().map_err(param_error)?;
-        shaping::resolve(&params).map_err(param_error)
+        params.validated().map_err(param_error)
     }
 }
 
@@ -741,7 +740,7 @@ mod tests {
         assert_eq!(
             p.motion,
             SlewMotion::StartStop {
-                target_angle: 90f64.to_radians(),
+                stop_angle: 90f64.to_radians(),
                 max_accel: 0.1
             }
         );
@@ -787,7 +786,7 @@ mod tests {
             gravity: 9.8,
             mass: 2500.0,
             motion: SlewMotion::StartStop {
-                target_angle: 2.0,
+                stop_angle: 2.0,
                 max_accel: 0.05,
             },
             ..Params::paper()
@@ -825,12 +824,8 @@ mod tests {
         assert_eq!(back.omega, p.omega);
         match (back.motion, p.motion) {
             (
-                SlewMotion::StartStop {
-                    target_angle: a, ..
-                },
-                SlewMotion::StartStop {
-                    target_angle: b, ..
-                },
+                SlewMotion::StartStop { stop_angle: a, .. },
+                SlewMotion::StartStop { stop_angle: b, .. },
             ) => assert!((a - b).abs() < 1e-15),
             _ => panic!("motion lost"),
         }

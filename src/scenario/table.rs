@@ -15,11 +15,11 @@
 //! [`super::Scenario::motion_kind`]).
 
 use crate::physics::params::{
-    Limits, BOOM_INERTIA, DRAG, FRICTION, GAIN, GRAVITY, HOIST, LENGTH, MASS, MAX_ACCEL, OMEGA,
-    PERIOD, RADIUS, TARGET_ANGLE, TORQUE, TROLLEY,
+    Limits, BOOM_INERTIA, COULOMB_FRICTION, DRAG, GAIN_I, GAIN_P, GRAVITY, HOIST, LENGTH, MASS,
+    MAX_ACCEL, NO_LOAD_RATE, OMEGA, PERIOD, RADIUS, SHAPER_LENGTH, SHAPER_ZETA, STALL_TORQUE,
+    STOP_ANGLE, TORQUE_LIMIT, TROLLEY, VISCOUS_FRICTION,
 };
-use crate::physics::shaping::{ShaperKind, Shaping};
-use crate::physics::{Drive, DriveKind, Move, Params, SlewMotion};
+use crate::physics::{Drive, DriveKind, Move, Params, ShaperKind, Shaping, SlewMotion};
 
 /// The key of the slewing motion's kind: `--motion`, `motion=`, `[motion] kind`,
 /// and `"motion"` in `info --json`.
@@ -27,32 +27,8 @@ pub const MOTION_KEY: &str = "motion";
 /// The key of the drive's kind: `--drive`, `drive=`, `[drive] kind`, `"drive"` in `info --json`.
 pub const DRIVE_KEY: &str = "drive";
 /// The key of the input shaper: `--shaper`, `shaper=`, `[shaper] kind`,
-/// `"shaper"` in `info --json`; its value is a [`ShaperKind`]'s name or
-/// [`SHAPER_NONE`].
+/// `"shaper"` in `info --json`; its value is a [`ShaperKind`]'s name.
 pub const SHAPER_KEY: &str = "shaper";
-/// The shaper's value for no shaping.
-pub const SHAPER_NONE: &str = "none";
-
-/// The shaper called `name` (`Some(None)` for [`SHAPER_NONE`]), if any.
-pub fn shaper_from_name(name: &str) -> Option<Option<ShaperKind>> {
-    if name == SHAPER_NONE {
-        Some(None)
-    } else {
-        ShaperKind::from_name(name).map(Some)
-    }
-}
-
-/// The name of a shaper setting.
-pub fn shaper_name(kind: Option<ShaperKind>) -> &'static str {
-    kind.map_or(SHAPER_NONE, ShaperKind::name)
-}
-
-/// Every shaper name, `none` first.
-pub fn shaper_names() -> Vec<&'static str> {
-    std::iter::once(SHAPER_NONE)
-        .chain(ShaperKind::ALL.iter().map(|k| k.name()))
-        .collect()
-}
 
 /// Where a row sits: a sidebar section, and the TOML table of scenario files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -120,7 +96,7 @@ impl Section {
             Section::Hoist => params.hoist.is_some(),
             Section::Trolley => params.trolley.is_some(),
             Section::Drive => params.drive.is_some(),
-            Section::Shaper => params.shaper.is_some(),
+            Section::Shaper => params.shaper.is_on(),
             Section::Crane | Section::Motion => true,
         }
     }
@@ -136,7 +112,13 @@ impl Section {
                 let j = (params.mass * params.radius * params.radius).max(BOOM_INERTIA.min);
                 params.drive = on.then(|| Drive::new(DriveKind::Motor, j, params.omega));
             }
-            Section::Shaper => params.shaper = on.then(|| Shaping::new(ShaperKind::Zvd)),
+            Section::Shaper => {
+                params.shaper = if on {
+                    Shaping::new(ShaperKind::Zvd)
+                } else {
+                    Shaping::NONE
+                }
+            }
             Section::Crane | Section::Motion => {}
         }
     }
@@ -212,14 +194,14 @@ impl ParamRow {
     }
 }
 
-/// The stop angle as typed: degrees, exactly the range of [`TARGET_ANGLE`]
+/// The stop angle as typed: degrees, exactly the range of [`STOP_ANGLE`]
 /// (rad) converted, so that every valid angle reads back valid.
 pub const STOP_ANGLE_DEG: Limits = Limits {
-    name: TARGET_ANGLE.name,
-    symbol: TARGET_ANGLE.symbol,
+    name: STOP_ANGLE.name,
+    symbol: STOP_ANGLE.symbol,
     unit: "°",
-    min: TARGET_ANGLE.min.to_degrees(),
-    max: TARGET_ANGLE.max.to_degrees(),
+    min: STOP_ANGLE.min.to_degrees(),
+    max: STOP_ANGLE.max.to_degrees(),
 };
 
 /// One row of a move (`$field`: `hoist` or `trolley`, holding `$holds`
@@ -411,12 +393,12 @@ pub const ROWS: &[ParamRow] = &[
         drive_detail: false,
         omitted_at: None,
         get: |p| match p.motion {
-            SlewMotion::StartStop { target_angle, .. } => Some(target_angle.to_degrees()),
+            SlewMotion::StartStop { stop_angle, .. } => Some(stop_angle.to_degrees()),
             SlewMotion::Uniform => None,
         },
         set: |p, v| {
-            if let SlewMotion::StartStop { target_angle, .. } = &mut p.motion {
-                *target_angle = v.to_radians().clamp(TARGET_ANGLE.min, TARGET_ANGLE.max);
+            if let SlewMotion::StartStop { stop_angle, .. } = &mut p.motion {
+                *stop_angle = v.to_radians().clamp(STOP_ANGLE.min, STOP_ANGLE.max);
             }
         },
     },
@@ -565,10 +547,7 @@ pub const ROWS: &[ParamRow] = &[
         "stall-torque",
         "Stall torque",
         "N·M",
-        Limits {
-            name: "stall torque",
-            ..TORQUE
-        },
+        STALL_TORQUE,
         "the motor's torque at rest"
     ),
     drive_row!(
@@ -578,10 +557,7 @@ pub const ROWS: &[ParamRow] = &[
         "no-load-rate",
         "No-load rate ω0",
         "RAD/S",
-        Limits {
-            name: "no-load rate",
-            ..OMEGA
-        },
+        NO_LOAD_RATE,
         "the motor's rate without load"
     ),
     drive_row!(
@@ -591,10 +567,7 @@ pub const ROWS: &[ParamRow] = &[
         "friction",
         "Friction b",
         "N·M·S",
-        Limits {
-            name: "viscous friction",
-            ..FRICTION
-        },
+        VISCOUS_FRICTION,
         "viscous friction, M = b φ̇"
     ),
     drive_row!(
@@ -604,11 +577,7 @@ pub const ROWS: &[ParamRow] = &[
         "coulomb-friction",
         "Coulomb friction",
         "N·M",
-        Limits {
-            name: "Coulomb friction",
-            unit: "N·m",
-            ..FRICTION
-        },
+        COULOMB_FRICTION,
         "dry friction, M_c tanh(φ̇ / 0.01 rad/s)"
     ),
     drive_row!(
@@ -618,10 +587,7 @@ pub const ROWS: &[ParamRow] = &[
         "torque-limit",
         "Torque limit",
         "N·M",
-        Limits {
-            name: "torque limit",
-            ..TORQUE
-        },
+        TORQUE_LIMIT,
         "the speed drive's largest torque"
     ),
     ParamRow {
@@ -632,11 +598,7 @@ pub const ROWS: &[ParamRow] = &[
         label: "Gain kp",
         value_name: "N·M·S",
         help: "the speed loop's proportional gain (default 2ζω_c(J + mR²), ω_c = 2 rad/s, ζ = 1)",
-        limits: Limits {
-            name: "proportional gain",
-            unit: "N·m·s",
-            ..GAIN
-        },
+        limits: GAIN_P,
         section: Section::Drive,
         excludes: &[],
         start_stop: false,
@@ -657,11 +619,7 @@ pub const ROWS: &[ParamRow] = &[
         label: "Gain ki",
         value_name: "N·M",
         help: "the speed loop's integral gain (default ω_c²(J + mR²))",
-        limits: Limits {
-            name: "integral gain",
-            unit: "N·m",
-            ..GAIN
-        },
+        limits: GAIN_I,
         section: Section::Drive,
         excludes: &[],
         start_stop: false,
@@ -683,20 +641,16 @@ pub const ROWS: &[ParamRow] = &[
         value_name: "M",
         help:
             "the cable length the shaper is designed for, ω_n = √(g/l_d) (default: the actual one)",
-        limits: Limits {
-            name: "shaper design length",
-            symbol: "l_d",
-            ..LENGTH
-        },
+        limits: SHAPER_LENGTH,
         section: Section::Shaper,
         excludes: &[],
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
-        get: |p| p.shaper.and_then(|s| s.design_length),
+        get: |p| p.shaper.design_length.filter(|_| p.shaper.is_on()),
         set: |p, v| {
-            if let Some(s) = &mut p.shaper {
-                s.design_length = Some(v);
+            if p.shaper.is_on() {
+                p.shaper.design_length = Some(v);
             }
         },
     },
@@ -714,23 +668,14 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: Some(0.0),
-        get: |p| p.shaper.map(|s| s.zeta),
+        get: |p| p.shaper.is_on().then_some(p.shaper.zeta),
         set: |p, v| {
-            if let Some(s) = &mut p.shaper {
-                s.zeta = v;
+            if p.shaper.is_on() {
+                p.shaper.zeta = v;
             }
         },
     },
 ];
-
-/// The range of a shaper's design damping ratio (ζ < 1: an underdamped mode).
-pub const SHAPER_ZETA: Limits = Limits {
-    name: "shaper damping ratio",
-    symbol: "ζ",
-    unit: "",
-    min: 0.0,
-    max: 0.99,
-};
 
 /// The row with this key.
 pub fn row(key: &str) -> Option<&'static ParamRow> {
@@ -772,7 +717,7 @@ mod tests {
         let base = Params {
             motion: SlewMotion::STOP_AT_180,
             drive: Some(Drive::new(DriveKind::Speed, 1.0, 0.2)),
-            shaper: Some(Shaping::new(ShaperKind::Zvd)),
+            shaper: Shaping::new(ShaperKind::Zvd),
             ..Params::paper()
         };
         for r in ROWS {

@@ -95,8 +95,8 @@ pub fn default_rig(
         View::Boom => CameraRig::Boom(boom_orbit(&boom, aspect)),
         View::Top => {
             let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
-            let slew =
-                latest.map_or_else(|| SlewProfile::new(params).state(t).angle, |s| s.slew_angle);
+            let planned = || SlewProfile::designed(params).state(t).value;
+            let slew = latest.map_or_else(planned, |s| s.slew_angle);
             top_rig(&d, slew, &world, tracks, x, aspect)
         }
         View::Follow => CameraRig::Follow(Orbit {

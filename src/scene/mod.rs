@@ -207,7 +207,10 @@ pub fn build_scene(
     // The boom where the payloads' samples put it (a driven boom's slew is
     // the model's state), else where the prescribed motion does.
     let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
-    let slew = latest.map_or_else(|| SlewProfile::new(params).state(t).angle, |s| s.slew_angle);
+    let slew = latest.map_or_else(
+        || SlewProfile::designed(params).state(t).value,
+        |s| s.slew_angle,
+    );
     let size = [options.size[0].max(1), options.size[1].max(1)];
     let (r, l) = (d.radius, d.length);
     let ground_half = 2.0 * (r + 0.5 * l) as f32;
@@ -602,7 +605,7 @@ mod tests {
                             annotate: false,
                         };
                         let scene = build_scene(&params, t, &tracks, &options);
-                        let slew = SlewProfile::new(&params).state(t).angle;
+                        let slew = SlewProfile::designed(&params).state(t).value;
                         let mut must_show = vec![
                             ("tip", boom_tip_in_world(slew, r).as_vec3()),
                             (
@@ -631,9 +634,7 @@ mod tests {
     fn non_finite_samples_are_dropped() {
         let params = Params::paper();
         let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
-        let mut s = crate::physics::NonlinearModel::new(&params)
-            .unwrap()
-            .sample();
+        let mut s = crate::physics::antisway::model(&params).unwrap().sample();
         assert!(track.push(&s));
         s.payload_in_boom.x = f64::NAN;
         assert!(!track.push(&s));

@@ -230,7 +230,7 @@ impl Tracks {
     pub fn new(history: &History, run_generation: u64) -> Self {
         let mut tracks: Vec<PayloadTrack> = Vec::new();
         // The ghost first: drawn under the shaped payload.
-        if history.params().shaper.is_some() {
+        if history.params().shaper.is_on() {
             tracks.push(PayloadTrack::ghost());
         }
         tracks.extend(

@@ -8,11 +8,12 @@
 //! linear model is analytic and is evaluated exactly at any time; it is
 //! recorded on the same grid for the plots, the trails and the CSV export.
 
-use crate::physics::machine::{self, Kinematics, Motions};
+use crate::physics::antisway;
+use crate::physics::motions;
 use crate::physics::operator::{self, Axis, Command};
-use crate::physics::SlewState;
 use crate::physics::{
-    frames, LinearModel, NonlinearModel, ParamError, Params, Sample, SlewProfile, Work,
+    frames, Kinematics, LinearModel, Motions, MoveState, NonlinearModel, ParamError, Params,
+    Sample, SlewProfile, Work,
 };
 use glam::DVec3;
 
@@ -100,20 +101,19 @@ impl History {
     pub fn with_max_duration(params: &Params, max_duration: f64) -> Result<Self, ParamError> {
         // The shaper's impulses for these parameters (a shaper edited in
         // the sidebar, or a cable length it is designed at, changed).
-        let params = &crate::physics::shaping::resolve(params)?;
-        let nonlinear = NonlinearModel::new(params)?;
+        let motions = antisway::planned(params)?;
+        let nonlinear = NonlinearModel::new(params, motions.clone())?;
         let linear = LinearModel::new(params);
-        let ghost = match params.shaper {
-            Some(_) => {
-                let unshaped = crate::physics::shaping::unshaped(params);
-                Some((NonlinearModel::new(&unshaped)?, Motions::new(&unshaped)))
-            }
-            None => None,
+        let ghost = if params.shaper.is_on() {
+            let unshaped = Motions::unshaped(params);
+            Some((NonlinearModel::new(params, unshaped.clone())?, unshaped))
+        } else {
+            None
         };
         Ok(Self::start(
             params,
             max_duration,
-            Motions::new(params),
+            motions,
             (linear, nonlinear, ghost),
         ))
     }
@@ -176,16 +176,12 @@ impl History {
     /// With a linear shaper the commands pass through it (the anti-sway
     /// assist), and the unassisted run is the ghost.
     pub fn operated(params: &Params, max_duration: f64) -> Result<Self, String> {
-        let exact = crate::physics::shaping::ShaperKind::Exact;
-        if params.shaper.is_some_and(|s| s.kind == exact) {
-            return Err(machine::OperatorError::Shaped.to_string());
-        }
-        let params = &crate::physics::shaping::resolve(params).map_err(|e| e.to_string())?;
+        params.validate().map_err(|e| e.to_string())?;
         let motions = Motions::operated(params, &[]).map_err(|e| e.to_string())?;
         let mut h = Self::with_motions(params, motions, max_duration).map_err(|e| e.to_string())?;
         h.operator = Some(Vec::new());
-        if params.shaper.is_some() {
-            let plain = crate::physics::shaping::unshaped(params);
+        if params.shaper.is_on() {
+            let plain = antisway::unshaped(params);
             let motions = Motions::operated(&plain, &[]).map_err(|e| e.to_string())?;
             let mut g =
                 NonlinearModel::operated(&plain, motions.clone()).map_err(|e| e.to_string())?;
@@ -234,7 +230,7 @@ impl History {
         }
         let motions = Motions::operated(&self.params, &next).map_err(|e| e.to_string())?;
         if let Some((g, gm)) = &mut self.ghost {
-            let plain = crate::physics::shaping::unshaped(&self.params);
+            let plain = antisway::unshaped(&self.params);
             let m = Motions::operated(&plain, &next).map_err(|e| e.to_string())?;
             g.set_motions(m.clone());
             *gm = m;
@@ -258,7 +254,7 @@ impl History {
     /// deflection `d`, must brake now to stop before it (with `margin` s of
     /// travel at its rate to spare, for the next grid step).
     fn braking_distance_reached(&self, axis: Axis, d: f64, margin: f64) -> bool {
-        let (hoist, trolley) = machine::operator_limits(&self.params);
+        let (hoist, trolley) = motions::operator_limits(&self.params);
         let t = self.recorded_until();
         // The commanded (unassisted) motion: an assist only lags it.
         let k = self.ghost.as_ref().map_or(&self.motions, |(_, m)| m).at(t);
@@ -290,6 +286,16 @@ impl History {
     /// The slewing motion of this run.
     pub fn profile(&self) -> &SlewProfile {
         &self.profile
+    }
+
+    /// The motions this run follows (shaped, with a shaper).
+    pub fn motions(&self) -> &Motions {
+        &self.motions
+    }
+
+    /// The unshaped run's motions (with a shaper).
+    pub fn ghost_motions(&self) -> Option<&Motions> {
+        self.ghost.as_ref().map(|(_, m)| m)
     }
 
     /// The linear model, or why it does not apply.
@@ -557,8 +563,8 @@ fn interpolate(
         let h10 = s * (1.0 - s) * (1.0 - s);
         let h01 = s * s * (3.0 - 2.0 * s);
         let h11 = s * s * (s - 1.0);
-        SlewState {
-            angle: h00 * a.slew_angle
+        MoveState {
+            value: h00 * a.slew_angle
                 + h10 * h * a.slew_rate
                 + h01 * b.slew_angle
                 + h11 * h * b.slew_rate,
@@ -571,11 +577,11 @@ fn interpolate(
     let (length, radius) = (k.length.value, k.radius.value);
     Sample {
         t,
-        slew_angle: slew.angle,
+        slew_angle: slew.value,
         slew_rate: slew.rate,
         payload_in_boom: p,
         velocity_in_boom: dp + origin_rate(k),
-        payload_in_world: frames::world_from_boom(slew.angle, radius, length, p),
+        payload_in_world: frames::world_from_boom(slew.value, radius, length, p),
         tension_ratio: lerp(a.tension_ratio, b.tension_ratio),
         jacobi: lerp(a.jacobi, b.jacobi),
         length,
@@ -681,7 +687,7 @@ mod tests {
         let p = Params::paper();
         let mut h = History::new(&p).unwrap();
         h.extend_to(3.0, usize::MAX);
-        let mut exact = NonlinearModel::new(&p).unwrap();
+        let mut exact = antisway::model(&p).unwrap();
         for t in [0.004, 1.2345, 2.999] {
             exact.advance_to(t).unwrap();
             let e = exact.sample();

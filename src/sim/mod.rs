@@ -11,7 +11,8 @@ pub mod history;
 
 use crate::format;
 use crate::physics::{
-    IntegrationError, LinearModel, ModelKind, NonlinearModel, ParamError, Params, Sample,
+    antisway, IntegrationError, LinearModel, ModelKind, Motions, NonlinearModel, ParamError,
+    Params, Sample,
 };
 use std::fmt;
 
@@ -174,7 +175,7 @@ impl Simulation {
     pub fn new(kind: ModelKind, params: &Params) -> Result<Self, ParamError> {
         Ok(match kind {
             ModelKind::Linear => Simulation::Linear(Box::new(LinearModel::new(params)?)),
-            ModelKind::Nonlinear => Simulation::Nonlinear(Box::new(NonlinearModel::new(params)?)),
+            ModelKind::Nonlinear => Simulation::Nonlinear(Box::new(antisway::model(params)?)),
         })
     }
 
@@ -192,9 +193,9 @@ impl Simulation {
             Simulation::Linear(m) => Ok(m.sample(t)),
             Simulation::Nonlinear(m) => {
                 if t < m.time() {
-                    let params = *m.params();
+                    let (params, motions) = (*m.params(), m.motions().clone());
                     let step = m.max_step();
-                    **m = NonlinearModel::new(&params)
+                    **m = NonlinearModel::new(&params, motions)
                         .map_err(|_| IntegrationError { t })?
                         .with_max_step(step);
                 }
@@ -210,24 +211,30 @@ pub fn run_with(
     kind: ModelKind,
     params: &Params,
     grid: &TimeGrid,
-    mut row: impl FnMut(&Sample),
+    row: impl FnMut(&Sample),
 ) -> Result<(), SimError> {
-    let mut sim = Simulation::new(kind, params)?;
-    for t in grid.times() {
-        let s = sim.sample_at(t)?;
-        if !s.is_finite() {
-            return Err(SimError::Integration(IntegrationError { t }));
+    Simulation::new(kind, params)?.run(grid, row)
+}
+
+impl Simulation {
+    /// Runs the model over `grid`, calling `row` for each sample in order.
+    pub fn run(mut self, grid: &TimeGrid, mut row: impl FnMut(&Sample)) -> Result<(), SimError> {
+        for t in grid.times() {
+            let s = self.sample_at(t)?;
+            if !s.is_finite() {
+                return Err(SimError::Integration(IntegrationError { t }));
+            }
+            row(&s);
         }
-        row(&s);
+        Ok(())
     }
-    Ok(())
 }
 
 /// Runs the exact model of the crane of `params` following `motions` (an
 /// operator's command track) over `grid`, calling `row` for each sample.
 pub fn run_motions_with(
     params: &Params,
-    motions: crate::physics::machine::Motions,
+    motions: Motions,
     grid: &TimeGrid,
     mut row: impl FnMut(&Sample),
 ) -> Result<(), SimError> {
@@ -253,7 +260,7 @@ pub const TASK_HORIZON: f64 = 600.0;
 /// app watches it.
 pub fn task_status(
     params: &Params,
-    motions: Option<crate::physics::machine::Motions>,
+    motions: Option<Motions>,
     task: &crate::physics::task::Task,
 ) -> Result<crate::physics::task::TaskStatus, SimError> {
     let mut run = crate::physics::task::TaskRun::new(*task);

@@ -5,8 +5,8 @@
 
 use super::{LINEAR_COLOR, NONLINEAR_COLOR};
 use crate::choices::PlotToggles;
-use crate::physics::shaping::{self, SensitivityPoint};
-use crate::physics::{Models, Params, Sample, SlewProfile};
+use crate::physics::antisway::SensitivityPoint;
+use crate::physics::{Models, Sample};
 use crate::sim::amplitude::Curve;
 use crate::sim::history::{index_at, History};
 use egui::Color32;
@@ -330,7 +330,8 @@ const GHOST_COLOR: Color32 = Color32::from_rgb(
 /// current frequency ratio marked.
 fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
     let p = *input.history.params();
-    let Some(shaper) = p.shaper else {
+    let shaper = p.shaper;
+    let (shaped, Some(unshaped)) = (input.history.motions(), input.history.ghost_motions()) else {
         title_ui(ui, "Anti-sway", "Input shaping of the start–stop slew");
         ui.weak(
             "No input shaper: switch one on under Anti-sway in the sidebar (on a start–stop slew).",
@@ -339,8 +340,7 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
     };
     let part = (height / 3.0).max(MIN_PLOT_HEIGHT);
     // The command: the prescribed profile, or a speed drive's reference.
-    let unshaped = shaping::unshaped(&p);
-    let end = shaping::rest_time(&p).unwrap_or(input.history.recorded_until()) + 5.0;
+    let end = shaped.rest_time().unwrap_or(input.history.recorded_until()) + 5.0;
     title_ui(
         ui,
         &format!(
@@ -353,22 +353,21 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
         .legend(legend())
         .show(ui, |plot| {
             let n = 600;
-            let pts = |q: &Params| -> PlotPoints<'static> {
-                let command = rate_command(q);
+            let pts = |q: &crate::physics::Motions| -> PlotPoints<'static> {
                 (0..=n)
                     .map(|i| {
                         let t = end * i as f64 / n as f64;
-                        [t, command(t)]
+                        [t, q.reference.state(t).rate]
                     })
                     .collect()
             };
             plot.line(
-                Line::new("unshaped", pts(&unshaped))
+                Line::new("unshaped", pts(unshaped))
                     .color(GHOST_COLOR)
                     .width(2.5),
             );
             plot.line(
-                Line::new(shaper.kind.label(), pts(&p))
+                Line::new(shaper.kind.label(), pts(shaped))
                     .color(NONLINEAR_COLOR)
                     .width(1.5),
             );
@@ -401,8 +400,8 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
                 .color(NONLINEAR_COLOR)
                 .width(1.5),
             );
-            for q in [&unshaped, &p] {
-                if let Some(t) = shaping::rest_time(q) {
+            for q in [unshaped, shaped] {
+                if let Some(t) = q.rest_time() {
                     plot.vline(
                         VLine::new("", t)
                             .color(Color32::from_gray(190))
@@ -413,7 +412,7 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
             }
             plot.vline(cursor(input.time));
         });
-    let ratio_now = (shaper.length(&p) / p.length).sqrt();
+    let ratio_now = (shaper.length(p.length) / p.length).sqrt();
     title_ui(
         ui,
         &format!(
@@ -463,22 +462,6 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
         None => {
             ui.weak("The sensitivity curve is computed when this plot is open.");
         }
-    }
-}
-
-/// The slew's rate command of `q` against t (rad/s): a speed drive's
-/// reference, else the prescribed profile's rate.
-fn rate_command(q: &Params) -> impl Fn(f64) -> f64 {
-    let speed = q
-        .drive
-        .is_some_and(|d| d.kind == crate::physics::DriveKind::Speed);
-    let reference = crate::physics::machine::Driven::new(q)
-        .filter(|_| speed)
-        .map(|d| d.reference);
-    let profile = SlewProfile::new(q);
-    move |t| match &reference {
-        Some(r) => r.state(t).rate,
-        None => profile.state(t).rate,
     }
 }
 

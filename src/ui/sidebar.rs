@@ -5,9 +5,9 @@ use super::field::{param_field_ui, Commit, FieldState};
 use super::model_color;
 use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
-use crate::physics::shaping::{self, ShaperKind, Shaping};
 use crate::physics::task::{self, Task, TaskStatus};
 use crate::physics::{Drive, DriveKind, ModelKind, Models, MotionKind, ParamError, Params};
+use crate::physics::{ShaperKind, Shaping};
 use crate::report::{Info, InfoGroup};
 use crate::scenario::{
     self,
@@ -320,7 +320,7 @@ fn shown(row: &ParamRow, settings: &Settings) -> bool {
     let p = &settings.params;
     // The shaper's design length shows whenever a shaper is on (unset, it
     // is the actual cable length).
-    let applies = (row.get)(p).is_some() || (row.section == Section::Shaper && p.shaper.is_some());
+    let applies = (row.get)(p).is_some() || (row.section == Section::Shaper && p.shaper.is_on());
     applies && rate_row.is_none_or(|r| r == settings.rate_input)
 }
 
@@ -358,10 +358,12 @@ fn params_ui(
             }
         });
     }
-    if let (Section::Shaper, Some(sh)) = (sec, p.shaper) {
+    if sec == Section::Shaper && p.shaper.is_on() {
+        let sh = p.shaper;
         ui.horizontal_wrapped(|ui| {
-            for kind in ShaperKind::ALL {
+            for kind in ShaperKind::SHAPERS {
                 let tip = match kind {
+                    ShaperKind::None => "No shaping",
                     ShaperKind::Zv => "Zero vibration: 2 impulses over half a sway period",
                     ShaperKind::Zvd => "Zero vibration and derivative: 3 impulses over one period",
                     ShaperKind::Zvdd => "Two derivatives: 4 impulses over 1.5 periods",
@@ -376,12 +378,12 @@ fn params_ui(
                     .clicked()
                 {
                     let mut next = p;
-                    next.shaper = Some(Shaping { kind, ..sh });
+                    next.shaper = Shaping { kind, ..sh };
                     out.params = Some((next, None));
                 }
             }
         });
-        if !shaping::can_shape(&p) {
+        if !p.can_shape() {
             ui.colored_label(
                 ui.visuals().warn_fg_color,
                 ParamError::ShaperNeedsStartStop.to_string(),

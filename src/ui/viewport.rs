@@ -356,7 +356,8 @@ fn legend_ui(ui: &mut egui::Ui, settings: &Settings, linear_unavailable: Option<
     };
     if m.nonlinear() {
         row(ui, NONLINEAR_COLOR, "exact (eqs 12–13)");
-        if let Some(s) = settings.params.shaper {
+        let s = settings.params.shaper;
+        if s.is_on() {
             let [r, g, b] = crate::palette::GHOST;
             row(
                 ui,

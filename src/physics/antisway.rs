@@ -1,0 +1,453 @@
+//! Anti-sway analysis: everything about shaping that runs the exact model.
+//! The one place a run's shaper impulses are resolved ([`impulses`], and
+//! the motions they shape, [`planned`]); the residual sway a stop leaves
+//! (PHYSICS.md, "Residual sway"); the exact shaper; sensitivity curves. The
+//! shapers themselves, pure formulas, are [`super::shaper`]'s.
+//!
+//! # The exact shaper
+//!
+//! On a slewing crane the linear shapers are not exact: the centripetal
+//! acceleration R φ̇² is quadratic in the command and the boom frame turns,
+//! so the sway a shaper's impulses excite does not cancel exactly. The exact
+//! shaper ([`exact`]) refines the impulses on the exact model itself.
+//!
+//! *What is refined*: starting from ZVD, the amplitudes A_2, A_3 (A_1 = 1 −
+//! A_2 − A_3) and the times t_2, t_3 — four unknowns — so that the payload's
+//! state relative to the tip is zero when the boom comes to rest: the boom
+//! frame offsets x1, y1 and the velocities ẋ1/ω_n, ẏ1/ω_n (m), four
+//! equations. At rest the tip is fixed, so a payload at rest below it stays
+//! there: zero state means zero residual sway, at any window.
+//!
+//! *Why it converges*: for small slews the map is the linear theory's, where
+//! ZVD is already a root; the nonlinear terms move the root by an amount of
+//! the order of the centripetal share (Rφ̇²/g relative), so ZVD starts in the
+//! root's basin and the Newton iteration (Jacobian by central differences on
+//! the exact model, a step-halving line search on |F|, Levenberg–Marquardt
+//! damping when the Jacobian is near singular) converges quadratically from
+//! there. Times are kept increasing and the last no later than 1.5 T_d
+//! (ZVDD's penalty).
+//!
+//! *What it costs*: each iteration runs the exact model over the slew 9 times
+//! (F and 8 differences); 3 to 6 iterations, so a few tens of slews
+//! (`cargo bench --bench shaping` gives the time and its ratio to one slew).
+
+use super::motions::Motions;
+use super::nonlinear::{IntegrationError, NonlinearModel};
+use super::params::{ParamError, Params};
+use super::shaper::{design, Impulses, ShaperKind, Shaping};
+use rayon::prelude::*;
+use std::fmt;
+
+/// The default window of the residual sway, s (PHYSICS.md).
+pub const RESIDUAL_WINDOW: f64 = 20.0;
+
+/// Why a shaper cannot be designed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShapingError {
+    /// The parameters themselves are invalid.
+    Params(ParamError),
+    /// The exact model failed on a candidate command.
+    Integration(IntegrationError),
+}
+
+impl fmt::Display for ShapingError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ShapingError::Params(e) => e.fmt(f),
+            ShapingError::Integration(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for ShapingError {}
+
+impl From<ParamError> for ShapingError {
+    fn from(e: ParamError) -> Self {
+        ShapingError::Params(e)
+    }
+}
+
+impl From<IntegrationError> for ShapingError {
+    fn from(e: IntegrationError) -> Self {
+        ShapingError::Integration(e)
+    }
+}
+
+/// The impulses `params`' shaper gives its run: a linear shaper's design
+/// formulas at its design point, the exact shaper by its iteration on the
+/// exact model ([`exact`]), the unit impulse without a shaper. The one
+/// place a run's impulses are resolved.
+pub fn impulses(params: &Params) -> Result<Impulses, ParamError> {
+    params.validate()?;
+    let s = params.shaper;
+    match s.kind {
+        ShaperKind::Exact => match exact(params) {
+            Ok(e) => Ok(e.impulses),
+            Err(ShapingError::Params(e)) => Err(e),
+            Err(e) => Err(ParamError::ShaperFailed {
+                reason: e.to_string(),
+            }),
+        },
+        _ => Ok(s.design(params.gravity, params.length)),
+    }
+}
+
+/// The motions `params` plans, shaped by its shaper's [`impulses`].
+pub fn planned(params: &Params) -> Result<Motions, ParamError> {
+    Ok(Motions::new(params, impulses(params)?))
+}
+
+/// The exact model of `params` following its [`planned`] motions.
+pub fn model(params: &Params) -> Result<NonlinearModel, ParamError> {
+    NonlinearModel::new(params, planned(params)?)
+}
+
+/// `params` with the shaper taken off.
+pub fn unshaped(params: &Params) -> Params {
+    Params {
+        shaper: Shaping::NONE,
+        ..*params
+    }
+}
+
+/// What the exact model says the shaped (or unshaped) stop leaves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Residual {
+    /// When the crane comes to rest, s.
+    pub t_rest: f64,
+    /// The largest horizontal distance between the payload and the tip's
+    /// vertical over the window after t_rest, m.
+    pub sway: f64,
+}
+
+/// The residual sway of `params` (PHYSICS.md): the largest horizontal
+/// distance between the payload and the vertical through the tip, over
+/// `window` seconds from the rest time, by the exact model following
+/// `motions`, sampled at 1/400 of the pendulum's period and refined by a
+/// parabola through the largest sample and its neighbours. `Ok(None)` for a
+/// motion that never stops.
+pub fn residual(
+    params: &Params,
+    motions: &Motions,
+    window: f64,
+) -> Result<Option<Residual>, ShapingError> {
+    let Some(t_rest) = motions.rest_time() else {
+        return Ok(None);
+    };
+    let mut m = NonlinearModel::new(params, motions.clone())?;
+    m.advance_to(t_rest)?;
+    let l = m.sample().length;
+    let period = std::f64::consts::TAU * (l / params.gravity).sqrt();
+    let n = ((window / period * 400.0).ceil() as usize).clamp(1, 4_000_000);
+    let dt = window / n as f64;
+    let horizontal = |m: &NonlinearModel| {
+        let b = m.sample().payload_in_boom;
+        b.x.hypot(b.y)
+    };
+    // The largest sample, or the vertex of a parabola through a local
+    // maximum and its neighbours where that is larger.
+    let mut prev = [f64::NAN, horizontal(&m)];
+    let mut peak = prev[1];
+    for i in 1..=n {
+        m.advance_to(t_rest + i as f64 * dt)?;
+        let now = horizontal(&m);
+        let (a, b, c) = (prev[0], prev[1], now);
+        let denom = a - 2.0 * b + c;
+        if b >= a && b >= c && denom < 0.0 {
+            peak = peak.max(b - 0.125 * (a - c) * (a - c) / denom);
+        }
+        peak = peak.max(now);
+        prev = [b, now];
+    }
+    Ok(Some(Residual { t_rest, sway: peak }))
+}
+
+/// The exact shaper's result: its impulses and what it reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactShaper {
+    pub impulses: Impulses,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// |F| at the end: the payload's state relative to the tip at rest,
+    /// positions and velocities over ω_n, m.
+    pub state_norm: f64,
+}
+
+/// The payload's state relative to the tip when the crane of `params`,
+/// its commands shaped by the candidate `impulses`, comes to rest: (x1,
+/// y1, ẋ1/ω_n, ẏ1/ω_n), m.
+fn state_at_rest(
+    params: &Params,
+    impulses: Impulses,
+    omega_n: f64,
+) -> Result<[f64; 4], ShapingError> {
+    let motions = Motions::new(params, impulses);
+    let t_rest = motions
+        .rest_time()
+        .ok_or(ShapingError::Params(ParamError::ShaperNeedsStartStop))?;
+    let mut m = NonlinearModel::new(params, motions)?;
+    m.advance_to(t_rest)?;
+    let s = m.sample();
+    let (p, v) = (s.payload_in_boom, s.velocity_in_boom);
+    Ok([p.x, p.y, v.x / omega_n, v.y / omega_n])
+}
+
+/// The exact shaper for `params` (its shaper's design length and ζ; the
+/// module doc says what is refined and why it converges).
+pub fn exact(params: &Params) -> Result<ExactShaper, ShapingError> {
+    let spec = match params.shaper.kind {
+        ShaperKind::None => Shaping::new(ShaperKind::Exact),
+        _ => params.shaper,
+    };
+    let omega_n = spec.omega_n(params.gravity, params.length);
+    let start = design(ShaperKind::Zvd, omega_n, spec.zeta);
+    let td = start.duration();
+    // At the design point: the design length is the actual one.
+    let design_params = Params {
+        length: spec.length(params.length),
+        ..*params
+    };
+    let with = |x: &[f64; 4]| -> Impulses {
+        let [a2, a3, t2, t3] = *x;
+        Impulses::new(&[0.0, t2, t3], &[1.0 - a2 - a3, a2, a3])
+    };
+    let eval = |x: &[f64; 4]| state_at_rest(&design_params, with(x), omega_n);
+    let norm = |f: &[f64; 4]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let a = start.amps();
+    let mut x = [a[1], a[2], start.times()[1], start.times()[2]];
+    let mut f = eval(&x)?;
+    let unshaped_scale = { norm(&state_at_rest(&design_params, Impulses::UNIT, omega_n)?) };
+    let goal = 1e-5 * unshaped_scale.max(1e-12);
+    let feasible = |x: &[f64; 4]| x[2] > 0.0 && x[3] > x[2] && x[3] <= 1.5 * td;
+    let mut iterations = 0;
+    let mut lambda = 0.0;
+    while norm(&f) > goal && iterations < 30 {
+        iterations += 1;
+        // Jacobian by central differences.
+        let mut jac = [[0.0; 4]; 4];
+        for c in 0..4 {
+            let h = if c < 2 { 1e-6 } else { 1e-6 * td };
+            let (mut xp, mut xm) = (x, x);
+            xp[c] += h;
+            xm[c] -= h;
+            let (fp, fm) = (eval(&xp)?, eval(&xm)?);
+            for r in 0..4 {
+                jac[r][c] = (fp[r] - fm[r]) / (2.0 * h);
+            }
+        }
+        // Scale the time columns to periods, so that λ treats the unknowns alike.
+        let scale = [1.0, 1.0, td, td];
+        let mut improved = false;
+        for _ in 0..12 {
+            let Some(step) = lm_step(&jac, &f, &scale, lambda) else {
+                lambda = lambda.max(1e-9) * 10.0;
+                continue;
+            };
+            let mut t = 1.0;
+            let mut accepted = None;
+            for _ in 0..8 {
+                let cand: [f64; 4] = std::array::from_fn(|i| x[i] + t * step[i]);
+                if feasible(&cand) {
+                    let fc = eval(&cand)?;
+                    if norm(&fc) < norm(&f) {
+                        accepted = Some((cand, fc));
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if let Some((cand, fc)) = accepted {
+                x = cand;
+                f = fc;
+                lambda *= 0.1;
+                improved = true;
+                break;
+            }
+            lambda = lambda.max(1e-9) * 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    Ok(ExactShaper {
+        impulses: with(&x),
+        iterations,
+        state_norm: norm(&f),
+    })
+}
+
+/// The Levenberg–Marquardt step δ of (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀ F, with
+/// the unknowns scaled by `scale`; `None` when the system is singular.
+fn lm_step(jac: &[[f64; 4]; 4], f: &[f64; 4], scale: &[f64; 4], lambda: f64) -> Option<[f64; 4]> {
+    // J' = J diag(scale): unknowns in comparable units.
+    let j: [[f64; 4]; 4] = std::array::from_fn(|r| std::array::from_fn(|c| jac[r][c] * scale[c]));
+    let mut a = [[0.0; 5]; 4];
+    for r in 0..4 {
+        for c in 0..4 {
+            a[r][c] = (0..4).map(|k| j[k][r] * j[k][c]).sum();
+        }
+        a[r][4] = -(0..4).map(|k| j[k][r] * f[k]).sum::<f64>();
+    }
+    for (r, row) in a.iter_mut().enumerate() {
+        row[r] *= 1.0 + lambda;
+    }
+    let d = solve4(a)?;
+    Some(std::array::from_fn(|i| d[i] * scale[i]))
+}
+
+/// Gaussian elimination with partial pivoting on the augmented 4 × 5 matrix.
+fn solve4(mut a: [[f64; 5]; 4]) -> Option<[f64; 4]> {
+    for col in 0..4 {
+        let pivot = (col..4).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
+        if a[pivot][col].abs() <= 1e-300 || a[pivot][col].is_nan() {
+            return None;
+        }
+        a.swap(col, pivot);
+        let top = a[col];
+        for row in a.iter_mut().skip(col + 1) {
+            let k = row[col] / top[col];
+            for (x, t) in row.iter_mut().zip(top).skip(col) {
+                *x -= k * t;
+            }
+        }
+    }
+    let mut x = [0.0; 4];
+    for r in (0..4).rev() {
+        let s: f64 = (r + 1..4).map(|c| a[r][c] * x[c]).sum();
+        x[r] = (a[r][4] - s) / a[r][r];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// One point of a sensitivity curve: a shaper designed at `design_length`
+/// on a crane whose cable is `length`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensitivityPoint {
+    /// Actual over design frequency, √(l_d / l).
+    pub ratio: f64,
+    /// l_d, m.
+    pub design_length: f64,
+    /// l, m.
+    pub length: f64,
+    pub shaper: ShaperKind,
+    /// The shaped stop's residual sway, m (exact model).
+    pub residual_sway: f64,
+    /// Over the unshaped stop's at the same length.
+    pub residual_ratio: f64,
+    /// The linear theory's V at the ratio (the shaper's ζ).
+    pub linear_v: f64,
+    /// When the shaped motion comes to rest, s.
+    pub t_rest: f64,
+}
+
+/// The sensitivity curve of shaper `kind` for `params`' stop: designed once
+/// at the design length (its shaper's, else the actual cable length) and
+/// ζ, then applied to the same crane with the cable length l_d / ratio² for
+/// each of `ratios`; residual sways over `window` s by the exact model, on
+/// all cores.
+pub fn sensitivity(
+    params: &Params,
+    kind: ShaperKind,
+    ratios: &[f64],
+    window: f64,
+) -> Result<Vec<SensitivityPoint>, ParamError> {
+    let spec = Shaping {
+        kind,
+        design_length: Some(params.shaper.length(params.length)),
+        zeta: params.shaper.zeta,
+    };
+    let design_length = spec.length(params.length);
+    let impulses = impulses(&Params {
+        length: design_length,
+        shaper: spec,
+        ..*params
+    })?;
+    let omega_n = spec.omega_n(params.gravity, params.length);
+    let cases: Vec<Params> = ratios
+        .iter()
+        .map(|&r| {
+            let p = Params {
+                length: design_length / (r * r),
+                shaper: spec,
+                ..*params
+            };
+            p.validated()
+        })
+        .collect::<Result<_, _>>()?;
+    let point = |(r, p): (f64, &Params)| -> Result<SensitivityPoint, ParamError> {
+        let failed = |e: ShapingError| match e {
+            ShapingError::Params(e) => e,
+            e => ParamError::ShaperFailed {
+                reason: e.to_string(),
+            },
+        };
+        let stop = ParamError::ShaperNeedsStartStop;
+        let shaped = residual(p, &Motions::new(p, impulses), window)
+            .map_err(failed)?
+            .ok_or(stop.clone())?;
+        let plain = residual(p, &Motions::unshaped(p), window)
+            .map_err(failed)?
+            .ok_or(stop)?;
+        Ok(SensitivityPoint {
+            ratio: r,
+            design_length,
+            length: p.length,
+            shaper: kind,
+            residual_sway: shaped.sway,
+            residual_ratio: if plain.sway > 0.0 {
+                shaped.sway / plain.sway
+            } else {
+                0.0
+            },
+            linear_v: impulses.residual_vibration(r * omega_n, spec.zeta),
+            t_rest: shaped.t_rest,
+        })
+    };
+    // On all cores (rayon: in the calling thread in the browser), as the sweep.
+    ratios
+        .par_iter()
+        .copied()
+        .zip(cases.par_iter())
+        .map(point)
+        .collect()
+}
+
+/// The band of cable lengths, as l / l_d, around the design point where a
+/// sensitivity curve stays under `limit` (a fraction of the unshaped
+/// residual): the contiguous run of points containing the one nearest ratio
+/// 1, its ends at the neighbouring points' linear interpolation. `None` when
+/// the curve is over the limit at its design point.
+pub fn robust_band(curve: &[SensitivityPoint], limit: f64) -> Option<(f64, f64)> {
+    let centre = curve
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1.ratio - 1.0).abs().total_cmp(&(b.1.ratio - 1.0).abs()))?
+        .0;
+    if curve[centre].residual_ratio >= limit {
+        return None;
+    }
+    let cross = |a: &SensitivityPoint, b: &SensitivityPoint| {
+        let f = (limit - a.residual_ratio) / (b.residual_ratio - a.residual_ratio);
+        a.ratio + f * (b.ratio - a.ratio)
+    };
+    let mut lo = centre;
+    while lo > 0 && curve[lo - 1].residual_ratio < limit {
+        lo -= 1;
+    }
+    let mut hi = centre;
+    while hi + 1 < curve.len() && curve[hi + 1].residual_ratio < limit {
+        hi += 1;
+    }
+    let r_lo = if lo > 0 {
+        cross(&curve[lo], &curve[lo - 1])
+    } else {
+        curve[lo].ratio
+    };
+    let r_hi = if hi + 1 < curve.len() {
+        cross(&curve[hi], &curve[hi + 1])
+    } else {
+        curve[hi].ratio
+    };
+    // l / l_d = 1 / ratio²: the high frequency end is the short cable.
+    Some((1.0 / (r_hi * r_hi), 1.0 / (r_lo * r_lo)))
+}

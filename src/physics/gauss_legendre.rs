@@ -1,0 +1,350 @@
+//! The 4-stage Gauss–Legendre collocation method (order 8, A-stable,
+//! symmetric, symplectic): its tableau, the structure-of-arrays values at
+//! its nodes the steps compute with ([`Nodes`]), and the predictor that
+//! starts a step's stage iteration from the last steps' stage derivatives
+//! ([`Predictor`]). Pure numerics: no crane here.
+//!
+//! Symplectic Runge–Kutta methods conserve every quadratic invariant of the
+//! ODE exactly (Cooper 1987); the models rely on it for the cable length.
+
+use glam::DVec3;
+
+/// Stages of the Gauss–Legendre method.
+pub const S: usize = 4;
+// Its Butcher tableau. The nodes c are the roots of the shifted Legendre
+// polynomial P4(2c − 1), c = (1 ± √(3/7 ∓ (2/7)√(6/5)))/2; a_ij = ∫₀^{c_i} L_j
+// and b_j = ∫₀¹ L_j, with L_j the Lagrange basis over c. Computed in 40-digit
+// arithmetic and rounded to the nearest f64; `tests::tableau_has_order_8`
+// checks them.
+pub const C: [f64; S] = [
+    0.06943184420297371,
+    0.33000947820757187,
+    0.6699905217924281,
+    0.9305681557970263,
+];
+pub const A: [[f64; S]; S] = [
+    [
+        0.08696371128436346,
+        -0.026604180084998794,
+        0.012627462689404725,
+        -0.0035551496857956833,
+    ],
+    [
+        0.18811811749986806,
+        0.16303628871563652,
+        -0.027880428602470895,
+        0.006735500594538156,
+    ],
+    [
+        0.16719192197418878,
+        0.35395300603374397,
+        0.16303628871563652,
+        -0.014190694931141144,
+    ],
+    [
+        0.1774825722545226,
+        0.31344511474186837,
+        0.35267675751627187,
+        0.08696371128436346,
+    ],
+];
+pub const B: [f64; S] = [
+    0.17392742256872692,
+    0.32607257743127305,
+    0.32607257743127305,
+    0.17392742256872692,
+];
+
+/// Values of one vector at the [`S`] nodes of a step, by component (`x[i]` is
+/// the x component at node i), so that the stage arithmetic is plain loops
+/// over the nodes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Nodes {
+    pub x: [f64; S],
+    pub y: [f64; S],
+    pub z: [f64; S],
+}
+
+impl Nodes {
+    pub fn from_vecs(v: &[DVec3; S]) -> Self {
+        Nodes {
+            x: std::array::from_fn(|i| v[i].x),
+            y: std::array::from_fn(|i| v[i].y),
+            z: std::array::from_fn(|i| v[i].z),
+        }
+    }
+
+    pub fn to_vecs(self) -> [DVec3; S] {
+        std::array::from_fn(|i| DVec3::new(self.x[i], self.y[i], self.z[i]))
+    }
+
+    /// A driven boom's (φ, φ̇, integral) at the nodes.
+    pub fn from_boom(b: &[[f64; 3]; S]) -> Self {
+        Nodes {
+            x: std::array::from_fn(|i| b[i][0]),
+            y: std::array::from_fn(|i| b[i][1]),
+            z: std::array::from_fn(|i| b[i][2]),
+        }
+    }
+
+    pub fn to_boom(self) -> [[f64; 3]; S] {
+        std::array::from_fn(|i| [self.x[i], self.y[i], self.z[i]])
+    }
+
+    pub fn splat(v: DVec3) -> Self {
+        Nodes {
+            x: [v.x; S],
+            y: [v.y; S],
+            z: [v.z; S],
+        }
+    }
+
+    /// y0 + self at every node.
+    #[inline(always)]
+    pub fn offset(&self, y0: DVec3) -> Self {
+        let mut out = *self;
+        for i in 0..S {
+            out.x[i] += y0.x;
+            out.y[i] += y0.y;
+            out.z[i] += y0.z;
+        }
+        out
+    }
+
+    /// The stage increments Z_i = h Σ_j a_ij f_j from the stage derivatives `self`.
+    #[inline(always)]
+    pub fn combine(&self, h: f64) -> Self {
+        let mut out = Nodes::default();
+        for (i, row) in A.iter().enumerate() {
+            let [a0, a1, a2, a3] = row.map(|a| h * a);
+            out.x[i] = a0 * self.x[0] + a1 * self.x[1] + a2 * self.x[2] + a3 * self.x[3];
+            out.y[i] = a0 * self.y[0] + a1 * self.y[1] + a2 * self.y[2] + a3 * self.y[3];
+            out.z[i] = a0 * self.z[0] + a1 * self.z[1] + a2 * self.z[2] + a3 * self.z[3];
+        }
+        out
+    }
+
+    /// Σ_i weights_i v_i.
+    #[inline(always)]
+    pub fn weighted_sum(&self, weights: &[f64; S]) -> DVec3 {
+        let [b0, b1, b2, b3] = *weights;
+        DVec3::new(
+            b0 * self.x[0] + b1 * self.x[1] + b2 * self.x[2] + b3 * self.x[3],
+            b0 * self.y[0] + b1 * self.y[1] + b2 * self.y[2] + b3 * self.y[3],
+            b0 * self.z[0] + b1 * self.z[1] + b2 * self.z[2] + b3 * self.z[3],
+        )
+    }
+
+    /// self × rhs at every node.
+    #[inline(always)]
+    pub fn cross_into(&self, rhs: &Nodes, out: &mut Nodes) {
+        for i in 0..S {
+            out.x[i] = self.y[i] * rhs.z[i] - self.z[i] * rhs.y[i];
+            out.y[i] = self.z[i] * rhs.x[i] - self.x[i] * rhs.z[i];
+            out.z[i] = self.x[i] * rhs.y[i] - self.y[i] * rhs.x[i];
+        }
+    }
+
+    /// The largest |self − other| over nodes and components.
+    #[inline(always)]
+    pub fn max_abs_diff(&self, other: &Nodes) -> f64 {
+        // Not `f64::max`, which spends instructions on NaN: a NaN here shows up
+        // in the step's result, which is checked.
+        let mut m: f64 = 0.0;
+        for i in 0..S {
+            for d in [
+                self.x[i] - other.x[i],
+                self.y[i] - other.y[i],
+                self.z[i] - other.z[i],
+            ] {
+                let d = d.abs();
+                m = if d > m { d } else { m };
+            }
+        }
+        m
+    }
+}
+
+/// The first guess for a step's stage increments: the stage derivatives of the
+/// last two steps (when they had the same size) on the degree-7 polynomial
+/// through their eight nodes, evaluated at the new step's nodes and turned into
+/// increments, Z_i = h Σ_k a_ik f(1 + c_k). At the default step this starts the
+/// iteration about 50× nearer its answer than f(t_i, y0) does, which saves one
+/// or two sweeps. (Going a third step back made the 3-stage method's guess
+/// worse: the stage values carry an error pattern of their own, step after
+/// step, which a higher degree amplifies.)
+#[derive(Debug, Clone)]
+pub struct Predictor {
+    /// Stage derivatives by block (cable, spin) and component: the older
+    /// step's nodes, then the last step's.
+    history: [[[f64; 2 * S]; 3]; 2],
+    /// How many steps of size `h` `history` holds (0, 1 or 2).
+    len: usize,
+    /// Step size, s.
+    h: f64,
+    /// `weights[i][j]` = h Σ_k a_ik L_j(1 + c_k): the increment at node i from
+    /// history node j (L_j the Lagrange basis over the nodes c − 1 and c, in
+    /// units of h from the start of the last step).
+    weights: [[f64; 2 * S]; S],
+}
+
+impl Default for Predictor {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Predictor {
+    /// No history yet.
+    pub fn new() -> Self {
+        Predictor {
+            history: [[[0.0; 2 * S]; 3]; 2],
+            len: 0,
+            h: 0.0,
+            weights: [[0.0; 2 * S]; S],
+        }
+    }
+
+    /// Forgets the history (at a corner of the slewing motion, or a split step).
+    pub fn reset(&mut self) {
+        self.len = 0;
+    }
+
+    /// Whether `h` is this history's step size (the steps of one interval
+    /// differ by round-off only).
+    pub fn same_step(&self, h: f64) -> bool {
+        (h - self.h).abs() <= 1e-6 * h
+    }
+
+    /// Records the stage derivatives of a step of size `h`.
+    pub fn push(&mut self, h: f64, fu: &Nodes, fw: &Nodes) {
+        if !self.same_step(h) {
+            self.len = 0;
+            self.h = h;
+            self.weights = extrapolation_weights(h);
+        }
+        for (block, f) in self.history.iter_mut().zip([fu, fw]) {
+            for (hist, new) in block.iter_mut().zip([&f.x, &f.y, &f.z]) {
+                hist.copy_within(S..2 * S, 0);
+                hist[S..2 * S].copy_from_slice(new);
+            }
+        }
+        self.len = (self.len + 1).min(2);
+    }
+
+    /// (Z_u, Z_w) for a step of size `h`, if two steps of that size came before.
+    #[inline(always)]
+    pub fn guess(&self, h: f64) -> Option<(Nodes, Nodes)> {
+        if self.len < 2 || !self.same_step(h) {
+            return None;
+        }
+        let mut out = [Nodes::default(); 2];
+        for (o, block) in out.iter_mut().zip(&self.history) {
+            for (i, w) in self.weights.iter().enumerate() {
+                let dot = |v: &[f64; 2 * S]| -> f64 { w.iter().zip(v).map(|(a, b)| a * b).sum() };
+                o.x[i] = dot(&block[0]);
+                o.y[i] = dot(&block[1]);
+                o.z[i] = dot(&block[2]);
+            }
+        }
+        Some((out[0], out[1]))
+    }
+}
+
+/// See [`Predictor::weights`].
+fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
+    let nodes: [f64; 2 * S] = std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
+    let basis = |j: usize, x: f64| -> f64 {
+        (0..2 * S)
+            .filter(|&m| m != j)
+            .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
+            .product()
+    };
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| h * (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The simplifying conditions B(8), C(4) and D(4), which give order 8, and
+    /// the nodes as roots of the shifted Legendre polynomial.
+    #[test]
+    fn tableau_has_order_8() {
+        let close = |a: f64, b: f64, what: &str| {
+            assert!((a - b).abs() < 2e-16, "{what}: {a} vs {b}");
+        };
+        for k in 1..=8 {
+            let sum: f64 = (0..S).map(|j| B[j] * C[j].powi(k - 1)).sum();
+            close(sum, 1.0 / k as f64, &format!("B({k})"));
+        }
+        for i in 0..S {
+            for k in 1..=4 {
+                let sum: f64 = (0..S).map(|j| A[i][j] * C[j].powi(k - 1)).sum();
+                close(sum, C[i].powi(k) / k as f64, &format!("C({k}), row {i}"));
+            }
+        }
+        for j in 0..S {
+            for k in 1..=4 {
+                let sum: f64 = (0..S).map(|i| B[i] * C[i].powi(k - 1) * A[i][j]).sum();
+                let want = B[j] * (1.0 - C[j].powi(k)) / k as f64;
+                close(sum, want, &format!("D({k}), column {j}"));
+            }
+        }
+        for c in C {
+            let p4 = (((70.0 * c - 140.0) * c + 90.0) * c - 20.0) * c + 1.0;
+            assert!(p4.abs() < 1e-14, "P4*({c}) = {p4}");
+        }
+    }
+
+    /// Stage derivatives that are polynomials of degree 7 in time are
+    /// extrapolated exactly, and turned into increments h Σ a_ik f(t_k).
+    #[test]
+    fn predictor_is_exact_for_degree_7() {
+        let h = 0.13;
+        let poly = |k: usize, t: f64| -> f64 {
+            let coeffs = [
+                0.3 + k as f64,
+                -1.1,
+                0.7,
+                2.0 - k as f64,
+                -0.4,
+                0.25,
+                -0.9,
+                0.6,
+            ];
+            coeffs.iter().rev().fold(0.0, |acc, c| acc * t + c)
+        };
+        let derivatives = |start: f64| {
+            let at = |k: usize| std::array::from_fn(|i| poly(k, start + C[i] * h));
+            (
+                Nodes {
+                    x: at(0),
+                    y: at(1),
+                    z: at(2),
+                },
+                Nodes {
+                    x: at(3),
+                    y: at(4),
+                    z: at(5),
+                },
+            )
+        };
+        let mut predictor = Predictor::new();
+        assert!(predictor.guess(h).is_none());
+        for start in [-h, 0.0] {
+            let (fu, fw) = derivatives(start);
+            predictor.push(h, &fu, &fw);
+        }
+        let (zu, zw) = predictor.guess(h).expect("two steps of size h");
+        let (fu, fw) = derivatives(h);
+        for (got, want) in [(zu, fu.combine(h)), (zw, fw.combine(h))] {
+            assert!(got.max_abs_diff(&want) < 1e-12, "{got:?} vs {want:?}");
+        }
+        assert!(predictor.guess(0.5 * h).is_none(), "another step size");
+        predictor.reset();
+        assert!(predictor.guess(h).is_none(), "after a reset");
+    }
+}
