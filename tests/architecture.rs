@@ -236,13 +236,13 @@ fn physics_graph() -> Vec<(String, BTreeSet<String>)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/physics");
     let mut paths = Vec::new();
     rust_files(&dir, &mut paths);
-    let stem = |p: &Path| p.file_stem().unwrap().to_string_lossy().to_string();
+    let stem = |p: &Path| p.file_stem().expect("a file").to_string_lossy().to_string();
     let files: BTreeSet<String> = paths.iter().map(|p| stem(p)).collect();
     paths
         .iter()
         .filter(|p| stem(p) != "mod")
         .map(|p| {
-            let text = code(&std::fs::read_to_string(p).unwrap());
+            let text = code(&std::fs::read_to_string(p).expect("src/physics is readable"));
             let mut used = physics_modules_named(&text, &files);
             used.remove(&stem(p));
             used.remove("mod");
