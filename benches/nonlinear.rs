@@ -8,12 +8,12 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use slewsway::physics::antisway;
-use slewsway::physics::{NonlinearModel, Params};
+use slewsway::physics::{ExactModel, Params};
 use std::hint::black_box;
 
 const SIMULATED: f64 = 1000.0;
 
-fn model(step_factor: f64) -> NonlinearModel {
+fn model(step_factor: f64) -> ExactModel {
     let m = antisway::model(&Params::paper()).expect("the paper preset is valid");
     let h = m.max_step() * step_factor;
     m.with_max_step(h)
@@ -269,7 +269,7 @@ fn machine(c: &mut Criterion) {
     // The general step on the plain crane splits the ratio into the cost of
     // a general step and the number of steps.
     let general = antisway::model(&plain)
-        .map(NonlinearModel::on_general_step)
+        .map(ExactModel::on_general_step)
         .expect("valid");
     for (name, m) in [
         ("plain_100s", antisway::model(&plain).expect("valid")),

@@ -116,11 +116,11 @@ impl ValueFormatter for CpuTime {
 fn samples(duration: f64) -> Vec<Sample> {
     let params = Params::paper();
     let grid = TimeGrid::new(duration, 0.01).expect("valid grid");
-    sim::run(ModelKind::Nonlinear, &params, &grid).expect("paper preset runs")
+    sim::run(ModelKind::Exact, &params, &grid).expect("paper preset runs")
 }
 
 fn track(samples: &[Sample]) -> PayloadTrack {
-    let mut t = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
+    let mut t = PayloadTrack::new(ModelKind::Exact, Models::Exact);
     for s in samples {
         t.push(s);
     }
@@ -170,7 +170,7 @@ fn render(c: &mut Criterion<CpuTime>) {
     let tower_track = {
         let grid = TimeGrid::new(30.0, 0.01).expect("valid grid");
         [track(
-            &sim::run(ModelKind::Nonlinear, &tower, &grid).expect("tower crane runs"),
+            &sim::run(ModelKind::Exact, &tower, &grid).expect("tower crane runs"),
         )]
     };
 

@@ -5,7 +5,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use slewsway::physics::antisway;
-use slewsway::physics::{Motions, NonlinearModel, Params, ShaperKind, Shaping, SlewMotion};
+use slewsway::physics::{ExactModel, Motions, Params, ShaperKind, Shaping, SlewMotion};
 use std::hint::black_box;
 
 fn crane(radius: f64, length: f64, omega: f64, accel: f64, degrees: f64) -> Params {
@@ -34,7 +34,7 @@ fn bench(c: &mut Criterion) {
         let t_end = motions.rest_time().expect("a stop") + antisway::RESIDUAL_WINDOW;
         g.bench_function(format!("{name}/one_simulation"), |b| {
             b.iter(|| {
-                let mut m = NonlinearModel::new(black_box(&p), motions.clone()).expect("valid");
+                let mut m = ExactModel::new(black_box(&p), motions.clone()).expect("valid");
                 m.advance_to(t_end).expect("converges");
                 black_box(m.sample())
             })
@@ -43,13 +43,13 @@ fn bench(c: &mut Criterion) {
             shaper: Shaping::new(ShaperKind::Exact),
             ..p
         };
-        let designed = antisway::exact(&exact).expect("designs");
+        let designed = antisway::exact_shaper(&exact).expect("designs");
         eprintln!(
             "{name}: exact shaper in {} iterations, |state at rest| {:.2e} m",
             designed.iterations, designed.state_norm
         );
         g.bench_function(format!("{name}/exact_design"), |b| {
-            b.iter(|| black_box(antisway::exact(black_box(&exact)).expect("designs")))
+            b.iter(|| black_box(antisway::exact_shaper(black_box(&exact)).expect("designs")))
         });
         let ratios = slewsway::physics::sweep::linspace(0.6, 1.5, 256);
         g.bench_function(format!("{name}/zvd_curve_256"), |b| {

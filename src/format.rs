@@ -1,7 +1,7 @@
 //! Numbers as people read them: the one place that turns an `f64` into text,
 //! for messages, readouts, links, labels on images and CSV cells.
 //!
-//! * [`exact`]: the shortest text that reads back to the same `f64` (CSV).
+//! * [`round_trip`]: the shortest text that reads back to the same `f64` (CSV).
 //! * [`short`]: a value a user gave, echoed in a message: as typed, but
 //!   `1e300`, not three hundred digits.
 //! * [`sig`]: a computed value to so many significant digits, trailing zeros
@@ -12,14 +12,14 @@
 
 /// The shortest text that parses back to exactly `v` (ryu); finite values only
 /// are meant (a non-finite one reads `NaN` or `inf`).
-pub fn exact(v: f64) -> String {
+pub fn round_trip(v: f64) -> String {
     let mut s = String::new();
-    push_exact(&mut s, v);
+    push_round_trip(&mut s, v);
     s
 }
 
-/// Appends [`exact`]`(v)` to `out` without allocating.
-pub fn push_exact(out: &mut String, v: f64) {
+/// Appends [`round_trip`]`(v)` to `out` without allocating.
+pub fn push_round_trip(out: &mut String, v: f64) {
     if v.is_finite() {
         let mut b = ryu::Buffer::new();
         out.push_str(b.format(v));
@@ -135,9 +135,9 @@ mod tests {
     #[test]
     fn exact_round_trips() {
         for v in [0.1, 1.0 / 3.0, 1e-300, 123456789.0, -2.5] {
-            assert_eq!(exact(v).parse::<f64>().unwrap(), v);
+            assert_eq!(round_trip(v).parse::<f64>().unwrap(), v);
         }
-        assert_eq!(exact(30.0), "30.0");
+        assert_eq!(round_trip(30.0), "30.0");
     }
 
     #[test]

@@ -27,6 +27,6 @@ pub const RELATIVE_SHADE: (Rgb, f32) = ([0x20, 0x20, 0x20], 0.35);
 pub fn model(kind: ModelKind) -> Rgb {
     match kind {
         ModelKind::Linear => LINEAR,
-        ModelKind::Nonlinear => EXACT,
+        ModelKind::Exact => EXACT,
     }
 }

@@ -4,12 +4,12 @@
 //! and `sweep` (the app's CSV export writes the same rows). Numbers go
 //! through [`crate::format`].
 
-use crate::format::{self, push_exact};
+use crate::format::{self, push_round_trip};
 use crate::physics::antisway::{self, Residual};
 use crate::physics::params;
 use crate::physics::sweep::SweepPoint;
 use crate::physics::{
-    exact_equilibrium, DriveKind, LinearConstants, LinearModel, Models, Motions, NonlinearModel,
+    exact_equilibrium, DriveKind, ExactModel, LinearConstants, LinearModel, Models, Motions,
     ParamError, Params, Sample, SlewMotion,
 };
 use crate::scenario::table::{self, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
@@ -150,7 +150,7 @@ impl Uniformity {
         if !(to > from + 1.0 && to <= 1e4) {
             return None;
         }
-        let mut model = NonlinearModel::new(params, motions.clone()).ok()?;
+        let mut model = ExactModel::new(params, motions.clone()).ok()?;
         let n = 2000;
         let (mut rates, mut gap) = (Vec::with_capacity(n + 1), 0.0_f64);
         for i in 0..=n {
@@ -187,7 +187,7 @@ impl Info {
         let planned = antisway::planned(params);
         let tension_ratio_t0 = planned
             .clone()
-            .and_then(|m| NonlinearModel::new(params, m))
+            .and_then(|m| ExactModel::new(params, m))
             .map(|m| m.sample().tension_ratio)
             .unwrap_or(1.0);
         Info {
@@ -547,22 +547,22 @@ pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
         if i > 0 {
             line.push(',');
         }
-        push_exact(line, x);
+        push_round_trip(line, x);
     }
     // Empty where the model keeps no record of the work (the analytic one).
     line.push(',');
     if let Some(r) = s.energy_residual {
-        push_exact(line, r);
+        push_round_trip(line, r);
     }
     for x in [s.kinetic, s.energy - s.kinetic] {
         line.push(',');
-        push_exact(line, x);
+        push_round_trip(line, x);
     }
     let work = s.work.map(|w| w.as_array());
     for i in 0..6 {
         line.push(',');
         if let Some(w) = work {
-            push_exact(line, w[i]);
+            push_round_trip(line, w[i]);
         }
     }
     line.push('\n');
@@ -585,18 +585,18 @@ pub fn sweep_csv(points: &[SweepPoint], models: Models) -> String {
     if models.linear() {
         s.push_str(",x_max_eq23,x_max_linear");
     }
-    if models.nonlinear() {
+    if models.exact() {
         s.push_str(",x_max_nonlinear,y_max_nonlinear,tension_ratio_min,tension_ratio_max");
     }
     s.push('\n');
     let opt = |s: &mut String, v: Option<f64>| {
         s.push(',');
         if let Some(v) = v.filter(|v| v.is_finite()) {
-            push_exact(s, v);
+            push_round_trip(s, v);
         }
     };
     for p in points {
-        push_exact(&mut s, p.omega);
+        push_round_trip(&mut s, p.omega);
         for v in [std::f64::consts::TAU / p.omega, p.length, p.k] {
             opt(&mut s, Some(v));
         }
@@ -604,7 +604,7 @@ pub fn sweep_csv(points: &[SweepPoint], models: Models) -> String {
             opt(&mut s, p.x_max_eq23);
             opt(&mut s, p.x_max_linear);
         }
-        if let Some(n) = p.nonlinear {
+        if let Some(n) = p.exact {
             for v in [n.x_max, n.y_max, n.tension_min, n.tension_max] {
                 opt(&mut s, Some(v));
             }
@@ -627,13 +627,13 @@ pub fn shaping_csv(curves: &[Vec<antisway::SensitivityPoint>]) -> String {
             if i > 0 {
                 out.push(',');
             }
-            push_exact(&mut out, *v);
+            push_round_trip(&mut out, *v);
         }
         out.push(',');
         out.push_str(p.shaper.name());
         for v in [p.residual_sway, p.residual_ratio, p.linear_v, p.t_rest] {
             out.push(',');
-            push_exact(&mut out, v);
+            push_round_trip(&mut out, v);
         }
         out.push('\n');
     }

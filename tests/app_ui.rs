@@ -547,7 +547,7 @@ fn a_run_driven_live_replays_bit_for_bit() {
             .all(|c| (c.t * 100.0).round() / 100.0 == c.t),
         "on the grid"
     );
-    assert!(st.history.nonlinear_samples().last().unwrap().slew_angle > 0.1);
+    assert!(st.history.exact_samples().last().unwrap().slew_angle > 0.1);
     h.snapshot("app_driving");
     {
         let s = &mut h.state_mut().state.settings;
@@ -676,7 +676,7 @@ fn a_task_driven_with_the_keys_is_done_and_kept() {
             st.task.as_ref().unwrap().status(),
             st.time,
             st.history.commands(),
-            st.history.nonlinear_samples().last()
+            st.history.exact_samples().last()
         )
     });
     assert!(o.arrival_sway <= 0.01 && o.time < 20.0, "{o:?}");

@@ -198,7 +198,7 @@ const PHYSICS_LAYERS: &[&[&str]] = &[
         "step_size",
         "paper_step",
         "general_step",
-        "nonlinear",
+        "exact",
     ],
     // Analyses that simulate.
     &["antisway", "sweep"],

@@ -36,7 +36,7 @@ fn every_view_keeps_the_payload_in_the_picture() {
                 let rig = scene::default_rig(view, &p, 0.0, tracks.all(), size, 1.0);
                 for t in times {
                     tracks.sync(&h, &h.snapshot(t), 30.0);
-                    let shown = tracks.shown(Models::Nonlinear);
+                    let shown = tracks.shown(Models::Exact);
                     let options = SceneOptions {
                         rig,
                         size,

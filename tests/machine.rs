@@ -49,7 +49,7 @@ fn the_general_step_is_the_papers_model() {
     ] {
         let mut fast = antisway::model(&params).unwrap();
         let mut general = antisway::model(&params)
-            .map(NonlinearModel::on_general_step)
+            .map(ExactModel::on_general_step)
             .unwrap();
         for k in 1..=300 {
             let t = f64::from(k) * 0.1;
@@ -175,7 +175,7 @@ fn a_pure_hoist_stays_vertical() {
         }),
         ..paper()
     };
-    let mut m = NonlinearModel::new(&p, Motions::without_slew(&p)).unwrap();
+    let mut m = ExactModel::new(&p, Motions::without_slew(&p)).unwrap();
     for k in 1..=100 {
         m.advance_to(f64::from(k) * 0.1).unwrap();
         let s = m.sample();
@@ -319,7 +319,7 @@ fn the_energy_ledger_books_each_power() {
         }),
         ..paper()
     };
-    let mut m = NonlinearModel::new(&p, Motions::without_slew(&p)).unwrap();
+    let mut m = ExactModel::new(&p, Motions::without_slew(&p)).unwrap();
     m.advance_to(10.0).unwrap();
     let w = m.sample().work.unwrap();
     let lift = p.mass * p.gravity * (p.length - 0.3);

@@ -46,7 +46,7 @@ fn the_track_moves_the_crane_with_the_right_signs_and_balances_energy() {
         (0.0, 0.0, 0.0)
     );
     // The exact model on it keeps the energy balance at round-off.
-    let mut m = NonlinearModel::operated(&p, motions).unwrap();
+    let mut m = ExactModel::operated(&p, motions).unwrap();
     let scale = p.mass * p.gravity * p.length;
     for k in 1..=40 {
         m.advance_to(f64::from(k)).unwrap();
@@ -84,7 +84,7 @@ fn a_track_replays_bit_for_bit_and_round_trips_through_toml() {
     assert_eq!(a.lines().count(), 2502);
     // The CLI's numbers are the model's.
     let (p, commands) = run();
-    let mut m = NonlinearModel::operated(&p, Motions::operated(&p, &commands).unwrap()).unwrap();
+    let mut m = ExactModel::operated(&p, Motions::operated(&p, &commands).unwrap()).unwrap();
     // On the same grid (each row's time is where a step ends).
     for i in 1..=1234 {
         m.advance_to(f64::from(i) / 100.0).unwrap();
@@ -177,7 +177,7 @@ fn the_anti_sway_assist_shapes_the_commands() {
     let residual = |p: &Params| {
         let motions = Motions::operated(p, &commands).unwrap();
         let rest = motions.slew.stop_time().unwrap();
-        let mut m = NonlinearModel::operated(p, motions).unwrap();
+        let mut m = ExactModel::operated(p, motions).unwrap();
         let mut worst: f64 = 0.0;
         for k in 0..=4000 {
             m.advance_to(rest + 0.005 * f64::from(k)).unwrap();
@@ -242,7 +242,7 @@ fn a_live_history_equals_its_replay() {
     let commands = h.commands().unwrap().to_vec();
     assert!(commands.len() == 4, "{commands:?}");
     assert_eq!(commands[3].hoist, Some(0.0), "stopped at the bound");
-    let live = h.nonlinear_samples();
+    let live = h.exact_samples();
     assert!(live.iter().all(|s| s.length >= 0.3 - 1e-12));
     let grid = slewsway::sim::TimeGrid::new(30.0, 0.01).unwrap();
     let mut replay = Vec::new();
@@ -278,8 +278,8 @@ fn a_speed_drive_tracks_the_operators_commands() {
     let p = s.params("test").unwrap();
     let commands = s.operator.clone().unwrap();
     let motions = Motions::operated(&p, &commands).unwrap();
-    let mut m = NonlinearModel::operated(&p, motions.clone()).unwrap();
-    let at = |m: &mut NonlinearModel, t: f64| {
+    let mut m = ExactModel::operated(&p, motions.clone()).unwrap();
+    let at = |m: &mut ExactModel, t: f64| {
         m.advance_to(t).unwrap();
         m.sample()
     };
@@ -314,7 +314,7 @@ fn a_speed_drive_tracks_the_operators_commands() {
     let grid = slewsway::sim::TimeGrid::new(120.0, 0.01).unwrap();
     let mut replay = Vec::new();
     slewsway::sim::run_motions_with(&p, motions, &grid, |s| replay.push(*s)).unwrap();
-    assert_eq!(h.nonlinear_samples(), &replay[..]);
+    assert_eq!(h.exact_samples(), &replay[..]);
     // A motor drive cannot follow a rate command.
     let motor = Scenario::parse(
         &format!(

@@ -114,7 +114,7 @@ fn linear_and_nonlinear_agree_within_one_percent_and_the_gap_grows() {
     let p = paper();
     let grid = TimeGrid::new(30.0, 0.01).unwrap();
     let lin = run(ModelKind::Linear, &p, &grid).unwrap();
-    let nl = run(ModelKind::Nonlinear, &p, &grid).unwrap();
+    let nl = run(ModelKind::Exact, &p, &grid).unwrap();
     let x_max = LinearModel::new(&p).unwrap().constants().x_max;
     let gap_in = |a: f64, b: f64| {
         lin.iter()
@@ -142,7 +142,7 @@ fn linear_and_nonlinear_agree_within_one_percent_and_the_gap_grows() {
         ..p
     };
     let lin_f = run(ModelKind::Linear, &fast, &grid).unwrap();
-    let nl_f = run(ModelKind::Nonlinear, &fast, &grid).unwrap();
+    let nl_f = run(ModelKind::Exact, &fast, &grid).unwrap();
     let gf = lin_f
         .iter()
         .zip(&nl_f)
@@ -211,7 +211,7 @@ fn tension_ranges_of_fig2() {
             length: l,
             ..paper()
         };
-        for kind in [ModelKind::Linear, ModelKind::Nonlinear] {
+        for kind in [ModelKind::Linear, ModelKind::Exact] {
             let s = run(kind, &p, &grid).unwrap();
             let mn = s
                 .iter()
@@ -222,7 +222,7 @@ fn tension_ranges_of_fig2() {
             // approximation (eq 13 along the linear motion) departs from them
             // by up to 2.3e-5 at the shortest cable, the exact model by < 1e-5.
             let tol = match (kind, l == 0.825) {
-                (ModelKind::Nonlinear, _) | (_, true) => 1e-5,
+                (ModelKind::Exact, _) | (_, true) => 1e-5,
                 (ModelKind::Linear, false) => 3e-5,
             };
             close(&format!("min N/mg l={l} {kind:?}"), mn, lo, tol);
@@ -235,7 +235,7 @@ fn tension_ranges_of_fig2() {
 #[test]
 fn eight_radial_maxima_in_fifteen_seconds() {
     let grid = TimeGrid::new(15.0, 0.001).unwrap();
-    for kind in [ModelKind::Linear, ModelKind::Nonlinear] {
+    for kind in [ModelKind::Linear, ModelKind::Exact] {
         let s = run(kind, &paper(), &grid).unwrap();
         let maxima = s
             .windows(3)
@@ -255,7 +255,7 @@ fn eight_radial_maxima_in_fifteen_seconds() {
 fn swing_plane_stays_fixed_in_inertial_space() {
     let p = paper();
     let grid = TimeGrid::new(7.5, 0.001).unwrap();
-    let s = run(ModelKind::Nonlinear, &p, &grid).unwrap();
+    let s = run(ModelKind::Exact, &p, &grid).unwrap();
     // Sway = payload minus the point straight below the tip, in inertial axes.
     let sway = |smp: &Sample| {
         let tip = frames::boom_tip_in_world(smp.slew_angle, p.radius);
@@ -329,7 +329,7 @@ fn linear_model_refuses_fast_slews_and_says_why() {
     );
     // The nonlinear model still runs there, and stays finite.
     let grid = TimeGrid::new(10.0, 0.01).unwrap();
-    let s = run(ModelKind::Nonlinear, &p, &grid).unwrap();
+    let s = run(ModelKind::Exact, &p, &grid).unwrap();
     assert!(s.iter().all(Sample::is_finite));
     let e = LinearModel::new(&Params {
         motion: SlewMotion::STOP_AT_180,
@@ -370,14 +370,14 @@ fn amplitude_frequency_characteristic() {
     let both = slewsway::physics::Models::Both;
     let pts = sweep(&paper(), SweepVariable::Omega, &omegas, 60.0, both).unwrap();
     for w in pts.windows(2) {
-        assert!(w[1].nonlinear.unwrap().x_max > w[0].nonlinear.unwrap().x_max);
+        assert!(w[1].exact.unwrap().x_max > w[0].exact.unwrap().x_max);
     }
     // Where the beat π/ω fits in the window the linear maximum comes close to
     // eq 23 and the exact one is within a few per cent of the linear.
     for p in pts.iter().filter(|p| std::f64::consts::PI / p.omega < 30.0) {
         let eq23 = p.x_max_eq23.unwrap();
         let lin = p.x_max_linear.unwrap();
-        let nl = p.nonlinear.unwrap().x_max;
+        let nl = p.exact.unwrap().x_max;
         // Eq 23 is the supremum, reached only where both modes peak together.
         assert!(
             lin <= eq23 * (1.0 + 1e-12) && lin > 0.9 * eq23,
@@ -400,5 +400,5 @@ fn amplitude_frequency_characteristic() {
     )
     .unwrap();
     assert!(pts[0].x_max_eq23.unwrap() < pts[1].x_max_eq23.unwrap());
-    assert!(pts[1].nonlinear.unwrap().x_max < pts[2].nonlinear.unwrap().x_max);
+    assert!(pts[1].exact.unwrap().x_max < pts[2].exact.unwrap().x_max);
 }

@@ -261,7 +261,7 @@ fn toml_number(v: f64) -> String {
     } else if v.is_infinite() {
         if v > 0.0 { "inf" } else { "-inf" }.to_string()
     } else {
-        let s = format::exact(v);
+        let s = format::round_trip(v);
         if s.contains(['.', 'e']) {
             s
         } else {
@@ -416,7 +416,7 @@ proptest! {
     fn links(given in given_rows(), kind in motion_kind(), drive in drive_kind()) {
         let mut pairs: Vec<String> = given
             .iter()
-            .map(|g| format!("{}={}", g.row.url, format::exact(g.value)))
+            .map(|g| format!("{}={}", g.row.url, format::round_trip(g.value)))
             .collect();
         if let Some(k) = kind {
             pairs.push(format!("motion={}", k.name()));
@@ -474,7 +474,7 @@ proptest! {
         let mut args: Vec<String> = vec!["info".into(), "--json".into()];
         for g in &given {
             // `--flag=value`: a value such as -inf would read as a flag on its own.
-            args.push(format!("--{}={}", g.row.flag, format::exact(g.value)));
+            args.push(format!("--{}={}", g.row.flag, format::round_trip(g.value)));
         }
         if let Some(k) = kind {
             args.push("--motion".into());

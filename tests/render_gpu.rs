@@ -23,7 +23,7 @@ fn gpu() -> GpuContext {
 
 fn samples(duration: f64) -> Vec<Sample> {
     let grid = TimeGrid::new(duration, 0.01).expect("test setup");
-    sim::run(ModelKind::Nonlinear, &Params::paper(), &grid).expect("test setup")
+    sim::run(ModelKind::Exact, &Params::paper(), &grid).expect("test setup")
 }
 
 fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
@@ -61,7 +61,7 @@ fn trails_upload_only_their_new_points() {
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, 1);
     let all = samples(12.0);
-    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
+    let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
     for s in &all[..500] {
         track.push(s);
     }
@@ -208,7 +208,7 @@ fn msaa_frame_has_the_same_layout_as_the_deterministic_one() {
     let samples_per_pixel = ctx.msaa_sample_count(TARGET_FORMAT);
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let all = samples(15.0);
-    let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
+    let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
     for s in &all {
         track.push(s);
     }

@@ -76,7 +76,7 @@ fn an_hour_of_driving_keeps_memory_flat_and_replays_exactly() {
             next_command += 1.0 + (op.next() % 8) as f64;
         }
         let now = h.snapshot(time);
-        assert!(now.nonlinear.is_finite(), "t = {time}");
+        assert!(now.exact.is_finite(), "t = {time}");
         tracks.sync(&h, &now, 30.0);
         if time >= minute {
             memory.push(h.sample_bytes());
@@ -108,7 +108,7 @@ fn an_hour_of_driving_keeps_memory_flat_and_replays_exactly() {
     assert!(h.recorded_from() > HOUR - RECENT_WINDOW - 61.0);
     assert!(h.recorded_from() <= HOUR - RECENT_WINDOW);
     let recent: Vec<_> = h
-        .nonlinear_samples()
+        .exact_samples()
         .iter()
         .filter(|s| s.t >= h.recorded_from())
         .copied()
@@ -117,14 +117,14 @@ fn an_hour_of_driving_keeps_memory_flat_and_replays_exactly() {
         .windows(2)
         .all(|w| (w[1].t - w[0].t - 0.01).abs() < 1e-9));
     // The thinned part still covers the whole run, from t = 0.
-    assert_eq!(h.nonlinear_samples()[0].t, 0.0);
+    assert_eq!(h.exact_samples()[0].t, 0.0);
     // Any moment can be recomputed: a replay of the command track gives the
     // samples held, bit for bit.
     let replay = h.replayed().unwrap();
     assert_eq!(replay.recorded_from(), 0.0);
-    let all = replay.nonlinear_samples();
+    let all = replay.exact_samples();
     assert_eq!(all.len(), (h.recorded_until() * 100.0).round() as usize + 1);
-    for s in h.nonlinear_samples() {
+    for s in h.exact_samples() {
         let i = (s.t * 100.0).round() as usize;
         assert_eq!(&all[i], s, "t = {}", s.t);
     }

@@ -23,7 +23,7 @@ pub fn csv_text(history: &History, model: ModelKind, until: f64) -> Result<Strin
         history
     };
     let samples = match model {
-        ModelKind::Nonlinear => history.nonlinear_samples(),
+        ModelKind::Exact => history.exact_samples(),
         ModelKind::Linear => {
             if let Err(e) = history.linear_model() {
                 return Err(format!("no linear CSV: {e}"));
@@ -327,7 +327,7 @@ mod tests {
     fn csv_matches_simulate_columns() {
         let mut h = History::new(&Params::paper()).unwrap();
         h.extend_to(0.05, usize::MAX);
-        let text = csv_text(&h, ModelKind::Nonlinear, 0.03).unwrap();
+        let text = csv_text(&h, ModelKind::Exact, 0.03).unwrap();
         let lines: Vec<_> = text.lines().collect();
         assert_eq!(lines[0], SIMULATE_HEADER);
         assert_eq!(lines.len(), 1 + 4);

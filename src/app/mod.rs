@@ -182,7 +182,7 @@ impl AppState {
     fn watch_task(&mut self) {
         let Some(run) = &mut self.task else { return };
         let was_done = run.outcome().is_some();
-        run.extend(self.history.nonlinear_samples());
+        run.extend(self.history.exact_samples());
         let Some(o) = run.outcome().filter(|_| !was_done) else {
             return;
         };
@@ -345,7 +345,7 @@ impl AppState {
             recorded_from: self.history.recorded_from(),
             playing: self.playing,
             speed: self.settings.speed,
-            slew_angle: self.history.snapshot(self.time).nonlinear.slew_angle,
+            slew_angle: self.history.snapshot(self.time).exact.slew_angle,
         }
     }
 

@@ -9,7 +9,7 @@
 //! On a slewing crane the linear shapers are not exact: the centripetal
 //! acceleration R φ̇² is quadratic in the command and the boom frame turns,
 //! so the sway a shaper's impulses excite does not cancel exactly. The exact
-//! shaper ([`exact`]) refines the impulses on the exact model itself.
+//! shaper ([`exact_shaper`]) refines the impulses on the exact model itself.
 //!
 //! *What is refined*: starting from ZVD, the amplitudes A_2, A_3 (A_1 = 1 −
 //! A_2 − A_3) and the times t_2, t_3 — four unknowns — so that the payload's
@@ -31,8 +31,8 @@
 //! (F and 8 differences); 3 to 6 iterations, so a few tens of slews
 //! (`cargo bench --bench shaping` gives the time and its ratio to one slew).
 
+use super::exact::{ExactModel, IntegrationError};
 use super::motions::Motions;
-use super::nonlinear::{IntegrationError, NonlinearModel};
 use super::params::{ParamError, Params};
 use super::shaper::{design, Impulses, ShaperKind, Shaping};
 use rayon::prelude::*;
@@ -75,13 +75,13 @@ impl From<IntegrationError> for ShapingError {
 
 /// The impulses `params`' shaper gives its run: a linear shaper's design
 /// formulas at its design point, the exact shaper by its iteration on the
-/// exact model ([`exact`]), the unit impulse without a shaper. The one
+/// exact model ([`exact_shaper`]), the unit impulse without a shaper. The one
 /// place a run's impulses are resolved.
 pub fn impulses(params: &Params) -> Result<Impulses, ParamError> {
     params.validate()?;
     let s = params.shaper;
     match s.kind {
-        ShaperKind::Exact => match exact(params) {
+        ShaperKind::Exact => match exact_shaper(params) {
             Ok(e) => Ok(e.impulses),
             Err(ShapingError::Params(e)) => Err(e),
             Err(e) => Err(ParamError::ShaperFailed {
@@ -98,8 +98,8 @@ pub fn planned(params: &Params) -> Result<Motions, ParamError> {
 }
 
 /// The exact model of `params` following its [`planned`] motions.
-pub fn model(params: &Params) -> Result<NonlinearModel, ParamError> {
-    NonlinearModel::new(params, planned(params)?)
+pub fn model(params: &Params) -> Result<ExactModel, ParamError> {
+    ExactModel::new(params, planned(params)?)
 }
 
 /// `params` with the shaper taken off.
@@ -134,13 +134,13 @@ pub fn residual(
     let Some(t_rest) = motions.rest_time() else {
         return Ok(None);
     };
-    let mut m = NonlinearModel::new(params, motions.clone())?;
+    let mut m = ExactModel::new(params, motions.clone())?;
     m.advance_to(t_rest)?;
     let l = m.sample().length;
     let period = std::f64::consts::TAU * (l / params.gravity).sqrt();
     let n = ((window / period * 400.0).ceil() as usize).clamp(1, 4_000_000);
     let dt = window / n as f64;
-    let horizontal = |m: &NonlinearModel| {
+    let horizontal = |m: &ExactModel| {
         let b = m.sample().payload_in_boom;
         b.x.hypot(b.y)
     };
@@ -185,7 +185,7 @@ fn state_at_rest(
     let t_rest = motions
         .rest_time()
         .ok_or(ShapingError::Params(ParamError::ShaperNeedsStartStop))?;
-    let mut m = NonlinearModel::new(params, motions)?;
+    let mut m = ExactModel::new(params, motions)?;
     m.advance_to(t_rest)?;
     let s = m.sample();
     let (p, v) = (s.payload_in_boom, s.velocity_in_boom);
@@ -194,7 +194,7 @@ fn state_at_rest(
 
 /// The exact shaper for `params` (its shaper's design length and ζ; the
 /// module doc says what is refined and why it converges).
-pub fn exact(params: &Params) -> Result<ExactShaper, ShapingError> {
+pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let spec = match params.shaper.kind {
         ShaperKind::None => Shaping::new(ShaperKind::Exact),
         _ => params.shaper,

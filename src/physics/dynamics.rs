@@ -28,7 +28,7 @@
 //! l̇²]/l written in the boom frame. |u|² is still a quadratic invariant (u̇ =
 //! Ω × u), so the Gauss–Legendre method keeps the cable length l(t) to
 //! round-off. With Ṙ = l̇ = c = 0 these are the equations of
-//! [`super::nonlinear`] term for term.
+//! [`super::exact`] term for term.
 //!
 //! # Energy
 //!
@@ -152,7 +152,7 @@ pub fn energy_per_mass(gravity: f64, d: &Dynamics) -> f64 {
 pub struct Driven {
     pub drive: Drive,
     /// The rate profile a speed drive tracks: from rest to the stop angle,
-    /// or an operator's limited rate command ([`Driven::operated_by`]).
+    /// or an operator's limited rate command ([`Motions::reference`]).
     pub reference: SlewProfile,
     /// (kp, ki) of the speed loop.
     pub gains: (f64, f64),

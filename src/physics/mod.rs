@@ -16,13 +16,14 @@
 //! * [`motions`]: the slew, hoist and trolley a run follows, shaped;
 //! * [`dynamics`]: the equations of motion (eqs 8, 12–13 and beyond);
 //! * the integrator: [`gauss_legendre`] (the method) ← [`step_size`],
-//!   [`paper_step`], [`general_step`] ← [`nonlinear`] (the exact model);
+//!   [`paper_step`], [`general_step`] ← [`exact`] (the exact model);
 //! * analyses that simulate: [`antisway`] (impulses resolved, residual sway,
 //!   the exact shaper, sensitivity) and [`sweep`] (the amplitude–frequency
 //!   characteristic).
 
 pub mod antisway;
 pub mod dynamics;
+pub mod exact;
 pub mod frames;
 pub mod gauss_legendre;
 pub mod general_step;
@@ -30,7 +31,6 @@ pub mod kinematics;
 pub mod linear;
 pub mod motions;
 pub mod moves;
-pub mod nonlinear;
 pub mod operator;
 pub mod paper_step;
 pub mod params;
@@ -41,10 +41,10 @@ pub mod sweep;
 pub mod task;
 
 pub use dynamics::exact_equilibrium;
+pub use exact::{ExactModel, IntegrationError};
 pub use kinematics::{Kinematics, MoveState};
 pub use linear::{LinearConstants, LinearModel};
 pub use motions::{Motions, SlewProfile};
-pub use nonlinear::{IntegrationError, NonlinearModel};
 pub use params::{Drive, DriveKind, MotionKind, Move, ParamError, Params, SlewMotion};
 pub use sample::{Sample, Work};
 pub use shaper::{ShaperKind, Shaping};
@@ -57,20 +57,22 @@ pub use shaper::{ShaperKind, Shaping};
 pub enum ModelKind {
     /// The paper's analytic solution (eqs 18–23; a uniform slew, ω < k).
     Linear,
-    /// The exact spherical pendulum (eqs 12–13).
-    #[value(alias = "exact")]
-    Nonlinear,
+    /// The exact spherical pendulum (eqs 12–13); "nonlinear" on the command
+    /// line, in files and links ("exact" is accepted too).
+    #[value(name = "nonlinear", alias = "exact")]
+    #[serde(rename = "nonlinear", alias = "exact")]
+    Exact,
 }
 
 impl ModelKind {
     /// Both, in the order a scene draws them (the exact one on top).
-    pub const ALL: [ModelKind; 2] = [ModelKind::Linear, ModelKind::Nonlinear];
+    pub const ALL: [ModelKind; 2] = [ModelKind::Linear, ModelKind::Exact];
 
     /// Lower-case name, as on the command line.
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::Linear => "linear",
-            ModelKind::Nonlinear => "nonlinear",
+            ModelKind::Exact => "nonlinear",
         }
     }
 
@@ -78,7 +80,7 @@ impl ModelKind {
     pub fn label(self) -> &'static str {
         match self {
             ModelKind::Linear => "linear",
-            ModelKind::Nonlinear => "exact",
+            ModelKind::Exact => "exact",
         }
     }
 }
@@ -100,9 +102,11 @@ impl ModelKind {
 pub enum Models {
     /// The paper's analytic solution only (eqs 18–23).
     Linear,
-    /// The exact model only (eqs 12–13).
-    #[value(alias = "exact")]
-    Nonlinear,
+    /// The exact model only (eqs 12–13); "nonlinear" on the command line,
+    /// in files and links ("exact" is accepted too).
+    #[value(name = "nonlinear", alias = "exact")]
+    #[serde(rename = "nonlinear", alias = "exact")]
+    Exact,
     /// Both, overlaid.
     #[default]
     Both,
@@ -110,13 +114,13 @@ pub enum Models {
 
 impl Models {
     /// Every choice, in the order of the sidebar.
-    pub const ALL: [Models; 3] = [Models::Linear, Models::Nonlinear, Models::Both];
+    pub const ALL: [Models; 3] = [Models::Linear, Models::Exact, Models::Both];
 
     /// Lower-case name, as on the command line and in links.
     pub fn name(self) -> &'static str {
         match self {
             Models::Linear => "linear",
-            Models::Nonlinear => "nonlinear",
+            Models::Exact => "nonlinear",
             Models::Both => "both",
         }
     }
@@ -124,18 +128,18 @@ impl Models {
     /// The choice from a name (`exact` is the nonlinear model too).
     pub fn from_name(name: &str) -> Option<Models> {
         match name {
-            "exact" => Some(Models::Nonlinear),
+            "exact" => Some(Models::Exact),
             _ => Models::ALL.into_iter().find(|m| m.name() == name),
         }
     }
 
     /// Includes the linear model.
     pub fn linear(self) -> bool {
-        self != Models::Nonlinear
+        self != Models::Exact
     }
 
     /// Includes the exact model.
-    pub fn nonlinear(self) -> bool {
+    pub fn exact(self) -> bool {
         self != Models::Linear
     }
 
@@ -143,7 +147,7 @@ impl Models {
     pub fn includes(self, kind: ModelKind) -> bool {
         match kind {
             ModelKind::Linear => self.linear(),
-            ModelKind::Nonlinear => self.nonlinear(),
+            ModelKind::Exact => self.exact(),
         }
     }
 

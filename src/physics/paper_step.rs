@@ -158,7 +158,7 @@ pub struct SlewNodes {
 impl SlewNodes {
     /// Σ b_i P_i/m at the stage values: the power the cable puts into the
     /// payload per unit mass, −M_cable φ̇ / m = R N u_x φ̇ / m (a rigid crane
-    /// without drag; [`machine::dynamics`] in general), N/m = u·a + l|Ω × u|².
+    /// without drag; [`super::dynamics::dynamics`] in general), N/m = u·a + l|Ω × u|².
     pub fn power(&self, u: &Nodes, w: &Nodes, radius: f64, length: f64) -> f64 {
         let g = self.g_over_l * length;
         let mut sum = 0.0;

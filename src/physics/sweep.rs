@@ -4,8 +4,8 @@
 //! over the same window) and from the exact model.
 
 use super::dynamics::exact_equilibrium;
+use super::exact::IntegrationError;
 use super::linear::LinearModel;
-use super::nonlinear::IntegrationError;
 use super::params::{ParamError, Params};
 use super::sample::Sample;
 use super::step_size::fastest_period;
@@ -53,12 +53,12 @@ pub struct SweepPoint {
     /// Largest |x1| of the analytic linear solution over the window, m.
     pub x_max_linear: Option<f64>,
     /// The exact model's figures; `None` when it was not asked for.
-    pub nonlinear: Option<NonlinearPeaks>,
+    pub exact: Option<ExactPeaks>,
 }
 
 /// What the exact model reaches over the window.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct NonlinearPeaks {
+pub struct ExactPeaks {
     /// Largest |x1|, m.
     pub x_max: f64,
     /// Largest |y1 − y_dyn,exact| (about the exact relative equilibrium), m.
@@ -146,7 +146,7 @@ pub fn sweep_point(
     let mut tension = (f64::INFINITY, f64::NEG_INFINITY);
     for i in 0..=steps {
         let t = if i == steps { duration } else { i as f64 * h };
-        if models.nonlinear() {
+        if models.exact() {
             model.advance_to(t).map_err(SweepError::Integration)?;
             let s = model.sample();
             x_nl.push(t, s.payload_in_boom.x, s.velocity_in_boom.x);
@@ -167,7 +167,7 @@ pub fn sweep_point(
         k: (params.gravity / params.length).sqrt(),
         x_max_eq23: linear.map(|m| m.constants().x_max),
         x_max_linear: linear.map(|_| x_lin.max),
-        nonlinear: models.nonlinear().then_some(NonlinearPeaks {
+        exact: models.exact().then_some(ExactPeaks {
             x_max: x_nl.max,
             y_max: y_nl.max,
             tension_min: tension.0,

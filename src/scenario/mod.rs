@@ -705,7 +705,7 @@ fn operator_toml(commands: &[Command]) -> String {
 
 /// A number as TOML reads it back exactly (a float always has a `.` or an exponent).
 fn toml_number(v: f64) -> String {
-    let s = crate::format::exact(v);
+    let s = crate::format::round_trip(v);
     if s.contains(['.', 'e', 'E']) || !v.is_finite() {
         s
     } else {

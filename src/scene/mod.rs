@@ -583,8 +583,8 @@ mod tests {
                 };
                 let t = 3.0;
                 let grid = TimeGrid::new(t, 0.05).unwrap();
-                let samples = sim::run(ModelKind::Nonlinear, &params, &grid).unwrap();
-                let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
+                let samples = sim::run(ModelKind::Exact, &params, &grid).unwrap();
+                let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
                 for s in &samples {
                     assert!(track.push(s));
                 }
@@ -633,7 +633,7 @@ mod tests {
     #[test]
     fn non_finite_samples_are_dropped() {
         let params = Params::paper();
-        let mut track = PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear);
+        let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
         let mut s = crate::physics::antisway::model(&params).unwrap().sample();
         assert!(track.push(&s));
         s.payload_in_boom.x = f64::NAN;

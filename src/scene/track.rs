@@ -112,13 +112,13 @@ impl PayloadTrack {
             kind,
             unshaped: false,
             label: match kind {
-                ModelKind::Nonlinear => "exact (eqs 12–13)",
+                ModelKind::Exact => "exact (eqs 12–13)",
                 ModelKind::Linear => "linear (eqs 18–23)",
             }
             .to_string(),
             style: TrackStyle::for_model(kind, models),
             id: match kind {
-                ModelKind::Nonlinear => 0,
+                ModelKind::Exact => 0,
                 ModelKind::Linear => 1,
             },
             generation: next_generation(),
@@ -139,7 +139,7 @@ impl PayloadTrack {
             label: "unshaped (ghost)".to_string(),
             style: TrackStyle::ghost(),
             id: 2,
-            ..PayloadTrack::new(ModelKind::Nonlinear, Models::Nonlinear)
+            ..PayloadTrack::new(ModelKind::Exact, Models::Exact)
         }
     }
 
@@ -236,7 +236,7 @@ impl Tracks {
         tracks.extend(
             ModelKind::ALL
                 .into_iter()
-                .filter(|&k| k == ModelKind::Nonlinear || history.linear_model().is_ok())
+                .filter(|&k| k == ModelKind::Exact || history.linear_model().is_ok())
                 .map(|k| PayloadTrack::new(k, Models::Both)),
         );
         Tracks {
@@ -263,12 +263,12 @@ impl Tracks {
     fn push(&mut self, nl: &Sample, lin: Option<&Sample>, ghost: Option<&Sample>) {
         for t in &mut self.tracks {
             match t.kind {
-                ModelKind::Nonlinear if t.unshaped => {
+                ModelKind::Exact if t.unshaped => {
                     if let Some(g) = ghost {
                         t.push(g);
                     }
                 }
-                ModelKind::Nonlinear => {
+                ModelKind::Exact => {
                     t.push(nl);
                 }
                 ModelKind::Linear => {
@@ -283,7 +283,7 @@ impl Tracks {
 
     /// Brings the tracks to time `now.t`, keeping about `window` seconds of path.
     pub fn sync(&mut self, history: &History, now: &Snapshot, window: f64) {
-        let nl = history.nonlinear_samples();
+        let nl = history.exact_samples();
         let lin = history.linear_samples();
         let ghost = history.ghost_samples();
         // The window's start: the grid sample at or before now − window,
@@ -303,7 +303,7 @@ impl Tracks {
             self.push(s, lin.get(i), ghost.get(i));
         }
         if now.t > self.last_t {
-            self.push(&now.nonlinear, now.linear.as_ref(), now.ghost.as_ref());
+            self.push(&now.exact, now.linear.as_ref(), now.ghost.as_ref());
         }
     }
 

@@ -146,7 +146,7 @@ mod tests {
         assert_eq!(pts.len(), POINTS);
         let p = &pts[3];
         let eq23 = p.x_max_eq23.unwrap();
-        let nl = p.nonlinear.unwrap().x_max;
+        let nl = p.exact.unwrap().x_max;
         assert!((nl - eq23).abs() < 0.02 * eq23, "{nl} vs {eq23}");
     }
 }

@@ -12,8 +12,8 @@ use crate::physics::antisway;
 use crate::physics::motions;
 use crate::physics::operator::{self, Axis, Command};
 use crate::physics::{
-    frames, Kinematics, LinearModel, Motions, MoveState, NonlinearModel, ParamError, Params,
-    Sample, SlewProfile, Work,
+    frames, ExactModel, Kinematics, LinearModel, Motions, MoveState, ParamError, Params, Sample,
+    SlewProfile, Work,
 };
 use glam::DVec3;
 
@@ -44,14 +44,14 @@ pub struct History {
     /// The slew, hoist and trolley motions.
     motions: Motions,
     linear: Result<LinearModel, ParamError>,
-    nonlinear: NonlinearModel,
+    exact: ExactModel,
     /// Linear samples at `i · dt` (empty when the linear model does not apply).
     lin: Vec<Sample>,
     /// Exact samples at `i · dt`.
     nl: Vec<Sample>,
     /// With a shaper: the same run unshaped (the ghost the app draws beside
     /// the shaped payload), its motions, and its exact samples at `i · dt`.
-    ghost: Option<(NonlinearModel, Motions)>,
+    ghost: Option<(ExactModel, Motions)>,
     gh: Vec<Sample>,
     /// An operated run's command track so far (`None`: prescribed motions).
     operator: Option<Vec<Command>>,
@@ -76,7 +76,7 @@ pub struct Snapshot {
     /// The linear model, where it applies.
     pub linear: Option<Sample>,
     /// The exact model.
-    pub nonlinear: Sample,
+    pub exact: Sample,
     /// The exact model of the same run without its shaper (with a shaper).
     pub ghost: Option<Sample>,
 }
@@ -85,7 +85,7 @@ impl Snapshot {
     /// Distance between the two payloads, m (`None` without a linear model).
     pub fn difference(&self) -> Option<f64> {
         self.linear
-            .map(|l| (l.payload_in_boom - self.nonlinear.payload_in_boom).length())
+            .map(|l| (l.payload_in_boom - self.exact.payload_in_boom).length())
     }
 }
 
@@ -102,11 +102,11 @@ impl History {
         // The shaper's impulses for these parameters (a shaper edited in
         // the sidebar, or a cable length it is designed at, changed).
         let motions = antisway::planned(params)?;
-        let nonlinear = NonlinearModel::new(params, motions.clone())?;
+        let exact = ExactModel::new(params, motions.clone())?;
         let linear = LinearModel::new(params);
         let ghost = if params.shaper.is_on() {
             let unshaped = Motions::unshaped(params);
-            Some((NonlinearModel::new(params, unshaped.clone())?, unshaped))
+            Some((ExactModel::new(params, unshaped.clone())?, unshaped))
         } else {
             None
         };
@@ -114,7 +114,7 @@ impl History {
             params,
             max_duration,
             motions,
-            (linear, nonlinear, ghost),
+            (linear, exact, ghost),
         ))
     }
 
@@ -124,10 +124,10 @@ impl History {
         params: &Params,
         max_duration: f64,
         motions: Motions,
-        (linear, nonlinear, ghost): (
+        (linear, exact, ghost): (
             Result<LinearModel, ParamError>,
-            NonlinearModel,
-            Option<(NonlinearModel, Motions)>,
+            ExactModel,
+            Option<(ExactModel, Motions)>,
         ),
     ) -> Self {
         let mut h = History {
@@ -136,7 +136,7 @@ impl History {
             profile: motions.slew.clone(),
             motions,
             linear,
-            nonlinear,
+            exact,
             lin: Vec::new(),
             nl: Vec::new(),
             ghost,
@@ -161,13 +161,13 @@ impl History {
         motions: Motions,
         max_duration: f64,
     ) -> Result<Self, ParamError> {
-        let nonlinear = NonlinearModel::operated(params, motions.clone())?;
+        let exact = ExactModel::operated(params, motions.clone())?;
         let linear = Err(ParamError::LinearNeedsUniform);
         Ok(Self::start(
             params,
             max_duration,
             motions,
-            (linear, nonlinear, None),
+            (linear, exact, None),
         ))
     }
 
@@ -183,8 +183,7 @@ impl History {
         if params.shaper.is_on() {
             let plain = antisway::unshaped(params);
             let motions = Motions::operated(&plain, &[]).map_err(|e| e.to_string())?;
-            let mut g =
-                NonlinearModel::operated(&plain, motions.clone()).map_err(|e| e.to_string())?;
+            let mut g = ExactModel::operated(&plain, motions.clone()).map_err(|e| e.to_string())?;
             h.gh.push(g.sample());
             g.advance_to(h.recorded_until())
                 .map_err(|e| e.to_string())?;
@@ -238,14 +237,14 @@ impl History {
                 *last = g.sample();
             }
         }
-        self.nonlinear.set_motions(motions.clone());
+        self.exact.set_motions(motions.clone());
         self.profile = motions.slew.clone();
         self.motions = motions;
         self.operator = Some(next);
         // The sample at the command's time as a replay reports it: with the
         // new command's acceleration (the motion itself is continuous).
         if let Some(last) = self.nl.last_mut() {
-            *last = self.nonlinear.sample();
+            *last = self.exact.sample();
         }
         Ok(())
     }
@@ -324,7 +323,7 @@ impl History {
     }
 
     /// Exact samples on the grid, oldest first.
-    pub fn nonlinear_samples(&self) -> &[Sample] {
+    pub fn exact_samples(&self) -> &[Sample] {
         &self.nl
     }
 
@@ -353,11 +352,11 @@ impl History {
         // As `TimeGrid` writes i·dt (i / 100, the double nearest to it), so
         // that a recorded run and `slewsway simulate --dt 0.01` step alike.
         let t = i as f64 / RECORD_RATE;
-        if let Err(e) = self.nonlinear.advance_to(t) {
+        if let Err(e) = self.exact.advance_to(t) {
             self.failure = Some(e.to_string());
             return false;
         }
-        let s = self.nonlinear.sample();
+        let s = self.exact.sample();
         if !s.is_finite() {
             self.failure = Some(format!(
                 "the nonlinear model left the range of finite numbers at t = {t:.3} s"
@@ -509,7 +508,7 @@ impl History {
         Snapshot {
             t,
             linear,
-            nonlinear: interpolate(&self.nl, self.full_from, &self.motions, driven, t),
+            exact: interpolate(&self.nl, self.full_from, &self.motions, driven, t),
             ghost: match &self.ghost {
                 Some((_, motions)) if !self.gh.is_empty() => {
                     Some(interpolate(&self.gh, self.full_from, motions, driven, t))
@@ -658,14 +657,14 @@ mod tests {
     #[test]
     fn records_on_the_grid_incrementally() {
         let mut h = History::new(&Params::paper()).unwrap();
-        assert_eq!(h.nonlinear_samples().len(), 1);
+        assert_eq!(h.exact_samples().len(), 1);
         h.extend_to(1.0, usize::MAX);
-        assert_eq!(h.nonlinear_samples().len(), 101);
+        assert_eq!(h.exact_samples().len(), 101);
         assert_eq!(h.linear_samples().len(), 101);
         assert!((h.recorded_until() - 1.0).abs() < 1e-12);
         // A budget bounds the work of one call.
         assert_eq!(h.extend_to(2.0, 10), 10);
-        assert_eq!(h.nonlinear_samples().len(), 111);
+        assert_eq!(h.exact_samples().len(), 111);
     }
 
     #[test]
@@ -676,8 +675,8 @@ mod tests {
             h.extend_to(f64::from(k) * 0.1, 3);
         }
         let grid = crate::sim::TimeGrid::new(0.5, RECORD_DT).unwrap();
-        let fresh = crate::sim::run(crate::physics::ModelKind::Nonlinear, &p, &grid).unwrap();
-        for (a, b) in fresh.iter().zip(h.nonlinear_samples()) {
+        let fresh = crate::sim::run(crate::physics::ModelKind::Exact, &p, &grid).unwrap();
+        for (a, b) in fresh.iter().zip(h.exact_samples()) {
             assert!((a.payload_in_boom - b.payload_in_boom).length() < 1e-12);
         }
     }
@@ -691,7 +690,7 @@ mod tests {
         for t in [0.004, 1.2345, 2.999] {
             exact.advance_to(t).unwrap();
             let e = exact.sample();
-            let s = h.snapshot(t).nonlinear;
+            let s = h.snapshot(t).exact;
             assert!(
                 (s.payload_in_boom - e.payload_in_boom).length() < 1e-8,
                 "{t}"

@@ -11,8 +11,8 @@ pub mod history;
 
 use crate::format;
 use crate::physics::{
-    antisway, IntegrationError, LinearModel, ModelKind, Motions, NonlinearModel, ParamError,
-    Params, Sample,
+    antisway, ExactModel, IntegrationError, LinearModel, ModelKind, Motions, ParamError, Params,
+    Sample,
 };
 use std::fmt;
 
@@ -167,7 +167,7 @@ pub enum Simulation {
     /// The analytic solution: any time, in any order.
     Linear(Box<LinearModel>),
     /// The exact model: stepped forward; going back restarts it.
-    Nonlinear(Box<NonlinearModel>),
+    Nonlinear(Box<ExactModel>),
 }
 
 impl Simulation {
@@ -175,7 +175,7 @@ impl Simulation {
     pub fn new(kind: ModelKind, params: &Params) -> Result<Self, ParamError> {
         Ok(match kind {
             ModelKind::Linear => Simulation::Linear(Box::new(LinearModel::new(params)?)),
-            ModelKind::Nonlinear => Simulation::Nonlinear(Box::new(antisway::model(params)?)),
+            ModelKind::Exact => Simulation::Nonlinear(Box::new(antisway::model(params)?)),
         })
     }
 
@@ -183,7 +183,7 @@ impl Simulation {
     pub fn kind(&self) -> ModelKind {
         match self {
             Simulation::Linear(_) => ModelKind::Linear,
-            Simulation::Nonlinear(_) => ModelKind::Nonlinear,
+            Simulation::Nonlinear(_) => ModelKind::Exact,
         }
     }
 
@@ -195,7 +195,7 @@ impl Simulation {
                 if t < m.time() {
                     let (params, motions) = (*m.params(), m.motions().clone());
                     let step = m.max_step();
-                    **m = NonlinearModel::new(&params, motions)
+                    **m = ExactModel::new(&params, motions)
                         .map_err(|_| IntegrationError { t })?
                         .with_max_step(step);
                 }
@@ -238,7 +238,7 @@ pub fn run_motions_with(
     grid: &TimeGrid,
     mut row: impl FnMut(&Sample),
 ) -> Result<(), SimError> {
-    let mut m = NonlinearModel::operated(params, motions)?;
+    let mut m = ExactModel::operated(params, motions)?;
     for t in grid.times() {
         m.advance_to(t)?;
         let s = m.sample();
@@ -268,7 +268,7 @@ pub fn task_status(
     let push = |s: &Sample| run.push(s);
     match motions {
         Some(m) => run_motions_with(params, m, &grid, push)?,
-        None => run_with(ModelKind::Nonlinear, params, &grid, push)?,
+        None => run_with(ModelKind::Exact, params, &grid, push)?,
     }
     Ok(run.status())
 }

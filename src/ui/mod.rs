@@ -23,7 +23,7 @@ pub const fn color(rgb: Rgb) -> Color32 {
 /// The linear model's colour (the palette's), in the plots and the legends.
 pub const LINEAR_COLOR: Color32 = color(palette::LINEAR);
 /// The exact model's colour.
-pub const NONLINEAR_COLOR: Color32 = color(palette::EXACT);
+pub const EXACT_COLOR: Color32 = color(palette::EXACT);
 
 /// The colour of `kind`.
 pub fn model_color(kind: ModelKind) -> Color32 {

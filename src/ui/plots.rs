@@ -3,7 +3,7 @@
 //! amplitude–frequency characteristic x_max(ω). Linear and exact overlaid
 //! where both are shown; a cursor at the current time.
 
-use super::{LINEAR_COLOR, NONLINEAR_COLOR};
+use super::{EXACT_COLOR, LINEAR_COLOR};
 use crate::choices::PlotToggles;
 use crate::physics::antisway::SensitivityPoint;
 use crate::physics::{Models, Sample};
@@ -70,7 +70,7 @@ fn cursor(time: f64) -> VLine {
 fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(&'static str, Color32, f32, &'a [Sample])> {
     let mut v = Vec::new();
     if input.models.linear() && !input.history.linear_samples().is_empty() {
-        let width = if input.models.nonlinear() { 3.5 } else { 1.5 };
+        let width = if input.models.exact() { 3.5 } else { 1.5 };
         v.push((
             "linear",
             LINEAR_COLOR,
@@ -78,13 +78,8 @@ fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(&'static str, Color32, f32
             input.history.linear_samples(),
         ));
     }
-    if input.models.nonlinear() {
-        v.push((
-            "exact",
-            NONLINEAR_COLOR,
-            1.5,
-            input.history.nonlinear_samples(),
-        ));
+    if input.models.exact() {
+        v.push(("exact", EXACT_COLOR, 1.5, input.history.exact_samples()));
     }
     v
 }
@@ -170,7 +165,7 @@ fn machine_ui(
     group: egui::Id,
     what: Machine,
 ) {
-    let samples = input.history.nonlinear_samples();
+    let samples = input.history.exact_samples();
     let until = input.history.recorded_until();
     let torque_scale = {
         let (w, m) = samples.iter().fold((0.0_f64, 0.0_f64), |(w, m), s| {
@@ -209,7 +204,7 @@ fn machine_ui(
         };
         plot.line(
             Line::new(a, series(samples, until, |s| [s.t, f(s)[0]]))
-                .color(NONLINEAR_COLOR)
+                .color(EXACT_COLOR)
                 .width(1.5),
         );
         plot.line(
@@ -227,7 +222,7 @@ fn machine_ui(
 /// lines other than ΔT and ΔV add up to ΔT + ΔV), and under them the
 /// balance's residual on its own axis (it should sit at round-off).
 fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
-    let samples = input.history.nonlinear_samples();
+    let samples = input.history.exact_samples();
     let until = input.history.recorded_until();
     let Some(first) = samples.first() else {
         title_ui(ui, "Energy, J", "The exact model's energy balance");
@@ -274,7 +269,7 @@ fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui:
         .show(ui, |plot| {
             plot.line(
                 Line::new("ΔT", series(samples, until, |s| [s.t, s.kinetic - t0]))
-                    .color(NONLINEAR_COLOR)
+                    .color(EXACT_COLOR)
                     .width(1.5),
             );
             plot.line(
@@ -368,7 +363,7 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
             );
             plot.line(
                 Line::new(shaper.kind.label(), pts(shaped))
-                    .color(NONLINEAR_COLOR)
+                    .color(EXACT_COLOR)
                     .width(1.5),
             );
             plot.vline(cursor(input.time));
@@ -395,9 +390,9 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
             plot.line(
                 Line::new(
                     shaper.kind.label(),
-                    series(input.history.nonlinear_samples(), until, offset),
+                    series(input.history.exact_samples(), until, offset),
                 )
-                .color(NONLINEAR_COLOR)
+                .color(EXACT_COLOR)
                 .width(1.5),
             );
             for q in [unshaped, shaped] {
@@ -446,7 +441,7 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
                     );
                     plot.line(
                         Line::new("exact model", exact)
-                            .color(NONLINEAR_COLOR)
+                            .color(EXACT_COLOR)
                             .width(1.5),
                     );
                     plot.vline(
@@ -476,13 +471,13 @@ fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
             );
             ui.label(text);
         };
-        if input.models.nonlinear() {
-            entry(ui, NONLINEAR_COLOR, "exact");
+        if input.models.exact() {
+            entry(ui, EXACT_COLOR, "exact");
         }
         if input.models.linear() {
             if input.history.linear_samples().is_empty() {
                 ui.weak("linear: not available for these parameters");
-            } else if input.models.nonlinear() {
+            } else if input.models.exact() {
                 entry(ui, LINEAR_COLOR, "linear (wide, under)");
             } else {
                 entry(ui, LINEAR_COLOR, "linear");
@@ -751,19 +746,19 @@ fn amplitude_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
                     .collect();
                 let nl: PlotPoints<'_> = points
                     .iter()
-                    .filter_map(|p| p.nonlinear.map(|n| [p.omega, 1e3 * n.x_max]))
+                    .filter_map(|p| p.exact.map(|n| [p.omega, 1e3 * n.x_max]))
                     .filter(|p| p[1].is_finite())
                     .collect();
                 if input.models.linear() {
-                    let width = if input.models.nonlinear() { 3.5 } else { 1.5 };
+                    let width = if input.models.exact() { 3.5 } else { 1.5 };
                     plot.line(
                         Line::new("linear, eq 23", lin)
                             .color(LINEAR_COLOR)
                             .width(width),
                     );
                 }
-                if input.models.nonlinear() {
-                    plot.line(Line::new("exact", nl).color(NONLINEAR_COLOR).width(1.5));
+                if input.models.exact() {
+                    plot.line(Line::new("exact", nl).color(EXACT_COLOR).width(1.5));
                 }
                 let last = points.last().map_or(0.0, |p| p.omega);
                 if k <= last {

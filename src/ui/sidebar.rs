@@ -484,9 +484,9 @@ fn model_ui(ui: &mut egui::Ui, settings: &mut Settings, input: &SidebarInput<'_>
                         .strong(),
                     "The paper's analytic solution, eqs 18–23 (orange)",
                 ),
-                Models::Nonlinear => (
+                Models::Exact => (
                     egui::RichText::new("Exact")
-                        .color(model_color(ModelKind::Nonlinear))
+                        .color(model_color(ModelKind::Exact))
                         .strong(),
                     "The exact spherical pendulum, eqs 12–13 (blue)",
                 ),
@@ -546,8 +546,8 @@ fn readouts_ui(ui: &mut egui::Ui, settings: &Settings, input: &SidebarInput<'_>)
                 ui.weak(format!("{} N", format::sig(ratio * weight, 4)));
                 ui.end_row();
             };
-            if settings.models.nonlinear() {
-                tension_row(ui, ModelKind::Nonlinear, now.nonlinear.tension_ratio);
+            if settings.models.exact() {
+                tension_row(ui, ModelKind::Exact, now.exact.tension_ratio);
             }
             if let (true, Some(l)) = (settings.models.linear(), now.linear) {
                 tension_row(ui, ModelKind::Linear, l.tension_ratio);
@@ -681,7 +681,7 @@ fn export_ui(
             .on_hover_text("The run so far, the columns of `slewsway simulate`")
             .clicked()
         {
-            out.export = Some(Export::Csv(ModelKind::Nonlinear));
+            out.export = Some(Export::Csv(ModelKind::Exact));
         }
         if ui
             .add_enabled(

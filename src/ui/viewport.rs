@@ -8,7 +8,7 @@
 //! panel (a minimised window) renders nothing.
 
 use super::gpu_bridge;
-use super::{LINEAR_COLOR, NONLINEAR_COLOR};
+use super::{EXACT_COLOR, LINEAR_COLOR};
 use crate::choices::View;
 use crate::physics::{Models, Params};
 use crate::render::{Orbit, Scene};
@@ -354,8 +354,8 @@ fn legend_ui(ui: &mut egui::Ui, settings: &Settings, linear_unavailable: Option<
             ui.label(text);
         });
     };
-    if m.nonlinear() {
-        row(ui, NONLINEAR_COLOR, "exact (eqs 12–13)");
+    if m.exact() {
+        row(ui, EXACT_COLOR, "exact (eqs 12–13)");
         let s = settings.params.shaper;
         if s.is_on() {
             let [r, g, b] = crate::palette::GHOST;

@@ -49,7 +49,7 @@
 //! this model (state, step sequencing, corners, sampling).
 //!
 //! Steps never straddle a jump of φ̈_e (the corners of a start–stop motion),
-//! and [`NonlinearModel::advance_to`] lands exactly on the requested time, so
+//! and [`ExactModel::advance_to`] lands exactly on the requested time, so
 //! output grids are exact multiples of their dt whatever the step.
 
 use super::dynamics::{self, Driven};
@@ -91,7 +91,7 @@ impl std::error::Error for IntegrationError {}
 
 /// The exact spherical pendulum with a moving pivot, stepped in fixed steps.
 #[derive(Debug, Clone)]
-pub struct NonlinearModel {
+pub struct ExactModel {
     params: Params,
     breakpoints: Vec<f64>,
     max_step: f64,
@@ -130,7 +130,7 @@ pub struct NonlinearModel {
     momentum0: f64,
 }
 
-impl NonlinearModel {
+impl ExactModel {
     /// The model for `params` following `motions` (the planned ones:
     /// [`super::antisway::planned`]; an operator's: [`Motions::operated`]),
     /// started as in eq 19: the payload hangs at A_st at rest in the
@@ -149,7 +149,7 @@ impl NonlinearModel {
         // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0)
         // (moves start from rest: l̇ = Ṙ = 0 at t = 0).
         let spin = DVec3::new(0.0, -rate0 * params.radius / params.length, 0.0);
-        let mut m = NonlinearModel {
+        let mut m = ExactModel {
             params: *params,
             breakpoints: motions.breakpoints(),
             max_step,
@@ -177,7 +177,7 @@ impl NonlinearModel {
     /// `motions` (an operator's track, [`Motions::operated`]) on the general
     /// step, its step set for the operator's bounds
     /// ([`Motions::operator_bound`]) whatever the track, so that a run driven
-    /// live ([`NonlinearModel::set_motions`] at each command) and its replay
+    /// live ([`ExactModel::set_motions`] at each command) and its replay
     /// take the same steps.
     pub fn operated(params: &Params, motions: Motions) -> Result<Self, ParamError> {
         let step = default_step(params, &Motions::operator_bound(params));
