@@ -195,6 +195,8 @@ const PHYSICS_LAYERS: &[&[&str]] = &[
     // The integrator: the method, the step size, the two steps, the model.
     &[
         "gauss_legendre",
+        "linalg",
+        "stage_solver",
         "step_size",
         "paper_step",
         "general_step",

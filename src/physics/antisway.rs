@@ -21,15 +21,23 @@
 //! *Why it converges*: for small slews the map is the linear theory's, where
 //! ZVD is already a root; the nonlinear terms move the root by an amount of
 //! the order of the centripetal share (Rφ̇²/g relative), so ZVD starts in the
-//! root's basin and the Newton iteration (Jacobian by central differences on
+//! root's basin and the Newton iteration (Jacobian by forward differences on
 //! the exact model, a step-halving line search on |F|, Levenberg–Marquardt
-//! damping when the Jacobian is near singular) converges quadratically from
-//! there. Times are kept increasing and the last no later than 1.5 T_d
+//! damping when the Jacobian is near singular) converges from there, about
+//! six digits an iteration. A design point the four unknowns cannot reach (a
+//! hoist that changes the sway's frequency during the slew) stalls; after
+//! three iterations that take less than a fifth off |F| the best impulses
+//! found stand. Times are kept increasing and the last no later than 1.5 T_d
 //! (ZVDD's penalty).
 //!
-//! *What it costs*: each iteration runs the exact model over the slew 9 times
-//! (F and 8 differences); 3 to 6 iterations, so a few tens of slews
-//! (`cargo bench --bench shaping` gives the time and its ratio to one slew).
+//! *On a driven boom* the state is taken when the boom has come to rest
+//! ([`Motions::rest_time`]: the speed loop's creep after its reference
+//! included), so the design sees the whole driven run.
+//!
+//! *What it costs*: each iteration runs the exact model over the slew 5
+//! times (F and 4 differences, on all cores); 3 to 6 iterations, so a few
+//! tens of slews (`cargo bench --bench shaping` gives the time and its
+//! ratio to one slew).
 
 use super::exact::{ExactModel, IntegrationError};
 use super::motions::Motions;
@@ -40,6 +48,9 @@ use std::fmt;
 
 /// The default window of the residual sway, s (PHYSICS.md).
 pub const RESIDUAL_WINDOW: f64 = 20.0;
+
+/// Most Levenberg–Marquardt iterations of the exact shaper's design.
+const MAX_DESIGN_ITERATIONS: usize = 20;
 
 /// Why a shaper cannot be designed.
 #[derive(Debug, Clone, PartialEq)]
@@ -221,18 +232,27 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let feasible = |x: &[f64; 4]| x[2] > 0.0 && x[3] > x[2] && x[3] <= 1.5 * td;
     let mut iterations = 0;
     let mut lambda = 0.0;
-    while norm(&f) > goal && iterations < 30 {
+    // |F| after each iteration: a design that stops improving ends.
+    let mut history = vec![norm(&f)];
+    while norm(&f) > goal && iterations < MAX_DESIGN_ITERATIONS {
         iterations += 1;
-        // Jacobian by central differences.
+        // Jacobian by forward differences, its columns on all cores (one
+        // thread in the browser).
+        let columns: Vec<Result<[f64; 4], ShapingError>> = (0..4)
+            .into_par_iter()
+            .map(|c| {
+                let h = if c < 2 { 1e-6 } else { 1e-6 * td };
+                let mut xp = x;
+                xp[c] += h;
+                let fp = eval(&xp)?;
+                Ok(std::array::from_fn(|r| (fp[r] - f[r]) / h))
+            })
+            .collect();
         let mut jac = [[0.0; 4]; 4];
-        for c in 0..4 {
-            let h = if c < 2 { 1e-6 } else { 1e-6 * td };
-            let (mut xp, mut xm) = (x, x);
-            xp[c] += h;
-            xm[c] -= h;
-            let (fp, fm) = (eval(&xp)?, eval(&xm)?);
+        for (c, column) in columns.into_iter().enumerate() {
+            let column = column?;
             for r in 0..4 {
-                jac[r][c] = (fp[r] - fm[r]) / (2.0 * h);
+                jac[r][c] = column[r];
             }
         }
         // Scale the time columns to periods, so that λ treats the unknowns alike.
@@ -266,6 +286,14 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
             lambda = lambda.max(1e-9) * 10.0;
         }
         if !improved {
+            break;
+        }
+        // Stalled: three iterations that took less than a fifth off |F| (a
+        // design point the four unknowns cannot reach, e.g. a hoist that
+        // changes the sway's frequency during the slew); the best so far
+        // stands.
+        history.push(norm(&f));
+        if history.len() > 3 && history[history.len() - 1] > 0.8 * history[history.len() - 4] {
             break;
         }
     }

@@ -183,13 +183,24 @@ impl Driven {
     /// M_drive at time `t` for the boom's rate `rate` and the speed loop's
     /// integral of its rate error `integral` (rad), N·m.
     pub fn drive_torque(&self, t: f64, rate: f64, integral: f64) -> f64 {
+        let reference = match self.drive.kind {
+            DriveKind::Motor => 0.0,
+            DriveKind::Speed => self.reference.state(t).rate,
+        };
+        self.drive_torque_at(reference, rate, integral)
+    }
+
+    /// M_drive when the speed loop's reference rate is `reference` (rad/s;
+    /// a motor has none), for the boom's rate `rate` and the loop's integral
+    /// of its rate error `integral` (rad), N·m.
+    #[inline]
+    pub fn drive_torque_at(&self, reference: f64, rate: f64, integral: f64) -> f64 {
         let d = &self.drive;
         match d.kind {
             DriveKind::Motor => d.stall_torque * (1.0 - rate / d.no_load_rate),
             DriveKind::Speed => {
                 let (kp, ki) = self.gains;
-                let error = self.reference.state(t).rate - rate;
-                let wanted = kp * error + ki * integral;
+                let wanted = kp * (reference - rate) + ki * integral;
                 d.torque_limit * (wanted / d.torque_limit).tanh()
             }
         }

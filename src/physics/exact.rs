@@ -55,20 +55,18 @@
 use super::dynamics::{self, Driven};
 use super::frames;
 use super::gauss_legendre::Predictor;
-use super::general_step;
+use super::general_step::{self, GeneralSolver};
 use super::kinematics::{Kinematics, MoveState};
 use super::motions::{Motions, SlewProfile};
 use super::paper_step;
 use super::params::{ParamError, Params};
 use super::sample::{Sample, Work};
-use super::step_size::default_step;
+use super::step_size::{default_step, transient_rate, RAMP_START};
 use glam::DVec3;
 use std::fmt;
 
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 16;
-/// Most halvings of a general step ([`super::dynamics`]) that does not converge.
-const MAX_SPLITS_GENERAL: u32 = 6;
 
 /// The integrator could not advance (only at parameters far outside real cranes).
 #[derive(Debug, Clone, PartialEq)]
@@ -99,10 +97,20 @@ pub struct ExactModel {
     cable: DVec3,
     spin: DVec3,
     steps: u64,
-    /// Stage derivatives of the last steps, for the first guess of the next one.
+    /// Stage derivatives of the last steps, for the first guess of the
+    /// next one (the paper's step).
     predictor: Predictor,
-    /// The same for a driven boom's stages (the general step).
-    boom_predictor: Predictor,
+    /// The general step's stage solver (its predictor, Jacobian, LU and
+    /// counters).
+    solver: GeneralSolver,
+    /// A stiff drive's decay rate (1/s) when the step steps over it
+    /// ([`transient_rate`]): the steps after t = 0 and each corner ramp up
+    /// from its time constant.
+    transient: Option<f64>,
+    /// The next ramp step, s (infinite when not ramping), and the corner
+    /// the ramp started from.
+    ramp: f64,
+    ramp_from: Option<f64>,
     /// Sweeps the last step took: the next one runs all but the last two of
     /// them without testing for convergence.
     sweeps_hint: usize,
@@ -158,7 +166,10 @@ impl ExactModel {
             spin,
             steps: 0,
             predictor: Predictor::new(),
-            boom_predictor: Predictor::new(),
+            solver: GeneralSolver::new(driven.is_some()),
+            transient: transient_rate(params, max_step),
+            ramp: f64::INFINITY,
+            ramp_from: None,
             sweeps_hint: 0,
             general: !(motions.is_rigid() && params.drag == 0.0 && driven.is_none()),
             motions,
@@ -262,6 +273,7 @@ impl ExactModel {
     pub fn with_max_step(mut self, max_step: f64) -> Self {
         if max_step.is_finite() && max_step > 0.0 {
             self.max_step = max_step;
+            self.transient = transient_rate(&self.params, max_step);
         }
         self
     }
@@ -279,6 +291,12 @@ impl ExactModel {
     /// Number of integrator steps taken so far.
     pub fn steps(&self) -> u64 {
         self.steps
+    }
+
+    /// What the general step's stage solves cost so far (all zero on the
+    /// paper's step).
+    pub fn counters(&self) -> super::stage_solver::Counters {
+        self.solver.counters()
     }
 
     /// The parameters of this run.
@@ -315,6 +333,27 @@ impl ExactModel {
                 .copied()
                 .find(|&b| b > t0 * (1.0 + 1e-15) + 1e-300)
                 .map_or(t_end, |b| b.min(t_end));
+            // A stiff drive's transient after t = 0 and each corner: steps
+            // from half its time constant, doubling (`step_size`'s ramp).
+            if let Some(rate) = self.transient {
+                let corner = t0 == 0.0 || self.breakpoints.contains(&t0);
+                if corner && self.ramp_from != Some(t0) {
+                    self.ramp_from = Some(t0);
+                    self.ramp = RAMP_START / rate;
+                }
+            }
+            if self.ramp < self.max_step {
+                let h = self.ramp.min(segment_end - t0);
+                let to = if h == segment_end - t0 {
+                    segment_end
+                } else {
+                    t0 + h
+                };
+                self.step_split(t0, to - t0, 0)?;
+                self.t = to;
+                self.ramp *= 2.0;
+                continue;
+            }
             // Equal steps of at most max_step (a hair over, from round-off in the
             // caller's i·dt, is still one step).
             let n = ((segment_end - t0) / self.max_step * (1.0 - 1e-9))
@@ -335,7 +374,7 @@ impl ExactModel {
             if segment_end < t_end {
                 // A corner of the slewing motion: stage derivatives do not carry over.
                 self.predictor.reset();
-                self.boom_predictor.reset();
+                self.solver.reset_predictor();
             }
         }
         Ok(())
@@ -395,25 +434,17 @@ impl ExactModel {
         }
     }
 
-    /// One step of size `h` from `t`, halved (up to [`MAX_SPLITS`] times, or
-    /// [`MAX_SPLITS_GENERAL`] on the general step) where its stage
-    /// equations do not converge.
+    /// One step of size `h` from `t`, halved (up to [`MAX_SPLITS`] times)
+    /// where its stage equations do not converge.
     fn step_split(&mut self, t: f64, h: f64, depth: u32) -> Result<(), IntegrationError> {
         if self.try_step(t, h) {
             return Ok(());
         }
-        // The general step's iteration fails for other reasons than the step's
-        // size more often (a drive that fights the cable): it gives up sooner.
-        let most = if self.general {
-            MAX_SPLITS_GENERAL
-        } else {
-            MAX_SPLITS
-        };
-        if depth >= most {
+        if depth >= MAX_SPLITS {
             return Err(IntegrationError { t });
         }
         self.predictor.reset();
-        self.boom_predictor.reset();
+        self.solver.reset_predictor();
         self.step_split(t, 0.5 * h, depth + 1)?;
         self.step_split(t + 0.5 * h, 0.5 * h, depth + 1)
     }
@@ -431,8 +462,7 @@ impl ExactModel {
                 t,
                 h,
                 state,
-                &mut self.predictor,
-                &mut self.boom_predictor,
+                &mut self.solver,
             ) else {
                 return false;
             };

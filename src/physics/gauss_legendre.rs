@@ -7,6 +7,11 @@
 //! Symplectic Runge–Kutta methods conserve every quadratic invariant of the
 //! ODE exactly (Cooper 1987); the models rely on it for the cable length.
 
+// Stage arithmetic: one index runs over several arrays at once (nodes,
+// components, tableau rows), as the formulas are written.
+#![allow(clippy::needless_range_loop)]
+
+use super::linalg::{Complex, ComplexLu};
 use glam::DVec3;
 
 /// Stages of the Gauss–Legendre method.
@@ -252,7 +257,7 @@ impl Predictor {
 }
 
 /// See [`Predictor::weights`].
-fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
+pub fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
     let nodes: [f64; 2 * S] = std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
     let basis = |j: usize, x: f64| -> f64 {
         (0..2 * S)
@@ -263,6 +268,103 @@ fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
     std::array::from_fn(|i| {
         std::array::from_fn(|j| h * (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
     })
+}
+
+/// The Gauss–Legendre matrix A diagonalised for the stage solver's Newton
+/// systems (Hairer & Wanner, IV.8): A⁻¹ = T Γ T⁻¹ with Γ = diag(γ₀, γ̄₀,
+/// γ₂, γ̄₂), the roots of det(I − γ A) = 1 − γ/2 + 3γ²/28 − γ³/84 +
+/// γ⁴/1680 (the denominator of the stability function), two complex pairs.
+/// The 4N × 4N system (I − h A ⊗ J) ΔZ = R then splits into two complex N ×
+/// N systems (γ_k/h − J) V_k = (γ_k/h) (T⁻¹ R)_k, ΔZ = T V.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagonalised {
+    /// γ₀ and γ₂ (positive imaginary parts; their conjugates are the others).
+    pub gamma: [Complex; 2],
+    /// Rows 0 and 2 of T⁻¹.
+    pub t_inv: [[Complex; S]; 2],
+    /// Columns 0 and 2 of T (columns 1 and 3 are their conjugates).
+    pub t: [[Complex; S]; 2],
+}
+
+impl Diagonalised {
+    /// Computes the roots (Durand–Kerner) and eigenvectors in f64.
+    pub fn new() -> Self {
+        let c = Complex::new;
+        // z⁴ − 20z³ + 180z² − 840z + 1680 = 1680 det(I − zA).
+        let poly = |z: Complex| {
+            let mut p = Complex::ZERO;
+            for k in [1.0, -20.0, 180.0, -840.0, 1680.0] {
+                p = p * z + c(k, 0.0);
+            }
+            p
+        };
+        let mut roots = [c(0.4, 0.9), c(0.4, 0.9), c(0.4, 0.9), c(0.4, 0.9)];
+        let mut seed = c(1.0, 0.0);
+        for r in roots.iter_mut() {
+            *r = seed.scale(5.0);
+            seed = seed * c(0.4, 0.9);
+        }
+        for _ in 0..200 {
+            for i in 0..S {
+                let mut d = c(1.0, 0.0);
+                for j in 0..S {
+                    if i != j {
+                        d = d * (roots[i] - roots[j]);
+                    }
+                }
+                roots[i] = roots[i] - poly(roots[i]) / d;
+            }
+        }
+        let mut upper: Vec<Complex> = roots.iter().copied().filter(|r| r.im > 0.0).collect();
+        upper.sort_by(|a, b| a.re.total_cmp(&b.re));
+        let gamma = [upper[0], upper[1]];
+        // An eigenvector of A⁻¹ for γ: (I − γ A) v = 0 with v₃ = 1.
+        let vector = |g: Complex| -> [Complex; S] {
+            let mut lu = ComplexLu::new(S - 1);
+            let mut b = [Complex::ZERO; S - 1];
+            for r in 0..S - 1 {
+                for col in 0..S - 1 {
+                    let delta = if r == col { 1.0 } else { 0.0 };
+                    lu.matrix_mut()[r * (S - 1) + col] = c(delta, 0.0) - g.scale(A[r][col]);
+                }
+                b[r] = g.scale(A[r][S - 1]);
+            }
+            let solved = lu.factor() && lu.solve(&mut b);
+            debug_assert!(solved);
+            [b[0], b[1], b[2], c(1.0, 0.0)]
+        };
+        let (v0, v2) = (vector(gamma[0]), vector(gamma[1]));
+        let columns = [v0, v0.map(Complex::conj), v2, v2.map(Complex::conj)];
+        // T⁻¹ row by row: solve Tᵀ x = e_k.
+        let mut lu = ComplexLu::new(S);
+        for r in 0..S {
+            for (col, v) in columns.iter().enumerate() {
+                lu.matrix_mut()[r * S + col] = v[r];
+            }
+        }
+        let factored = lu.factor();
+        debug_assert!(factored);
+        let mut t_inv = [[Complex::ZERO; S]; S];
+        for j in 0..S {
+            let mut e = [Complex::ZERO; S];
+            e[j] = c(1.0, 0.0);
+            lu.solve(&mut e);
+            for k in 0..S {
+                t_inv[k][j] = e[k];
+            }
+        }
+        Diagonalised {
+            gamma,
+            t_inv: [t_inv[0], t_inv[2]],
+            t: [v0, v2],
+        }
+    }
+}
+
+impl Default for Diagonalised {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 #[cfg(test)]
@@ -296,6 +398,46 @@ mod tests {
         for c in C {
             let p4 = (((70.0 * c - 140.0) * c + 90.0) * c - 20.0) * c + 1.0;
             assert!(p4.abs() < 1e-14, "P4*({c}) = {p4}");
+        }
+    }
+
+    /// T Γ T⁻¹ is A⁻¹: T Γ T⁻¹ A = I.
+    #[test]
+    fn the_diagonalised_tableau_is_a_inverse() {
+        let d = Diagonalised::new();
+        let c = Complex::new;
+        let t: [[Complex; S]; S] =
+            std::array::from_fn(|i| [d.t[0][i], d.t[0][i].conj(), d.t[1][i], d.t[1][i].conj()]);
+        let gamma = [d.gamma[0], d.gamma[0].conj(), d.gamma[1], d.gamma[1].conj()];
+        let t_inv: [[Complex; S]; S] = [
+            d.t_inv[0],
+            d.t_inv[0].map(Complex::conj),
+            d.t_inv[1],
+            d.t_inv[1].map(Complex::conj),
+        ];
+        for i in 0..S {
+            for j in 0..S {
+                // (T Γ T⁻¹ A)_ij
+                let mut sum = Complex::ZERO;
+                for k in 0..S {
+                    for l in 0..S {
+                        sum = sum + t[i][k] * gamma[k] * t_inv[k][l].scale(A[l][j]);
+                    }
+                }
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!(
+                    (sum - c(want, 0.0)).abs_max() < 1e-12,
+                    "({i}, {j}): {sum:?}"
+                );
+            }
+        }
+        // The roots: 1680 det(I − γA) vanishes.
+        for g in d.gamma {
+            let mut p = Complex::ZERO;
+            for k in [1.0, -20.0, 180.0, -840.0, 1680.0] {
+                p = p * g + c(k, 0.0);
+            }
+            assert!(p.abs_max() < 1e-9, "{g:?}: {p:?}");
         }
     }
 

@@ -15,8 +15,10 @@
 //! * [`operator`]: command tracks through a rate limiter;
 //! * [`motions`]: the slew, hoist and trolley a run follows, shaped;
 //! * [`dynamics`]: the equations of motion (eqs 8, 12–13 and beyond);
-//! * the integrator: [`gauss_legendre`] (the method) ← [`step_size`],
-//!   [`paper_step`], [`general_step`] ← [`exact`] (the exact model);
+//! * the integrator: [`gauss_legendre`] (the method), [`linalg`] (the LU of
+//!   the Newton systems) ← [`stage_solver`] (sweeps or simplified Newton,
+//!   chosen per step), [`step_size`] ← [`paper_step`], [`general_step`] ←
+//!   [`exact`] (the exact model);
 //! * analyses that simulate: [`antisway`] (impulses resolved, residual sway,
 //!   the exact shaper, sensitivity) and [`sweep`] (the amplitude–frequency
 //!   characteristic).
@@ -28,6 +30,7 @@ pub mod frames;
 pub mod gauss_legendre;
 pub mod general_step;
 pub mod kinematics;
+pub mod linalg;
 pub mod linear;
 pub mod motions;
 pub mod moves;
@@ -36,6 +39,7 @@ pub mod paper_step;
 pub mod params;
 pub mod sample;
 pub mod shaper;
+pub mod stage_solver;
 pub mod step_size;
 pub mod sweep;
 pub mod task;

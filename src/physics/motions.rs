@@ -232,6 +232,9 @@ pub struct Motions {
     pub reference: SlewProfile,
     /// How the boom is driven (`None`: the slew is prescribed).
     drive: Option<DriveKind>,
+    /// A speed drive's creep: how long its loop goes on moving the boom
+    /// after the reference has stopped ([`settle_time`]), s.
+    settle: f64,
     /// The impulses every rate command here is convolved with.
     impulses: Impulses,
 }
@@ -266,6 +269,7 @@ impl Motions {
             length: params.length,
             radius: params.radius,
             drive: params.drive.map(|d| d.kind),
+            settle: settle_time(params),
             impulses,
         }
     }
@@ -330,6 +334,7 @@ impl Motions {
             reference: slew.clone(),
             slew,
             drive: params.drive.map(|d| d.kind),
+            settle: settle_time(params),
             hoist: axis(Axis::Hoist, params.hoist, params.length, hoist_limits)?,
             trolley: axis(Axis::Trolley, params.trolley, params.radius, trolley_limits)?,
             length: params.length,
@@ -410,13 +415,14 @@ impl Motions {
         v
     }
 
-    /// When the crane has come to rest, s: the end of the slew (or of a
-    /// speed drive's reference) and of the hoist and trolley moves. `None`
-    /// for a motion that never stops (a uniform slew, a motor drive).
+    /// When the crane has come to rest, s: the end of the slew (for a
+    /// speed drive, of its reference and the creep after it,
+    /// [`settle_time`]) and of the hoist and trolley moves. `None` for a
+    /// motion that never stops (a uniform slew, a motor drive).
     pub fn rest_time(&self) -> Option<f64> {
         let slew_end = match self.drive {
             None => self.slew.stop_time(),
-            Some(DriveKind::Speed) => self.reference.stop_time(),
+            Some(DriveKind::Speed) => self.reference.stop_time().map(|t| t + self.settle),
             Some(DriveKind::Motor) => None,
         }?;
         Some(self.stop_times().into_iter().fold(slew_end, f64::max))
@@ -447,6 +453,42 @@ impl Motions {
             hoist_rate + trolley_rate,
             hoist_accel + trolley_accel,
         )
+    }
+}
+
+/// How long a speed drive's loop goes on moving the boom after its
+/// reference has stopped (the creep), s: until the slowest pole of its
+/// closed loop, J s² + (k_p + b) s + k_i = 0, has decayed by 1e-6, with J
+/// the boom's inertia alone and with the payload carried rigidly (J + m R²),
+/// the slower of the two, and at most ten sway periods 2π√(l/g); 0 for a
+/// prescribed slew or a motor.
+pub fn settle_time(params: &Params) -> f64 {
+    let Some(d) = params.drive.filter(|d| d.kind == DriveKind::Speed) else {
+        return 0.0;
+    };
+    let (kp, ki) = d.gains(params.mass, params.radius);
+    let slowest = |j: f64| {
+        let (a, c) = ((kp + d.friction) / j, ki / j);
+        let disc = a * a - 4.0 * c;
+        if c <= 0.0 {
+            // No integral action: the rate's decay.
+            a
+        } else if disc >= 0.0 {
+            0.5 * (a - disc.sqrt())
+        } else {
+            0.5 * a
+        }
+    };
+    let rate = slowest(d.inertia).min(slowest(
+        d.inertia + params.mass * params.radius * params.radius,
+    ));
+    // A loop so lightly damped that it rings for longer than ten sway
+    // periods never really stops: its rest is taken after those.
+    let cap = 10.0 * std::f64::consts::TAU * (params.length / params.gravity).sqrt();
+    if rate > 0.0 && rate.is_finite() {
+        (1e6_f64.ln() / rate).min(cap)
+    } else {
+        cap
     }
 }
 

@@ -8,12 +8,12 @@ use super::exact::IntegrationError;
 use super::linear::LinearModel;
 use super::params::{ParamError, Params};
 use super::sample::Sample;
-use super::step_size::fastest_period;
+use super::step_size::sway_period;
 use super::Models;
 use rayon::prelude::*;
 
 /// Samples of each window per period of the fastest motion
-/// ([`fastest_period`]). The cubic Hermite peak search ([`PeakTracker`]) then
+/// ([`sway_period`]). The cubic Hermite peak search ([`PeakTracker`]) then
 /// finds x_max to about 1e-5 of itself; at the exact model's own 10 steps a
 /// period it would be low by up to 4e-4.
 const SAMPLES_PER_PERIOD: f64 = 24.0;
@@ -136,7 +136,7 @@ pub fn sweep_point(
     };
     let (_, y_eq) = exact_equilibrium(params);
     // Denser than the exact model's own step, for the peak search between samples.
-    let h = fastest_period(params, model.motions()) / SAMPLES_PER_PERIOD;
+    let h = sway_period(params, model.motions()) / SAMPLES_PER_PERIOD;
     let steps = (duration / h).ceil().max(1.0) as u64;
     let h = duration / steps as f64;
 

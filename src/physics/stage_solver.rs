@@ -1,0 +1,767 @@
+//! The nonlinear stage solver of the 4-stage Gauss–Legendre method for a
+//! general system y' = f(t, y), y ∈ ℝ^N ([`StageSystem`]): the stage
+//! equations
+//!
+//! ```text
+//! Z_i = h Σ_j a_ij f(t0 + c_j h, y0 + Z_j),   i = 1..4,      y1 = y0 + Σ_i d_i Z_i  (dᵀ = bᵀ A⁻¹)
+//! ```
+//!
+//! solved to round-off by one of two iterations, chosen per step:
+//!
+//! * **block Gauss–Seidel sweeps** (fixed point): the kinematic components
+//!   (u̇ = Ω × u, cheap and depending on the state alone) first, their new
+//!   values used at once for the rest. A sweep costs one evaluation of f
+//!   per node and shrinks the error by about h times the fastest rate of the
+//!   problem, so it serves while that product is well below one;
+//! * **simplified Newton**: (I − h A ⊗ J) ΔZ = −(Z − h (A ⊗ I) F(Z)), with J
+//!   the Jacobian of f at the step's start by finite differences, and one LU
+//!   of the 4N × 4N matrix ([`super::linalg::Lu`]), both reused over the
+//!   following steps while the iteration converges quickly (recomputed when
+//!   it slows down or the step size changes). It converges at any step, so
+//!   a fast mode (a light boom under a heavy payload, a stiff drive) no
+//!   longer sets the step.
+//!
+//! A step starts on the fixed point while the last steps showed the problem
+//! non-stiff there, and on Newton after the sweeps were slow or diverged;
+//! after a Newton step whose h‖J‖ is small again it goes back to the
+//! sweeps. Both start from the [`StagePredictor`]'s guess: the last two
+//! steps' stage derivatives extrapolated.
+//!
+//! The update y1 = y0 + Σ d_i Z_i (instead of h Σ b_i f_i, the same in
+//! exact arithmetic) keeps a stiff component exact to round-off: it uses the
+//! converged increments, not derivatives that a stiff Jacobian amplifies
+//! the last iteration's round-off in.
+//!
+//! What it guarantees: the stage equations are solved to within a few ulp
+//! of the state's components (judged on the increments, rate components
+//! times h); every quadratic invariant of f is then kept to round-off, as
+//! by the method itself. It gives up (`None`, the caller halves the step)
+//! only when neither iteration converges, which the crane's equations do
+//! not produce for any machine the parameter table accepts
+//! (`tests/stiff.rs`). [`Counters`] say what a run cost.
+
+// Stage arithmetic: one index runs over several arrays at once (nodes,
+// components, tableau rows), as the formulas are written.
+#![allow(clippy::needless_range_loop)]
+
+use super::gauss_legendre::{Diagonalised, A, B, S};
+use super::linalg::{Complex, ComplexLu, Lu};
+
+/// How many quantities a system integrates alongside its state (powers,
+/// an angular impulse), by the same quadrature.
+pub const EXTRAS: usize = 8;
+
+/// Values of N components at the S nodes, component-major (`z[c][i]` is
+/// component c at node i), so that the stage arithmetic is plain loops.
+pub type Stages<const N: usize> = [[f64; S]; N];
+
+/// A system y' = f(t, y) as the stage solver sees it: the rates at each of
+/// a step's nodes (whose times and prescribed inputs the system holds).
+pub trait StageSystem<const N: usize> {
+    /// The leading components whose rates depend on the state alone and
+    /// are cheap ([`StageSystem::kinematic_rates`]); a sweep updates them
+    /// first.
+    const KINEMATIC: usize;
+
+    /// Whether component `c` is a rate (an angular velocity, a slew rate):
+    /// its convergence is judged on h times its change, in the units of the
+    /// other components.
+    fn is_rate(c: usize) -> bool;
+
+    /// f at `node` for the state `y` into `rates`, and the quantities
+    /// integrated alongside (W for powers, N·m for a torque).
+    fn rates(&self, node: usize, y: &[f64; N], rates: &mut [f64; N]) -> [f64; EXTRAS];
+
+    /// The kinematic rates alone (the first [`StageSystem::KINEMATIC`] of
+    /// `rates`).
+    fn kinematic_rates(&self, y: &[f64; N], rates: &mut [f64; N]);
+}
+
+/// What a run's stage solves cost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counters {
+    /// Steps taken.
+    pub steps: u64,
+    /// Steps solved by Newton (the rest by the sweeps).
+    pub newton_steps: u64,
+    /// Evaluations of f at one node.
+    pub evaluations: u64,
+    /// Gauss–Seidel sweeps.
+    pub sweeps: u64,
+    /// Newton iterations.
+    pub newton_iterations: u64,
+    /// Jacobians by finite differences.
+    pub jacobians: u64,
+    /// LU factorisations of the Newton matrix.
+    pub factorisations: u64,
+    /// Steps that did not converge (the caller then halves them).
+    pub failures: u64,
+}
+
+/// One step's result.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stepped<const N: usize> {
+    /// y1.
+    pub state: [f64; N],
+    /// h Σ b_i e_i of the extras at the converged stages.
+    pub extras: [f64; EXTRAS],
+}
+
+/// Most sweeps of one step before it goes to Newton.
+const MAX_SWEEPS: usize = 40;
+/// Most Newton iterations of one step (all its Jacobians together).
+const MAX_NEWTON: usize = 30;
+/// A converged fixed-point step whose contraction was slower than this
+/// sends the next step to Newton.
+const SLOW_SWEEPS: f64 = 0.3;
+/// Newton goes back to the sweeps when h ‖J‖ (rate components times h) is
+/// below this.
+const NON_STIFF: f64 = 0.15;
+/// Newton iterations contracting slower than this recompute the Jacobian.
+const SLOW_NEWTON: f64 = 0.25;
+/// Most Jacobians recomputed within one step.
+const MAX_UPDATES: usize = 3;
+
+/// dᵀ = bᵀ A⁻¹: y1 = y0 + Σ d_i Z_i.
+fn update_weights() -> [f64; S] {
+    let mut lu = Lu::new(S);
+    for r in 0..S {
+        for c in 0..S {
+            lu.matrix_mut()[r * S + c] = A[c][r];
+        }
+    }
+    let mut d = B.to_vec();
+    // Aᵀ is well conditioned (the tableau's): it factors.
+    let solved = lu.factor() && lu.solve(&mut d);
+    debug_assert!(solved);
+    std::array::from_fn(|i| d[i])
+}
+
+/// The first guess of a step's increments from the last two steps' stage
+/// derivatives (of the same size h), on the degree-7 polynomial through
+/// their eight nodes, turned into increments Z_i = h Σ_k a_ik f(1 + c_k):
+/// the general form of [`super::gauss_legendre::Predictor`].
+#[derive(Debug, Clone)]
+pub struct StagePredictor<const N: usize> {
+    /// Stage derivatives by component: the older step's nodes, then the last step's.
+    history: [[f64; 2 * S]; N],
+    len: usize,
+    h: f64,
+    weights: [[f64; 2 * S]; S],
+}
+
+impl<const N: usize> Default for StagePredictor<N> {
+    fn default() -> Self {
+        StagePredictor {
+            history: [[0.0; 2 * S]; N],
+            len: 0,
+            h: 0.0,
+            weights: [[0.0; 2 * S]; S],
+        }
+    }
+}
+
+impl<const N: usize> StagePredictor<N> {
+    /// Forgets the history (a corner of the motions, a changed step).
+    pub fn reset(&mut self) {
+        self.len = 0;
+    }
+
+    fn same_step(&self, h: f64) -> bool {
+        (h - self.h).abs() <= 1e-6 * h
+    }
+
+    /// Records the stage derivatives `f` of a step of size `h`.
+    fn push(&mut self, h: f64, f: &Stages<N>) {
+        if !self.same_step(h) {
+            self.len = 0;
+            self.h = h;
+            self.weights = super::gauss_legendre::extrapolation_weights(h);
+        }
+        for (hist, new) in self.history.iter_mut().zip(f) {
+            hist.copy_within(S..2 * S, 0);
+            hist[S..2 * S].copy_from_slice(new);
+        }
+        self.len = (self.len + 1).min(2);
+    }
+
+    /// The increments for a step of size `h`, if two steps of that size came before.
+    fn guess(&self, h: f64, z: &mut Stages<N>) -> bool {
+        if self.len < 2 || !self.same_step(h) {
+            return false;
+        }
+        for (zc, hist) in z.iter_mut().zip(&self.history) {
+            for (zi, w) in zc.iter_mut().zip(&self.weights) {
+                *zi = w.iter().zip(hist).map(|(a, b)| a * b).sum();
+            }
+        }
+        true
+    }
+}
+
+/// Which iteration the next step starts with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    FixedPoint,
+    Newton,
+}
+
+/// The stage solver of one run: its predictor, its mode, the Jacobian and
+/// the LU it reuses, and the counters. Allocates once, when made.
+#[derive(Debug, Clone)]
+pub struct StageSolver<const N: usize> {
+    predictor: StagePredictor<N>,
+    mode: Mode,
+    /// ∂f/∂y at the start of the step it was computed for, row-major.
+    jacobian: Vec<f64>,
+    jacobian_fresh: bool,
+    have_jacobian: bool,
+    /// The LUs of γ_k/h − J (the Newton matrix I − h A ⊗ J split by the
+    /// diagonalised tableau) for `lu_h`.
+    lu: [ComplexLu; 2],
+    lu_h: f64,
+    tableau: Diagonalised,
+    d: [f64; S],
+    counters: Counters,
+}
+
+impl<const N: usize> Default for StageSolver<N> {
+    fn default() -> Self {
+        StageSolver {
+            predictor: StagePredictor::default(),
+            mode: Mode::FixedPoint,
+            jacobian: vec![0.0; N * N],
+            jacobian_fresh: false,
+            have_jacobian: false,
+            lu: [ComplexLu::new(N), ComplexLu::new(N)],
+            lu_h: f64::NAN,
+            tableau: Diagonalised::new(),
+            d: update_weights(),
+            counters: Counters::default(),
+        }
+    }
+}
+
+/// Z_i = h Σ_j a_ij f_j, component by component.
+#[inline(always)]
+fn combine<const N: usize>(h: f64, f: &Stages<N>, z: &mut Stages<N>, from: usize, to: usize) {
+    for c in from..to {
+        let fc = &f[c];
+        for (i, row) in A.iter().enumerate() {
+            z[c][i] = h * (row[0] * fc[0] + row[1] * fc[1] + row[2] * fc[2] + row[3] * fc[3]);
+        }
+    }
+}
+
+impl<const N: usize> StageSolver<N> {
+    /// What the run's steps cost so far.
+    pub fn counters(&self) -> Counters {
+        self.counters
+    }
+
+    /// Forgets the stage history (at a corner of the motions).
+    pub fn reset_predictor(&mut self) {
+        self.predictor.reset();
+    }
+
+    /// The size of component `c`'s values over the step, for judging a
+    /// change of it: at least 1 (a unit vector, an angle in rad), rates
+    /// times h.
+    #[inline]
+    fn scales<Sys: StageSystem<N>>(h: f64, y0: &[f64; N], z: &Stages<N>) -> [f64; N] {
+        std::array::from_fn(|c| {
+            let w = if Sys::is_rate(c) { h } else { 1.0 };
+            let m = z[c]
+                .iter()
+                .fold(y0[c].abs(), |m, v| m.max((y0[c] + v).abs()));
+            1.0 / (w * m).max(1.0)
+        })
+    }
+
+    /// The largest weighted change between `a` and `b` over components `from..to`.
+    #[inline]
+    fn change<Sys: StageSystem<N>>(
+        h: f64,
+        weights: &[f64; N],
+        a: &Stages<N>,
+        b: &Stages<N>,
+        from: usize,
+        to: usize,
+    ) -> f64 {
+        let mut m: f64 = 0.0;
+        for c in from..to {
+            let w = if Sys::is_rate(c) { h } else { 1.0 } * weights[c];
+            for i in 0..S {
+                let d = (a[c][i] - b[c][i]).abs() * w;
+                m = if d > m { d } else { m };
+            }
+        }
+        m
+    }
+
+    /// One step of size `h` from `y0` of `sys` (whose node times are those
+    /// of this step); `None` when neither iteration converged.
+    pub fn step<Sys: StageSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+    ) -> Option<Stepped<N>> {
+        let mut z: Stages<N> = [[0.0; S]; N];
+        let mut f: Stages<N> = [[0.0; S]; N];
+        let mut extras = [[0.0; EXTRAS]; S];
+        let predicted = self.predictor.guess(h, &mut z);
+        if !predicted {
+            self.plain_guess(sys, h, y0, &mut z);
+        }
+        let guess = z;
+        let mut done =
+            self.mode == Mode::FixedPoint && self.sweeps(sys, h, y0, &mut z, &mut f, &mut extras);
+        if !done {
+            self.mode = Mode::Newton;
+            self.counters.newton_steps += 1;
+            z = guess;
+            done = self.newton(sys, h, y0, &mut z, &mut f, &mut extras);
+            // The predictor extrapolates smooth stage derivatives; those of
+            // a fast mode stepped over are not: once more from f(y0).
+            if !done && predicted {
+                self.plain_guess(sys, h, y0, &mut z);
+                done = self.newton(sys, h, y0, &mut z, &mut f, &mut extras);
+            }
+        }
+        if !done {
+            self.counters.failures += 1;
+            self.predictor.reset();
+            return None;
+        }
+        let state: [f64; N] = std::array::from_fn(|c| {
+            y0[c]
+                + self.d[0] * z[c][0]
+                + self.d[1] * z[c][1]
+                + self.d[2] * z[c][2]
+                + self.d[3] * z[c][3]
+        });
+        let integrated: [f64; EXTRAS] =
+            std::array::from_fn(|e| h * (0..S).map(|i| B[i] * extras[i][e]).sum::<f64>());
+        if !(state.iter().all(|v| v.is_finite()) && integrated.iter().all(|v| v.is_finite())) {
+            self.counters.failures += 1;
+            self.predictor.reset();
+            return None;
+        }
+        self.predictor.push(h, &f);
+        self.counters.steps += 1;
+        Some(Stepped {
+            state,
+            extras: integrated,
+        })
+    }
+
+    /// The increments h A f(t_i, y0): the first guess without a predictor.
+    fn plain_guess<Sys: StageSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+        z: &mut Stages<N>,
+    ) {
+        let mut f: Stages<N> = [[0.0; S]; N];
+        let mut r = [0.0; N];
+        for i in 0..S {
+            sys.rates(i, y0, &mut r);
+            for c in 0..N {
+                f[c][i] = r[c];
+            }
+        }
+        self.counters.evaluations += S as u64;
+        combine(h, &f, z, 0, N);
+    }
+
+    /// Block Gauss–Seidel sweeps from `z`; true when converged (`f` and
+    /// `extras` then at the converged stages). A converged step that
+    /// contracted slowly sends the next step to Newton.
+    fn sweeps<Sys: StageSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+        z: &mut Stages<N>,
+        f: &mut Stages<N>,
+        extras: &mut [[f64; EXTRAS]; S],
+    ) -> bool {
+        let k = Sys::KINEMATIC;
+        let tol = 4.0 * f64::EPSILON;
+        let mut prev = f64::INFINITY;
+        let mut slowest: f64 = 0.0;
+        let mut next = *z;
+        for sweep in 0..MAX_SWEEPS {
+            self.counters.sweeps += 1;
+            let weights = Self::scales::<Sys>(h, y0, z);
+            // The kinematic components from the current stages.
+            let mut r = [0.0; N];
+            for i in 0..S {
+                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                sys.kinematic_rates(&y, &mut r);
+                for c in 0..k {
+                    f[c][i] = r[c];
+                }
+            }
+            combine(h, f, &mut next, 0, k);
+            let change_k = Self::change::<Sys>(h, &weights, &next, z, 0, k);
+            z[..k].copy_from_slice(&next[..k]);
+            // The rest from the new kinematic stages.
+            for (i, e) in extras.iter_mut().enumerate() {
+                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                *e = sys.rates(i, &y, &mut r);
+                for c in k..N {
+                    f[c][i] = r[c];
+                }
+            }
+            self.counters.evaluations += S as u64;
+            combine(h, f, &mut next, k, N);
+            let change_d = Self::change::<Sys>(h, &weights, &next, z, k, N);
+            z[k..].copy_from_slice(&next[k..]);
+            let change = change_k.max(change_d);
+            let rate = change / prev;
+            // How fast the sweeps contract, away from round-off.
+            if sweep > 0 && prev > 1e3 * tol {
+                slowest = slowest.max(rate.min(1.0));
+            }
+            // Converged: below round-off, or shrinking fast enough that the
+            // next sweep would change nothing, or stalled at round-off.
+            if change <= tol
+                || (rate > 0.0 && rate < 0.5 && change * rate <= 0.1 * tol)
+                || (rate >= 1.0 && change < 1e3 * tol)
+            {
+                if slowest > SLOW_SWEEPS {
+                    self.mode = Mode::Newton;
+                }
+                return true;
+            }
+            // Diverging or too slow to be worth it: Newton takes this step.
+            if (sweep >= 2 && rate > 0.5) || !change.is_finite() {
+                return false;
+            }
+            prev = change;
+        }
+        false
+    }
+
+    /// The Jacobian of f at (`node`, `y0`) by forward differences.
+    fn compute_jacobian<Sys: StageSystem<N>>(&mut self, sys: &Sys, node: usize, y0: &[f64; N]) {
+        let mut base = [0.0; N];
+        sys.rates(node, y0, &mut base);
+        let mut r = [0.0; N];
+        for d in 0..N {
+            let delta = f64::EPSILON.sqrt() * y0[d].abs().max(1e-3);
+            let mut y = *y0;
+            y[d] += delta;
+            let actual = y[d] - y0[d];
+            sys.rates(node, &y, &mut r);
+            for c in 0..N {
+                self.jacobian[c * N + d] = (r[c] - base[c]) / actual;
+            }
+        }
+        self.counters.evaluations += N as u64 + 1;
+        self.counters.jacobians += 1;
+        self.jacobian_fresh = true;
+        self.have_jacobian = true;
+        self.lu_h = f64::NAN;
+    }
+
+    /// h ‖J‖ with the rate components' rows and columns weighted as their
+    /// convergence is (a measure of how stiff the step is).
+    fn stiffness<Sys: StageSystem<N>>(&self, h: f64) -> f64 {
+        (0..N)
+            .map(|c| {
+                (0..N)
+                    .map(|d| {
+                        let wc = if Sys::is_rate(c) { h } else { 1.0 };
+                        let wd = if Sys::is_rate(d) { h } else { 1.0 };
+                        h * self.jacobian[c * N + d].abs() * wc / wd
+                    })
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular.
+    fn factor(&mut self, h: f64) -> bool {
+        self.counters.factorisations += 1;
+        self.lu_h = h;
+        let mut ok = true;
+        for (lu, gamma) in self.lu.iter_mut().zip(self.tableau.gamma) {
+            let g = gamma.scale(1.0 / h);
+            let m = lu.matrix_mut();
+            for c in 0..N {
+                for d in 0..N {
+                    let diagonal = if c == d { g } else { Complex::ZERO };
+                    m[c * N + d] = diagonal - Complex::new(self.jacobian[c * N + d], 0.0);
+                }
+            }
+            ok &= lu.factor();
+        }
+        ok
+    }
+
+    /// Solves (I − h A ⊗ J) ΔZ = R in place (`r` becomes ΔZ, both
+    /// component-major) through the two complex systems.
+    fn solve(&self, h: f64, r: &mut Stages<N>) -> bool {
+        let t = &self.tableau;
+        let mut v = [[Complex::ZERO; N]; 2];
+        for k in 0..2 {
+            let g = t.gamma[k].scale(1.0 / h);
+            for c in 0..N {
+                let mut q = Complex::ZERO;
+                for i in 0..S {
+                    q = q + t.t_inv[k][i].scale(r[c][i]);
+                }
+                v[k][c] = g * q;
+            }
+            if !self.lu[k].solve(&mut v[k]) {
+                return false;
+            }
+        }
+        for c in 0..N {
+            for i in 0..S {
+                let x = t.t[0][i] * v[0][c] + t.t[1][i] * v[1][c];
+                r[c][i] = 2.0 * x.re;
+            }
+        }
+        true
+    }
+
+    /// Simplified Newton from `z`; true when converged. The Jacobian is
+    /// reused from earlier steps while the iteration contracts quickly;
+    /// when it slows down, it is recomputed at the current stages (the
+    /// step's middle), up to [`MAX_UPDATES`] times a step, so that a
+    /// strongly nonlinear stiff step (a light boom whose effective inertia
+    /// J + m R² u_x² changes within the step) still converges.
+    fn newton<Sys: StageSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+        z: &mut Stages<N>,
+        f: &mut Stages<N>,
+        extras: &mut [[f64; EXTRAS]; S],
+    ) -> bool {
+        let tol = 4.0 * f64::EPSILON;
+        if !self.have_jacobian {
+            self.compute_jacobian(sys, 0, y0);
+        }
+        let start = *z;
+        let mut updates = 0;
+        let mut prev = f64::INFINITY;
+        let mut rhs: Stages<N> = [[0.0; S]; N];
+        let mut converged = false;
+        for _ in 0..MAX_NEWTON {
+            // (Steps of one interval differ by round-off: the same LU.)
+            let same_h = (h - self.lu_h).abs() <= 1e-6 * h; // false for a NaN lu_h
+            if !same_h && !self.factor(h) {
+                if updates >= MAX_UPDATES {
+                    break;
+                }
+                updates += 1;
+                *z = start;
+                self.compute_jacobian(sys, 0, y0);
+                prev = f64::INFINITY;
+                continue;
+            }
+            self.counters.newton_iterations += 1;
+            let mut r = [0.0; N];
+            for (i, e) in extras.iter_mut().enumerate() {
+                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                *e = sys.rates(i, &y, &mut r);
+                for c in 0..N {
+                    f[c][i] = r[c];
+                }
+            }
+            self.counters.evaluations += S as u64;
+            // R = −G = h (A ⊗ I) F − Z
+            combine(h, f, &mut rhs, 0, N);
+            for c in 0..N {
+                for i in 0..S {
+                    rhs[c][i] -= z[c][i];
+                }
+            }
+            if !self.solve(h, &mut rhs) {
+                break;
+            }
+            let weights = Self::scales::<Sys>(h, y0, z);
+            let change = Self::change::<Sys>(h, &weights, &rhs, &[[0.0; S]; N], 0, N);
+            if !change.is_finite() {
+                break;
+            }
+            for c in 0..N {
+                for i in 0..S {
+                    z[c][i] += rhs[c][i];
+                }
+            }
+            let rate = change / prev;
+            if std::env::var("SLEWSWAY_DEBUG").is_ok() {
+                eprintln!(
+                    "newton h {h:e} change {change:e} rate {rate:e} fresh {}",
+                    self.jacobian_fresh
+                );
+            }
+            // Converged: at round-off, or contracting to it, or no longer
+            // contracting within a few hundred ulp (the floor a stiff
+            // system's round-off leaves).
+            if change <= tol
+                || (rate > 0.0 && rate < 0.5 && change * rate / (1.0 - rate) <= 0.1 * tol)
+                || (rate > SLOW_NEWTON && change < 1e2 * tol)
+            {
+                converged = true;
+                break;
+            }
+            if rate > SLOW_NEWTON && prev.is_finite() {
+                if updates >= MAX_UPDATES {
+                    break;
+                }
+                // A Jacobian for where the stages are now.
+                updates += 1;
+                let mid: [f64; N] = std::array::from_fn(|c| y0[c] + 0.5 * (z[c][1] + z[c][2]));
+                self.compute_jacobian(sys, 1, &mid);
+                prev = f64::INFINITY;
+                continue;
+            }
+            prev = change;
+        }
+        if !converged {
+            return false;
+        }
+        // f and the extras at the converged stages themselves: the last
+        // update may still be many ulp of a stiff rate.
+        let mut r = [0.0; N];
+        for (i, e) in extras.iter_mut().enumerate() {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            *e = sys.rates(i, &y, &mut r);
+            for c in 0..N {
+                f[c][i] = r[c];
+            }
+        }
+        self.counters.evaluations += S as u64;
+        if self.jacobian_fresh && self.stiffness::<Sys>(h) < NON_STIFF {
+            self.mode = Mode::FixedPoint;
+        }
+        self.jacobian_fresh = false;
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y = (x, v): x' = v, v' = −ω² x − 2ζω v (a damped oscillator, stiff
+    /// for a large ω or ζω), with the energy's rate as an extra.
+    struct Oscillator {
+        omega: f64,
+        zeta: f64,
+    }
+
+    impl StageSystem<2> for Oscillator {
+        const KINEMATIC: usize = 1;
+        fn is_rate(c: usize) -> bool {
+            c == 1
+        }
+        fn rates(&self, _node: usize, y: &[f64; 2], r: &mut [f64; 2]) -> [f64; EXTRAS] {
+            r[0] = y[1];
+            r[1] = -self.omega * self.omega * y[0] - 2.0 * self.zeta * self.omega * y[1];
+            let mut e = [0.0; EXTRAS];
+            e[0] = -2.0 * self.zeta * self.omega * y[1] * y[1];
+            e
+        }
+        fn kinematic_rates(&self, y: &[f64; 2], r: &mut [f64; 2]) {
+            r[0] = y[1];
+        }
+    }
+
+    fn energy(o: &Oscillator, y: &[f64; 2]) -> f64 {
+        0.5 * (y[1] * y[1] + o.omega * o.omega * y[0] * y[0])
+    }
+
+    #[test]
+    fn update_weights_are_b_times_a_inverse() {
+        let d = update_weights();
+        for j in 0..S {
+            let s: f64 = (0..S).map(|i| d[i] * A[i][j]).sum();
+            assert!((s - B[j]).abs() < 1e-15, "column {j}: {s} vs {}", B[j]);
+        }
+    }
+
+    /// Slow: the sweeps take every step. Stiff (h ω = 1000): Newton does,
+    /// and the undamped oscillator's energy, a quadratic invariant, is kept
+    /// to round-off at that step; a damped one balances its dissipation.
+    #[test]
+    fn sweeps_when_slow_newton_when_stiff_invariants_kept() {
+        for (omega, zeta, h, newton) in [
+            (1.0, 0.0, 0.1, false),
+            (1e4, 0.0, 0.1, true),
+            (1e4, 0.3, 0.1, true),
+        ] {
+            let o = Oscillator { omega, zeta };
+            let mut solver = StageSolver::<2>::default();
+            let mut y = [1.0 / omega, 0.5];
+            let e0 = energy(&o, &y);
+            let mut lost = 0.0;
+            for _ in 0..200 {
+                let s = solver.step(&o, h, &y).expect("converges");
+                y = s.state;
+                lost += s.extras[0];
+            }
+            let c = solver.counters();
+            assert_eq!(c.steps, 200);
+            assert_eq!(c.failures, 0);
+            if newton {
+                assert!(c.newton_steps >= 199, "{c:?}");
+                assert!(c.factorisations <= 3, "one LU reused: {c:?}");
+            } else {
+                assert_eq!(c.newton_steps, 0, "{c:?}");
+            }
+            let residual = energy(&o, &y) - e0 - lost;
+            assert!(
+                residual.abs() < 1e-12 * e0,
+                "ω {omega} ζ {zeta}: residual {residual:e} of {e0:e}"
+            );
+            if zeta == 0.0 {
+                // |R(iθ)| = 1 for Gauss–Legendre: the amplitude stays.
+                assert!((energy(&o, &y) / e0 - 1.0).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// On a non-stiff problem both iterations give the same step to round-off.
+    #[test]
+    fn newton_and_the_sweeps_agree() {
+        let o = Oscillator {
+            omega: 2.0,
+            zeta: 0.1,
+        };
+        let y0 = [0.3, -0.2];
+        let sweep = StageSolver::<2>::default().step(&o, 0.2, &y0).unwrap();
+        let mut n = StageSolver::<2> {
+            mode: Mode::Newton,
+            ..Default::default()
+        };
+        let newton = n.step(&o, 0.2, &y0).unwrap();
+        for c in 0..2 {
+            assert!((sweep.state[c] - newton.state[c]).abs() < 1e-15);
+        }
+        // Exact solution to the method's order: e^{−ζωt} rotation.
+        let exact = {
+            let (w, z) = (2.0_f64, 0.1_f64);
+            let wd = w * (1.0 - z * z).sqrt();
+            let t = 0.2;
+            let (x0, v0) = (y0[0], y0[1]);
+            let b = (v0 + z * w * x0) / wd;
+            (-z * w * t).exp() * (x0 * (wd * t).cos() + b * (wd * t).sin())
+        };
+        // One step at h ω = 0.4 of an order-8 method.
+        assert!(
+            (sweep.state[0] - exact).abs() < 1e-10,
+            "{} vs {exact}",
+            sweep.state[0]
+        );
+    }
+}
