@@ -298,5 +298,179 @@ fn machine(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, nonlinear, sweep_256, compiled_peer, machine);
+/// The crane of `params` following `motions` as a system for Dop853: the
+/// state (u, Ω) on a prescribed slew, (u, Ω, φ, φ̇, ∫ rate error) for a
+/// driven boom (the same equations as the general step, from
+/// `slewsway::physics::dynamics`).
+struct CraneRhs {
+    params: Params,
+    motions: slewsway::physics::Motions,
+    driven: Option<slewsway::physics::dynamics::Driven>,
+}
+
+type Driven9 = ode_solvers::SVector<f64, 9>;
+
+impl ode_solvers::System<f64, Driven9> for &CraneRhs {
+    fn system(&self, t: f64, y: &Driven9, dy: &mut Driven9) {
+        let p = &self.params;
+        let u = glam::DVec3::new(y[0], y[1], y[2]);
+        let w = glam::DVec3::new(y[3], y[4], y[5]);
+        let mut k = self.motions.at(t);
+        let du = w.cross(u);
+        let (dw, accel, reference) = match &self.driven {
+            Some(d) => {
+                k.slew = slewsway::physics::MoveState {
+                    value: y[6],
+                    rate: y[7],
+                    accel: 0.0,
+                };
+                let torque = d.drive_torque(t, y[7], y[8]) - d.friction_torque(y[7]);
+                let (dw, accel) = d.rates(torque, &k, p.gravity, p.drag, u, w);
+                (dw, accel, d.reference.state(t).rate)
+            }
+            None => (
+                slewsway::physics::dynamics::spin_rate(&k, p.gravity, p.drag, u, w),
+                0.0,
+                0.0,
+            ),
+        };
+        *dy = Driven9::from([
+            du.x,
+            du.y,
+            du.z,
+            dw.x,
+            dw.y,
+            dw.z,
+            y[7],
+            accel,
+            reference - y[7],
+        ]);
+    }
+}
+
+impl CraneRhs {
+    fn new(params: &Params) -> Self {
+        let motions = slewsway::physics::antisway::planned(params).expect("valid");
+        CraneRhs {
+            params: *params,
+            driven: slewsway::physics::dynamics::Driven::new(params, &motions),
+            motions,
+        }
+    }
+
+    /// Dop853 from t = 0 to `end` at `rtol`, restarted at each corner of the
+    /// motions: (RHS evaluations, the payload in the boom frame at `end`).
+    fn dop853(&self, end: f64, rtol: f64) -> (u32, glam::DVec3) {
+        let p = &self.params;
+        let mut y = Driven9::from([0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        if self.driven.is_none() {
+            y[4] = -self.motions.at(0.0).slew.rate * p.radius / p.length;
+        }
+        let mut corners: Vec<f64> = self.motions.breakpoints();
+        corners.retain(|&b| b > 0.0 && b < end);
+        corners.push(end);
+        let (mut t, mut evals) = (0.0, 0);
+        for next in corners {
+            let mut solver = ode_solvers::Dop853::from_param(
+                self,
+                t,
+                next,
+                0.0,
+                y,
+                rtol,
+                rtol * 1e-2,
+                0.9,
+                0.0,
+                0.333,
+                6.0,
+                next - t,
+                0.0,
+                10_000_000,
+                1000,
+                ode_solvers::OutputType::Sparse,
+            );
+            let stats = solver.integrate().expect("Dop853 integrates the crane");
+            evals += stats.num_eval;
+            y = *solver.y_out().last().expect("an end point");
+            t = next;
+        }
+        let l = self.motions.at(end).length.value;
+        (
+            evals,
+            glam::DVec3::new(l * y[0], l * y[1], l * (1.0 + y[2])),
+        )
+    }
+}
+
+/// The compiled peer at equal position error: slewsway at its default step
+/// and Dop853 at the loosest tolerance (of a ladder) whose final payload
+/// position is no further from a reference run (slewsway at 1/8 of the
+/// step) than slewsway's, on the paper's crane over 1000 s and on the
+/// driven, hoisting motor-start case over 100 s.
+fn peer_at_equal_error(c: &mut Criterion) {
+    let mut driven = slewsway::scenario::preset("motor-start")
+        .expect("a preset")
+        .params("motor-start")
+        .expect("valid");
+    driven.hoist = Some(slewsway::physics::Move {
+        target: 0.6,
+        start: 2.0,
+        speed: 0.05,
+        accel: 0.1,
+    });
+    let mut g = c.benchmark_group("peer_position");
+    g.sample_size(10);
+    for (name, params, end) in [
+        ("paper_1000s", Params::paper(), 1000.0),
+        ("driven_hoist_100s", driven, 100.0),
+    ] {
+        let run = |factor: f64| {
+            let m = slewsway::physics::antisway::model(&params).expect("valid");
+            let h = m.max_step() * factor;
+            let mut m = m.with_max_step(h);
+            m.advance_to(end).expect("converges");
+            m.sample().payload_in_boom
+        };
+        let reference = run(1.0 / 8.0);
+        let ours = (run(1.0) - reference).length();
+        let rhs = CraneRhs::new(&params);
+        let ladder: Vec<(f64, f64, u32)> = [
+            1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11, 1e-11, 3e-12, 1e-12, 3e-13, 1e-13,
+        ]
+        .iter()
+        .map(|&rtol| {
+            let (evals, end_point) = rhs.dop853(end, rtol);
+            (rtol, (end_point - reference).length(), evals)
+        })
+        .collect();
+        for (tol, err, evals) in &ladder {
+            eprintln!("peer_position {name}: Dop853 at rtol {tol:e}: position error {err:.3e} m, {evals} RHS evaluations");
+        }
+        let (rtol, err, _) = *ladder.iter().find(|r| r.1 <= ours).unwrap_or_else(|| {
+            ladder
+                .iter()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .expect("a ladder")
+        });
+        eprintln!(
+            "peer_position {name}: slewsway position error {ours:.3e} m at its default step; Dop853 at rtol {rtol:e}: {err:.3e} m"
+        );
+        g.bench_function(format!("{name}/ode_solvers_dop853"), |b| {
+            b.iter(|| black_box(rhs.dop853(end, black_box(rtol)).1))
+        });
+        g.bench_function(format!("{name}/slewsway"), |b| {
+            b.iter(|| black_box(run(1.0)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    nonlinear,
+    sweep_256,
+    compiled_peer,
+    machine,
+    peer_at_equal_error
+);
 criterion_main!(benches);

@@ -229,7 +229,19 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let mut f = eval(&x)?;
     let unshaped_scale = { norm(&state_at_rest(&design_params, Impulses::UNIT, omega_n)?) };
     let goal = 1e-5 * unshaped_scale.max(1e-12);
-    let feasible = |x: &[f64; 4]| x[2] > 0.0 && x[3] > x[2] && x[3] <= 1.5 * td;
+    // A positive shaper: its impulses in order, within 1.5 ZVD durations,
+    // and every amplitude in [0, 1], so the shaped command is an average of
+    // delayed copies of the reference and never outruns its rate or its
+    // acceleration (a drive too weak to follow would otherwise pull the
+    // design to impulses of any size).
+    let feasible = |x: &[f64; 4]| {
+        x[2] > 0.0
+            && x[3] > x[2]
+            && x[3] <= 1.5 * td
+            && x[0] >= 0.0
+            && x[1] >= 0.0
+            && x[0] + x[1] <= 1.0
+    };
     let mut iterations = 0;
     let mut lambda = 0.0;
     // |F| after each iteration: a design that stops improving ends.

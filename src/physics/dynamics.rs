@@ -80,6 +80,27 @@ pub struct Dynamics {
     pub drag_power: f64,
 }
 
+/// Ω̇ alone at time `k`, for `cable` u and `spin` Ω (the first equation
+/// of the module doc, without the tension and the powers of
+/// [`dynamics`]); `gravity` g (m/s²), `drag` c (1/s).
+#[inline]
+pub fn spin_rate(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVec3) -> DVec3 {
+    let (l, r) = (k.length.value, k.radius.value);
+    let ldot = k.length.rate;
+    let u = cable;
+    let udot = spin.cross(u);
+    let from_axis = DVec3::new(0.0, r, 0.0) + l * u;
+    let velocity = DVec3::new(0.0, k.radius.rate, 0.0) + ldot * u + l * udot;
+    let a = frames::applied_acceleration(gravity, k.slew.rate, k.slew.accel, from_axis, velocity);
+    let pushed = if drag == 0.0 {
+        a
+    } else {
+        let inertial_velocity = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
+        a - drag * inertial_velocity
+    } - DVec3::new(0.0, k.radius.accel, 0.0);
+    u.cross(pushed - 2.0 * ldot * udot) / l
+}
+
 /// The equations of the module doc at time `k`, for `cable` u and `spin` Ω;
 /// `gravity` g (m/s²), `drag` c (1/s).
 #[inline]
@@ -256,6 +277,41 @@ impl Driven {
         k0.slew.accel = accel;
         d.book_powers(&k0, cable);
         (d, accel)
+    }
+}
+
+impl Driven {
+    /// Ω̇ and φ̈ alone for the net torque `torque` (N·m), the same numbers
+    /// as [`Driven::dynamics`] without its powers: the step's inner loop.
+    #[inline]
+    pub fn rates(
+        &self,
+        torque: f64,
+        k: &Kinematics,
+        gravity: f64,
+        drag: f64,
+        cable: DVec3,
+        spin: DVec3,
+    ) -> (DVec3, f64) {
+        let (l, r) = (k.length.value, k.radius.value);
+        let ldot = k.length.rate;
+        let u = cable;
+        let udot = spin.cross(u);
+        let from_axis = DVec3::new(0.0, r, 0.0) + l * u;
+        let velocity = DVec3::new(0.0, k.radius.rate, 0.0) + ldot * u + l * udot;
+        let a = frames::applied_acceleration(gravity, k.slew.rate, 0.0, from_axis, velocity);
+        let pushed = if drag == 0.0 {
+            a
+        } else {
+            let v_in = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
+            a - drag * v_in
+        } - DVec3::new(0.0, k.radius.accel, 0.0);
+        let tension = u.dot(pushed) + l * udot.length_squared() - k.length.accel;
+        let accel = (torque - self.mass * r * u.x * tension)
+            / (self.drive.inertia + self.mass * r * r * u.x * u.x);
+        // −φ̈ ẑ × ρ = φ̈ (ρ_y, −ρ_x, 0).
+        let euler = accel * DVec3::new(from_axis.y, -from_axis.x, 0.0);
+        (u.cross(pushed - 2.0 * ldot * udot + euler) / l, accel)
     }
 }
 

@@ -67,6 +67,16 @@ use std::fmt;
 
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 16;
+/// A general step whose predictor missed by more than this many times its
+/// recent misses is checked by step doubling ([`ExactModel::resolve`]): on
+/// smooth motion the misses scale as (h ω)⁸ and vary by a few times from
+/// step to step; where a drive's torque turns within a step they jump by
+/// thousands.
+const SURPRISING: f64 = 30.0;
+/// Step doubling accepts where a step and its two halves agree to this.
+const RESOLVED: f64 = 1e-10;
+/// Most levels of step doubling (a step down to 1/32 of itself).
+const MAX_REFINE: u32 = 10;
 
 /// The integrator could not advance (only at parameters far outside real cranes).
 #[derive(Debug, Clone, PartialEq)]
@@ -103,6 +113,10 @@ pub struct ExactModel {
     /// The general step's stage solver (its predictor, Jacobian, LU and
     /// counters).
     solver: GeneralSolver,
+    /// The predictor's recent misses on this run's smooth motion (an
+    /// average; infinite before the first), against which a surprising step
+    /// is judged.
+    typical_surprise: f64,
     /// A stiff drive's decay rate (1/s) when the step steps over it
     /// ([`transient_rate`]): the steps after t = 0 and each corner ramp up
     /// from its time constant.
@@ -167,7 +181,8 @@ impl ExactModel {
             steps: 0,
             predictor: Predictor::new(),
             solver: GeneralSolver::new(driven.is_some()),
-            transient: transient_rate(params, max_step),
+            transient: transient_rate(params, &motions, max_step),
+            typical_surprise: f64::INFINITY,
             ramp: f64::INFINITY,
             ramp_from: None,
             sweeps_hint: 0,
@@ -273,7 +288,7 @@ impl ExactModel {
     pub fn with_max_step(mut self, max_step: f64) -> Self {
         if max_step.is_finite() && max_step > 0.0 {
             self.max_step = max_step;
-            self.transient = transient_rate(&self.params, max_step);
+            self.transient = transient_rate(&self.params, &self.motions, max_step);
         }
         self
     }
@@ -435,9 +450,19 @@ impl ExactModel {
     }
 
     /// One step of size `h` from `t`, halved (up to [`MAX_SPLITS`] times)
-    /// where its stage equations do not converge.
+    /// where its stage equations do not converge; a general step that
+    /// surprised its predictor is checked against two half steps
+    /// ([`ExactModel::resolve`]).
     fn step_split(&mut self, t: f64, h: f64, depth: u32) -> Result<(), IntegrationError> {
-        if self.try_step(t, h) {
+        if self.general {
+            if let Some(s) = self.general_step(t, h) {
+                if s.surprise.is_some_and(|x| self.surprised(x)) {
+                    return self.resolve(t, h, s, 0);
+                }
+                self.commit(&s);
+                return Ok(());
+            }
+        } else if self.try_step(t, h) {
             return Ok(());
         }
         if depth >= MAX_SPLITS {
@@ -449,45 +474,127 @@ impl ExactModel {
         self.step_split(t + 0.5 * h, 0.5 * h, depth + 1)
     }
 
-    /// One step of size `h` from `t` on the paper's or the general step;
-    /// false (the state unchanged) if its stage equations did not converge.
-    fn try_step(&mut self, t: f64, h: f64) -> bool {
-        let p = &self.params;
-        if self.general {
-            let state = (self.cable, self.spin, self.boom);
-            let Some(s) = general_step::step(
-                p,
-                &self.motions,
-                self.driven.as_ref(),
-                t,
-                h,
-                state,
-                &mut self.solver,
-            ) else {
-                return false;
-            };
-            (self.cable, self.spin, self.boom) = (s.cable, s.spin, s.boom);
-            let mut ledger = self.work.as_array();
-            for (sum, w) in ledger.iter_mut().zip(s.work) {
-                *sum += w;
-            }
-            self.work = Work::from_array(ledger);
-            self.impulse += s.impulse;
-        } else {
-            let Some(s) = paper_step::step(
-                p,
-                &self.motions.slew,
-                t,
-                h,
-                (self.cable, self.spin),
-                &mut self.predictor,
-                &mut self.sweeps_hint,
-            ) else {
-                return false;
-            };
-            (self.cable, self.spin) = (s.cable, s.spin);
-            self.work.slew += s.slew_work;
+    /// Whether a step's predictor missed by `surprise` ([`Stepped::surprise`])
+    /// far more than it does on the run's smooth motion: more than
+    /// [`SURPRISING`] times the recent misses (an average over the last
+    /// steps, which this updates), and more than 1e-6.
+    fn surprised(&mut self, surprise: f64) -> bool {
+        let typical = self.typical_surprise;
+        if surprise > SURPRISING * typical && surprise > 1e-6 {
+            return true;
         }
+        self.typical_surprise = if typical.is_finite() {
+            0.9 * typical + 0.1 * surprise
+        } else {
+            surprise
+        };
+        false
+    }
+
+    /// Step doubling where the motion turns within a step (a drive leaving
+    /// its torque limit, the tanh of a large gain): `full`, one step of
+    /// size `h` from `t` not yet taken, against two of h/2. Where they
+    /// differ by more than [`RESOLVED`] (the state weighted as the stage
+    /// solver judges it), each half is checked the same way, down to
+    /// h/2^[`MAX_REFINE`]; the halves stand. Elsewhere nothing changes:
+    /// smooth motion does not surprise the predictor.
+    fn resolve(
+        &mut self,
+        t: f64,
+        h: f64,
+        full: general_step::GeneralStepped,
+        depth: u32,
+    ) -> Result<(), IntegrationError> {
+        let start = (
+            self.cable,
+            self.spin,
+            self.boom,
+            self.work,
+            self.impulse,
+            self.steps,
+        );
+        self.solver.reset_predictor();
+        self.step_split_plain(t, 0.5 * h)?;
+        self.step_split_plain(t + 0.5 * h, 0.5 * h)?;
+        let differ = |a: DVec3, b: DVec3, w: f64| (a - b).abs().max_element() * w;
+        let gap = differ(self.cable, full.cable, 1.0)
+            .max(differ(self.spin, full.spin, h))
+            .max((self.boom[0] - full.boom[0]).abs())
+            .max(h * (self.boom[1] - full.boom[1]).abs());
+        if gap <= RESOLVED || depth + 1 >= MAX_REFINE {
+            return Ok(());
+        }
+        (
+            self.cable,
+            self.spin,
+            self.boom,
+            self.work,
+            self.impulse,
+            self.steps,
+        ) = start;
+        self.solver.reset_predictor();
+        for (from, size) in [(t, 0.5 * h), (t + 0.5 * h, 0.5 * h)] {
+            match self.general_step(from, size) {
+                Some(half) => self.resolve(from, size, half, depth + 1)?,
+                None => self.step_split(from, size, MAX_SPLITS - 1)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// A step of size `h` from `t`, halved where it does not converge, but
+    /// never checked ([`ExactModel::resolve`]'s halves).
+    fn step_split_plain(&mut self, t: f64, h: f64) -> Result<(), IntegrationError> {
+        match self.general_step(t, h) {
+            Some(s) => {
+                self.commit(&s);
+                Ok(())
+            }
+            None => self.step_split(t, h, 1),
+        }
+    }
+
+    /// One general step of size `h` from `t`, not yet taken.
+    fn general_step(&mut self, t: f64, h: f64) -> Option<general_step::GeneralStepped> {
+        general_step::step(
+            &self.params,
+            &self.motions,
+            self.driven.as_ref(),
+            t,
+            h,
+            (self.cable, self.spin, self.boom),
+            &mut self.solver,
+        )
+    }
+
+    /// Takes the general step `s`.
+    fn commit(&mut self, s: &general_step::GeneralStepped) {
+        (self.cable, self.spin, self.boom) = (s.cable, s.spin, s.boom);
+        let mut ledger = self.work.as_array();
+        for (sum, w) in ledger.iter_mut().zip(s.work) {
+            *sum += w;
+        }
+        self.work = Work::from_array(ledger);
+        self.impulse += s.impulse;
+        self.steps += 1;
+    }
+
+    /// One step of the paper's equations of size `h` from `t`; false (the
+    /// state unchanged) if its stage equations did not converge.
+    fn try_step(&mut self, t: f64, h: f64) -> bool {
+        let Some(s) = paper_step::step(
+            &self.params,
+            &self.motions.slew,
+            t,
+            h,
+            (self.cable, self.spin),
+            &mut self.predictor,
+            &mut self.sweeps_hint,
+        ) else {
+            return false;
+        };
+        (self.cable, self.spin) = (s.cable, s.spin);
+        self.work.slew += s.slew_work;
         self.steps += 1;
         true
     }

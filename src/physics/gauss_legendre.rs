@@ -320,12 +320,12 @@ impl Diagonalised {
         let gamma = [upper[0], upper[1]];
         // An eigenvector of A⁻¹ for γ: (I − γ A) v = 0 with v₃ = 1.
         let vector = |g: Complex| -> [Complex; S] {
-            let mut lu = ComplexLu::new(S - 1);
+            let mut lu = ComplexLu::<{ S - 1 }>::default();
             let mut b = [Complex::ZERO; S - 1];
             for r in 0..S - 1 {
                 for col in 0..S - 1 {
                     let delta = if r == col { 1.0 } else { 0.0 };
-                    lu.matrix_mut()[r * (S - 1) + col] = c(delta, 0.0) - g.scale(A[r][col]);
+                    lu.matrix_mut()[r][col] = c(delta, 0.0) - g.scale(A[r][col]);
                 }
                 b[r] = g.scale(A[r][S - 1]);
             }
@@ -336,10 +336,10 @@ impl Diagonalised {
         let (v0, v2) = (vector(gamma[0]), vector(gamma[1]));
         let columns = [v0, v0.map(Complex::conj), v2, v2.map(Complex::conj)];
         // T⁻¹ row by row: solve Tᵀ x = e_k.
-        let mut lu = ComplexLu::new(S);
+        let mut lu = ComplexLu::<S>::default();
         for r in 0..S {
             for (col, v) in columns.iter().enumerate() {
-                lu.matrix_mut()[r * S + col] = v[r];
+                lu.matrix_mut()[r][col] = v[r];
             }
         }
         let factored = lu.factor();

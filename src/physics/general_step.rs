@@ -51,11 +51,19 @@ impl StageSystem<6> for Prescribed {
     }
 
     #[inline]
-    fn rates(&self, node: usize, y: &[f64; 6], r: &mut [f64; 6]) -> [f64; EXTRAS] {
+    fn rates(&self, node: usize, y: &[f64; 6], r: &mut [f64; 6]) {
+        let (u, w) = (vec3(y, 0), vec3(y, 3));
+        put(r, 0, w.cross(u));
+        put(
+            r,
+            3,
+            dynamics::spin_rate(&self.nodes[node], self.gravity, self.drag, u, w),
+        );
+    }
+
+    fn extras(&self, node: usize, y: &[f64; 6]) -> [f64; EXTRAS] {
         let (u, w) = (vec3(y, 0), vec3(y, 3));
         let d = dynamics::dynamics(&self.nodes[node], self.gravity, self.drag, u, w);
-        put(r, 0, w.cross(u));
-        put(r, 3, d.spin_rate);
         let m = self.mass;
         let mut e = [0.0; EXTRAS];
         e[0] = m * d.slew_power;
@@ -78,20 +86,18 @@ struct DrivenBoom<'a> {
     /// The speed drive's reference rate at the nodes, rad/s.
     reference: [f64; S],
     driven: &'a Driven,
+    /// The drive's stiffness λ, 1/s ([`super::params::Drive::stiffness`]).
+    stiffness: f64,
     gravity: f64,
     drag: f64,
     mass: f64,
 }
 
-impl StageSystem<9> for DrivenBoom<'_> {
-    const KINEMATIC: usize = 4;
-
-    fn is_rate(c: usize) -> bool {
-        (4..8).contains(&c)
-    }
-
+impl DrivenBoom<'_> {
+    /// The equations at `node` for the state `y`: the dynamics, φ̈, and
+    /// the drive's and the friction's torques.
     #[inline]
-    fn rates(&self, node: usize, y: &[f64; 9], r: &mut [f64; 9]) -> [f64; EXTRAS] {
+    fn evaluate(&self, node: usize, y: &[f64; 9]) -> (dynamics::Dynamics, f64, f64, f64) {
         let (u, angle, w, rate, integral) = (vec3(y, 0), y[3], vec3(y, 4), y[7], y[8]);
         let dr = self.driven;
         let drive = dr.drive_torque_at(self.reference[node], rate, integral);
@@ -103,11 +109,51 @@ impl StageSystem<9> for DrivenBoom<'_> {
             accel: 0.0,
         };
         let (d, accel) = dr.dynamics(drive - friction, &k, self.gravity, self.drag, u, w);
+        (d, accel, drive, friction)
+    }
+}
+
+impl StageSystem<9> for DrivenBoom<'_> {
+    const KINEMATIC: usize = 4;
+
+    fn is_rate(c: usize) -> bool {
+        (4..8).contains(&c)
+    }
+
+    /// The boom's rate to 1/(h (1 + h λ)), λ the drive's stiffness: a
+    /// motor or a speed loop turns its error into torque by a slope that
+    /// can be large against J, and the ledger integrates that torque's work.
+    fn rate_floor(&self, c: usize, h: f64) -> f64 {
+        if c == 7 {
+            1.0 / (h * (1.0 + h * self.stiffness))
+        } else {
+            1.0 / h
+        }
+    }
+
+    #[inline]
+    fn rates(&self, node: usize, y: &[f64; 9], r: &mut [f64; 9]) {
+        let (u, angle, w, rate, integral) = (vec3(y, 0), y[3], vec3(y, 4), y[7], y[8]);
+        let dr = self.driven;
+        let torque =
+            dr.drive_torque_at(self.reference[node], rate, integral) - dr.friction_torque(rate);
+        let mut k = self.nodes[node];
+        k.slew = MoveState {
+            value: angle,
+            rate,
+            accel: 0.0,
+        };
+        let (spin_rate, accel) = dr.rates(torque, &k, self.gravity, self.drag, u, w);
         put(r, 0, w.cross(u));
         r[3] = rate;
-        put(r, 4, d.spin_rate);
+        put(r, 4, spin_rate);
         r[7] = accel;
         r[8] = self.reference[node] - rate;
+    }
+
+    fn extras(&self, node: usize, y: &[f64; 9]) -> [f64; EXTRAS] {
+        let rate = y[7];
+        let (d, _, drive, friction) = self.evaluate(node, y);
         // The cable's work on the payload and on the boom cancel: the drive
         // and the friction act on the system instead.
         let m = self.mass;
@@ -129,6 +175,9 @@ impl StageSystem<9> for DrivenBoom<'_> {
 }
 
 /// The stage solver of a run on the general step, for its kind of state.
+// One per model, made once and never moved on a step: boxing the larger
+// variant would only add an indirection to every step.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum GeneralSolver {
     Prescribed(StageSolver<6>),
@@ -174,6 +223,8 @@ pub struct GeneralStepped {
     pub work: [f64; 6],
     /// The angular impulse of the external torques over the step, N·m·s.
     pub impulse: f64,
+    /// The stage solver's [`Stepped::surprise`].
+    pub surprise: Option<f64>,
 }
 
 /// One Gauss–Legendre step of size `h` from time `t` of the general
@@ -198,6 +249,7 @@ pub fn step(
                 nodes,
                 reference: std::array::from_fn(|i| driven.reference.state(t + C[i] * h).rate),
                 driven,
+                stiffness: driven.drive.stiffness(p.mass, p.radius),
                 gravity: p.gravity,
                 drag: p.drag,
                 mass: p.mass,
@@ -211,6 +263,7 @@ pub fn step(
                 boom: [y[3], y[7], y[8]],
                 work: std::array::from_fn(|i| s.extras[i]),
                 impulse: s.extras[TORQUE],
+                surprise: s.surprise,
             })
         }
         (GeneralSolver::Prescribed(solver), None) => {
@@ -228,6 +281,7 @@ pub fn step(
                 boom: b0,
                 work: work(&s),
                 impulse: 0.0,
+                surprise: s.surprise,
             })
         }
         // A solver made for the other kind of run: never, by construction.

@@ -199,29 +199,32 @@ impl std::ops::Div for Complex {
     }
 }
 
-/// The complex counterpart of [`Lu`]: a square complex matrix, row-major,
-/// factored in place with partial pivoting.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ComplexLu {
-    n: usize,
-    a: Vec<Complex>,
-    pivots: Vec<usize>,
+/// The complex counterpart of [`Lu`] for an N × N matrix of a size known
+/// when compiling (the stage solver's state): fixed arrays, so the loops
+/// unroll and nothing is checked at run time, factored in place with partial
+/// pivoting, the pivots' reciprocals kept for the solves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ComplexLu<const N: usize> {
+    a: [[Complex; N]; N],
+    pivots: [usize; N],
+    inverse_diagonal: [Complex; N],
     factored: bool,
 }
 
-impl ComplexLu {
-    /// Room for an `n` × `n` matrix, all zeros.
-    pub fn new(n: usize) -> Self {
+impl<const N: usize> Default for ComplexLu<N> {
+    fn default() -> Self {
         ComplexLu {
-            n,
-            a: vec![Complex::ZERO; n * n],
-            pivots: vec![0; n],
+            a: [[Complex::ZERO; N]; N],
+            pivots: [0; N],
+            inverse_diagonal: [Complex::ZERO; N],
             factored: false,
         }
     }
+}
 
-    /// The matrix to factor, row-major (filling it forgets the factors).
-    pub fn matrix_mut(&mut self) -> &mut [Complex] {
+impl<const N: usize> ComplexLu<N> {
+    /// The matrix to factor, by rows (filling it forgets the factors).
+    pub fn matrix_mut(&mut self) -> &mut [[Complex; N]; N] {
         self.factored = false;
         &mut self.a
     }
@@ -229,19 +232,18 @@ impl ComplexLu {
     /// Factors the matrix in place; false when it is singular to working
     /// precision or not finite.
     pub fn factor(&mut self) -> bool {
-        let n = self.n;
         let a = &mut self.a;
-        if !a.iter().all(|v| v.is_finite()) {
+        if !a.iter().flatten().all(|v| v.is_finite()) {
             self.factored = false;
             return false;
         }
-        let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs_max()));
+        let scale = a.iter().flatten().fold(0.0_f64, |m, v| m.max(v.abs_max()));
         let tiny = scale * f64::EPSILON * 1e-3;
-        for k in 0..n {
+        for k in 0..N {
             let mut p = k;
-            let mut best = a[k * n + k].abs_max();
-            for r in k + 1..n {
-                let v = a[r * n + k].abs_max();
+            let mut best = a[k][k].abs_max();
+            for (r, row) in a.iter().enumerate().skip(k + 1) {
+                let v = row[k].abs_max();
                 if v > best {
                     best = v;
                     p = r;
@@ -252,22 +254,18 @@ impl ComplexLu {
                 return false;
             }
             self.pivots[k] = p;
-            if p != k {
-                for c in 0..n {
-                    a.swap(k * n + c, p * n + c);
-                }
-            }
-            let pivot = a[k * n + k];
-            for r in k + 1..n {
-                if a[r * n + k] == Complex::ZERO {
+            a.swap(k, p);
+            let inv = Complex::new(1.0, 0.0) / a[k][k];
+            self.inverse_diagonal[k] = inv;
+            let pivot_row = a[k];
+            for row in a.iter_mut().skip(k + 1) {
+                if row[k] == Complex::ZERO {
                     continue;
                 }
-                let f = a[r * n + k] / pivot;
-                a[r * n + k] = f;
-                let (top, bottom) = a.split_at_mut(r * n);
-                let pivot_row = &top[k * n + k + 1..k * n + n];
-                for (x, p) in bottom[k + 1..n].iter_mut().zip(pivot_row) {
-                    *x = *x - f * *p;
+                let f = row[k] * inv;
+                row[k] = f;
+                for c in k + 1..N {
+                    row[c] = row[c] - f * pivot_row[c];
                 }
             }
         }
@@ -276,31 +274,27 @@ impl ComplexLu {
     }
 
     /// Solves A x = b in place; false without factors or for a non-finite x.
-    pub fn solve(&self, b: &mut [Complex]) -> bool {
-        if !self.factored || b.len() != self.n {
+    pub fn solve(&self, b: &mut [Complex; N]) -> bool {
+        if !self.factored {
             return false;
         }
-        let n = self.n;
         let a = &self.a;
-        for k in 0..n {
-            let p = self.pivots[k];
-            if p != k {
-                b.swap(k, p);
-            }
+        for k in 0..N {
+            b.swap(k, self.pivots[k]);
         }
-        for r in 1..n {
+        for r in 1..N {
             let mut s = Complex::ZERO;
-            for (l, x) in a[r * n..r * n + r].iter().zip(&b[..r]) {
-                s = s + *l * *x;
+            for c in 0..r {
+                s = s + a[r][c] * b[c];
             }
             b[r] = b[r] - s;
         }
-        for r in (0..n).rev() {
+        for r in (0..N).rev() {
             let mut s = Complex::ZERO;
-            for (u, x) in a[r * n + r + 1..r * n + n].iter().zip(&b[r + 1..]) {
-                s = s + *u * *x;
+            for c in r + 1..N {
+                s = s + a[r][c] * b[c];
             }
-            b[r] = (b[r] - s) / a[r * n + r];
+            b[r] = (b[r] - s) * self.inverse_diagonal[r];
         }
         b.iter().all(|v| v.is_finite())
     }
@@ -357,12 +351,10 @@ mod tests {
                     .fold(Complex::ZERO, |s, (a, v)| s + *a * *v)
             })
             .collect();
-        let mut lu = ComplexLu::new(3);
-        for (r, row) in m.iter().enumerate() {
-            lu.matrix_mut()[r * 3..r * 3 + 3].copy_from_slice(row);
-        }
+        let mut lu = ComplexLu::<3>::default();
+        *lu.matrix_mut() = m;
         assert!(lu.factor());
-        let mut sol = b;
+        let mut sol = [b[0], b[1], b[2]];
         assert!(lu.solve(&mut sol));
         for (s, want) in sol.iter().zip(x) {
             assert!((*s - want).abs_max() < 1e-14, "{sol:?}");

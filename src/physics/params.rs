@@ -332,6 +332,14 @@ pub struct Drive {
     pub gain_i: Option<f64>,
 }
 
+/// The fastest a drive may damp its boom, 1/s (see [`Drive::stiffness`]):
+/// eleven decades above any crane's (a tower crane's friction acts at about
+/// 1e-2 /s, its speed loop at a few /s). Up to it the exact model steps over
+/// the drive's decay by Newton; above it (a boom of a microgram-metre² held
+/// by 1e7 N·m·s of friction) the round-off of the drive's torque over J
+/// swamps the motion and the stage equations no longer converge.
+pub const MAX_DRIVE_RATE: f64 = 1e12;
+
 /// Bandwidth ω_c (rad/s) and damping ζ of the speed loop the default gains give.
 pub const SPEED_LOOP: (f64, f64) = (2.0, 1.0);
 /// Rate over which Coulomb friction turns on, rad/s (tanh(φ̇ / this)).
@@ -573,6 +581,10 @@ impl Params {
             if let Some(g) = d.gain_i {
                 GAIN_I.check(g)?;
             }
+            let rate = d.stiffness(self.mass, self.radius);
+            if rate.is_nan() || rate > MAX_DRIVE_RATE {
+                return Err(ParamError::DriveTooStiff { rate });
+            }
         }
         if self.shaper.is_on() {
             if let Some(l) = self.shaper.design_length {
@@ -620,6 +632,8 @@ pub enum ParamError {
     LinearNeedsUniform,
     /// The analytic solution is for a fixed cable length and radius without drag.
     LinearNeedsRigid,
+    /// The drive damps the boom faster than [`MAX_DRIVE_RATE`].
+    DriveTooStiff { rate: f64 },
     /// An input shaper on a motion that has no rate command to shape.
     ShaperNeedsStartStop,
     /// The exact shaper's design failed (the exact model did not converge
@@ -664,6 +678,14 @@ impl fmt::Display for ParamError {
             ParamError::ShaperFailed { reason } => {
                 write!(f, "the exact shaper could not be designed: {reason}")
             }
+            ParamError::DriveTooStiff { rate } => write!(
+                f,
+                "the boom drive damps the boom at {} /s ((friction + stall torque/no-load rate, or \
+                 the speed loop's gains)/J), above the {} /s it may: give a larger boom inertia or \
+                 smaller torques, friction or gains",
+                format::sig(*rate, 4),
+                format::sig(MAX_DRIVE_RATE, 4)
+            ),
             ParamError::LinearNeedsRigid => write!(
                 f,
                 "the linear model (the paper's analytic solution, eqs 18–23) is for a fixed cable length \

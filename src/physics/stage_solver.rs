@@ -21,10 +21,9 @@
 //!   a fast mode (a light boom under a heavy payload, a stiff drive) no
 //!   longer sets the step.
 //!
-//! A step starts on the fixed point while the last steps showed the problem
-//! non-stiff there, and on Newton after the sweeps were slow or diverged;
-//! after a Newton step whose h‖J‖ is small again it goes back to the
-//! sweeps. Both start from the [`StagePredictor`]'s guess: the last two
+//! A step starts on the fixed point while the last steps converged there in
+//! a few sweeps, and on Newton after the sweeps were slow or diverged; in
+//! Newton mode every [`PROBE_EVERY`]th step tries the sweeps first again. Both start from the [`StagePredictor`]'s guess: the last two
 //! steps' stage derivatives extrapolated.
 //!
 //! The update y1 = y0 + Σ d_i Z_i (instead of h Σ b_i f_i, the same in
@@ -68,9 +67,22 @@ pub trait StageSystem<const N: usize> {
     /// other components.
     fn is_rate(c: usize) -> bool;
 
-    /// f at `node` for the state `y` into `rates`, and the quantities
-    /// integrated alongside (W for powers, N·m for a torque).
-    fn rates(&self, node: usize, y: &[f64; N], rates: &mut [f64; N]) -> [f64; EXTRAS];
+    /// A rate component's change is judged against its size, or this if
+    /// that is larger (in the rate's units; by default 1/h, a rate whose
+    /// change over the step h is one radian of the kinematic components);
+    /// smaller for a rate that a large slope turns into a torque whose work
+    /// the energy ledger integrates.
+    fn rate_floor(&self, _c: usize, h: f64) -> f64 {
+        1.0 / h
+    }
+
+    /// f at `node` for the state `y` into `rates`.
+    fn rates(&self, node: usize, y: &[f64; N], rates: &mut [f64; N]);
+
+    /// The quantities integrated alongside at `node` for the state `y` (W
+    /// for powers, N·m for a torque), asked once per node at the converged
+    /// stages.
+    fn extras(&self, node: usize, y: &[f64; N]) -> [f64; EXTRAS];
 
     /// The kinematic rates alone (the first [`StageSystem::KINEMATIC`] of
     /// `rates`).
@@ -105,22 +117,31 @@ pub struct Stepped<const N: usize> {
     pub state: [f64; N],
     /// h Σ b_i e_i of the extras at the converged stages.
     pub extras: [f64; EXTRAS],
+    /// How far the predictor's guess was from the converged increments
+    /// (weighted as the convergence is), relative to the increments' size,
+    /// when the sweeps solved a step the predictor guessed: near 0 where
+    /// the motion is smooth over the last steps, of order 1 where something
+    /// turned within the step (a drive leaving its torque limit).
+    pub surprise: Option<f64>,
 }
 
 /// Most sweeps of one step before it goes to Newton.
 const MAX_SWEEPS: usize = 40;
 /// Most Newton iterations of one step (all its Jacobians together).
 const MAX_NEWTON: usize = 30;
-/// A converged fixed-point step whose contraction was slower than this
-/// sends the next step to Newton.
-const SLOW_SWEEPS: f64 = 0.3;
-/// Newton goes back to the sweeps when h ‖J‖ (rate components times h) is
-/// below this.
-const NON_STIFF: f64 = 0.15;
+/// A converged fixed-point step that took more sweeps than this (about
+/// what a simplified Newton step costs) sends the next step to Newton.
+const SLOW_SWEEPS: usize = 16;
+/// In Newton mode every this many steps try the sweeps first again: the
+/// problem may have become non-stiff (a hoist paid out, a drive let go).
+const PROBE_EVERY: u64 = 32;
 /// Newton iterations contracting slower than this recompute the Jacobian.
 const SLOW_NEWTON: f64 = 0.25;
 /// Most Jacobians recomputed within one step.
 const MAX_UPDATES: usize = 3;
+/// The weighted update below which the full Newton fallback accepts an
+/// iteration that no longer contracts (its round-off floor).
+const STALLED_FULL: f64 = 1e-10;
 
 /// dᵀ = bᵀ A⁻¹: y1 = y0 + Σ d_i Z_i.
 fn update_weights() -> [f64; S] {
@@ -218,10 +239,18 @@ pub struct StageSolver<const N: usize> {
     have_jacobian: bool,
     /// The LUs of γ_k/h − J (the Newton matrix I − h A ⊗ J split by the
     /// diagonalised tableau) for `lu_h`.
-    lu: [ComplexLu; 2],
+    lu: [ComplexLu<N>; 2],
     lu_h: f64,
     tableau: Diagonalised,
     d: [f64; S],
+    /// Sweeps the last fixed-point step took.
+    sweeps_hint: usize,
+    /// Newton steps since the sweeps were last tried.
+    since_probe: u64,
+    /// The full Newton fallback's 4N × 4N matrix, its four per-node
+    /// Jacobians (row-major, node after node) and its right-hand side, made
+    /// on its first use.
+    full: Option<(Lu, Vec<f64>, Vec<f64>)>,
     counters: Counters,
 }
 
@@ -233,10 +262,13 @@ impl<const N: usize> Default for StageSolver<N> {
             jacobian: vec![0.0; N * N],
             jacobian_fresh: false,
             have_jacobian: false,
-            lu: [ComplexLu::new(N), ComplexLu::new(N)],
+            lu: [ComplexLu::default(); 2],
             lu_h: f64::NAN,
             tableau: Diagonalised::new(),
             d: update_weights(),
+            sweeps_hint: 0,
+            since_probe: 0,
+            full: None,
             counters: Counters::default(),
         }
     }
@@ -266,31 +298,33 @@ impl<const N: usize> StageSolver<N> {
 
     /// The size of component `c`'s values over the step, for judging a
     /// change of it: at least 1 (a unit vector, an angle in rad), rates
-    /// times h.
+    /// times h at least their [`StageSystem::rate_floor`].
+    /// (The weight a change of component `c` is judged with: h for rates,
+    /// over that size.)
     #[inline]
-    fn scales<Sys: StageSystem<N>>(h: f64, y0: &[f64; N], z: &Stages<N>) -> [f64; N] {
+    fn weights<Sys: StageSystem<N>>(sys: &Sys, h: f64, y0: &[f64; N], z: &Stages<N>) -> [f64; N] {
         std::array::from_fn(|c| {
-            let w = if Sys::is_rate(c) { h } else { 1.0 };
-            let m = z[c]
-                .iter()
-                .fold(y0[c].abs(), |m, v| m.max((y0[c] + v).abs()));
-            1.0 / (w * m).max(1.0)
+            let mut m = y0[c].abs();
+            for v in z[c] {
+                let x = (y0[c] + v).abs();
+                m = if x > m { x } else { m };
+            }
+            if Sys::is_rate(c) {
+                1.0 / m.max(sys.rate_floor(c, h))
+            } else {
+                1.0 / m.max(1.0)
+            }
         })
     }
 
     /// The largest weighted change between `a` and `b` over components `from..to`.
     #[inline]
-    fn change<Sys: StageSystem<N>>(
-        h: f64,
-        weights: &[f64; N],
-        a: &Stages<N>,
-        b: &Stages<N>,
-        from: usize,
-        to: usize,
-    ) -> f64 {
+    fn change(weights: &[f64; N], a: &Stages<N>, b: &Stages<N>, from: usize, to: usize) -> f64 {
+        // Not `f64::max`, which spends instructions on NaN: a NaN here shows
+        // up in the step's result, which is checked.
         let mut m: f64 = 0.0;
         for c in from..to {
-            let w = if Sys::is_rate(c) { h } else { 1.0 } * weights[c];
+            let w = weights[c];
             for i in 0..S {
                 let d = (a[c][i] - b[c][i]).abs() * w;
                 m = if d > m { d } else { m };
@@ -309,24 +343,38 @@ impl<const N: usize> StageSolver<N> {
     ) -> Option<Stepped<N>> {
         let mut z: Stages<N> = [[0.0; S]; N];
         let mut f: Stages<N> = [[0.0; S]; N];
-        let mut extras = [[0.0; EXTRAS]; S];
         let predicted = self.predictor.guess(h, &mut z);
         if !predicted {
             self.plain_guess(sys, h, y0, &mut z);
         }
         let guess = z;
+        // In Newton mode, now and then the sweeps first again.
+        let probe = self.mode == Mode::Newton && self.since_probe >= PROBE_EVERY;
+        if probe || self.mode == Mode::FixedPoint {
+            self.since_probe = 0;
+        } else {
+            self.since_probe += 1;
+        }
         let mut done =
-            self.mode == Mode::FixedPoint && self.sweeps(sys, h, y0, &mut z, &mut f, &mut extras);
+            (self.mode == Mode::FixedPoint || probe) && self.sweeps(sys, h, y0, &mut z, &mut f);
         if !done {
             self.mode = Mode::Newton;
             self.counters.newton_steps += 1;
             z = guess;
-            done = self.newton(sys, h, y0, &mut z, &mut f, &mut extras);
+            done = self.newton(sys, h, y0, &mut z, &mut f);
             // The predictor extrapolates smooth stage derivatives; those of
-            // a fast mode stepped over are not: once more from f(y0).
+            // a fast mode stepped over are not: once more from the stages at
+            // y0 (Z = 0, where a stiff mode's stages are near).
             if !done && predicted {
-                self.plain_guess(sys, h, y0, &mut z);
-                done = self.newton(sys, h, y0, &mut z, &mut f, &mut extras);
+                z = [[0.0; S]; N];
+                done = self.newton(sys, h, y0, &mut z, &mut f);
+            }
+            // The stages straddle a sharp turn of the rates (a drive's
+            // torque limit under a large gain): one Jacobian cannot serve
+            // all four nodes.
+            if !done {
+                z = [[0.0; S]; N];
+                done = self.full_newton(sys, h, y0, &mut z, &mut f);
             }
         }
         if !done {
@@ -341,8 +389,19 @@ impl<const N: usize> StageSolver<N> {
                 + self.d[2] * z[c][2]
                 + self.d[3] * z[c][3]
         });
+        let extras: [[f64; EXTRAS]; S] = std::array::from_fn(|i| {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            sys.extras(i, &y)
+        });
         let integrated: [f64; EXTRAS] =
             std::array::from_fn(|e| h * (0..S).map(|i| B[i] * extras[i][e]).sum::<f64>());
+        let surprise =
+            (predicted && self.mode == Mode::FixedPoint && self.sweeps_hint > 0).then(|| {
+                let weights = Self::weights(sys, h, y0, &z);
+                let miss = Self::change(&weights, &guess, &z, 0, N);
+                let size = Self::change(&weights, &z, &[[0.0; S]; N], 0, N);
+                miss / size.max(f64::MIN_POSITIVE)
+            });
         if !(state.iter().all(|v| v.is_finite()) && integrated.iter().all(|v| v.is_finite())) {
             self.counters.failures += 1;
             self.predictor.reset();
@@ -353,6 +412,7 @@ impl<const N: usize> StageSolver<N> {
         Some(Stepped {
             state,
             extras: integrated,
+            surprise,
         })
     }
 
@@ -376,8 +436,8 @@ impl<const N: usize> StageSolver<N> {
         combine(h, &f, z, 0, N);
     }
 
-    /// Block Gauss–Seidel sweeps from `z`; true when converged (`f` and
-    /// `extras` then at the converged stages). A converged step that
+    /// Block Gauss–Seidel sweeps from `z`; true when converged (`f` then at
+    /// the converged stages). A converged step that
     /// contracted slowly sends the next step to Newton.
     fn sweeps<Sys: StageSystem<N>>(
         &mut self,
@@ -386,16 +446,16 @@ impl<const N: usize> StageSolver<N> {
         y0: &[f64; N],
         z: &mut Stages<N>,
         f: &mut Stages<N>,
-        extras: &mut [[f64; EXTRAS]; S],
     ) -> bool {
         let k = Sys::KINEMATIC;
         let tol = 4.0 * f64::EPSILON;
         let mut prev = f64::INFINITY;
-        let mut slowest: f64 = 0.0;
         let mut next = *z;
+        let weights = Self::weights(sys, h, y0, z);
+        // The last step's sweeps but two run untested.
+        let untested = self.sweeps_hint.saturating_sub(2);
         for sweep in 0..MAX_SWEEPS {
             self.counters.sweeps += 1;
-            let weights = Self::scales::<Sys>(h, y0, z);
             // The kinematic components from the current stages.
             let mut r = [0.0; N];
             for i in 0..S {
@@ -406,43 +466,58 @@ impl<const N: usize> StageSolver<N> {
                 }
             }
             combine(h, f, &mut next, 0, k);
-            let change_k = Self::change::<Sys>(h, &weights, &next, z, 0, k);
+            let tested = sweep >= untested;
+            let change_k = if tested {
+                Self::change(&weights, &next, z, 0, k)
+            } else {
+                0.0
+            };
             z[..k].copy_from_slice(&next[..k]);
             // The rest from the new kinematic stages.
-            for (i, e) in extras.iter_mut().enumerate() {
+            for i in 0..S {
                 let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                *e = sys.rates(i, &y, &mut r);
+                sys.rates(i, &y, &mut r);
                 for c in k..N {
                     f[c][i] = r[c];
                 }
             }
             self.counters.evaluations += S as u64;
             combine(h, f, &mut next, k, N);
-            let change_d = Self::change::<Sys>(h, &weights, &next, z, k, N);
+            let change_d = if tested {
+                Self::change(&weights, &next, z, k, N)
+            } else {
+                0.0
+            };
             z[k..].copy_from_slice(&next[k..]);
+            if !tested {
+                continue;
+            }
             let change = change_k.max(change_d);
             let rate = change / prev;
-            // How fast the sweeps contract, away from round-off.
-            if sweep > 0 && prev > 1e3 * tol {
-                slowest = slowest.max(rate.min(1.0));
-            }
             // Converged: below round-off, or shrinking fast enough that the
             // next sweep would change nothing, or stalled at round-off.
             if change <= tol
                 || (rate > 0.0 && rate < 0.5 && change * rate <= 0.1 * tol)
                 || (rate >= 1.0 && change < 1e3 * tol)
             {
-                if slowest > SLOW_SWEEPS {
-                    self.mode = Mode::Newton;
-                }
+                self.sweeps_hint = sweep + 1;
+                // Sweeps that cost more than a Newton iteration would:
+                // Newton takes the next steps.
+                self.mode = if sweep + 1 > SLOW_SWEEPS {
+                    Mode::Newton
+                } else {
+                    Mode::FixedPoint
+                };
                 return true;
             }
             // Diverging or too slow to be worth it: Newton takes this step.
-            if (sweep >= 2 && rate > 0.5) || !change.is_finite() {
+            if (sweep >= untested + 2 && rate > 0.5) || !change.is_finite() {
+                self.sweeps_hint = 0;
                 return false;
             }
             prev = change;
         }
+        self.sweeps_hint = 0;
         false
     }
 
@@ -468,22 +543,6 @@ impl<const N: usize> StageSolver<N> {
         self.lu_h = f64::NAN;
     }
 
-    /// h ‖J‖ with the rate components' rows and columns weighted as their
-    /// convergence is (a measure of how stiff the step is).
-    fn stiffness<Sys: StageSystem<N>>(&self, h: f64) -> f64 {
-        (0..N)
-            .map(|c| {
-                (0..N)
-                    .map(|d| {
-                        let wc = if Sys::is_rate(c) { h } else { 1.0 };
-                        let wd = if Sys::is_rate(d) { h } else { 1.0 };
-                        h * self.jacobian[c * N + d].abs() * wc / wd
-                    })
-                    .sum::<f64>()
-            })
-            .fold(0.0, f64::max)
-    }
-
     /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular.
     fn factor(&mut self, h: f64) -> bool {
         self.counters.factorisations += 1;
@@ -495,7 +554,7 @@ impl<const N: usize> StageSolver<N> {
             for c in 0..N {
                 for d in 0..N {
                     let diagonal = if c == d { g } else { Complex::ZERO };
-                    m[c * N + d] = diagonal - Complex::new(self.jacobian[c * N + d], 0.0);
+                    m[c][d] = diagonal - Complex::new(self.jacobian[c * N + d], 0.0);
                 }
             }
             ok &= lu.factor();
@@ -543,7 +602,6 @@ impl<const N: usize> StageSolver<N> {
         y0: &[f64; N],
         z: &mut Stages<N>,
         f: &mut Stages<N>,
-        extras: &mut [[f64; EXTRAS]; S],
     ) -> bool {
         let tol = 4.0 * f64::EPSILON;
         if !self.have_jacobian {
@@ -569,9 +627,9 @@ impl<const N: usize> StageSolver<N> {
             }
             self.counters.newton_iterations += 1;
             let mut r = [0.0; N];
-            for (i, e) in extras.iter_mut().enumerate() {
+            for i in 0..S {
                 let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                *e = sys.rates(i, &y, &mut r);
+                sys.rates(i, &y, &mut r);
                 for c in 0..N {
                     f[c][i] = r[c];
                 }
@@ -587,8 +645,8 @@ impl<const N: usize> StageSolver<N> {
             if !self.solve(h, &mut rhs) {
                 break;
             }
-            let weights = Self::scales::<Sys>(h, y0, z);
-            let change = Self::change::<Sys>(h, &weights, &rhs, &[[0.0; S]; N], 0, N);
+            let weights = Self::weights(sys, h, y0, z);
+            let change = Self::change(&weights, &rhs, &[[0.0; S]; N], 0, N);
             if !change.is_finite() {
                 break;
             }
@@ -598,12 +656,6 @@ impl<const N: usize> StageSolver<N> {
                 }
             }
             let rate = change / prev;
-            if std::env::var("SLEWSWAY_DEBUG").is_ok() {
-                eprintln!(
-                    "newton h {h:e} change {change:e} rate {rate:e} fresh {}",
-                    self.jacobian_fresh
-                );
-            }
             // Converged: at round-off, or contracting to it, or no longer
             // contracting within a few hundred ulp (the floor a stiff
             // system's round-off leaves).
@@ -630,22 +682,159 @@ impl<const N: usize> StageSolver<N> {
         if !converged {
             return false;
         }
-        // f and the extras at the converged stages themselves: the last
+        // f at the converged stages themselves: the last
         // update may still be many ulp of a stiff rate.
         let mut r = [0.0; N];
-        for (i, e) in extras.iter_mut().enumerate() {
+        for i in 0..S {
             let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-            *e = sys.rates(i, &y, &mut r);
+            sys.rates(i, &y, &mut r);
             for c in 0..N {
                 f[c][i] = r[c];
             }
         }
         self.counters.evaluations += S as u64;
-        if self.jacobian_fresh && self.stiffness::<Sys>(h) < NON_STIFF {
-            self.mode = Mode::FixedPoint;
-        }
         self.jacobian_fresh = false;
         true
+    }
+}
+
+impl<const N: usize> StageSolver<N> {
+    /// The residual of the stage equations, R = h (A ⊗ I) F(Z) − Z, with F
+    /// evaluated into `f`, and its weighted size.
+    fn stage_residual<Sys: StageSystem<N>>(
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+        z: &Stages<N>,
+        f: &mut Stages<N>,
+        r: &mut Stages<N>,
+    ) -> f64 {
+        let mut rates = [0.0; N];
+        for i in 0..S {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            sys.rates(i, &y, &mut rates);
+            for c in 0..N {
+                f[c][i] = rates[c];
+            }
+        }
+        combine(h, f, r, 0, N);
+        for c in 0..N {
+            for i in 0..S {
+                r[c][i] -= z[c][i];
+            }
+        }
+        let weights = Self::weights(sys, h, y0, z);
+        Self::change(&weights, r, &[[0.0; S]; N], 0, N)
+    }
+
+    /// Full Newton on the stage equations, the last resort before the
+    /// step is halved: a Jacobian at each node (by forward differences),
+    /// the 4N × 4N system I − h (a_ij J_j) solved by LU, and each update
+    /// halved until the weighted residual falls. Where the simplified
+    /// iteration's one Jacobian fails, the nodes sit on different sides of
+    /// a sharp turn of the rates: a speed loop's tanh torque limit under a
+    /// gain orders of magnitude above J, stiff inside the band and not at
+    /// all outside it.
+    fn full_newton<Sys: StageSystem<N>>(
+        &mut self,
+        sys: &Sys,
+        h: f64,
+        y0: &[f64; N],
+        z: &mut Stages<N>,
+        f: &mut Stages<N>,
+    ) -> bool {
+        let tol = 4.0 * f64::EPSILON;
+        let n = S * N;
+        let (lu, jac, delta) = self
+            .full
+            .get_or_insert_with(|| (Lu::new(n), vec![0.0; S * N * N], vec![0.0; n]));
+        let mut r: Stages<N> = [[0.0; S]; N];
+        let mut size = Self::stage_residual(sys, h, y0, z, f, &mut r);
+        self.counters.evaluations += S as u64;
+        let mut prev_change = f64::INFINITY;
+        for _ in 0..MAX_NEWTON {
+            self.counters.newton_iterations += 1;
+            // Each node's Jacobian at its own stage.
+            let mut base = [0.0; N];
+            let mut moved = [0.0; N];
+            for i in 0..S {
+                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                sys.rates(i, &y, &mut base);
+                for d in 0..N {
+                    let delta = f64::EPSILON.sqrt() * y[d].abs().max(1e-3);
+                    let mut yp = y;
+                    yp[d] += delta;
+                    let actual = yp[d] - y[d];
+                    sys.rates(i, &yp, &mut moved);
+                    for c in 0..N {
+                        jac[(i * N + c) * N + d] = (moved[c] - base[c]) / actual;
+                    }
+                }
+            }
+            self.counters.evaluations += (S * (N + 1)) as u64;
+            self.counters.jacobians += S as u64;
+            // Unknowns ordered (node, component): row (i, c), column (j, d).
+            let m = lu.matrix_mut();
+            for i in 0..S {
+                for c in 0..N {
+                    let row = (i * N + c) * n;
+                    for j in 0..S {
+                        for d in 0..N {
+                            let identity = if i == j && c == d { 1.0 } else { 0.0 };
+                            m[row + j * N + d] = identity - h * A[i][j] * jac[(j * N + c) * N + d];
+                        }
+                    }
+                }
+            }
+            self.counters.factorisations += 1;
+            if !lu.factor() {
+                return false;
+            }
+            for (k, v) in delta.iter_mut().enumerate() {
+                *v = r[k % N][k / N];
+            }
+            if !lu.solve(delta) {
+                return false;
+            }
+            let step: Stages<N> =
+                std::array::from_fn(|c| std::array::from_fn(|i| delta[i * N + c]));
+            let weights = Self::weights(sys, h, y0, z);
+            let change = Self::change(&weights, &step, &[[0.0; S]; N], 0, N);
+            if !change.is_finite() {
+                return false;
+            }
+            // Backtracking: the full update where it lowers the residual,
+            // else halves of it.
+            let mut t = 1.0;
+            let mut accepted = false;
+            for _ in 0..12 {
+                let trial: Stages<N> =
+                    std::array::from_fn(|c| std::array::from_fn(|i| z[c][i] + t * step[c][i]));
+                let mut rt = [[0.0; S]; N];
+                let mut ft = [[0.0; S]; N];
+                let st = Self::stage_residual(sys, h, y0, &trial, &mut ft, &mut rt);
+                self.counters.evaluations += S as u64;
+                if st.is_finite() && (st < size || st <= tol) {
+                    (*z, *f, r, size) = (trial, ft, rt, st);
+                    accepted = true;
+                    break;
+                }
+                t *= 0.5;
+            }
+            // Converged: the update at round-off; or no longer shrinking
+            // (the floor the round-off of rates a million million times
+            // the motion's leaves, where a drive's slope over J is huge)
+            // while below STALLED_FULL.
+            if change <= tol || size <= tol || (change < STALLED_FULL && change > 0.5 * prev_change)
+            {
+                return accepted || change <= tol;
+            }
+            if !accepted {
+                return false;
+            }
+            prev_change = change;
+        }
+        false
     }
 }
 
@@ -665,9 +854,11 @@ mod tests {
         fn is_rate(c: usize) -> bool {
             c == 1
         }
-        fn rates(&self, _node: usize, y: &[f64; 2], r: &mut [f64; 2]) -> [f64; EXTRAS] {
+        fn rates(&self, _node: usize, y: &[f64; 2], r: &mut [f64; 2]) {
             r[0] = y[1];
             r[1] = -self.omega * self.omega * y[0] - 2.0 * self.zeta * self.omega * y[1];
+        }
+        fn extras(&self, _node: usize, y: &[f64; 2]) -> [f64; EXTRAS] {
             let mut e = [0.0; EXTRAS];
             e[0] = -2.0 * self.zeta * self.omega * y[1] * y[1];
             e

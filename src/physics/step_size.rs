@@ -7,15 +7,17 @@
 //!   and Euler accelerations, the hoist and the trolley, drag).
 //! * **A driven boom's own oscillation** (the light boom swinging against
 //!   the cable's horizontal stiffness, ω_b = √(g/l + m g R²/(l J)),
-//!   [`boom_rate`]) is resolved, at one radian a step, while it is at most
-//!   [`STEP_OVER`] times faster than that step resolves; a faster one is
-//!   stepped over. Gauss–Legendre is A-stable with |R(iy)| = 1 and
+//!   [`boom_rate`]) is resolved, at [`RADIANS_PER_STEP`], while it is at
+//!   most [`STEP_OVER`] times faster than that step resolves; a faster one
+//!   is stepped over. Gauss–Legendre is A-stable with |R(iy)| = 1 and
 //!   symplectic: the fast oscillation keeps its amplitude and its energy
 //!   (a quadratic invariant of the linearised mode, kept to round-off),
 //!   only its phase is not followed, and it is small (the torque over J
 //!   ω_b²) and invisible at the sway's time scale.
-//! * **A stiff drive's decay** (friction, the motor's slope, the speed
-//!   loop's gains over J, [`transient_rate`]) is stepped over too, after a
+//! * **A drive's decay** (friction, the motor's slope, the speed loop's
+//!   gains over J, [`transient_rate`]) is resolved the same way while it
+//!   is at most [`STEP_OVER`] times faster; a stiffer one is stepped over
+//!   too, after a
 //!   **ramp**: from t = 0 and from each corner of the motions the steps
 //!   start at half its time constant and double ([`RAMP_START`]), so the
 //!   transient it damps is resolved before the steps grow. (Gauss–Legendre
@@ -26,13 +28,30 @@
 //! The stage equations of a stepped-over mode are stiff; the
 //! [`super::stage_solver`] solves them by simplified Newton.
 //!
-//! What each output is accurate to at the default step (`tests/stiff.rs`
-//! checks it against runs at a quarter of the step over the machines of
-//! the parameter table): the payload's position relative to the boom
-//! within 1e-6 of the cable length, the slew angle within 1e-6 rad, the
-//! cable tension within 1e-5 of the weight, over 600 s; the cable length
-//! (|u| = 1) and, for a uniform slew, the Jacobi integral, to round-off at
-//! any step; the energy ledger's residual within 1e-9 m g l.
+//! What each output is accurate to at the default step, measured against
+//! runs at a quarter of the step over 600 s on machines drawn from the
+//! parameter table (`tests/stiff.rs` checks these bounds; `examples/
+//! random_machines.rs` draws them):
+//!
+//! * **A prescribed slew** (the paper's crane, start–stop slews, operator
+//!   tracks, with hoisting, trolley travel and drag): the payload's
+//!   position relative to the boom within 1e-6 of the cable length, the
+//!   cable tension within 1e-6 of the weight (200 drawn machines: 1.5e-7
+//!   and 1.5e-7).
+//! * **A driven boom**: the same sway and slew resolution while its drive
+//!   stays within its torque limit; where a speed drive's reference asks
+//!   for more acceleration than its torque limit gives, the drive leaves
+//!   and re-enters the limit through the tanh of its gain (k_p e against
+//!   M_max) in about one step, and the step does not resolve that turn:
+//!   the payload's position is then within 1e-2 of the cable length, the
+//!   slew angle within 1e-2 rad and the tension within 1e-2 of the weight
+//!   (200 drawn machines: 7.8e-3, 2.5e-3 and 8.0e-3; below 1e-4 without
+//!   such saturation). Output times are step boundaries, so a finer
+//!   output step (`simulate --dt`) resolves it.
+//! * **At any step**: the cable length (|u| = 1) to round-off (1e-12),
+//!   for a uniform slew the Jacobi integral, and the energy ledger's
+//!   residual within 1e-9 of m g l or of the ledger's largest work term
+//!   where a strong drive moves more energy through the boom.
 
 use super::motions::Motions;
 use super::params::Params;
@@ -41,9 +60,16 @@ use super::params::Params;
 /// default step.
 pub const STEPS_PER_PERIOD: f64 = 10.0;
 
-/// A driven boom's oscillation up to this many times faster than the
-/// sway's step is resolved (h ω_b ≤ 1); a faster one is stepped over.
+/// A driven boom's oscillation or decay up to this many times faster than
+/// the sway's step resolves is resolved ([`RADIANS_PER_STEP`]); a faster
+/// one is stepped over.
 pub const STEP_OVER: f64 = 4.0;
+
+/// How finely a boom's own mode is resolved where it is: h ω ≤ 2, three
+/// steps a period of an oscillation (Gauss–Legendre's phase error there is
+/// about 4e-8 (h ω)⁹ = 2e-5 rad a step, on a mode whose amplitude is the
+/// drive's torque over J ω_b²).
+pub const RADIANS_PER_STEP: f64 = 2.0;
 
 /// The first step after t = 0 or a corner of a run whose drive is stepped
 /// over, in time constants of its decay (the following steps double).
@@ -51,16 +77,20 @@ pub const RAMP_START: f64 = 0.5;
 
 /// The default largest step, s: [`STEPS_PER_PERIOD`] steps per
 /// [`sway_period`], shortened to resolve a driven boom's own oscillation
-/// ([`boom_rate`]) at one radian a step while that is at most
+/// ([`boom_rate`]) and its drive's decay (friction, the motor's slope, the
+/// speed loop) at [`RADIANS_PER_STEP`] while they are at most
 /// [`STEP_OVER`] times faster.
 pub fn default_step(params: &Params, motions: &Motions) -> f64 {
     let h = sway_period(params, motions) / STEPS_PER_PERIOD;
-    let fast = boom_rate(params, motions);
-    if h * fast > 1.0 && h * fast <= STEP_OVER {
-        1.0 / fast
-    } else {
-        h
-    }
+    // The boom's own modes the step still resolves, at RADIANS_PER_STEP.
+    let drive = params
+        .drive
+        .map_or(0.0, |d| d.stiffness(params.mass, params.radius));
+    let resolved = RADIANS_PER_STEP;
+    [boom_rate(params, motions), drive]
+        .into_iter()
+        .filter(|&fast| h * fast > resolved && h * fast <= resolved * STEP_OVER)
+        .fold(h, |h, fast| h.min(resolved / fast))
 }
 
 /// The period of the fastest motion the pendulum can have, s: 2π over
@@ -103,10 +133,17 @@ pub fn boom_rate(params: &Params, motions: &Motions) -> f64 {
 /// The rate at which a stiff drive damps the boom's motion, 1/s, when the
 /// default step steps over it (its ramp's time constant is the inverse):
 /// friction, the motor's slope or the speed loop's gains, and the Coulomb
-/// friction's smoothing, over J ([`super::params::Drive::stiffness`]).
-/// `None` when the step resolves it (or there is no drive).
-pub fn transient_rate(params: &Params, max_step: f64) -> Option<f64> {
+/// friction's smoothing, over J ([`super::params::Drive::stiffness`]); and
+/// for a speed drive the rate at which its rate error crosses the band where
+/// the torque limit's tanh turns (k_p e ≈ M_max) when the reference
+/// accelerates, a_ref k_p / M_max. `None` when the step resolves both (or
+/// there is no drive).
+pub fn transient_rate(params: &Params, motions: &Motions, max_step: f64) -> Option<f64> {
     let d = params.drive?;
-    let rate = d.stiffness(params.mass, params.radius);
+    let mut rate = d.stiffness(params.mass, params.radius);
+    if d.kind == super::params::DriveKind::Speed {
+        let (kp, _) = d.gains(params.mass, params.radius);
+        rate = rate.max(motions.reference.peak_accel() * kp / d.torque_limit);
+    }
     (rate * max_step > 1.0 && rate.is_finite()).then_some(rate)
 }

@@ -1,0 +1,183 @@
+//! Every crane fast and accurate (issue 19): machines drawn from the
+//! parameter table (every drive, hoist, trolley, drag and shaper; masses 0.5
+//! kg to 20 t; booms 1e-3 to 1e8 kg·m²), and the cases that were slow or
+//! refused, simulate 600 s without a refusal or a failure; at the default
+//! step each output is as accurate as `physics::step_size` says, against a
+//! run at a quarter of the step; the energy ledger balances.
+//!
+//! (`examples/random_machines.rs` runs 2000 of them through the command
+//! line and times them: `bash scripts/random-machines.sh`.)
+
+#![allow(clippy::unwrap_used)] // a test crate: an unwrap that fails is a failing test
+
+#[path = "common/machines.rs"]
+mod machines;
+
+use slewsway::physics::{antisway, ExactModel, Params};
+
+/// Runs `p` for `duration` s at its default step and at a quarter of it,
+/// compared every second: the largest payload offset (over the cable
+/// length), slew angle and tension differences, the largest energy
+/// residual over m g l, and the largest |u| − 1.
+fn against_a_quarter_step(p: &Params, duration: f64) -> [f64; 5] {
+    let base = antisway::model(p).unwrap();
+    let h = base.max_step();
+    let mut a = base.clone();
+    let mut b = base.with_max_step(h / 4.0);
+    let mut e = [0.0_f64; 5];
+    for k in 1..=(duration as u64) {
+        let t = k as f64;
+        a.advance_to(t).unwrap();
+        b.advance_to(t).unwrap();
+        let (sa, sb) = (a.sample(), b.sample());
+        assert!(sa.is_finite(), "t = {t}");
+        let l = sa.length.min(p.length);
+        e[0] = e[0].max((sa.payload_in_boom - sb.payload_in_boom).length() / l);
+        e[1] = e[1].max((sa.slew_angle - sb.slew_angle).abs());
+        e[2] = e[2].max((sa.tension_ratio - sb.tension_ratio).abs());
+        let mgl = p.mass * p.gravity * sa.length;
+        e[3] = e[3].max(sa.energy_residual.unwrap().abs() / mgl);
+        e[4] = e[4].max((a.cable().length() - 1.0).abs());
+    }
+    e
+}
+
+/// The runs the issue found slow or refused simulate, and fast enough that
+/// their step is the sway's, not their stiffness': the light boom under
+/// 25 t, the light motor boom under 17.8 t, the hoisted tower crane, a
+/// light boom with a strong motor, a stiff speed loop.
+#[test]
+fn the_slow_and_refused_cases_simulate() {
+    let cases: [&[(&str, &str)]; 5] = [
+        &[
+            ("length", "10.2775"),
+            ("omega", "0.63573"),
+            ("mass", "25083.6"),
+            ("stop-angle", "2.8621"),
+            ("trolley-to", "6.56"),
+            ("trolley-speed", "1.28369"),
+            ("drive", "speed"),
+            ("boom-inertia", "13.3008"),
+            ("stall-torque", "195.5"),
+            ("friction", "22.7145"),
+            ("torque-limit", "0.0237423"),
+        ],
+        &[
+            ("mass", "17786.9"),
+            ("stop-angle", "1.92578"),
+            ("trolley-to", "2.56351"),
+        ],
+        &[("hoist-to", "0.522552"), ("trolley-to", "28.4009")],
+        &[("boom-inertia", "0.001"), ("stall-torque", "1e5")],
+        &[
+            ("drive", "speed"),
+            ("boom-inertia", "1e3"),
+            ("gain-p", "1e8"),
+            ("torque-limit", "1e7"),
+        ],
+    ];
+    let presets = [
+        "paper",
+        "motor-start",
+        "tower-crane-shaped",
+        "motor-start",
+        "tower-crane",
+    ];
+    for (preset, flags) in presets.into_iter().zip(cases) {
+        let m = machines::Machine {
+            preset,
+            flags: flags
+                .iter()
+                .map(|(f, v)| (f.to_string(), v.to_string()))
+                .collect(),
+        };
+        let p = m.scenario().params("the case").unwrap();
+        let mut model = antisway::model(&p).unwrap();
+        // The step is the sway's (at most the default's rule), never the
+        // drive's stiffness.
+        let sway = slewsway::physics::step_size::sway_period(&p, model.motions()) / 10.0;
+        assert!(
+            model.max_step() >= 0.25 * sway,
+            "{preset} {flags:?}: step {}",
+            model.max_step()
+        );
+        model.advance_to(600.0).unwrap();
+        let s = model.sample();
+        assert!(s.is_finite());
+        let mgl = p.mass * p.gravity * p.length;
+        assert!(
+            s.energy_residual.unwrap().abs() <= 1e-9 * mgl,
+            "{preset} {flags:?}: residual {:e} of m g l {mgl:e}",
+            s.energy_residual.unwrap()
+        );
+    }
+}
+
+/// At the default step each output is as accurate as `physics::step_size`
+/// says, against a run at a quarter of the step, over 600 s of drawn
+/// machines: prescribed slews to 1e-6, driven booms to 1e-2 (a speed drive
+/// saturating at its torque limit), the cable length to round-off.
+#[test]
+fn the_default_step_is_as_accurate_as_documented() {
+    let (mut prescribed, mut driven) = (0, 0);
+    let mut i = 0;
+    while prescribed + driven < 40 {
+        let m = machines::machine(2026, i);
+        i += 1;
+        let Ok(p) = m.scenario().params("the draw") else {
+            continue;
+        };
+        let [pos, slew, tension, energy, unit] = against_a_quarter_step(&p, 600.0);
+        let bound = if p.drive.is_some() {
+            driven += 1;
+            1e-2
+        } else {
+            prescribed += 1;
+            assert!(slew == 0.0, "{:?}: a prescribed slew is exact", m.args());
+            1e-6
+        };
+        let args = m.args();
+        assert!(pos <= bound, "{args:?}: position {pos:e} of l");
+        assert!(slew <= bound, "{args:?}: slew {slew:e} rad");
+        assert!(tension <= bound, "{args:?}: tension {tension:e}");
+        assert!(energy <= 1e-9, "{args:?}: energy residual {energy:e} m g l");
+        assert!(unit <= 1e-12, "{args:?}: |u| − 1 = {unit:e}");
+    }
+    // Both kinds were drawn.
+    assert!(
+        prescribed >= 5 && driven >= 5,
+        "{prescribed} prescribed, {driven} driven"
+    );
+}
+
+/// Drawn machines simulate 600 s, their energy ledgers balanced. (A stage
+/// solve that does not converge is halved and solved again: that is the
+/// model's business, never the user's.)
+#[test]
+fn drawn_machines_simulate_without_a_failure() {
+    let (mut run, mut i) = (0, 0);
+    while run < 150 {
+        let m = machines::machine(2026, i);
+        i += 1;
+        let Ok(p) = m.scenario().params("the draw") else {
+            continue;
+        };
+        run += 1;
+        let mut model: ExactModel = antisway::model(&p).unwrap();
+        model.advance_to(600.0).unwrap();
+        let s = model.sample();
+        assert!(s.is_finite(), "{:?}", m.args());
+        // Round-off relative to the ledger's largest entry: m g l, or a
+        // work term where a strong drive or friction moves far more energy
+        // through the boom than the pendulum holds.
+        let mgl = p.mass * p.gravity * p.length.min(s.length);
+        let work = s.work.unwrap();
+        let scale = work.as_array().iter().fold(mgl, |m, w| m.max(w.abs()));
+        assert!(
+            s.energy_residual.unwrap().abs() <= 1e-9 * scale,
+            "{:?}: residual {:e} of the ledger's largest entry {scale:e}",
+            m.args(),
+            s.energy_residual.unwrap()
+        );
+    }
+}
