@@ -6,7 +6,7 @@
 # simulated second.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo bench --bench nonlinear -- 'peer|machine' 2>&1 | grep -E "^(peer|machine|plain|driven)|time:" || true
+cargo bench --bench nonlinear -- 'peer|machine' 2>&1 | grep -E "^(peer|machine|plain|driven)|time:|position error" || true
 cargo bench --bench shaping 2>&1 | grep -E "^(shaping|boom)|time:" || true
 python3 - <<'PY'
 import json, pathlib
@@ -22,6 +22,9 @@ general = mean("machine", "plain_general_step_100s")
 print(f"machine: plain {plain/1e6:.2f} ms, driven + hoist {driven/1e6:.2f} ms per 100 s -> {driven/plain:.2f}x the plain cost")
 print(f"         (the general step on the plain crane: {general/1e6:.2f} ms, {general/plain:.2f}x; "
       f"driven + hoist over that: {driven/general:.2f}x)")
+for case in ("paper_1000s", "driven_hoist_100s"):
+    peer, ours = mean("peer_position", f"{case}/ode_solvers_dop853"), mean("peer_position", f"{case}/slewsway")
+    print(f"peer at equal position error, {case}: Dop853 {peer/1e6:.2f} ms, slewsway {ours/1e6:.2f} ms -> {peer/ours:.1f}x")
 for case in ("boom5_cable10", "boom20_cable30"):
     one = mean("shaping", f"{case}/one_simulation")
     design = mean("shaping", f"{case}/exact_design")

@@ -720,7 +720,21 @@ mod tests {
         );
     }
 
+    /// 10,000 cases, or more where `PROPTEST_CASES` asks for more.
+    fn link_cases() -> proptest::test_runner::Config {
+        let asked = std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|v| v.trim().parse::<u32>().ok());
+        proptest::test_runner::Config {
+            cases: asked.map_or(10_000, |n| n.max(10_000)),
+            failure_persistence: None,
+            ..proptest::test_runner::Config::default()
+        }
+    }
+
     proptest::proptest! {
+        #![proptest_config(link_cases())]
+
         #[test]
         fn never_panics(q in ".{0,200}") {
             let _ = params_from_query(&q);

@@ -16,22 +16,42 @@ use slewsway::scenario::table::{ParamRow, Section, ROWS};
 use slewsway::scenario::Scenario;
 use slewsway::share;
 
-/// The stiffness rule's sentence (a drive too fast for its boom).
-const STIFF: &str = "the boom drive acts at";
+/// The stiffness rule's sentence (a drive that damps its boom faster than
+/// `params::MAX_DRIVE_RATE`, eleven decades above a crane's).
+const STIFF: &str = "the boom drive damps the boom at";
 
-/// Cases of each library-level property.
+/// The least number of cases of each library-level property.
 const CASES: u32 = 10_000;
-/// Cases of the command-line property (a process each).
+/// The least number of cases of the command-line property (a process each).
 const CLI_CASES: u32 = 500;
 
-fn config(cases: u32) -> ProptestConfig {
+/// `floor` cases, or more where `PROPTEST_CASES` asks for more (CI or a
+/// long local run raises it; nothing lowers it under the floor).
+fn config(floor: u32) -> ProptestConfig {
     ProptestConfig {
-        cases,
+        cases: cases_at_least(floor),
         failure_persistence: None,
-        // Drives too stiff to simulate are drawn and refused (filtered out).
         max_global_rejects: 1_000_000,
         ..ProptestConfig::default()
     }
+}
+
+/// `PROPTEST_CASES` where it is a number above `floor`, else `floor`.
+fn cases_at_least(floor: u32) -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.trim().parse::<u32>().ok())
+        .map_or(floor, |n| n.max(floor))
+}
+
+#[test]
+fn the_case_count_reads_proptest_cases_with_a_floor() {
+    // The environment of this process decides the expected value.
+    let asked = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.trim().parse::<u32>().ok());
+    assert_eq!(cases_at_least(500), asked.map_or(500, |n| n.max(500)));
+    assert!(cases_at_least(10_000) >= 10_000);
 }
 
 /// A value inside `l`, log-uniform (the ranges span decades; from a tenth of
@@ -102,13 +122,8 @@ fn a_move(l: params::MoveLimits) -> impl Strategy<Value = Option<Move>> {
 }
 
 fn valid_params() -> impl Strategy<Value = Params> {
-    // Drives stiffer than the model runs are refused (see the scenario, link
-    // and command-line properties); of the rest, those a few steps cover.
-    any_params().prop_filter("a drive too stiff for a quick run", |p| {
-        p.validate().is_ok()
-            && p.drive
-                .is_none_or(|d| d.stiffness(p.mass, p.radius) < 100.0)
-    })
+    // Every valid machine, however stiff its drive: the model runs them all.
+    any_params().prop_filter("valid", |p| p.validate().is_ok())
 }
 
 fn any_params() -> impl Strategy<Value = Params> {
@@ -191,12 +206,9 @@ fn a_drive() -> impl Strategy<Value = Option<Drive>> {
             inside(params::TORQUE_LIMIT),
         )
             .prop_map(|(kind, inertia, torque, rate, friction, limit)| Drive {
-                // Torques and friction on the scale of the inertia, so that
-                // most drives are ones a model can run (the stiffness rule).
-                stall_torque: (torque * inertia * 1e-12)
-                    .clamp(params::STALL_TORQUE.min, params::STALL_TORQUE.max),
+                stall_torque: torque,
                 no_load_rate: rate,
-                friction: (friction * inertia * 1e-12).min(params::VISCOUS_FRICTION.max),
+                friction,
                 torque_limit: limit,
                 ..Drive::new(kind, inertia, rate)
             }),
@@ -321,12 +333,9 @@ proptest! {
     fn valid_parameters_run_without_nan(p in valid_params()) {
         prop_assert!(p.validate().is_ok());
         let mut m = antisway::model(&p).unwrap();
-        if let Err(e) = m.advance_to(3.0 * m.max_step()) {
-            // Only a drive stiffer than any real one (friction of 1e12 N·m·s on
-            // a boom of 1e-6 kg·m², say) may stop it, with a sentence.
-            prop_assert!(p.drive.is_some() && e.to_string().contains("could not converge"), "{}", e);
-            return Ok(());
-        }
+        // Every machine the table allows steps, however stiff its drive.
+        let t = 3.0 * m.max_step();
+        m.advance_to(t).map_err(|e| TestCaseError::fail(format!("{e} for {p:?}")))?;
         let s = m.sample();
         prop_assert!(s.is_finite(), "{:?}", s);
         let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, s.length);
@@ -398,8 +407,8 @@ proptest! {
         let result = Scenario::parse(&text, "f.toml").unwrap().params("f.toml");
         match (expected(&given, kind, drive), result) {
             (Ok(()), Ok(p)) => reads_back(&p, &given)?,
-            // A drive whose numbers are each in range may together act too
-            // fast on its boom: refused by the stiffness rule, in one sentence.
+            // A drive whose numbers are each in range may together damp the
+            // boom faster than any model steps: refused in one sentence.
             (Ok(()), Err(e)) if drive.is_some() && e.to_string().contains(STIFF) => {}
             (Err(name), Err(e)) => {
                 let e = e.to_string();

@@ -14,12 +14,17 @@
 //!   per node and shrinks the error by about h times the fastest rate of the
 //!   problem, so it serves while that product is well below one;
 //! * **simplified Newton**: (I − h A ⊗ J) ΔZ = −(Z − h (A ⊗ I) F(Z)), with J
-//!   the Jacobian of f at the step's start by finite differences, and one LU
-//!   of the 4N × 4N matrix ([`super::linalg::Lu`]), both reused over the
-//!   following steps while the iteration converges quickly (recomputed when
-//!   it slows down or the step size changes). It converges at any step, so
-//!   a fast mode (a light boom under a heavy payload, a stiff drive) no
-//!   longer sets the step.
+//!   the Jacobian of f by finite differences (at the step's start, again at
+//!   the mid-stages when the iteration slows), the matrix split by the
+//!   diagonalised tableau ([`Diagonalised`]) into two complex N × N systems
+//!   ([`super::linalg::ComplexLu`]), their LUs reused over the following
+//!   steps while the iteration converges quickly. It converges at any step,
+//!   so a fast mode (a light boom under a heavy payload, a stiff drive) no
+//!   longer sets the step;
+//! * and where that fails, **full Newton**: a Jacobian at each node, the
+//!   4N × 4N system solved by LU ([`super::linalg::Lu`]) and each update
+//!   halved until the residual falls, for stages that straddle a sharp turn
+//!   of f (a speed drive's tanh torque limit under a large gain).
 //!
 //! A step starts on the fixed point while the last steps converged there in
 //! a few sweeps, and on Newton after the sweeps were slow or diverged; in
@@ -35,9 +40,8 @@
 //! of the state's components (judged on the increments, rate components
 //! times h); every quadratic invariant of f is then kept to round-off, as
 //! by the method itself. It gives up (`None`, the caller halves the step)
-//! only when neither iteration converges, which the crane's equations do
-//! not produce for any machine the parameter table accepts
-//! (`tests/stiff.rs`). [`Counters`] say what a run cost.
+//! only when no iteration converges; the step halves and the machines of
+//! the parameter table run (`tests/stiff.rs`, `tests/properties.rs`). [`Counters`] say what a run cost.
 
 // Stage arithmetic: one index runs over several arrays at once (nodes,
 // components, tableau rows), as the formulas are written.
