@@ -359,8 +359,10 @@ impl CraneRhs {
     }
 
     /// Dop853 from t = 0 to `end` at `rtol`, restarted at each corner of the
-    /// motions: (RHS evaluations, the payload in the boom frame at `end`).
-    fn dop853(&self, end: f64, rtol: f64) -> (u32, glam::DVec3) {
+    /// motions: (RHS evaluations, the payload in the boom frame at `end`);
+    /// `None` where Dop853 gives up (its stiffness detection, on a loose
+    /// tolerance of the driven boom).
+    fn dop853(&self, end: f64, rtol: f64) -> Option<(u32, glam::DVec3)> {
         let p = &self.params;
         let mut y = Driven9::from([0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
         if self.driven.is_none() {
@@ -389,16 +391,16 @@ impl CraneRhs {
                 1000,
                 ode_solvers::OutputType::Sparse,
             );
-            let stats = solver.integrate().expect("Dop853 integrates the crane");
+            let stats = solver.integrate().ok()?;
             evals += stats.num_eval;
             y = *solver.y_out().last().expect("an end point");
             t = next;
         }
         let l = self.motions.at(end).length.value;
-        (
+        Some((
             evals,
             glam::DVec3::new(l * y[0], l * y[1], l * (1.0 + y[2])),
-        )
+        ))
     }
 }
 
@@ -438,9 +440,14 @@ fn peer_at_equal_error(c: &mut Criterion) {
             1e-8, 3e-9, 1e-9, 3e-10, 1e-10, 3e-11, 1e-11, 3e-12, 1e-12, 3e-13, 1e-13,
         ]
         .iter()
-        .map(|&rtol| {
-            let (evals, end_point) = rhs.dop853(end, rtol);
-            (rtol, (end_point - reference).length(), evals)
+        .filter_map(|&rtol| {
+            let Some((evals, end_point)) = rhs.dop853(end, rtol) else {
+                eprintln!(
+                    "peer_position {name}: Dop853 at rtol {rtol:e} gave up (stiffness detected)"
+                );
+                return None;
+            };
+            Some((rtol, (end_point - reference).length(), evals))
         })
         .collect();
         for (tol, err, evals) in &ladder {
@@ -456,7 +463,7 @@ fn peer_at_equal_error(c: &mut Criterion) {
             "peer_position {name}: slewsway position error {ours:.3e} m at its default step; Dop853 at rtol {rtol:e}: {err:.3e} m"
         );
         g.bench_function(format!("{name}/ode_solvers_dop853"), |b| {
-            b.iter(|| black_box(rhs.dop853(end, black_box(rtol)).1))
+            b.iter(|| black_box(rhs.dop853(end, black_box(rtol)).map(|r| r.1)))
         });
         g.bench_function(format!("{name}/slewsway"), |b| {
             b.iter(|| black_box(run(1.0)))
