@@ -388,7 +388,9 @@ impl CraneRhs {
                 next - t,
                 0.0,
                 10_000_000,
-                1000,
+                // Its stiffness test off: on the driven boom it stops at
+                // every tolerance of the ladder; counted is what the steps cost.
+                u32::MAX,
                 ode_solvers::OutputType::Sparse,
             );
             let stats = solver.integrate().ok()?;

@@ -23,7 +23,7 @@ print(f"machine: plain {plain/1e6:.2f} ms, driven + hoist {driven/1e6:.2f} ms pe
 print(f"         (the general step on the plain crane: {general/1e6:.2f} ms, {general/plain:.2f}x; "
       f"driven + hoist over that: {driven/general:.2f}x)")
 for case in ("paper_1000s", "driven_hoist_100s"):
-    peer, ours = mean("peer_position", f"{case}/ode_solvers_dop853"), mean("peer_position", f"{case}/slewsway")
+    peer, ours = mean("peer_position", f"{case}_ode_solvers_dop853"), mean("peer_position", f"{case}_slewsway")
     print(f"peer at equal position error, {case}: Dop853 {peer/1e6:.2f} ms, slewsway {ours/1e6:.2f} ms -> {peer/ours:.1f}x")
 for case in ("boom5_cable10", "boom20_cable30"):
     one = mean("shaping", f"{case}/one_simulation")

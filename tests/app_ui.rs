@@ -485,15 +485,17 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
     ] {
         h.get_by_label_contains(label);
     }
+    // Computed in the background: wait for it, then draw it.
     let curve = h
-        .state()
+        .state_mut()
         .state
         .sensitivity
-        .as_ref()
+        .wait(&params)
         .unwrap()
-        .1
-        .as_ref()
+        .points
+        .clone()
         .unwrap();
+    h.run_steps(1);
     let at_design = curve
         .iter()
         .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))

@@ -9,7 +9,7 @@
 //! steps), and everything shown samples the recorded history at the clock's
 //! time. The app repaints continuously only while playing.
 
-pub mod amplitude;
+pub mod background;
 pub mod export;
 pub mod fps;
 pub mod gamepad;
@@ -26,7 +26,7 @@ use crate::ui::plots;
 use crate::ui::sidebar::{self, Export, Fields, SidebarInput};
 use crate::ui::timebar::{self, Clock, TimeInput};
 use crate::ui::viewport::{self, ViewportInput, ViewportState};
-use amplitude::AmplitudeCache;
+use background::{AmplitudeCache, SensitivityCache};
 
 /// The window title.
 pub const TITLE: &str = "slewsway — payload sway under a slewing crane boom";
@@ -70,12 +70,10 @@ pub struct AppState {
     pub time: f64,
     pub playing: bool,
     pub viewport: ViewportState,
+    /// The amplitude–frequency curve, computed in the background.
     pub amplitude: AmplitudeCache,
-    /// The shaper's sensitivity curve, for the parameters it was computed for.
-    pub sensitivity: Option<(
-        Params,
-        Result<Vec<crate::physics::antisway::SensitivityPoint>, String>,
-    )>,
+    /// The shaper's sensitivity curve, computed in the background.
+    pub sensitivity: SensitivityCache,
     /// The last message for the user, and whether it is an error.
     pub message: Option<(String, bool)>,
     pub help_open: bool,
@@ -134,7 +132,7 @@ impl AppState {
             playing: true,
             viewport: ViewportState::default(),
             amplitude: AmplitudeCache::default(),
-            sensitivity: None,
+            sensitivity: SensitivityCache::default(),
             message,
             help_open: false,
             scrubbing: false,
@@ -531,30 +529,6 @@ impl AppState {
         out.export
     }
 
-    /// The shaper's sensitivity curve for the run's parameters, computed
-    /// once per change (41 ratios over 0.5–1.5, those the cable length
-    /// range allows).
-    fn update_sensitivity(&mut self) {
-        let p = *self.history.params();
-        let s = p.shaper;
-        if !s.is_on() || self.sensitivity.as_ref().is_some_and(|(q, _)| *q == p) {
-            return;
-        }
-        let l_d = s.length(p.length);
-        let limits = crate::physics::params::LENGTH;
-        let lo = (l_d / limits.max).sqrt().max(0.5);
-        let hi = (l_d / limits.min).sqrt().min(1.5);
-        let ratios = crate::physics::sweep::linspace(lo, hi, 41);
-        let curve = crate::physics::antisway::sensitivity(
-            &p,
-            s.kind,
-            &ratios,
-            crate::physics::antisway::RESIDUAL_WINDOW,
-        )
-        .map_err(|e| e.to_string());
-        self.sensitivity = Some((p, curve));
-    }
-
     /// The plots (right), when any is open.
     fn plots_panel(&mut self, ui: &mut egui::Ui, frame: egui::Frame) {
         if !self.settings.plots.any() {
@@ -566,10 +540,13 @@ impl AppState {
         } else {
             (None, false)
         };
-        if self.settings.plots.anti_sway {
-            self.update_sensitivity();
-        }
-        let sensitivity = &self.sensitivity;
+        let sensitivity = if self.settings.plots.anti_sway {
+            let params = *self.history.params();
+            let (c, computing) = self.sensitivity.get(&params, ui.ctx());
+            (c.map(|c| c.points.clone()), computing)
+        } else {
+            (None, false)
+        };
         // The plots take at most half of what the sidebar leaves, so that on
         // a narrow window they give way to the 3D view (down to 200 px).
         let plots_max = (ui.available_width() / 2.0).max(200.0);
@@ -587,7 +564,7 @@ impl AppState {
                         toggles: self.settings.plots,
                         time: self.time,
                         amplitude: (amplitude.0.as_ref(), amplitude.1),
-                        sensitivity: sensitivity.as_ref().map(|(_, c)| c),
+                        sensitivity: (sensitivity.0.as_ref(), sensitivity.1),
                     },
                 );
             });

@@ -380,41 +380,77 @@ pub struct SensitivityPoint {
     pub t_rest: f64,
 }
 
-/// The sensitivity curve of shaper `kind` for `params`' stop: designed once
-/// at the design length (its shaper's, else the actual cable length) and
-/// ζ, then applied to the same crane with the cable length l_d / ratio² for
-/// each of `ratios`; residual sways over `window` s by the exact model, on
-/// all cores.
-pub fn sensitivity(
-    params: &Params,
+/// A sensitivity curve to compute, point by point ([`SensitivityPlan::point`])
+/// or all at once ([`sensitivity`]): shaper `kind` designed once at the
+/// design length (its shaper's, else the actual cable length) and ζ, then
+/// applied to the same crane with the cable length l_d / ratio² for each
+/// ratio; residual sways over `window` s by the exact model.
+#[derive(Debug, Clone)]
+pub struct SensitivityPlan {
     kind: ShaperKind,
-    ratios: &[f64],
+    zeta: f64,
+    omega_n: f64,
+    design_length: f64,
+    impulses: Impulses,
     window: f64,
-) -> Result<Vec<SensitivityPoint>, ParamError> {
-    let spec = Shaping {
-        kind,
-        design_length: Some(params.shaper.length(params.length)),
-        zeta: params.shaper.zeta,
-    };
-    let design_length = spec.length(params.length);
-    let impulses = impulses(&Params {
-        length: design_length,
-        shaper: spec,
-        ..*params
-    })?;
-    let omega_n = spec.omega_n(params.gravity, params.length);
-    let cases: Vec<Params> = ratios
-        .iter()
-        .map(|&r| {
-            let p = Params {
-                length: design_length / (r * r),
-                shaper: spec,
-                ..*params
-            };
-            p.validated()
+    /// (ratio, the crane at that cable length).
+    cases: Vec<(f64, Params)>,
+}
+
+impl SensitivityPlan {
+    /// Designs the shaper and checks every point's crane.
+    pub fn new(
+        params: &Params,
+        kind: ShaperKind,
+        ratios: &[f64],
+        window: f64,
+    ) -> Result<Self, ParamError> {
+        let spec = Shaping {
+            kind,
+            design_length: Some(params.shaper.length(params.length)),
+            zeta: params.shaper.zeta,
+        };
+        let design_length = spec.length(params.length);
+        let impulses = impulses(&Params {
+            length: design_length,
+            shaper: spec,
+            ..*params
+        })?;
+        let cases = ratios
+            .iter()
+            .map(|&r| {
+                let p = Params {
+                    length: design_length / (r * r),
+                    shaper: spec,
+                    ..*params
+                };
+                p.validated().map(|p| (r, p))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(SensitivityPlan {
+            kind,
+            zeta: spec.zeta,
+            omega_n: spec.omega_n(params.gravity, params.length),
+            design_length,
+            impulses,
+            window,
+            cases,
         })
-        .collect::<Result<_, _>>()?;
-    let point = |(r, p): (f64, &Params)| -> Result<SensitivityPoint, ParamError> {
+    }
+
+    /// How many points the curve has.
+    pub fn len(&self) -> usize {
+        self.cases.len()
+    }
+
+    /// Whether the curve has no points.
+    pub fn is_empty(&self) -> bool {
+        self.cases.is_empty()
+    }
+
+    /// Point `i` (two exact runs: shaped and unshaped).
+    pub fn point(&self, i: usize) -> Result<SensitivityPoint, ParamError> {
+        let (r, p) = &self.cases[i];
         let failed = |e: ShapingError| match e {
             ShapingError::Params(e) => e,
             e => ParamError::ShaperFailed {
@@ -422,33 +458,44 @@ pub fn sensitivity(
             },
         };
         let stop = ParamError::ShaperNeedsStartStop;
-        let shaped = residual(p, &Motions::new(p, impulses), window)
+        let shaped = residual(p, &Motions::new(p, self.impulses), self.window)
             .map_err(failed)?
             .ok_or(stop.clone())?;
-        let plain = residual(p, &Motions::unshaped(p), window)
+        let plain = residual(p, &Motions::unshaped(p), self.window)
             .map_err(failed)?
             .ok_or(stop)?;
         Ok(SensitivityPoint {
-            ratio: r,
-            design_length,
+            ratio: *r,
+            design_length: self.design_length,
             length: p.length,
-            shaper: kind,
+            shaper: self.kind,
             residual_sway: shaped.sway,
             residual_ratio: if plain.sway > 0.0 {
                 shaped.sway / plain.sway
             } else {
                 0.0
             },
-            linear_v: impulses.residual_vibration(r * omega_n, spec.zeta),
+            linear_v: self
+                .impulses
+                .residual_vibration(r * self.omega_n, self.zeta),
             t_rest: shaped.t_rest,
         })
-    };
-    // On all cores (rayon: in the calling thread in the browser), as the sweep.
-    ratios
-        .par_iter()
-        .copied()
-        .zip(cases.par_iter())
-        .map(point)
+    }
+}
+
+/// The sensitivity curve of shaper `kind` for `params`' stop
+/// ([`SensitivityPlan`]), its points on all cores (rayon: in the calling
+/// thread in the browser), as the sweep.
+pub fn sensitivity(
+    params: &Params,
+    kind: ShaperKind,
+    ratios: &[f64],
+    window: f64,
+) -> Result<Vec<SensitivityPoint>, ParamError> {
+    let plan = SensitivityPlan::new(params, kind, ratios, window)?;
+    (0..plan.len())
+        .into_par_iter()
+        .map(|i| plan.point(i))
         .collect()
 }
 

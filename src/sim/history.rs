@@ -34,6 +34,42 @@ const THIN_CHUNK: usize = 6000;
 /// spacing doubles (so the whole run stays in the plots, ever coarser).
 pub const MAX_OLDER: usize = 4000;
 
+/// How long the anti-sway plot's rate command runs on after the shaped
+/// motion comes to rest, s.
+pub const COMMAND_AFTER_REST: f64 = 5.0;
+/// Points of each rate command line.
+const COMMAND_POINTS: usize = 600;
+
+/// The slew's rate command (a prescribed profile, or a speed drive's
+/// reference) of a shaped run and of its unshaped ghost, sampled for the
+/// anti-sway plot: (t s, φ̇_c rad/s) over [0, `end`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct CommandProfile {
+    /// The last time sampled, s.
+    pub end: f64,
+    pub shaped: Vec<[f64; 2]>,
+    pub unshaped: Vec<[f64; 2]>,
+}
+
+impl CommandProfile {
+    /// Both commands over [0, `end`].
+    pub fn new(shaped: &Motions, unshaped: &Motions, end: f64) -> Self {
+        let sample = |m: &Motions| -> Vec<[f64; 2]> {
+            (0..=COMMAND_POINTS)
+                .map(|i| {
+                    let t = end * i as f64 / COMMAND_POINTS as f64;
+                    [t, m.reference.state(t).rate]
+                })
+                .collect()
+        };
+        CommandProfile {
+            end,
+            shaped: sample(shaped),
+            unshaped: sample(unshaped),
+        }
+    }
+}
+
 /// Both models over one set of parameters, recorded on the grid `i · dt`.
 #[derive(Debug, Clone)]
 pub struct History {
@@ -53,6 +89,9 @@ pub struct History {
     /// the shaped payload), its motions, and its exact samples at `i · dt`.
     ghost: Option<(ExactModel, Motions)>,
     gh: Vec<Sample>,
+    /// A shaped run's rate command and its ghost's, sampled once (`None`
+    /// for an operated run, whose commands arrive live).
+    command: Option<CommandProfile>,
     /// An operated run's command track so far (`None`: prescribed motions).
     operator: Option<Vec<Command>>,
     /// Why the recording stopped early, if it did.
@@ -130,7 +169,12 @@ impl History {
             Option<(ExactModel, Motions)>,
         ),
     ) -> Self {
+        let command = ghost.as_ref().and_then(|(_, unshaped)| {
+            let end = motions.rest_time()? + COMMAND_AFTER_REST;
+            Some(CommandProfile::new(&motions, unshaped, end))
+        });
         let mut h = History {
+            command,
             params: *params,
             max_duration,
             profile: motions.slew.clone(),
@@ -295,6 +339,22 @@ impl History {
     /// The unshaped run's motions (with a shaper).
     pub fn ghost_motions(&self) -> Option<&Motions> {
         self.ghost.as_ref().map(|(_, m)| m)
+    }
+
+    /// With a shaper, the rate commands shaped and unshaped: sampled when
+    /// the run was made, or (an operated run, its commands arriving live)
+    /// up to what is recorded.
+    pub fn command_profile(&self) -> Option<std::borrow::Cow<'_, CommandProfile>> {
+        if let Some(c) = &self.command {
+            return Some(std::borrow::Cow::Borrowed(c));
+        }
+        let unshaped = self.ghost_motions()?;
+        let end = self.recorded_until() + COMMAND_AFTER_REST;
+        Some(std::borrow::Cow::Owned(CommandProfile::new(
+            &self.motions,
+            unshaped,
+            end,
+        )))
     }
 
     /// The linear model, or why it does not apply.

@@ -8,6 +8,7 @@
 
 pub mod amplitude;
 pub mod history;
+pub mod sensitivity;
 
 use crate::format;
 use crate::physics::{

@@ -24,8 +24,9 @@ pub struct PlotInput<'a> {
     pub time: f64,
     /// The amplitude–frequency curve (maybe stale) and whether a fresh one is being computed.
     pub amplitude: (Option<&'a Curve>, bool),
-    /// The shaper's sensitivity curve for this run, or why there is none.
-    pub sensitivity: Option<&'a Result<Vec<SensitivityPoint>, String>>,
+    /// The shaper's sensitivity curve (maybe stale) or why there is none,
+    /// and whether a fresh one is being computed.
+    pub sensitivity: (Option<&'a Result<Vec<SensitivityPoint>, String>>, bool),
 }
 
 /// Every `stride`-th sample of `samples` up to `until`, always ending on the last one.
@@ -334,8 +335,11 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
         return;
     };
     let part = (height / 3.0).max(MIN_PLOT_HEIGHT);
-    // The command: the prescribed profile, or a speed drive's reference.
-    let end = shaped.rest_time().unwrap_or(input.history.recorded_until()) + 5.0;
+    // The command: the prescribed profile, or a speed drive's reference
+    // (sampled by the run, not here).
+    let Some(command) = input.history.command_profile() else {
+        return;
+    };
     title_ui(
         ui,
         &format!(
@@ -347,24 +351,18 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
     time_plot("rate command", part, group)
         .legend(legend())
         .show(ui, |plot| {
-            let n = 600;
-            let pts = |q: &crate::physics::Motions| -> PlotPoints<'static> {
-                (0..=n)
-                    .map(|i| {
-                        let t = end * i as f64 / n as f64;
-                        [t, q.reference.state(t).rate]
-                    })
-                    .collect()
-            };
             plot.line(
-                Line::new("unshaped", pts(unshaped))
+                Line::new("unshaped", PlotPoints::from(command.unshaped.clone()))
                     .color(GHOST_COLOR)
                     .width(2.5),
             );
             plot.line(
-                Line::new(shaper.kind.label(), pts(shaped))
-                    .color(EXACT_COLOR)
-                    .width(1.5),
+                Line::new(
+                    shaper.kind.label(),
+                    PlotPoints::from(command.shaped.clone()),
+                )
+                .color(EXACT_COLOR)
+                .width(1.5),
             );
             plot.vline(cursor(input.time));
         });
@@ -417,7 +415,11 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
         "Each point: the shaper designed at l_d on the same crane with the cable l = l_d/ratio², \
          residual sways by the exact model; dashed: the linear theory's V(ω)",
     );
-    match input.sensitivity {
+    let (curve, computing) = input.sensitivity;
+    if computing {
+        ui.weak("Computing the sensitivity curve…");
+    }
+    match curve {
         Some(Ok(curve)) => {
             Plot::new("sensitivity")
                 .show_background(false)
@@ -454,6 +456,7 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
         Some(Err(e)) => {
             ui.weak(format!("No sensitivity curve: {e}"));
         }
+        None if computing => {}
         None => {
             ui.weak("The sensitivity curve is computed when this plot is open.");
         }

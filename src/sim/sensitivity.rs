@@ -1,0 +1,155 @@
+//! The input shaper's sensitivity curve as the app shows it: the residual
+//! sway of the shaped stop over the unshaped one against the frequency
+//! ratio ω/ω_d, for cable lengths around the design length
+//! ([`crate::physics::antisway::SensitivityPlan`]). Computed all at once
+//! ([`compute`], on all cores) or a few points at a time ([`Progress`], for
+//! a frame budget in the browser).
+
+use crate::physics::antisway::{SensitivityPlan, SensitivityPoint, RESIDUAL_WINDOW};
+use crate::physics::params::LENGTH;
+use crate::physics::sweep::linspace;
+use crate::physics::Params;
+
+/// Points of the curve.
+pub const POINTS: usize = 41;
+
+/// What a curve is computed for: the run's parameters, its shaper on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensitivityKey {
+    pub params: Params,
+}
+
+impl SensitivityKey {
+    /// The key for `params`; `None` without a shaper.
+    pub fn new(params: &Params) -> Option<Self> {
+        params
+            .shaper
+            .is_on()
+            .then_some(SensitivityKey { params: *params })
+    }
+
+    /// The frequency ratios: 0.5 to 1.5, narrowed where the cable length
+    /// l_d / ratio² would leave its row's range.
+    pub fn ratios(&self) -> Vec<f64> {
+        let p = &self.params;
+        let l_d = p.shaper.length(p.length);
+        let lo = (l_d / LENGTH.max).sqrt().max(0.5);
+        let hi = (l_d / LENGTH.min).sqrt().min(1.5);
+        linspace(lo, hi, POINTS)
+    }
+
+    fn plan(&self) -> Result<SensitivityPlan, String> {
+        let p = &self.params;
+        SensitivityPlan::new(p, p.shaper.kind, &self.ratios(), RESIDUAL_WINDOW)
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// A computed curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensitivityCurve {
+    pub key: SensitivityKey,
+    /// The points, or why there are none.
+    pub points: Result<Vec<SensitivityPoint>, String>,
+}
+
+/// Computes the curve for `key` (on the calling thread, on all cores).
+pub fn compute(key: SensitivityKey) -> SensitivityCurve {
+    let p = &key.params;
+    let points =
+        crate::physics::antisway::sensitivity(p, p.shaper.kind, &key.ratios(), RESIDUAL_WINDOW)
+            .map_err(|e| e.to_string());
+    SensitivityCurve { key, points }
+}
+
+/// A curve computed a few points at a time, on the calling thread (the
+/// shaper designed on the first call).
+#[derive(Debug, Clone)]
+pub struct Progress {
+    /// What is being computed.
+    pub key: SensitivityKey,
+    plan: Option<SensitivityPlan>,
+    points: Vec<SensitivityPoint>,
+}
+
+impl Progress {
+    /// Nothing computed yet.
+    pub fn new(key: SensitivityKey) -> Self {
+        Progress {
+            key,
+            plan: None,
+            points: Vec::with_capacity(POINTS),
+        }
+    }
+
+    /// Computes up to `points` more points (the first call designs the
+    /// shaper instead); the curve once it is complete (or failed).
+    pub fn advance(&mut self, points: usize) -> Option<SensitivityCurve> {
+        let key = self.key;
+        let failed = |e: String| SensitivityCurve {
+            key,
+            points: Err(e),
+        };
+        let Some(plan) = &self.plan else {
+            match key.plan() {
+                Ok(plan) => self.plan = Some(plan),
+                Err(e) => return Some(failed(e)),
+            }
+            return None;
+        };
+        let from = self.points.len();
+        for i in from..(from + points).min(plan.len()) {
+            match plan.point(i) {
+                Ok(p) => self.points.push(p),
+                Err(e) => return Some(failed(e.to_string())),
+            }
+        }
+        (self.points.len() == plan.len()).then(|| SensitivityCurve {
+            key,
+            points: Ok(self.points.clone()),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_curve_without_a_shaper() {
+        assert!(SensitivityKey::new(&Params::paper()).is_none());
+    }
+
+    #[test]
+    fn a_curve_computed_a_few_points_at_a_time_is_the_same_curve() {
+        use crate::physics::{ShaperKind, Shaping, SlewMotion};
+        let p = Params {
+            motion: SlewMotion::StartStop {
+                stop_angle: 1.0,
+                max_accel: 0.1,
+            },
+            shaper: Shaping::new(ShaperKind::Zvd),
+            ..Params::paper()
+        };
+        let key = SensitivityKey::new(&p).unwrap();
+        let mut progress = Progress::new(key);
+        let mut frames = 0;
+        let curve = loop {
+            frames += 1;
+            if let Some(c) = progress.advance(10) {
+                break c;
+            }
+        };
+        // One frame designs, then ten points a frame.
+        assert_eq!(frames, 1 + POINTS.div_ceil(10));
+        assert_eq!(curve, compute(key));
+        let points = curve.points.unwrap();
+        assert_eq!(points.len(), POINTS);
+        // At the design point the shaper removes nearly all of the sway.
+        let at_design = points
+            .iter()
+            .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
+            .unwrap();
+        assert!(at_design.residual_ratio < 0.05, "{at_design:?}");
+    }
+}
