@@ -25,7 +25,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use slewsway::choices::{CraneModel, View};
 use slewsway::physics::{ModelKind, Models, Params, Sample};
 use slewsway::render::{GpuContext, HeadlessTarget, Renderer, Scene, TARGET_FORMAT};
-use slewsway::scene::{self, PayloadTrack, SceneOptions};
+use slewsway::scene::{self, PayloadTrail, SceneOptions};
 use slewsway::sim::{self, TimeGrid};
 use std::hint::black_box;
 
@@ -119,15 +119,15 @@ fn samples(duration: f64) -> Vec<Sample> {
     sim::run(ModelKind::Exact, &params, &grid).expect("paper preset runs")
 }
 
-fn track(samples: &[Sample]) -> PayloadTrack {
-    let mut t = PayloadTrack::new(ModelKind::Exact, Models::Exact);
+fn track(samples: &[Sample]) -> PayloadTrail {
+    let mut t = PayloadTrail::new(ModelKind::Exact, Models::Exact);
     for s in samples {
         t.push(s);
     }
     t
 }
 
-fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
+fn options(tracks: &[PayloadTrail], t: f64) -> SceneOptions {
     let params = Params::paper();
     SceneOptions {
         rig: scene::default_rig(View::Inertial, &params, t, tracks, SIZE, 1.0),

@@ -8,11 +8,155 @@
 //! not parse, or whose parameters are out of range, is replaced by the
 //! defaults and the user is told why; the app never fails to start over it.
 
-use crate::choices::{Paths, PlotToggles, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, PlotToggles, View, EXAGGERATION};
 use crate::physics::task::{Task, TaskOutcome};
 use crate::physics::{Models, Params};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+
+/// One display setting, declared once: its name (the link key, and the
+/// command-line flag where `slewsway render` or `slewsway app` has one),
+/// the spellings links used before (still read), and its value.
+#[derive(Clone, Copy)]
+pub struct DisplayRow {
+    pub key: &'static str,
+    /// Older link keys, read as this one.
+    pub aliases: &'static [&'static str],
+    /// The command-line subcommands that have it as `--KEY`.
+    pub flag_in: &'static [&'static str],
+    pub value: DisplayValue,
+}
+
+/// How a display setting reads and writes.
+#[derive(Clone, Copy)]
+pub enum DisplayValue {
+    /// A number in `[min, max]` (its unit for sentences).
+    Number {
+        min: f64,
+        max: f64,
+        unit: &'static str,
+        get: fn(&Settings) -> f64,
+        set: fn(&mut Settings, f64),
+    },
+    /// On or off.
+    Switch {
+        get: fn(&Settings) -> bool,
+        set: fn(&mut Settings, bool),
+    },
+    /// One of a choice's names (an enum's `ALL` and `name()`).
+    Choice {
+        names: fn() -> Vec<&'static str>,
+        get: fn(&Settings) -> &'static str,
+        /// Sets the choice named (a name of `names`, or an older spelling); false if none.
+        set: fn(&mut Settings, &str) -> bool,
+    },
+    /// A comma-separated list of plots ([`PlotToggles::parse_list`]).
+    Plots,
+}
+
+/// The display settings (views, models, exaggeration, trails, paths, crane,
+/// speed, plots), each once: links read and write them through this table,
+/// and `tests/cli.rs` checks that the flags it names exist.
+pub const DISPLAY_ROWS: &[DisplayRow] = &[
+    DisplayRow {
+        key: "model",
+        aliases: &[],
+        flag_in: &["render", "app"],
+        value: DisplayValue::Choice {
+            names: || Models::ALL.iter().map(|m| m.name()).collect(),
+            get: |s| s.models.name(),
+            set: |s, v| Models::from_name(v).map(|m| s.models = m).is_some(),
+        },
+    },
+    DisplayRow {
+        key: "view",
+        aliases: &[],
+        flag_in: &["render", "app"],
+        value: DisplayValue::Choice {
+            names: || View::ALL.iter().map(|v| v.name()).collect(),
+            get: |s| s.view.name(),
+            set: |s, v| View::from_name(v).map(|x| s.view = x).is_some(),
+        },
+    },
+    DisplayRow {
+        key: "crane",
+        aliases: &[],
+        flag_in: &["render"],
+        value: DisplayValue::Choice {
+            names: || CraneModel::ALL.iter().map(|c| c.name()).collect(),
+            get: |s| s.crane.name(),
+            set: |s, v| CraneModel::from_name(v).map(|c| s.crane = c).is_some(),
+        },
+    },
+    DisplayRow {
+        key: "exaggerate",
+        aliases: &["sway"],
+        flag_in: &["render"],
+        value: DisplayValue::Number {
+            min: EXAGGERATION.min,
+            max: EXAGGERATION.max,
+            unit: "",
+            get: |s| f64::from(s.exaggeration),
+            set: |s, x| s.exaggeration = x as f32,
+        },
+    },
+    DisplayRow {
+        key: "trails",
+        aliases: &["traces"],
+        flag_in: &["render"],
+        value: DisplayValue::Switch {
+            get: |s| s.trails,
+            set: |s, b| s.trails = b,
+        },
+    },
+    DisplayRow {
+        key: "trail",
+        aliases: &["trace"],
+        flag_in: &[],
+        value: DisplayValue::Number {
+            min: *TRAIL_RANGE.start(),
+            max: *TRAIL_RANGE.end(),
+            unit: " s",
+            get: |s| s.trail_seconds,
+            set: |s, x| s.trail_seconds = x,
+        },
+    },
+    DisplayRow {
+        key: "paths",
+        aliases: &[],
+        flag_in: &["render"],
+        value: DisplayValue::Choice {
+            names: || Paths::ALL.iter().map(|p| p.name()).collect(),
+            get: |s| s.paths.name(),
+            set: |s, v| Paths::from_name(v).map(|p| s.paths = p).is_some(),
+        },
+    },
+    DisplayRow {
+        key: "speed",
+        aliases: &[],
+        flag_in: &[],
+        value: DisplayValue::Number {
+            min: *SPEED_RANGE.start(),
+            max: *SPEED_RANGE.end(),
+            unit: "×",
+            get: |s| s.speed,
+            set: |s, x| s.speed = x,
+        },
+    },
+    DisplayRow {
+        key: "plots",
+        aliases: &[],
+        flag_in: &["app"],
+        value: DisplayValue::Plots,
+    },
+];
+
+/// The display setting named `key` or by one of its older spellings.
+pub fn display_row(key: &str) -> Option<&'static DisplayRow> {
+    DISPLAY_ROWS
+        .iter()
+        .find(|r| r.key == key || r.aliases.contains(&key))
+}
 
 /// Key of the settings in eframe's storage.
 pub const STORAGE_KEY: &str = "slewsway.settings";
@@ -59,12 +203,14 @@ pub struct Settings {
     pub rate_input: RateInput,
     /// Factor on the sway in the 3D view (1 = to scale).
     pub exaggeration: f32,
-    /// Draw the payload paths.
-    pub traces: bool,
+    /// Draw the payload's trails (its paths).
+    #[serde(alias = "traces")]
+    pub trails: bool,
     /// Which paths.
     pub paths: Paths,
-    /// How much of the path to draw, s.
-    pub trace_seconds: f64,
+    /// How much of the trail to draw, s.
+    #[serde(alias = "trace_seconds")]
+    pub trail_seconds: f64,
     /// Playback speed, simulated seconds per wall second.
     pub speed: f64,
     pub plots: PlotToggles,
@@ -90,10 +236,10 @@ pub struct Settings {
     pub task_best: BTreeMap<String, TaskOutcome>,
 }
 
-/// Trace length range, s.
-pub const TRACE_RANGE: std::ops::RangeInclusive<f64> = 1.0..=MAX_TRACE_SECONDS;
-/// The longest trace, s.
-pub const MAX_TRACE_SECONDS: f64 = 600.0;
+/// Trail length range, s.
+pub const TRAIL_RANGE: std::ops::RangeInclusive<f64> = 1.0..=MAX_TRAIL_SECONDS;
+/// The longest trail, s.
+pub const MAX_TRAIL_SECONDS: f64 = 600.0;
 /// Playback speed range.
 pub const SPEED_RANGE: std::ops::RangeInclusive<f64> = 0.1..=10.0;
 /// PNG export side range, px.
@@ -111,9 +257,9 @@ impl Default for Settings {
             view: View::Inertial,
             rate_input: RateInput::Period,
             exaggeration: 5.0,
-            traces: true,
+            trails: true,
             paths: Paths::Auto,
-            trace_seconds: 30.0,
+            trail_seconds: 30.0,
             speed: 1.0,
             plots: PlotToggles::default(),
             csv_path: "slewsway-run.csv".to_string(),
@@ -155,7 +301,7 @@ impl Settings {
         } else {
             EXAGGERATION.min as f32
         };
-        self.trace_seconds = clamp_f64(self.trace_seconds, &TRACE_RANGE);
+        self.trail_seconds = clamp_f64(self.trail_seconds, &TRAIL_RANGE);
         self.speed = clamp_f64(self.speed, &SPEED_RANGE);
         if let Some(Err(e)) = self.task.map(|t| t.validate()) {
             why = Some(format!("the stored task was refused ({e})"));

@@ -13,14 +13,8 @@
 //! | `preset`   | a preset name: the base that the parameters below override (`paper` when absent) |
 //! | each row of the parameter table ([`crate::scenario::table`]) | its number, in the row's unit: `radius`, `length`, `omega` or `period` (the sidebar then shows ω or T; not both), `gravity`, `mass`, `stop` (degrees), `accel` |
 //! | `motion`   | `uniform` or `start-stop` (`stop` or `accel` imply `start-stop`)       |
-//! | `model`    | `linear`, `nonlinear` (or `exact`), `both`                             |
-//! | `view`     | `inertial`, `boom`, `top`                                              |
-//! | `sway`     | sway exaggeration in the 3D view, 1–1000                               |
-//! | `traces`   | `on` / `off`                                                           |
-//! | `trace`    | trace length, s                                                        |
-//! | `paths`    | `auto`, `absolute`, `relative`, `both`                                 |
-//! | `speed`    | playback speed, 0.1–10                                                 |
-//! | `plots`    | comma list of `tension`, `sway`, `relative`, `absolute`, `amplitude`, or `none` |
+//! | `drive`, `shaper` | the boom drive's and the input shaper's kinds           |
+//! | each row of the display table ([`crate::settings::DISPLAY_ROWS`]) | `model` (`linear`, `nonlinear` or `exact`, `both`), `view`, `crane`, `exaggerate` (older links: `sway`), `trails` `on`/`off` (`traces`), `trail` its length in s (`trace`), `paths`, `speed`, `plots` (a comma list, or `none`) |
 //! | `paused`   | `1`: start paused (start-up only; not written by "Copy link")          |
 //! | `backend`  | `webgpu`, `webgl` or `auto` (the default: WebGPU, else WebGL2); kept in the link |
 //!
@@ -29,13 +23,13 @@
 //! value that does not parse or is out of range is reported, one sentence
 //! each, and ignored; so is an unknown key. Nothing here panics on input.
 
-use crate::choices::{CraneModel, Paths, PlotToggles, View, EXAGGERATION};
+use crate::choices::PlotToggles;
 use crate::format;
 use crate::physics::params::Limits;
-use crate::physics::{DriveKind, Models, MotionKind, ShaperKind};
+use crate::physics::{DriveKind, MotionKind, ShaperKind};
 use crate::scenario::table::{self, Section, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
 use crate::scenario::{self, Scenario};
-use crate::settings::{RateInput, Settings, StartUp, SPEED_RANGE, TRACE_RANGE};
+use crate::settings::{display_row, DisplayValue, RateInput, Settings, StartUp, DISPLAY_ROWS};
 
 /// Which graphics API the web app asks wgpu for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -76,10 +70,7 @@ pub struct LinkState {
 
 /// The keys that are not rows of the parameter table, in the order
 /// [`query_from_state`] writes them.
-const SETTING_KEYS: &[&str] = &[
-    "model", "view", "crane", "sway", "traces", "trace", "paths", "speed", "plots", "paused",
-    "backend",
-];
+const START_KEYS: &[&str] = &["paused", "backend"];
 
 /// Every key a link may hold.
 fn keys() -> Vec<&'static str> {
@@ -88,7 +79,8 @@ fn keys() -> Vec<&'static str> {
     k.push(MOTION_KEY);
     k.push(DRIVE_KEY);
     k.push(SHAPER_KEY);
-    k.extend(SETTING_KEYS);
+    k.extend(DISPLAY_ROWS.iter().map(|r| r.key));
+    k.extend(START_KEYS);
     k
 }
 
@@ -194,62 +186,38 @@ fn pairs(query: &str) -> Vec<(String, String)> {
         .collect()
 }
 
-/// Reads one display setting into `s` (false: not a display setting's key).
+/// Reads one display setting into `s` through its row of
+/// [`DISPLAY_ROWS`] (false: not a display setting's key or alias).
 fn display_setting(k: &str, v: &str, s: &mut Settings, errors: &mut Errors) -> bool {
-    match k {
-        "model" => {
-            let v = if v.trim().eq_ignore_ascii_case("exact") {
-                "nonlinear"
-            } else {
-                v
-            };
-            if let Some(m) = parse_choice(k, v, &Models::ALL, Models::name, errors) {
-                s.models = m;
+    let Some(row) = display_row(k) else {
+        return false;
+    };
+    match row.value {
+        DisplayValue::Number {
+            min,
+            max,
+            unit,
+            set,
+            ..
+        } => {
+            if let Some(x) = parse_in_range(k, v, (min, max), unit, errors) {
+                set(s, x);
             }
         }
-        "view" => {
-            if let Some(view) = parse_choice(k, v, &View::ALL, View::name, errors) {
-                s.view = view;
-            }
-        }
-        "crane" => {
-            if let Some(m) = parse_choice(k, v, &CraneModel::ALL, CraneModel::name, errors) {
-                s.crane = m;
-            }
-        }
-        "sway" => {
-            if let Some(x) = parse_in_range(k, v, (EXAGGERATION.min, EXAGGERATION.max), "", errors)
-            {
-                s.exaggeration = x as f32;
-            }
-        }
-        "traces" => {
+        DisplayValue::Switch { set, .. } => {
             if let Some(b) = parse_bool(k, v, errors) {
-                s.traces = b;
+                set(s, b);
             }
         }
-        "trace" => {
-            let r = (*TRACE_RANGE.start(), *TRACE_RANGE.end());
-            if let Some(x) = parse_in_range(k, v, r, " s", errors) {
-                s.trace_seconds = x;
+        DisplayValue::Choice { names, set, .. } => {
+            if !set(s, &v.trim().to_ascii_lowercase()) {
+                errors.ignored(k, v, format!("it must be one of {}", names().join(", ")));
             }
         }
-        "paths" => {
-            if let Some(p) = parse_choice(k, v, &Paths::ALL, Paths::name, errors) {
-                s.paths = p;
-            }
-        }
-        "speed" => {
-            let r = (*SPEED_RANGE.start(), *SPEED_RANGE.end());
-            if let Some(x) = parse_in_range(k, v, r, "×", errors) {
-                s.speed = x;
-            }
-        }
-        "plots" => match PlotToggles::parse_list(v) {
+        DisplayValue::Plots => match PlotToggles::parse_list(v) {
             Ok(p) => s.plots = p,
             Err(e) => errors.ignored(k, v, e),
         },
-        _ => return false,
     }
     true
 }
@@ -435,35 +403,17 @@ pub fn query_from_state(settings: &Settings) -> String {
         }
     }
     let d = Settings::default();
-    if settings.models != d.models {
-        parts.push(("model", settings.models.name().to_string()));
-    }
-    if settings.view != d.view {
-        parts.push(("view", settings.view.name().to_string()));
-    }
-    if settings.crane != d.crane {
-        parts.push(("crane", settings.crane.name().to_string()));
-    }
-    if settings.exaggeration != d.exaggeration {
-        parts.push(("sway", format_number(f64::from(settings.exaggeration))));
-    }
-    if settings.traces != d.traces {
-        parts.push((
-            "traces",
-            if settings.traces { "on" } else { "off" }.to_string(),
-        ));
-    }
-    if settings.trace_seconds != d.trace_seconds {
-        parts.push(("trace", format_number(settings.trace_seconds)));
-    }
-    if settings.paths != d.paths {
-        parts.push(("paths", settings.paths.name().to_string()));
-    }
-    if settings.speed != d.speed {
-        parts.push(("speed", format_number(settings.speed)));
-    }
-    if settings.plots != d.plots {
-        parts.push(("plots", settings.plots.list()));
+    for row in DISPLAY_ROWS {
+        let text = |s: &Settings| match row.value {
+            DisplayValue::Number { get, .. } => format_number(get(s)),
+            DisplayValue::Switch { get, .. } => if get(s) { "on" } else { "off" }.to_string(),
+            DisplayValue::Choice { get, .. } => get(s).to_string(),
+            DisplayValue::Plots => s.plots.list(),
+        };
+        let value = text(settings);
+        if value != text(&d) {
+            parts.push((row.key, value));
+        }
     }
     let encode = |v: &str| -> String {
         // Commas stay readable: they need no escape in a query.
@@ -496,6 +446,8 @@ mod tests {
     use super::*;
     use crate::physics::{Params, SlewMotion};
 
+    use crate::choices::{Paths, View};
+    use crate::physics::Models;
     type ModelChoice = Models;
     type ViewKind = View;
     type PathChoice = Paths;
@@ -557,9 +509,9 @@ mod tests {
             view: ViewKind::Top,
             rate_input: RateInput::Omega,
             exaggeration: 12.0,
-            traces: false,
+            trails: false,
             paths: PathChoice::Both,
-            trace_seconds: 90.0,
+            trail_seconds: 90.0,
             speed: 2.5,
             preset: None,
             ..Settings::default()
@@ -588,7 +540,7 @@ mod tests {
         assert_eq!(
             q,
             "radius=1.25&length=0.3&omega=0.37&gravity=1.62&mass=250&motion=start-stop&stop=90&accel=0.05\
-             &model=linear&view=top&sway=12&traces=off&trace=90&paths=both&speed=2.5&plots=sway,absolute,amplitude"
+             &model=linear&view=top&exaggerate=12&trails=off&trail=90&paths=both&speed=2.5&plots=sway,absolute,amplitude"
         );
         let (back, errors) = settings_of(&q);
         assert!(errors.is_empty(), "{errors:?}");
@@ -636,8 +588,8 @@ mod tests {
         assert_eq!(s.exaggeration, d.exaggeration);
         assert_eq!(s.speed, d.speed);
         assert_eq!(s.plots, d.plots);
-        assert_eq!(s.traces, d.traces);
-        assert_eq!(s.trace_seconds, d.trace_seconds);
+        assert_eq!(s.trails, d.trails);
+        assert_eq!(s.trail_seconds, d.trail_seconds);
         assert_eq!(errors.len(), 16, "{errors:#?}");
         let all = errors.join("\n");
         for needle in [

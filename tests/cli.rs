@@ -496,3 +496,49 @@ fn bad_shaper_input_is_refused_with_one_sentence() {
         "--residual-window = 0 s is out of range",
     );
 }
+
+/// Every display setting's row names the flags it has, and those flags
+/// exist under its name (one declaration: a link key and a flag agree);
+/// its older link spellings are no flag's.
+#[test]
+fn the_display_table_names_the_flags() {
+    use clap::CommandFactory;
+    let cli = slewsway::cli::Cli::command();
+    for row in slewsway::settings::DISPLAY_ROWS {
+        for sub in row.flag_in {
+            let sc = cli
+                .find_subcommand(sub)
+                .unwrap_or_else(|| panic!("no subcommand {sub}"));
+            let flags: Vec<&str> = sc.get_arguments().filter_map(|a| a.get_long()).collect();
+            assert!(
+                flags.contains(&row.key),
+                "`slewsway {sub}` has no --{} (its flags: {flags:?})",
+                row.key
+            );
+            for alias in row.aliases {
+                assert!(!flags.contains(alias), "--{alias} is an old link key");
+            }
+        }
+    }
+}
+
+/// Links written with the display table's names read back, and links in
+/// the older spellings (`sway=`, `traces=`, `trace=`) still read.
+#[test]
+fn display_settings_read_under_their_old_link_names() {
+    let (link, errors) = slewsway::share::params_from_query("sway=12&traces=off&trace=90");
+    assert!(errors.is_empty(), "{errors:?}");
+    let s = link.start.settings.unwrap();
+    assert_eq!(
+        (s.exaggeration, s.trails, s.trail_seconds),
+        (12.0, false, 90.0)
+    );
+    let q = slewsway::share::query_from_state(&s);
+    assert!(
+        q.contains("exaggerate=12") && q.contains("trails=off") && q.contains("trail=90"),
+        "{q}"
+    );
+    let (back, errors) = slewsway::share::params_from_query(&q);
+    assert!(errors.is_empty(), "{errors:?}");
+    assert_eq!(back.start.settings.unwrap(), s);
+}

@@ -9,7 +9,7 @@
 
 use slewsway::choices::{CraneModel, View};
 use slewsway::physics::Models;
-use slewsway::scene::{self, SceneOptions, Tracks};
+use slewsway::scene::{self, SceneOptions, Trails};
 use slewsway::sim::history::History;
 
 fn params(preset: &str) -> slewsway::physics::Params {
@@ -31,7 +31,7 @@ fn every_view_keeps_the_payload_in_the_picture() {
         for view in View::ALL {
             for size in sizes {
                 let aspect = size[0] as f32 / size[1] as f32;
-                let mut tracks = Tracks::new(&h, 1);
+                let mut tracks = Trails::new(&h, 1);
                 tracks.sync(&h, &h.snapshot(0.0), 30.0);
                 let rig = scene::default_rig(view, &p, 0.0, tracks.all(), size, 1.0);
                 for t in times {

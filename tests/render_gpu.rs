@@ -8,7 +8,7 @@ use slewsway::physics::{ModelKind, Models, Params, Sample};
 use slewsway::render::{
     Color, GpuContext, HeadlessTarget, Renderer, RgbaImage, Scene, TARGET_FORMAT,
 };
-use slewsway::scene::{self, PayloadTrack, SceneOptions};
+use slewsway::scene::{self, PayloadTrail, SceneOptions};
 use slewsway::sim::{self, TimeGrid};
 
 const SIZE: [u32; 2] = [320, 180];
@@ -26,7 +26,7 @@ fn samples(duration: f64) -> Vec<Sample> {
     sim::run(ModelKind::Exact, &Params::paper(), &grid).expect("test setup")
 }
 
-fn options(tracks: &[PayloadTrack], t: f64) -> SceneOptions {
+fn options(tracks: &[PayloadTrail], t: f64) -> SceneOptions {
     SceneOptions {
         rig: scene::default_rig(View::Top, &Params::paper(), t, tracks, SIZE, 10.0),
         size: SIZE,
@@ -45,7 +45,7 @@ fn frame(
     ctx: &GpuContext,
     renderer: &mut Renderer,
     target: &HeadlessTarget,
-    tracks: &[PayloadTrack],
+    tracks: &[PayloadTrail],
     t: f64,
     rig: &SceneOptions,
 ) -> RgbaImage {
@@ -61,7 +61,7 @@ fn trails_upload_only_their_new_points() {
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, 1);
     let all = samples(12.0);
-    let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
+    let mut track = PayloadTrail::new(ModelKind::Exact, Models::Exact);
     for s in &all[..500] {
         track.push(s);
     }
@@ -178,7 +178,7 @@ fn background_is_written_as_srgb_bytes() {
     let ctx = gpu();
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, 1);
-    let tracks: [PayloadTrack; 0] = [];
+    let tracks: [PayloadTrail; 0] = [];
     let rig = options(&tracks, 0.0);
     let background = Color::srgb(0xe6, 0xeb, 0xf0);
     let scene = Scene::empty(
@@ -208,7 +208,7 @@ fn msaa_frame_has_the_same_layout_as_the_deterministic_one() {
     let samples_per_pixel = ctx.msaa_sample_count(TARGET_FORMAT);
     let target = HeadlessTarget::new(&ctx.device, SIZE);
     let all = samples(15.0);
-    let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
+    let mut track = PayloadTrail::new(ModelKind::Exact, Models::Exact);
     for s in &all {
         track.push(s);
     }

@@ -7,7 +7,7 @@
 
 use slewsway::physics::operator::Axis;
 use slewsway::physics::*;
-use slewsway::scene::track::Tracks;
+use slewsway::scene::trail::Trails;
 use slewsway::sim::history::{History, RECENT_WINDOW};
 
 /// The paper's crane with a hoist and a trolley to drive.
@@ -59,7 +59,7 @@ fn an_hour_of_driving_keeps_memory_flat_and_replays_exactly() {
     const SPEED: f64 = 10.0;
     const FRAME: f64 = 1.0 / 60.0;
     let mut h = History::operated(&crane(), f64::INFINITY).unwrap();
-    let mut tracks = Tracks::new(&h, 1);
+    let mut tracks = Trails::new(&h, 1);
     let mut op = Operator(7);
     let mut time = 0.0;
     let mut next_command = 2.0;

@@ -376,7 +376,7 @@ async function runPath(base, path) {
       check(!Object.values(s.settings.plots).some(Boolean), "plots open");
       check(s.link_errors.length === 0, `errors: ${s.link_errors}`);
       const search = await page.evaluate(() => location.search);
-      const want = `?radius=0.6&length=0.4&period=20&gravity=9.81&mass=1&model=linear&view=top&sway=20&plots=none&${expected.query}`;
+      const want = `?radius=0.6&length=0.4&period=20&gravity=9.81&mass=1&model=linear&view=top&exaggerate=20&plots=none&${expected.query}`;
       check(search === want, `address bar ${search}, expected ${want}`);
       const img = await shot(page, `${path}-4-url`);
       assertScene(sceneStats(img), "top view from the URL");

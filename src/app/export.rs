@@ -50,7 +50,7 @@ pub fn png(
     if path.is_empty() {
         return Err("enter a file name first".to_string());
     }
-    let scene = viewport::build_scene(&mut vp.clone(), input, size, true);
+    let scene = viewport::scene_now(&mut vp.clone(), input, size, true);
     let image = gpu_bridge::render_image(rs, &scene, size)?;
     #[cfg(not(target_arch = "wasm32"))]
     {

@@ -369,7 +369,7 @@ impl AppState {
                 linear_unavailable: None,
                 zone,
             };
-            viewport::build_scene(vp, &input, size, true)
+            viewport::scene_now(vp, &input, size, true)
         });
         self.message = Some(match status {
             export::JobStatus::Working(m) => (m, false),

@@ -22,8 +22,8 @@ pub struct AppArgs {
     /// The view to start in.
     #[arg(long, value_enum, value_name = "VIEW")]
     pub view: Option<View>,
-    /// Which models to show.
-    #[arg(long, value_enum, value_name = "MODEL")]
+    /// Which models to show (`--models` is the older spelling).
+    #[arg(long = "model", alias = "models", value_enum, value_name = "MODEL")]
     pub models: Option<Models>,
     /// Plots to open: a comma-separated list of tension, sway, relative, absolute,
     /// amplitude; or all, or none.

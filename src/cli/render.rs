@@ -15,7 +15,7 @@ use crate::physics::Motions;
 use crate::physics::{Models, Params};
 use crate::render::video::{VideoError, VideoKind, VideoWriter};
 use crate::render::{GpuContext, GpuError, HeadlessTarget, Renderer, RgbaImage, TARGET_FORMAT};
-use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, Tracks};
+use crate::scene::{self, CameraRig, PayloadTrail, SceneOptions, Trails};
 use crate::sim::history::History;
 use crate::sim::Simulation;
 use clap::{Args, ValueEnum};
@@ -26,9 +26,12 @@ pub const EXIT_NO_GPU: i32 = 3;
 
 /// Longest simulated time a picture may show, s (a million path points per model).
 pub const MAX_TIME: f64 = 10_000.0;
-/// Image sides allowed, px (the device may allow less).
-pub const MIN_SIDE: u32 = 16;
-pub const MAX_SIDE: u32 = 8192;
+/// Image sides allowed, px (the device may allow less): the app's PNG
+/// export's ([`crate::settings::PNG_SIDE_RANGE`]).
+pub const MIN_SIDE: u32 = *crate::settings::PNG_SIDE_RANGE.start();
+pub const MAX_SIDE: u32 = *crate::settings::PNG_SIDE_RANGE.end();
+/// The highest frame rate of a sequence, frames per simulated second.
+pub const MAX_FPS: f64 = 1000.0;
 /// Most frames in one sequence.
 pub const MAX_FRAMES: u32 = 100_000;
 
@@ -154,9 +157,9 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
         None => vec![start],
         Some(n) => {
             in_range("--frames", f64::from(n), "", 1.0, f64::from(MAX_FRAMES))?;
-            if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= 1000.0) {
+            if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= MAX_FPS) {
                 return Err(CliError::input(format!(
-                    "--fps = {} is out of range: it must be above 0 and at most 1000",
+                    "--fps = {} is out of range: it must be above 0 and at most {MAX_FPS}",
                     format::short(a.fps)
                 )));
             }
@@ -241,19 +244,19 @@ fn prepare_output(out: &Path, sequence: bool) -> Result<(), CliError> {
 }
 
 /// Records the run (the app's [`History`]) up to the last frame and keeps
-/// the tracks in step with it (the app's [`Tracks`], the whole path in the
+/// the tracks in step with it (the app's [`Trails`], the whole path in the
 /// window), calling `frame(k, tracks)` at each frame's time.
 fn simulate(
     job: &Job,
-    mut frame: impl FnMut(usize, &[PayloadTrack]) -> Result<(), CliError>,
-) -> Result<Vec<PayloadTrack>, CliError> {
+    mut frame: impl FnMut(usize, &[PayloadTrail]) -> Result<(), CliError>,
+) -> Result<Vec<PayloadTrail>, CliError> {
     let end = job.frames.last().copied().unwrap_or(0.0);
     let mut history = match &job.motions {
         Some(m) => History::with_motions(&job.params, m.clone(), end),
         None => History::with_max_duration(&job.params, end),
     }
     .map_err(CliError::input)?;
-    let mut tracks = Tracks::new(&history, 0);
+    let mut tracks = Trails::new(&history, 0);
     let window = if job.trails { end + 1.0 } else { 0.0 };
     let mut shown = Vec::new();
     for (k, &t) in job.frames.iter().enumerate() {
@@ -275,7 +278,7 @@ fn render_frame(
     job: &Job,
     rig: CameraRig,
     t: f64,
-    tracks: &[PayloadTrack],
+    tracks: &[PayloadTrail],
 ) -> Result<RgbaImage, CliError> {
     let (absolute, relative) = job.paths.in_view(job.view);
     let options = SceneOptions {

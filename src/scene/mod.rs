@@ -3,9 +3,9 @@
 //! description types. Data flows one way: parameters → simulation → this
 //! module → [`render::Scene`] → pixels.
 //!
-//! * [`track`]: the recorded motion as trails ([`PayloadTrack`], [`Tracks`]).
-//! * [`camera`]: the views' cameras and their default framing.
-//! * [`style`]: the models' track styles and the crane's colours.
+//! * [`trail`]: the recorded motion as trails ([`PayloadTrail`], [`Trails`]).
+//! * [`rig`]: the views' camera rigs and their default framing.
+//! * [`style`]: the models' trail styles and the crane's colours.
 //! * here: the crane's drawn sizes and [`build_scene`].
 //!
 //! Frames are the paper's (PHYSICS.md): the inertial frame O2 x2 y2 z2 is the
@@ -19,14 +19,14 @@
 //! the payload, its cable and both paths; the frame then says "SWAY ×X".
 
 mod annotate;
-pub mod camera;
 pub mod crane;
+pub mod rig;
 pub mod style;
-pub mod track;
+pub mod trail;
 
-pub use camera::{default_rig, CameraRig, FOV_Y};
-pub use style::TrackStyle;
-pub use track::{PayloadTrack, Tracks};
+pub use rig::{default_rig, CameraRig, FOV_Y};
+pub use style::TrailStyle;
+pub use trail::{PayloadTrail, Trails};
 
 use crate::format;
 use crate::physics::frames::{boom_tip_in_world, world_from_boom};
@@ -195,18 +195,18 @@ impl Frame {
 }
 
 /// The scene at time `t` (s): the crane of `params` with its boom at φ_e(t),
-/// each track's latest payload, and the recorded paths. Non-finite numbers
-/// never reach the scene (tracks drop such samples).
+/// each trail's latest payload, and the recorded paths. Non-finite numbers
+/// never reach the scene (trails drop such samples).
 pub fn build_scene(
     params: &Params,
     t: f64,
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
     options: &SceneOptions,
 ) -> render::Scene {
     let d = CraneDimensions::new(params);
     // The boom where the payloads' samples put it (a driven boom's slew is
     // the model's state), else where the prescribed motion does.
-    let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
+    let latest = trails.iter().rev().find_map(PayloadTrail::latest);
     let slew = latest.map_or_else(
         || SlewProfile::designed(params).state(t).value,
         |s| s.slew_angle,
@@ -224,7 +224,7 @@ pub fn build_scene(
     let f = Frame {
         model,
         payload_size: payload_size.map(|v| v as f32),
-        camera: camera::camera_for(
+        camera: rig::camera_for(
             &options.rig,
             &d,
             (slew, radius_now),
@@ -251,16 +251,16 @@ pub fn build_scene(
     if let Some(zone) = &options.zone {
         zone_lines(&mut scene, &f, zone);
     }
-    let shadows = payloads(&mut scene, &f, tracks, options);
+    let shadows = payloads(&mut scene, &f, trails, options);
     if options.annotate {
-        // On the exact model's payload (the last track drawn).
-        if let Some(s) = tracks.iter().rev().find_map(PayloadTrack::latest) {
+        // On the exact model's payload (the last trail drawn).
+        if let Some(s) = trails.iter().rev().find_map(PayloadTrail::latest) {
             annotate::fig1(&mut scene, &f, s, params.gravity);
         }
     }
     scene.ground = Some(ground(&f, &options.rig, ground_half, shadows));
     if options.labels {
-        labels(&mut scene, &f, t, tracks, options);
+        labels(&mut scene, &f, t, trails, options);
     }
     scene
 }
@@ -309,64 +309,64 @@ fn axes(scene: &mut render::Scene, f: &Frame, boom_r: f32, labels: bool) {
     }
 }
 
-/// Each track's paths, cable and payload (a ball, or a ring for
-/// [`TrackStyle::ring`]); returns the payloads' shadows on the ground.
+/// Each trail's paths, cable and payload (a ball, or a ring for
+/// [`TrailStyle::ring`]); returns the payloads' shadows on the ground.
 fn payloads(
     scene: &mut render::Scene,
     f: &Frame,
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
     options: &SceneOptions,
 ) -> Vec<Shadow> {
     let (r, l) = (f.d.radius, f.d.length);
     let world_from_boom_now = world_from_boom_matrix(f.slew, r, l);
     let mut shadows = Vec::new();
-    for track in tracks {
-        let key = u64::from(track.id) * 2;
+    for trail in trails {
+        let key = u64::from(trail.id) * 2;
         let paths = [
             (
                 options.absolute_paths,
                 0,
-                &track.absolute,
+                &trail.absolute,
                 Mat4::IDENTITY,
-                track.style.absolute,
+                trail.style.absolute,
             ),
             (
                 options.relative_paths,
                 1,
-                &track.relative,
+                &trail.relative,
                 world_from_boom_now,
-                track.style.relative,
+                trail.style.relative,
             ),
         ];
         for (shown, k, points, world_from_local, color) in paths {
-            if shown && track.len() >= 2 {
+            if shown && trail.len() >= 2 {
                 scene.trails.push(Trail {
                     key: TrailKey(key + k),
-                    generation: track.generation,
+                    generation: trail.generation,
                     points: points.clone(),
                     world_from_local,
                     displacement_scale: f.x as f32,
                     style: LineStyle {
                         color,
-                        width_px: f.px(2.5) * track.style.path_width,
+                        width_px: f.px(2.5) * trail.style.path_width,
                         fade_to: 0.35,
                     },
                 });
             }
         }
-        let Some(s) = track.latest() else { continue };
+        let Some(s) = trail.latest() else { continue };
         let p = drawn_payload(s, f.x).as_vec3();
         if !p.is_finite() {
             continue;
         }
         let radius = f.at_least(f.d.payload_radius, p, 5.0);
         let cable_from = boom_tip_in_world(s.slew_angle, s.radius).as_vec3();
-        if f.model == crate::choices::CraneModel::Tower && !track.style.ring && !track.unshaped {
+        if f.model == crate::choices::CraneModel::Tower && !trail.style.ring && !trail.unshaped {
             // The load of its real size, never under 8 px across.
             let big = f.payload_size.iter().fold(0.0_f32, |m, &v| m.max(v));
             let k = (f.at_least(f64::from(big), p, 8.0) / big.max(1e-6)).max(1.0);
             let size = f.payload_size.map(|v| v * k);
-            crane::hook_and_load(scene, f, cable_from, p, size, track.style.payload);
+            crane::hook_and_load(scene, f, cable_from, p, size, trail.style.payload);
             continue;
         }
         // The cable's shadow (it is drawn as a line).
@@ -383,15 +383,15 @@ fn payloads(
             points: vec![cable_from, cable_to],
             style: LineStyle::solid(f.pal.cable, f.px(2.0)),
         });
-        if track.style.ring {
+        if trail.style.ring {
             scene
                 .polylines
-                .push(ring(p, 1.45 * radius, track.style.payload, 3.0 * f.ui));
+                .push(ring(p, 1.45 * radius, trail.style.payload, 3.0 * f.ui));
         } else {
             scene.spheres.push(Sphere {
                 center: p,
                 radius,
-                color: track.style.payload,
+                color: trail.style.payload,
             });
             if f.d.payload_radius < 0.95 * f64::from(radius) {
                 // Drawn larger than it is, so as not to vanish: outlined, to say so.
@@ -479,7 +479,7 @@ fn labels(
     scene: &mut render::Scene,
     f: &Frame,
     t: f64,
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
     options: &SceneOptions,
 ) {
     let pal = &f.pal;
@@ -511,27 +511,27 @@ fn labels(
         swatch: Some(c),
         ..panel(text, Corner::BottomLeft)
     };
-    for track in tracks {
-        let payload = if track.style.ring {
+    for trail in trails {
+        let payload = if trail.style.ring {
             "payload (ring)"
         } else {
             "payload"
         };
         if options.absolute_paths {
             scene.labels.push(entry(
-                format!("{}: {payload}, absolute path", track.label),
-                track.style.absolute,
+                format!("{}: {payload}, absolute path", trail.label),
+                trail.style.absolute,
             ));
         } else {
             scene.labels.push(entry(
-                format!("{}: {payload}", track.label),
-                track.style.payload,
+                format!("{}: {payload}", trail.label),
+                trail.style.payload,
             ));
         }
         if options.relative_paths {
             scene.labels.push(entry(
-                format!("{}: relative path (boom frame)", track.label),
-                track.style.relative,
+                format!("{}: relative path (boom frame)", trail.label),
+                trail.style.relative,
             ));
         }
     }
@@ -584,14 +584,14 @@ mod tests {
                 let t = 3.0;
                 let grid = TimeGrid::new(t, 0.05).unwrap();
                 let samples = sim::run(ModelKind::Exact, &params, &grid).unwrap();
-                let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
+                let mut trail = PayloadTrail::new(ModelKind::Exact, Models::Exact);
                 for s in &samples {
-                    assert!(track.push(s));
+                    assert!(trail.push(s));
                 }
-                let tracks = [track];
+                let trails = [trail];
                 for view in [View::Inertial, View::Boom, View::Top] {
                     for x in [1.0, 10.0] {
-                        let rig = default_rig(view, &params, t, &tracks, size, x);
+                        let rig = default_rig(view, &params, t, &trails, size, x);
                         let options = SceneOptions {
                             rig,
                             size,
@@ -604,7 +604,7 @@ mod tests {
                             payload_size: None,
                             annotate: false,
                         };
-                        let scene = build_scene(&params, t, &tracks, &options);
+                        let scene = build_scene(&params, t, &trails, &options);
                         let slew = SlewProfile::designed(&params).state(t).value;
                         let mut must_show = vec![
                             ("tip", boom_tip_in_world(slew, r).as_vec3()),
@@ -633,25 +633,25 @@ mod tests {
     #[test]
     fn non_finite_samples_are_dropped() {
         let params = Params::paper();
-        let mut track = PayloadTrack::new(ModelKind::Exact, Models::Exact);
+        let mut trail = PayloadTrail::new(ModelKind::Exact, Models::Exact);
         let mut s = crate::physics::antisway::model(&params).unwrap().sample();
-        assert!(track.push(&s));
+        assert!(trail.push(&s));
         s.payload_in_boom.x = f64::NAN;
-        assert!(!track.push(&s));
+        assert!(!trail.push(&s));
         s.payload_in_boom.x = 0.0;
         s.payload_in_world.y = f64::INFINITY;
-        assert!(!track.push(&s));
-        assert_eq!(track.len(), 1);
-        assert!(track.latest().is_some_and(|l| l.is_finite()));
+        assert!(!trail.push(&s));
+        assert_eq!(trail.len(), 1);
+        assert!(trail.latest().is_some_and(|l| l.is_finite()));
     }
 
     #[test]
     fn exaggeration_is_said_on_the_image() {
         let params = Params::paper();
-        let tracks: [PayloadTrack; 0] = [];
+        let trails: [PayloadTrail; 0] = [];
         let label = |x: f64| {
             let options = SceneOptions {
-                rig: default_rig(View::Top, &params, 0.0, &tracks, [480, 270], x),
+                rig: default_rig(View::Top, &params, 0.0, &trails, [480, 270], x),
                 size: [480, 270],
                 absolute_paths: true,
                 relative_paths: true,
@@ -662,7 +662,7 @@ mod tests {
                 payload_size: None,
                 annotate: false,
             };
-            build_scene(&params, 0.0, &tracks, &options)
+            build_scene(&params, 0.0, &trails, &options)
                 .labels
                 .iter()
                 .any(|l| l.text.starts_with("SWAY ×"))

@@ -1,4 +1,4 @@
-//! How the scene looks: the models' track styles (from the one
+//! How the scene looks: the models' trail styles (from the one
 //! [`crate::palette`]) and the crane's colours.
 
 use crate::palette;
@@ -7,7 +7,7 @@ use crate::render::Color;
 
 /// How one model's payload and paths are drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrackStyle {
+pub struct TrailStyle {
     pub payload: Color,
     pub absolute: Color,
     pub relative: Color,
@@ -20,14 +20,14 @@ pub struct TrackStyle {
     pub path_width: f32,
 }
 
-impl TrackStyle {
+impl TrailStyle {
     /// The style of `kind` when `models` are shown.
     pub fn for_model(kind: ModelKind, models: Models) -> Self {
         let [r, g, b] = palette::model(kind);
         let c = Color::srgb(r, g, b);
         let ([sr, sg, sb], amount) = palette::RELATIVE_SHADE;
         let ring = kind == ModelKind::Linear && models == Models::Both;
-        TrackStyle {
+        TrailStyle {
             payload: c,
             absolute: c,
             relative: c.mix(Color::srgb(sr, sg, sb), amount),
@@ -37,13 +37,13 @@ impl TrackStyle {
     }
 }
 
-impl TrackStyle {
+impl TrailStyle {
     /// The unshaped run's ghost: a pale grey payload and paths, under the
     /// models' colours.
     pub fn ghost() -> Self {
         let [r, g, b] = palette::GHOST;
         let c = Color::srgb(r, g, b);
-        TrackStyle {
+        TrailStyle {
             payload: c,
             absolute: c,
             relative: c,

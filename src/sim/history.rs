@@ -22,7 +22,7 @@ pub const RECORD_DT: f64 = 0.01;
 /// Samples per second, 1 / [`RECORD_DT`].
 const RECORD_RATE: f64 = 100.0;
 /// Seconds of full-rate samples kept behind the recording's head: the
-/// plots, the traces (at most [`crate::settings::MAX_TRACE_SECONDS`]) and
+/// plots, the traces (at most [`crate::settings::MAX_TRAIL_SECONDS`]) and
 /// the time bar's scrubbing reach back this far. Older samples are thinned
 /// (see [`MAX_OLDER`]), so that a run of hours keeps a bounded memory; the
 /// whole run stays reproducible from its parameters and command track

@@ -13,7 +13,7 @@ use crate::scenario::{
     self,
     table::{self, ParamRow, Section},
 };
-use crate::settings::{RateInput, Settings, ANIM_FPS, ANIM_SECONDS, PNG_SIDE_RANGE, TRACE_RANGE};
+use crate::settings::{RateInput, Settings, ANIM_FPS, ANIM_SECONDS, PNG_SIDE_RANGE, TRAIL_RANGE};
 use crate::sim::history::Snapshot;
 use std::collections::HashMap;
 
@@ -626,17 +626,17 @@ fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
         );
     });
     ui.horizontal(|ui| {
-        ui.checkbox(&mut settings.traces, "Traces");
+        ui.checkbox(&mut settings.trails, "Trails");
         ui.add_enabled(
-            settings.traces,
-            egui::Slider::new(&mut settings.trace_seconds, TRACE_RANGE)
+            settings.trails,
+            egui::Slider::new(&mut settings.trail_seconds, TRAIL_RANGE)
                 .logarithmic(true)
                 .fixed_decimals(0)
                 .suffix(" s"),
         )
         .on_hover_text("How much of the payload's path to draw");
     });
-    ui.add_enabled_ui(settings.traces, |ui| {
+    ui.add_enabled_ui(settings.trails, |ui| {
         ui.horizontal(|ui| {
             let label = ui.label("Paths");
             egui::ComboBox::from_id_salt("paths")

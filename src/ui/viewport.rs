@@ -12,7 +12,7 @@ use super::{EXACT_COLOR, LINEAR_COLOR};
 use crate::choices::View;
 use crate::physics::{Models, Params};
 use crate::render::{Orbit, Scene};
-use crate::scene::{self, CameraRig, PayloadTrack, SceneOptions, Tracks};
+use crate::scene::{self, CameraRig, PayloadTrail, SceneOptions, Trails};
 use crate::settings::Settings;
 use crate::sim::history::{History, Snapshot};
 use glam::Vec3;
@@ -22,11 +22,11 @@ const MIN_DISTANCE: f32 = 0.02;
 const MAX_DISTANCE: f32 = 400.0;
 
 /// The viewport's plain data: one camera per view (`None`: the fitted
-/// default, computed on the next frame) and the payload tracks.
+/// default, computed on the next frame) and the payload trails.
 #[derive(Debug, Clone, Default)]
 pub struct ViewportState {
     pub rigs: [Option<CameraRig>; View::ALL.len()],
-    tracks: Option<Tracks>,
+    trails: Option<Trails>,
     /// The parameters the cameras were fitted for.
     fitted_for: Option<Params>,
     /// The view shown on the last frame and its camera, and a transition
@@ -95,30 +95,30 @@ impl ViewportState {
 }
 
 impl ViewportState {
-    /// Updates the tracks to the clock and returns those shown.
+    /// Updates the trails to the clock and returns those shown.
     fn prepare(
         &mut self,
         history: &History,
         settings: &Settings,
         now: &Snapshot,
         run_generation: u64,
-    ) -> Vec<PayloadTrack> {
+    ) -> Vec<PayloadTrail> {
         if self.fitted_for != Some(*history.params()) {
             // Another crane: the cameras are fitted again.
             self.rigs = [None; View::ALL.len()];
             self.fitted_for = Some(*history.params());
         }
-        let window = if settings.traces {
-            settings.trace_seconds
+        let window = if settings.trails {
+            settings.trail_seconds
         } else {
             0.0
         };
-        let tracks = match &mut self.tracks {
+        let trails = match &mut self.trails {
             Some(t) if t.run_generation() == run_generation => t,
-            _ => self.tracks.insert(Tracks::new(history, run_generation)),
+            _ => self.trails.insert(Trails::new(history, run_generation)),
         };
-        tracks.sync(history, now, window);
-        tracks.shown(settings.models)
+        trails.sync(history, now, window);
+        trails.shown(settings.models)
     }
 
     /// The camera of `view`, fitting the default one if needed.
@@ -134,8 +134,8 @@ impl ViewportState {
         if let Some(r) = self.rigs[i] {
             return r;
         }
-        let tracks = self.tracks.as_ref().map_or(&[][..], Tracks::all);
-        let r = scene::default_rig(view, params, t, tracks, size, exaggeration);
+        let trails = self.trails.as_ref().map_or(&[][..], Trails::all);
+        let r = scene::default_rig(view, params, t, trails, size, exaggeration);
         self.rigs[i] = Some(r);
         r
     }
@@ -224,28 +224,28 @@ impl ViewportState {
 
 /// The scene of the current state at `size` px, `labels` on the image or not
 /// (the view in the window has egui's legend instead; an exported PNG has them).
-pub fn build_scene(
+pub fn scene_now(
     vp: &mut ViewportState,
     input: &ViewportInput<'_>,
     size: [u32; 2],
     labels: bool,
 ) -> Scene {
-    let tracks = vp.prepare(
+    let trails = vp.prepare(
         input.history,
         input.settings,
         input.now,
         input.run_generation,
     );
-    scene_of(vp, input, size, labels, &tracks)
+    scene_of(vp, input, size, labels, &trails)
 }
 
-/// The scene from tracks already brought to the clock.
+/// The scene from trails already brought to the clock.
 fn scene_of(
     vp: &mut ViewportState,
     input: &ViewportInput<'_>,
     size: [u32; 2],
     labels: bool,
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
 ) -> Scene {
     let settings = &*input.settings;
     let x = f64::from(settings.exaggeration);
@@ -254,8 +254,8 @@ fn scene_of(
     let options = SceneOptions {
         rig,
         size,
-        absolute_paths: settings.traces && abs,
-        relative_paths: settings.traces && rel,
+        absolute_paths: settings.trails && abs,
+        relative_paths: settings.trails && rel,
         exaggeration: x,
         labels,
         zone: input.zone,
@@ -263,7 +263,7 @@ fn scene_of(
         payload_size: None,
         annotate: settings.annotate,
     };
-    scene::build_scene(input.history.params(), input.now.t, tracks, &options)
+    scene::build_scene(input.history.params(), input.now.t, trails, &options)
 }
 
 /// What the viewport reads from the app.
@@ -301,7 +301,7 @@ pub fn viewport_ui(
     // Fit the camera first (the first frame), then let the mouse move it.
     let view = input.settings.view;
     let x = f64::from(input.settings.exaggeration);
-    let tracks = vp.prepare(
+    let trails = vp.prepare(
         input.history,
         input.settings,
         input.now,
@@ -311,7 +311,7 @@ pub fn viewport_ui(
     vp.interact(view, &response, size, ppp, span);
     let texture = rs.and_then(|rs| gpu_bridge::view_texture(rs, size));
     if let Some(id) = texture {
-        let mut scene = scene_of(vp, &input, size, false, &tracks);
+        let mut scene = scene_of(vp, &input, size, false, &trails);
         let now = ui.ctx().input(|i| i.time);
         scene.camera = vp.transitioned(view, scene.camera, now);
         if vp.in_transition() {

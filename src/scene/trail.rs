@@ -1,13 +1,13 @@
-//! The recorded motion as the renderer's trails: one [`PayloadTrack`] per
-//! model, and [`Tracks`], which keeps them in step with a clock over a
+//! The recorded motion as the renderer's trails: one [`PayloadTrail`] per
+//! model, and [`Trails`], which keeps them in step with a clock over a
 //! recorded [`History`].
 //!
-//! A [`PayloadTrack`] records one model's motion as two append-only trails:
+//! A [`PayloadTrail`] records one model's motion as two append-only trails:
 //! the absolute path (inertial frame, from `Sample::payload_in_world`) and the
 //! relative path (boom frame, from `Sample::payload_in_boom`, drawn with the
 //! boom's *current* rotation, so the curve turns with the boom).
 
-use super::style::TrackStyle;
+use super::style::TrailStyle;
 use crate::physics::frames::world_from_boom;
 use crate::physics::{ModelKind, Models, Sample};
 use crate::render::{TrailPoint, TrailPoints};
@@ -80,7 +80,7 @@ fn next_generation() -> u64 {
 /// One model's recorded motion, kept as the renderer's trail points so that
 /// each new sample costs one conversion and the GPU buffers only append.
 #[derive(Debug, Clone)]
-pub struct PayloadTrack {
+pub struct PayloadTrail {
     /// Which model moves this payload.
     pub kind: ModelKind,
     /// The run without its input shaper (the exact model): the ghost drawn
@@ -88,7 +88,7 @@ pub struct PayloadTrack {
     pub unshaped: bool,
     /// Shown in the legend, e.g. "exact (eqs 12–13)".
     pub label: String,
-    pub style: TrackStyle,
+    pub style: TrailStyle,
     pub(super) id: u32,
     pub(super) generation: u64,
     latest: Option<Sample>,
@@ -103,12 +103,12 @@ pub struct PayloadTrack {
     relative_offset: Bounds,
 }
 
-impl PayloadTrack {
-    /// An empty track of `kind`, with its label
-    /// and the style it has when `models` are shown. The model tells tracks
+impl PayloadTrail {
+    /// An empty trail of `kind`, with its label
+    /// and the style it has when `models` are shown. The model tells trails
     /// of one scene apart (it keys their GPU buffers).
     pub fn new(kind: ModelKind, models: Models) -> Self {
-        PayloadTrack {
+        PayloadTrail {
             kind,
             unshaped: false,
             label: match kind {
@@ -116,7 +116,7 @@ impl PayloadTrack {
                 ModelKind::Linear => "linear (eqs 18–23)",
             }
             .to_string(),
-            style: TrackStyle::for_model(kind, models),
+            style: TrailStyle::for_model(kind, models),
             id: match kind {
                 ModelKind::Exact => 0,
                 ModelKind::Linear => 1,
@@ -134,12 +134,12 @@ impl PayloadTrack {
 
     /// The ghost: the exact model of the run without its shaper.
     pub fn ghost() -> Self {
-        PayloadTrack {
+        PayloadTrail {
             unshaped: true,
             label: "unshaped (ghost)".to_string(),
-            style: TrackStyle::ghost(),
+            style: TrailStyle::ghost(),
             id: 2,
-            ..PayloadTrack::new(ModelKind::Exact, Models::Exact)
+            ..PayloadTrail::new(ModelKind::Exact, Models::Exact)
         }
     }
 
@@ -209,51 +209,51 @@ impl PayloadTrack {
     }
 }
 
-/// The payload tracks of a recorded run, kept in step with a clock: the
+/// The payload trails of a recorded run, kept in step with a clock: the
 /// history's samples in the trace window, then the payload at the clock's
 /// exact time (interpolated), so that the paths only grow while playing.
 /// The app's view and `slewsway render` both draw through it.
 #[derive(Debug, Clone)]
-pub struct Tracks {
-    /// The linear model's track (if it applies), then the exact one's: drawn
+pub struct Trails {
+    /// The linear model's trail (if it applies), then the exact one's: drawn
     /// in this order, the exact path lies on top where the two coincide.
-    tracks: Vec<PayloadTrack>,
+    trails: Vec<PayloadTrail>,
     run_generation: u64,
-    /// Time of the first sample in the tracks, s.
+    /// Time of the first sample in the trails, s.
     start: f64,
     /// Time of the last sample pushed (grid or interpolated).
     last_t: f64,
 }
 
-impl Tracks {
-    /// Empty tracks for the run `history`; `run_generation` names the run.
+impl Trails {
+    /// Empty trails for the run `history`; `run_generation` names the run.
     pub fn new(history: &History, run_generation: u64) -> Self {
-        let mut tracks: Vec<PayloadTrack> = Vec::new();
+        let mut trails: Vec<PayloadTrail> = Vec::new();
         // The ghost first: drawn under the shaped payload.
         if history.params().shaper.is_on() {
-            tracks.push(PayloadTrack::ghost());
+            trails.push(PayloadTrail::ghost());
         }
-        tracks.extend(
+        trails.extend(
             ModelKind::ALL
                 .into_iter()
                 .filter(|&k| k == ModelKind::Exact || history.linear_model().is_ok())
-                .map(|k| PayloadTrack::new(k, Models::Both)),
+                .map(|k| PayloadTrail::new(k, Models::Both)),
         );
-        Tracks {
-            tracks,
+        Trails {
+            trails,
             run_generation,
             start: 0.0,
             last_t: f64::NEG_INFINITY,
         }
     }
 
-    /// The run these tracks follow.
+    /// The run these trails follow.
     pub fn run_generation(&self) -> u64 {
         self.run_generation
     }
 
     fn clear_from(&mut self, start: f64) {
-        for t in &mut self.tracks {
+        for t in &mut self.trails {
             t.clear();
         }
         self.start = start;
@@ -261,7 +261,7 @@ impl Tracks {
     }
 
     fn push(&mut self, nl: &Sample, lin: Option<&Sample>, ghost: Option<&Sample>) {
-        for t in &mut self.tracks {
+        for t in &mut self.trails {
             match t.kind {
                 ModelKind::Exact if t.unshaped => {
                     if let Some(g) = ghost {
@@ -281,7 +281,7 @@ impl Tracks {
         self.last_t = nl.t;
     }
 
-    /// Brings the tracks to time `now.t`, keeping about `window` seconds of path.
+    /// Brings the trails to time `now.t`, keeping about `window` seconds of path.
     pub fn sync(&mut self, history: &History, now: &Snapshot, window: f64) {
         let nl = history.exact_samples();
         let lin = history.linear_samples();
@@ -307,21 +307,21 @@ impl Tracks {
         }
     }
 
-    /// Every track, whichever models are shown.
-    pub fn all(&self) -> &[PayloadTrack] {
-        &self.tracks
+    /// Every trail, whichever models are shown.
+    pub fn all(&self) -> &[PayloadTrail] {
+        &self.trails
     }
 
-    /// The tracks of `models`, styled for them.
-    pub fn shown(&mut self, models: Models) -> Vec<PayloadTrack> {
-        self.tracks
+    /// The trails of `models`, styled for them.
+    pub fn shown(&mut self, models: Models) -> Vec<PayloadTrail> {
+        self.trails
             .iter_mut()
             .filter(|t| models.includes(t.kind))
             .map(|t| {
                 t.style = if t.unshaped {
-                    TrackStyle::ghost()
+                    TrailStyle::ghost()
                 } else {
-                    TrackStyle::for_model(t.kind, models)
+                    TrailStyle::for_model(t.kind, models)
                 };
                 t.clone()
             })

@@ -2,7 +2,7 @@
 //! user moves), the default framing of each view, and the camera a rig
 //! makes at a given slew angle.
 
-use super::track::{Bounds, PayloadTrack};
+use super::trail::{Bounds, PayloadTrail};
 use super::{drawn_payload, valid_exaggeration, world_from_boom_matrix, CraneDimensions};
 use crate::choices::View;
 use crate::physics::frames::{boom_tip_in_world, world_from_boom};
@@ -53,7 +53,7 @@ pub const FOV_Y: f32 = 0.7;
 
 /// Everything a default camera must keep in the picture, in the world (and,
 /// for the boom view, in the boom frame).
-fn content_points(params: &Params, tracks: &[PayloadTrack], x: f64) -> (Vec<DVec3>, Vec<DVec3>) {
+fn content_points(params: &Params, trails: &[PayloadTrail], x: f64) -> (Vec<DVec3>, Vec<DVec3>) {
     let d = CraneDimensions::new(params);
     let (r, l) = (d.radius, d.length);
     let mut world = Vec::new();
@@ -63,7 +63,7 @@ fn content_points(params: &Params, tracks: &[PayloadTrack], x: f64) -> (Vec<DVec
         DVec3::ZERO,
         DVec3::new(0.0, -r.min(0.3 * l), l),
     ];
-    for t in tracks {
+    for t in trails {
         world.extend(t.absolute_bounds(x).corners());
         boom.extend(t.relative_bounds(x).corners());
         if let Some(s) = t.latest() {
@@ -82,22 +82,22 @@ pub fn default_rig(
     view: View,
     params: &Params,
     t: f64,
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
     size: [u32; 2],
     exaggeration: f64,
 ) -> CameraRig {
     let x = valid_exaggeration(exaggeration);
     let d = CraneDimensions::new(params);
     let aspect = size[0].max(1) as f32 / size[1].max(1) as f32;
-    let (world, boom) = content_points(params, tracks, x);
+    let (world, boom) = content_points(params, trails, x);
     match view {
         View::Inertial => CameraRig::Inertial(inertial_orbit(&d, &world, aspect)),
         View::Boom => CameraRig::Boom(boom_orbit(&boom, aspect)),
         View::Top => {
-            let latest = tracks.iter().rev().find_map(PayloadTrack::latest);
+            let latest = trails.iter().rev().find_map(PayloadTrail::latest);
             let planned = || SlewProfile::designed(params).state(t).value;
             let slew = latest.map_or_else(planned, |s| s.slew_angle);
-            top_rig(&d, slew, &world, tracks, x, aspect)
+            top_rig(&d, slew, &world, trails, x, aspect)
         }
         View::Follow => CameraRig::Follow(Orbit {
             target: Vec3::ZERO,
@@ -174,7 +174,7 @@ fn top_rig(
     d: &CraneDimensions,
     slew: f64,
     world: &[DVec3],
-    tracks: &[PayloadTrack],
+    trails: &[PayloadTrail],
     x: f64,
     aspect: f32,
 ) -> CameraRig {
@@ -192,7 +192,7 @@ fn top_rig(
         b.add(*p);
     }
     let m = world_from_boom_matrix(slew, d.radius, d.length).as_dmat4();
-    for t in tracks {
+    for t in trails {
         for c in t.relative_bounds(x).corners() {
             b.add(m.transform_point3(c));
         }
