@@ -419,7 +419,7 @@ impl Info {
         let p = &self.params;
         let mut o = serde_json::Map::new();
         for row in table::ROWS {
-            if let Some(v) = row.written(p) {
+            if let Some(v) = row.shown(p) {
                 o.insert(row.key.to_string(), v.into());
             }
         }

@@ -90,6 +90,17 @@ pub fn format_number(v: f64) -> String {
     format::sig(v, 12)
 }
 
+/// `v` for a link, short ([`format_number`]) unless its 12 digits would
+/// round it out of `limits` (a rate at its slowest, written as a period):
+/// then the shortest text that reads back exactly.
+fn number_within(v: f64, limits: &Limits) -> String {
+    let short = format_number(v);
+    match short.parse::<f64>() {
+        Ok(x) if limits.check(x).is_ok() || limits.check(v).is_err() => short,
+        _ => format::round_trip(v),
+    }
+}
+
 /// Collects the errors of one parse.
 struct Errors(Vec<String>);
 
@@ -396,7 +407,7 @@ pub fn query_from_state(settings: &Settings) -> String {
                     let other_rate =
                         RateInput::for_key(row.key).is_some_and(|r| r != settings.rate_input);
                     if let (Some(v), false) = (row.written(p), other_rate) {
-                        parts.push((row.url, format_number(v)));
+                        parts.push((row.url, number_within(v, &row.limits)));
                     }
                 }
             }

@@ -529,7 +529,7 @@ fn a_run_driven_live_replays_bit_for_bit() {
         [1280.0, 2000.0],
     );
     h.run_steps(1);
-    h.state_mut().state.set_driving(true);
+    h.state_mut().state.set_operating(true);
     h.run_steps(1);
     // Slew left for 2 s (8 frames of a quarter second), then hoist up while
     // the slew runs down, then everything off.
@@ -655,7 +655,7 @@ fn a_task_driven_with_the_keys_is_done_and_kept() {
         [1280.0, 1400.0],
     );
     h.run_steps(1);
-    assert!(h.state().state.driving.is_some(), "a task is driven");
+    assert!(h.state().state.operating.is_some(), "a task is driven");
     // Slew left a quarter turn (7.5 s at ω), pay out 12.5 cm (2.5 s at
     // 5 cm/s), run the trolley out 11 cm (2.25 s): each key held as long as
     // its axis must travel, in frames of a quarter second.

@@ -346,12 +346,45 @@ proptest! {
         }
         let json = Info::new(&p).json().to_string();
         prop_assert!(!json.contains("NaN") && !json.contains("inf"), "{}", json);
-        // A scenario file of these parameters reads back the same crane.
+        // A scenario file of these parameters reads back the same crane,
+        // every field to the bit but the stop angle, which the file keeps
+        // in degrees (to a few ulp).
         let text = Scenario::from_params(&p).to_toml();
-        let back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();
-        prop_assert_eq!(back.radius, p.radius);
-        prop_assert_eq!(back.omega, p.omega);
-        prop_assert_eq!(back.motion.kind(), p.motion.kind());
+        let mut back = Scenario::parse(&text, "x").unwrap().params("x").unwrap();
+        if let (
+            SlewMotion::StartStop { stop_angle: a, .. },
+            SlewMotion::StartStop { stop_angle: b, .. },
+        ) = (p.motion, &mut back.motion)
+        {
+            prop_assert!((a - *b).abs() <= 4.0 * f64::EPSILON * a.abs(), "{} vs {}", a, b);
+            *b = a;
+        }
+        prop_assert_eq!(back, p, "through\n{}", text);
+        // A link of them too: every row of the table to the link's 12
+        // digits, and the motion's, the drive's and the shaper's kinds.
+        let settings = slewsway::settings::Settings {
+            params: p,
+            preset: None,
+            ..Default::default()
+        };
+        let query = share::query_from_state(&settings);
+        let (link, errors) = share::params_from_query(&query);
+        prop_assert!(errors.is_empty(), "{:?} from {}", errors, query);
+        let q = link.start.settings.unwrap().params;
+        for row in ROWS {
+            match ((row.get)(&p), (row.get)(&q)) {
+                // (A derived value, a speed loop's default gain, from several
+                // numbers each rounded to 12 digits.)
+                (Some(a), Some(b)) => prop_assert!(
+                    (a - b).abs() <= if row.derived.is_some() { 1e-10 } else { 1e-11 } * a.abs(),
+                    "{}: {} vs {} through {}", row.key, a, b, query
+                ),
+                (a, b) => prop_assert_eq!(a, b, "{} through {}", row.key, query),
+            }
+        }
+        prop_assert_eq!(q.motion.kind(), p.motion.kind());
+        prop_assert_eq!(q.drive.map(|d| d.kind), p.drive.map(|d| d.kind));
+        prop_assert_eq!(q.shaper.kind, p.shaper.kind);
     }
 
     #[test]

@@ -83,7 +83,7 @@ pub struct AppState {
     pub run_generation: u64,
     /// Driven live by the operator: the deflections now (slew, hoist,
     /// trolley); `None`: the prescribed motion.
-    pub driving: Option<[f64; 3]>,
+    pub operating: Option<[f64; 3]>,
     /// The deflections the sidebar's buttons held on the last frame.
     held: [f64; 3],
     /// The gamepads (the browser's, or gilrs's with the `gamepad` feature),
@@ -137,7 +137,7 @@ impl AppState {
             help_open: false,
             scrubbing: false,
             run_generation: 0,
-            driving: None,
+            operating: None,
             held: [0.0; 3],
             gamepads: gamepad::Gamepads::default(),
             pad_connected: false,
@@ -170,8 +170,8 @@ impl AppState {
         self.settings.task = task;
         self.task = task.map(TaskRun::new);
         self.task_key = key.to_string();
-        if task.is_some() && self.driving.is_none() {
-            self.set_driving(true);
+        if task.is_some() && self.operating.is_none() {
+            self.set_operating(true);
         }
     }
 
@@ -207,15 +207,15 @@ impl AppState {
 
     /// Drives the crane live (the run restarts at rest, no command yet) or
     /// goes back to the prescribed motion.
-    pub fn set_driving(&mut self, on: bool) {
-        self.driving = on.then_some([0.0; 3]);
+    pub fn set_operating(&mut self, on: bool) {
+        self.operating = on.then_some([0.0; 3]);
         self.reset();
     }
 
     /// Gives the operated run the deflections `wanted` (slew, hoist,
     /// trolley) where they changed, at the head of the recording.
     pub fn drive(&mut self, wanted: [f64; 3]) {
-        let Some(now) = self.driving else { return };
+        let Some(now) = self.operating else { return };
         for (i, axis) in Axis::ALL.into_iter().enumerate() {
             if wanted[i] != now[i] {
                 match self.history.command(axis, wanted[i]) {
@@ -226,7 +226,7 @@ impl AppState {
         }
         // What the run holds now (a bound may have refused a deflection).
         let held = self.history.commands().unwrap_or(&[]);
-        self.driving = Some(Axis::ALL.map(|a| crate::physics::operator::deflection(held, a)));
+        self.operating = Some(Axis::ALL.map(|a| crate::physics::operator::deflection(held, a)));
         if wanted != [0.0; 3] && !self.playing {
             self.playing = true;
         }
@@ -234,16 +234,16 @@ impl AppState {
 
     /// Starts a new run with `params` (already validated); refuses invalid ones.
     pub fn set_params(&mut self, params: Params, preset: Option<String>) -> Result<(), ParamError> {
-        let history = match self.driving {
+        let history = match self.operating {
             Some(_) => match History::operated(&params, f64::INFINITY) {
                 Ok(h) => {
-                    self.driving = Some([0.0; 3]);
+                    self.operating = Some([0.0; 3]);
                     h
                 }
                 Err(e) => {
                     // Not drivable (a driven boom, a shaper): back to the prescribed motion.
                     self.message = Some((format!("Driving off: {e}."), true));
-                    self.driving = None;
+                    self.operating = None;
                     History::new(&params)?
                 }
             },
@@ -490,7 +490,7 @@ impl AppState {
                     linear_unavailable: self.history.linear_model().as_ref().err(),
                     now: &now,
                     message: self.message.as_ref(),
-                    driving: self.driving,
+                    operating: self.operating,
                     task: self
                         .task
                         .as_ref()
@@ -499,8 +499,8 @@ impl AppState {
                 sidebar::sidebar_ui(ui, &mut self.settings, &mut self.fields, &input)
             })
             .inner;
-        if let Some(on) = out.driving {
-            self.set_driving(on);
+        if let Some(on) = out.operating {
+            self.set_operating(on);
         }
         self.held = out.held;
         if let Some(task) = out.task {
@@ -602,7 +602,7 @@ impl SlewswayApp {
         let mut state = AppState::new(settings, message, !options.fresh);
         if state.settings.task.is_some() {
             // A task is driven: the crane at rest, waiting for the operator.
-            state.set_driving(true);
+            state.set_operating(true);
         }
         state.playing = !options.start.paused;
         let render_state = cc.wgpu_render_state.clone();
@@ -620,8 +620,8 @@ impl SlewswayApp {
             fps::FpsMeter::new(secs)
         });
         let fps_input = options.fps_input && fps.is_some();
-        if fps_input && state.driving.is_none() {
-            state.set_driving(true);
+        if fps_input && state.operating.is_none() {
+            state.set_operating(true);
         }
         if options.fps_replay && fps.is_some() {
             // The live benchmark's motion, as a prescribed track.
@@ -634,7 +634,7 @@ impl SlewswayApp {
                 });
             match replay {
                 Ok(h) => {
-                    state.driving = None;
+                    state.operating = None;
                     state.history = h;
                 }
                 Err(e) => state.message = Some((format!("No replay: {e}."), true)),
@@ -665,10 +665,10 @@ impl eframe::App for SlewswayApp {
         let st = &mut self.state;
         let keys = timebar::shortcuts(&ctx, st.history.recorded_until());
         st.apply_time_input(&keys);
-        if st.driving.is_some() {
+        if st.operating.is_some() {
             // The sidebar's buttons (held last frame), else a gamepad's
             // stick, else the keys, axis by axis.
-            let keys = timebar::drive_keys(&ctx);
+            let keys = timebar::operator_keys(&ctx);
             let pad = st.gamepads.read();
             st.pad_connected = pad.is_some();
             let pad = pad.unwrap_or([0.0; 3]);
@@ -709,7 +709,7 @@ impl eframe::App for SlewswayApp {
 
         // Playing, or driving with a gamepad (its stick is read every frame;
         // keys and buttons wake the app themselves).
-        if st.playing || (st.driving.is_some() && st.pad_connected) || st.animation.is_some() {
+        if st.playing || (st.operating.is_some() && st.pad_connected) || st.animation.is_some() {
             ctx.request_repaint();
         }
         if let Some(meter) = &mut self.fps {

@@ -157,6 +157,10 @@ pub struct ParamRow {
     pub omitted_at: Option<f64>,
     /// The value in the row's unit, where it applies to `params`.
     pub get: fn(&Params) -> Option<f64>,
+    /// Where the value [`ParamRow::get`] gives is derived from the others
+    /// (a speed loop's default gains), not given: writers leave it out, so
+    /// that it stays derived after a round trip.
+    pub derived: Option<fn(&Params) -> bool>,
     /// Sets the value (in the row's unit); does nothing where it does not
     /// apply (a stop angle on a uniform slew).
     pub set: fn(&mut Params, f64),
@@ -170,9 +174,18 @@ impl PartialEq for ParamRow {
 }
 
 impl ParamRow {
-    /// The value the writers (links, files, `info --json`) give for
-    /// `params`: [`ParamRow::get`] but for the value the row is left out at.
+    /// The value the writers (links, files) give for `params`: what
+    /// [`ParamRow::shown`] gives, but nothing where it is derived.
     pub fn written(&self, params: &Params) -> Option<f64> {
+        if self.derived.is_some_and(|derived| derived(params)) {
+            return None;
+        }
+        self.shown(params)
+    }
+
+    /// The value `info` reports for `params`: [`ParamRow::get`] (derived
+    /// ones included) but for the value the row is left out at.
+    pub fn shown(&self, params: &Params) -> Option<f64> {
         (self.get)(params).filter(|v| Some(*v) != self.omitted_at)
     }
 
@@ -223,6 +236,7 @@ macro_rules! move_row {
             start_stop: false,
             drive_detail: false,
             omitted_at: None,
+            derived: None,
             get: |p| p.$field.map(|m| m.$part),
             set: |p, v| p.$field.get_or_insert(Move::hold(p.$holds)).$part = v,
         }
@@ -247,6 +261,7 @@ macro_rules! drive_row {
             start_stop: false,
             drive_detail: true,
             omitted_at: None,
+            derived: None,
             get: |p| p.drive.map(|d| d.$field),
             set: |p, v| {
                 if let Some(d) = &mut p.drive {
@@ -273,6 +288,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.radius),
         set: |p, v| p.radius = v,
     },
@@ -290,6 +306,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.length),
         set: |p, v| p.length = v,
     },
@@ -307,6 +324,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.omega),
         set: |p, v| p.omega = v,
     },
@@ -324,6 +342,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.period()),
         set: |p, v| p.omega = std::f64::consts::TAU / v,
     },
@@ -341,6 +360,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.gravity),
         set: |p, v| p.gravity = v,
     },
@@ -358,6 +378,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| Some(p.mass),
         set: |p, v| p.mass = v,
     },
@@ -375,6 +396,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: Some(0.0),
+        derived: None,
         get: |p| Some(p.drag),
         set: |p, v| p.drag = v,
     },
@@ -392,6 +414,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: true,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { stop_angle, .. } => Some(stop_angle.to_degrees()),
             SlewMotion::Uniform => None,
@@ -416,6 +439,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: true,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| match p.motion {
             SlewMotion::StartStop { max_accel, .. } => Some(max_accel),
             SlewMotion::Uniform => None,
@@ -604,6 +628,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: true,
         omitted_at: None,
+        derived: Some(|p| p.drive.is_none_or(|d| d.gain_p.is_none())),
         get: |p| p.drive.map(|d| d.gains(p.mass, p.radius).0),
         set: |p, v| {
             if let Some(d) = &mut p.drive {
@@ -625,6 +650,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: true,
         omitted_at: None,
+        derived: Some(|p| p.drive.is_none_or(|d| d.gain_i.is_none())),
         get: |p| p.drive.map(|d| d.gains(p.mass, p.radius).1),
         set: |p, v| {
             if let Some(d) = &mut p.drive {
@@ -647,6 +673,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: None,
+        derived: None,
         get: |p| p.shaper.design_length.filter(|_| p.shaper.is_on()),
         set: |p, v| {
             if p.shaper.is_on() {
@@ -668,6 +695,7 @@ pub const ROWS: &[ParamRow] = &[
         start_stop: false,
         drive_detail: false,
         omitted_at: Some(0.0),
+        derived: None,
         get: |p| p.shaper.is_on().then_some(p.shaper.zeta),
         set: |p, v| {
             if p.shaper.is_on() {

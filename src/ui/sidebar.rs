@@ -39,7 +39,7 @@ pub struct SidebarOutput {
     /// Clear the message.
     pub dismiss_message: bool,
     /// Drive the crane live (on) or go back to the prescribed motion (off).
-    pub driving: Option<bool>,
+    pub operating: Option<bool>,
     /// The deflections the on-screen buttons hold (slew, hoist, trolley).
     pub held: [f64; 3],
     /// A new task (`Some(None)`: the task switched off).
@@ -68,7 +68,7 @@ pub struct SidebarInput<'a> {
     /// A message for the user (the last export, a refused stored state…): text, is-error.
     pub message: Option<&'a (String, bool)>,
     /// The crane is driven live, with these deflections now (slew, hoist, trolley).
-    pub driving: Option<[f64; 3]>,
+    pub operating: Option<[f64; 3]>,
     /// The task's standing (with a task on), and the name its best result is kept under.
     pub task: Option<(TaskStatus, String)>,
 }
@@ -107,8 +107,8 @@ pub fn sidebar_ui(
             section(ui, "Scenario", true, |ui| {
                 scenario_ui(ui, settings, &mut out)
             });
-            section(ui, "Drive it yourself", input.driving.is_some(), |ui| {
-                drive_ui(ui, settings, input, &mut out)
+            section(ui, "Drive it yourself", input.operating.is_some(), |ui| {
+                operator_ui(ui, settings, input, &mut out)
             });
             section(ui, "Task", settings.task.is_some(), |ui| {
                 task_ui(ui, settings, input, &mut out)
@@ -261,13 +261,13 @@ fn task_ui(
     }
 }
 
-fn drive_ui(
+fn operator_ui(
     ui: &mut egui::Ui,
     settings: &Settings,
     input: &SidebarInput<'_>,
     out: &mut SidebarOutput,
 ) {
-    let mut on = input.driving.is_some();
+    let mut on = input.operating.is_some();
     if ui
         .checkbox(&mut on, "Drive the crane live")
         .on_hover_text(
@@ -276,9 +276,9 @@ fn drive_ui(
         )
         .changed()
     {
-        out.driving = Some(on);
+        out.operating = Some(on);
     }
-    let Some(now) = input.driving else {
+    let Some(now) = input.operating else {
         ui.weak(
             "Keys once on: A / D slew left / right, W / S hoist up / down, Q / E trolley in / out.",
         );
@@ -751,7 +751,7 @@ fn export_ui(
     ui.separator();
     path_row(ui, "Scenario", &mut settings.scenario_path);
     ui.horizontal(|ui| {
-        let (label, tip) = if input.driving.is_some() {
+        let (label, tip) = if input.operating.is_some() {
             (
                 "Save run",
                 "The parameters and the commands so far: `slewsway simulate --scenario` replays them bit for bit",

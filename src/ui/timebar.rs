@@ -113,7 +113,7 @@ pub fn shortcuts(ctx: &egui::Context, recorded_until: f64) -> TimeInput {
 /// The operator's deflections the keys hold (slew, hoist, trolley): A / D
 /// slew left (φ grows) / right, W / S hoist up (haul in) / down (pay out),
 /// Q / E trolley in / out; nothing while a text field has the keyboard.
-pub fn drive_keys(ctx: &egui::Context) -> [f64; 3] {
+pub fn operator_keys(ctx: &egui::Context) -> [f64; 3] {
     if ctx.egui_wants_keyboard_input() {
         return [0.0; 3];
     }
