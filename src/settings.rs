@@ -228,6 +228,11 @@ pub struct Settings {
     pub anim_size: [u32; 2],
     /// The crane model drawn.
     pub crane: crate::choices::CraneModel,
+    /// The load's size on a tower crane, m (a scenario's `payload_size`;
+    /// `None`: the crane model's own), drawn the same in the app as by
+    /// `slewsway render`.
+    #[serde(default)]
+    pub payload_size: Option<[f64; 3]>,
     /// Draw the paper's Fig. 1 quantities on the 3D view.
     pub annotate: bool,
     /// The task mode's target zone (`None`: no task).
@@ -271,6 +276,7 @@ impl Default for Settings {
             anim_fps: 15.0,
             anim_size: [640, 360],
             crane: crate::choices::CraneModel::Auto,
+            payload_size: None,
             annotate: false,
             task: None,
             task_best: BTreeMap::new(),
@@ -355,6 +361,9 @@ pub struct StartUp {
     pub task: Option<Task>,
     /// The scenario's crane model, if it names one.
     pub crane: Option<crate::choices::CraneModel>,
+    /// With the parameters: their scenario's load size (`None`: the crane
+    /// model's own).
+    pub payload_size: Option<[f64; 3]>,
     pub view: Option<View>,
     pub models: Option<Models>,
     pub plots: Option<PlotToggles>,
@@ -381,6 +390,7 @@ impl StartUp {
             stored.params = *p;
             stored.preset = preset.clone();
             stored.task = self.task;
+            stored.payload_size = self.payload_size;
         }
         if let Some(m) = self.crane {
             stored.crane = m;
@@ -413,6 +423,36 @@ mod tests {
         let (back, msg) = Settings::from_stored(Some(&s.to_stored()));
         assert_eq!(back, s);
         assert!(msg.is_none());
+    }
+
+    /// A scenario's load size reaches the app's settings with its
+    /// parameters (the viewport then draws what `render` draws), and
+    /// parameters without one clear a stored one.
+    #[test]
+    fn a_scenarios_payload_size_starts_with_its_parameters() {
+        let stored = Settings {
+            payload_size: Some([1.0, 1.0, 1.0]),
+            ..Settings::default()
+        };
+        let with = StartUp {
+            params: Some((Params::paper(), None)),
+            payload_size: Some([6.0, 2.4, 2.6]),
+            ..StartUp::default()
+        };
+        assert_eq!(
+            with.settings_from(stored.clone()).payload_size,
+            Some([6.0, 2.4, 2.6])
+        );
+        let without = StartUp {
+            params: Some((Params::paper(), None)),
+            ..StartUp::default()
+        };
+        assert_eq!(without.settings_from(stored.clone()).payload_size, None);
+        // No parameters: the stored size stays.
+        assert_eq!(
+            StartUp::default().settings_from(stored).payload_size,
+            Some([1.0, 1.0, 1.0])
+        );
     }
 
     #[test]

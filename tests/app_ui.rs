@@ -617,7 +617,7 @@ fn the_app_exports_an_animation() {
     let message = h.state().state.message.clone().unwrap();
     assert!(message.0.starts_with("Saving"), "{message:?}");
     let mut steps = 0;
-    while h.state().state.animation.is_some() && steps < 100 {
+    while h.state().saving_animation() && steps < 100 {
         h.run_steps(1);
         steps += 1;
     }

@@ -267,18 +267,19 @@ fn download(_bytes: &[u8], _name: &str, _mime: &str) -> Result<(), String> {
     Err("downloads are for the browser; natively the animation is written to its file".to_string())
 }
 
-/// The TOML text of a scenario with these parameters (and an operator's
-/// command track, for a run driven live).
+/// The TOML text of a scenario of what `settings` show: the parameters,
+/// their preset's name, the task, the crane model and the load's size (and
+/// an operator's command track, for a run driven live).
 pub fn scenario_text(
-    params: &Params,
-    name: Option<&str>,
+    settings: &crate::settings::Settings,
     commands: Option<&[crate::physics::operator::Command]>,
-    task: Option<crate::physics::task::Task>,
 ) -> String {
-    let mut s = Scenario::from_params(params);
+    let mut s = Scenario::from_params(&settings.params);
     s.operator = commands.map(<[_]>::to_vec);
-    s.task = task;
-    s.name = name.map(str::to_string);
+    s.task = settings.task;
+    s.name = settings.preset.clone();
+    s.crane = (settings.crane != crate::choices::CraneModel::Auto).then_some(settings.crane);
+    s.payload_size = settings.payload_size;
     s.to_toml()
 }
 
@@ -359,15 +360,21 @@ mod tests {
             ..Params::paper()
         };
         let task = crate::physics::task::Task::for_crane(0.492, 0.5);
-        write_file(
-            path,
-            scenario_text(&p, Some("mine"), None, Some(task)).as_bytes(),
-        )
-        .unwrap();
+        let settings = crate::settings::Settings {
+            params: p,
+            preset: Some("mine".to_string()),
+            task: Some(task),
+            crane: crate::choices::CraneModel::Tower,
+            payload_size: Some([6.0, 2.4, 2.6]),
+            ..crate::settings::Settings::default()
+        };
+        write_file(path, scenario_text(&settings, None).as_bytes()).unwrap();
         let (s, back) = load_scenario(path).unwrap();
         assert_eq!(back, p);
         assert_eq!(s.name.as_deref(), Some("mine"));
         assert_eq!(s.task, Some(task));
+        assert_eq!(s.crane, Some(crate::choices::CraneModel::Tower));
+        assert_eq!(s.payload_size, Some([6.0, 2.4, 2.6]));
         assert!(load_scenario("/nonexistent/x.toml")
             .unwrap_err()
             .contains("cannot read"));

@@ -2,8 +2,9 @@
 //! ([`crate::sim::history`]), the renderer (through the GPU bridge,
 //! [`crate::ui::gpu_bridge`]) and the egui panels ([`crate::ui`]).
 //!
-//! The app struct holds plain data; the renderer and the view's texture live
-//! in egui-wgpu's callback resources. Each
+//! The app's state ([`AppState`]) holds plain data; the renderer and the
+//! view's texture live in egui-wgpu's callback resources, an animation
+//! being saved (its GPU read-back) in [`SlewswayApp`]. Each
 //! frame the clock advances by the frame's duration times the speed, the
 //! exact model is stepped forward to cover it (incrementally, in fixed
 //! steps), and everything shown samples the recorded history at the clock's
@@ -91,8 +92,6 @@ pub struct AppState {
     gamepads: gamepad::Gamepads,
     pad_connected: bool,
     persist: bool,
-    /// An animation being saved, a frame an app frame.
-    pub animation: Option<export::AnimationJob>,
     /// The task watched over this run (when the settings have one).
     pub task: Option<TaskRun>,
     /// The name the task's best result is kept under: the preset or
@@ -109,6 +108,10 @@ pub struct SlewswayApp {
     /// The benchmark's scripted operator drives live.
     fps_input: bool,
     opaque_panels: bool,
+    /// An animation being saved, a frame an app frame: it holds GPU
+    /// objects (its frame's texture and read-back buffer), so it lives here
+    /// beside eframe's handles, not in the plain-data [`AppState`].
+    animation: Option<export::AnimationJob>,
 }
 
 impl AppState {
@@ -141,7 +144,6 @@ impl AppState {
             held: [0.0; 3],
             gamepads: gamepad::Gamepads::default(),
             pad_connected: false,
-            animation: None,
             task: settings.task.map(TaskRun::new),
             task_key: settings
                 .preset
@@ -347,13 +349,18 @@ impl AppState {
         }
     }
 
-    /// Saves the next frame of the animation being saved, if one is.
-    fn step_animation(&mut self, render_state: Option<&egui_wgpu::RenderState>) {
-        if self.animation.is_none() {
+    /// Saves the next frame of `animation`, if one is being saved (and
+    /// forgets it when it is done).
+    fn step_animation(
+        &mut self,
+        animation: &mut Option<export::AnimationJob>,
+        render_state: Option<&egui_wgpu::RenderState>,
+    ) {
+        if animation.is_none() {
             return;
         }
         let zone = self.zone();
-        let (Some(job), Some(rs)) = (&mut self.animation, render_state) else {
+        let (Some(job), Some(rs)) = (animation.as_mut(), render_state) else {
             return;
         };
         let history = &self.history;
@@ -374,7 +381,7 @@ impl AppState {
         self.message = Some(match status {
             export::JobStatus::Working(m) => (m, false),
             export::JobStatus::Finished(r) => {
-                self.animation = None;
+                *animation = None;
                 match r {
                     Ok(m) => (m, false),
                     Err(e) => (format!("Export failed: {e}."), true),
@@ -383,8 +390,13 @@ impl AppState {
         });
     }
 
-    /// Carries out an export button.
-    fn export(&mut self, what: Export, render_state: Option<&egui_wgpu::RenderState>) {
+    /// Carries out an export button (an animation starts into `animation`).
+    fn export(
+        &mut self,
+        what: Export,
+        animation: &mut Option<export::AnimationJob>,
+        render_state: Option<&egui_wgpu::RenderState>,
+    ) {
         let result = match what {
             Export::Csv(model) => export::csv_text(&self.history, model, self.time)
                 .and_then(|text| export::write_file(&self.settings.csv_path, text.as_bytes())),
@@ -406,7 +418,7 @@ impl AppState {
                     self.viewport.clone(),
                 ) {
                     Ok(job) if render_state.is_some() => {
-                        self.animation = Some(job);
+                        *animation = Some(job);
                         Ok("Saving the animation…".to_string())
                     }
                     Ok(_) => Err("no GPU: the animation cannot be rendered".to_string()),
@@ -414,18 +426,17 @@ impl AppState {
                 }
             }
             Export::SaveScenario => {
-                let text = export::scenario_text(
-                    &self.settings.params,
-                    self.settings.preset.as_deref(),
-                    self.history.commands(),
-                    self.settings.task,
-                );
+                let text = export::scenario_text(&self.settings, self.history.commands());
                 export::write_file(&self.settings.scenario_path, text.as_bytes())
             }
             Export::LoadScenario => match export::load_scenario(&self.settings.scenario_path) {
                 Ok((s, p)) => {
                     let name = s.name.clone();
                     self.fields = Fields::default();
+                    self.settings.payload_size = s.payload_size;
+                    if let Some(crane) = s.crane {
+                        self.settings.crane = crane;
+                    }
                     self.set_task(s.task, name.as_deref().unwrap_or("custom"));
                     self.set_params(
                         p,
@@ -512,9 +523,10 @@ impl AppState {
         if let Some((p, preset)) = out.params {
             if let Some(name) = &preset {
                 self.fields = Fields::default();
-                // A preset brings its task (or none).
-                let task = crate::scenario::preset(name).ok().and_then(|s| s.task);
-                self.set_task(task, name);
+                // A preset brings its task and its load's size (or none).
+                let scenario = crate::scenario::preset(name).ok();
+                self.settings.payload_size = scenario.as_ref().and_then(|s| s.payload_size);
+                self.set_task(scenario.and_then(|s| s.task), name);
             }
             if let Err(e) = self.set_params(p, preset) {
                 self.message = Some((e.to_string(), true));
@@ -646,7 +658,13 @@ impl SlewswayApp {
             render_state,
             fps,
             opaque_panels: options.opaque_panels,
+            animation: None,
         }
+    }
+
+    /// Whether an animation is being saved.
+    pub fn saving_animation(&self) -> bool {
+        self.animation.is_some()
     }
 }
 
@@ -699,9 +717,9 @@ impl eframe::App for SlewswayApp {
         let render_state = frame.wgpu_render_state();
         st.view_panel(ui, render_state);
         if let Some(what) = export {
-            st.export(what, render_state);
+            st.export(what, &mut self.animation, render_state);
         }
-        st.step_animation(render_state);
+        st.step_animation(&mut self.animation, render_state);
 
         let mut open = st.help_open;
         timebar::help_ui(&ctx, &mut open);
@@ -709,7 +727,7 @@ impl eframe::App for SlewswayApp {
 
         // Playing, or driving with a gamepad (its stick is read every frame;
         // keys and buttons wake the app themselves).
-        if st.playing || (st.operating.is_some() && st.pad_connected) || st.animation.is_some() {
+        if st.playing || (st.operating.is_some() && st.pad_connected) || self.animation.is_some() {
             ctx.request_repaint();
         }
         if let Some(meter) = &mut self.fps {

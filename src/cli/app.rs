@@ -63,17 +63,18 @@ impl AppArgs {
         } else {
             None
         };
-        let (task, crane) = if s.names_parameters() {
+        let (task, crane, payload_size) = if s.names_parameters() {
             let scenario = s.scenario()?.0;
-            (scenario.task, scenario.crane)
+            (scenario.task, scenario.crane, scenario.payload_size)
         } else {
-            (None, None)
+            (None, None, None)
         };
         Ok(StartUp {
             settings: None,
             params,
             task,
             crane,
+            payload_size,
             view: self.view,
             models: self.models,
             plots: self.plots,

@@ -260,7 +260,7 @@ fn scene_of(
         labels,
         zone: input.zone,
         crane: settings.crane,
-        payload_size: None,
+        payload_size: settings.payload_size,
         annotate: settings.annotate,
     };
     scene::build_scene(input.history.params(), input.now.t, trails, &options)
