@@ -12,7 +12,11 @@ python3 - <<'PY'
 import json, pathlib
 root = pathlib.Path("target/criterion")
 def mean(group, name):
-    return json.loads((root / group / name / "new/estimates.json").read_text())["mean"]["point_estimate"]
+    # criterion keeps "a/b" as a directory a/b or, in newer versions, a_b
+    path = root / group / name / "new/estimates.json"
+    if not path.exists():
+        path = root / group / name.replace("/", "_") / "new/estimates.json"
+    return json.loads(path.read_text())["mean"]["point_estimate"]
 peer, ours = mean("peer", "ode_solvers_dop853_1000s"), mean("peer", "slewsway_1000s")
 loose = mean("peer", "ode_solvers_dop853_rtol_1e-10_1000s")
 print(f"compiled peer: ode_solvers Dop853 at its drift floor {peer/1e6:.2f} ms, slewsway {ours/1e6:.2f} ms -> slewsway {peer/ours:.1f}x faster")
@@ -23,7 +27,7 @@ print(f"machine: plain {plain/1e6:.2f} ms, driven + hoist {driven/1e6:.2f} ms pe
 print(f"         (the general step on the plain crane: {general/1e6:.2f} ms, {general/plain:.2f}x; "
       f"driven + hoist over that: {driven/general:.2f}x)")
 for case in ("paper_1000s", "driven_hoist_100s"):
-    peer, ours = mean("peer_position", f"{case}_ode_solvers_dop853"), mean("peer_position", f"{case}_slewsway")
+    peer, ours = mean("peer_position", f"{case}/ode_solvers_dop853"), mean("peer_position", f"{case}/slewsway")
     print(f"peer at equal position error, {case}: Dop853 {peer/1e6:.2f} ms, slewsway {ours/1e6:.2f} ms -> {peer/ours:.1f}x")
 for case in ("boom5_cable10", "boom20_cable30"):
     one = mean("shaping", f"{case}/one_simulation")

@@ -504,6 +504,10 @@ fn info(a: &InfoArgs) -> Result<(), CliError> {
     )
 }
 
+/// `slewsway shaping`.
+///
+/// Long: `shaping`'s steps in order (the design, the sensitivity curve or the
+/// robust band, the CSV or JSON), each commented.
 fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
     let (params, _) = a.scenario.params()?;
     check_window(a.residual_window)?;

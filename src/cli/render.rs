@@ -123,6 +123,9 @@ struct Job {
     annotate: bool,
 }
 
+/// The checked request of `render`'s flags.
+///
+/// Long: every flag of `render` checked in order, each with its own sentence.
 fn check(a: &RenderArgs) -> Result<Job, CliError> {
     let (params, motions) = a.scenario.run()?;
     let (scenario, _) = a.scenario.scenario()?;
@@ -315,6 +318,9 @@ fn save(image: &RgbaImage, path: &Path) -> Result<(), CliError> {
 }
 
 /// Runs `slewsway render`.
+///
+/// Long: `render`'s steps in order (check, adapter, the runs recorded once,
+/// each frame drawn and written as PNG, GIF or video), each commented.
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let job = check(a)?;
     prepare_output(&a.out, job.sequence)?;

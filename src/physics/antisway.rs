@@ -205,6 +205,10 @@ fn state_at_rest(
 
 /// The exact shaper for `params` (its shaper's design length and ζ; the
 /// module doc says what is refined and why it converges).
+///
+/// Long: one Levenberg–Marquardt iteration (Jacobian on all cores, a damped
+/// step with a backtracking line search, the stall test) kept in one place so
+/// that its stopping rules read together.
 pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let spec = match params.shaper.kind {
         ShaperKind::None => Shaping::new(ShaperKind::Exact),

@@ -443,6 +443,9 @@ impl<const N: usize> StageSolver<N> {
     /// Block Gauss–Seidel sweeps from `z`; true when converged (`f` then at
     /// the converged stages). A converged step that
     /// contracted slowly sends the next step to Newton.
+    ///
+    /// Long: the block Gauss–Seidel sweep (kinematic components first, then the
+    /// rest) and its convergence tests in one hot loop.
     fn sweeps<Sys: StageSystem<N>>(
         &mut self,
         sys: &Sys,
@@ -599,6 +602,10 @@ impl<const N: usize> StageSolver<N> {
     /// step's middle), up to [`MAX_UPDATES`] times a step, so that a
     /// strongly nonlinear stiff step (a light boom whose effective inertia
     /// J + m R² u_x² changes within the step) still converges.
+    ///
+    /// Long: one simplified Newton solve (factorisation, iterations, the
+    /// Jacobian refreshed, the convergence tests) in one place, as the method's
+    /// papers write it, so that its stopping rules read together.
     fn newton<Sys: StageSystem<N>>(
         &mut self,
         sys: &Sys,
@@ -739,6 +746,9 @@ impl<const N: usize> StageSolver<N> {
     /// a sharp turn of the rates: a speed loop's tanh torque limit under a
     /// gain orders of magnitude above J, stiff inside the band and not at
     /// all outside it.
+    ///
+    /// Long: one full Newton solve (per-node Jacobians, the 4N × 4N system, the
+    /// backtracking) in one place, so that its stopping rules read together.
     fn full_newton<Sys: StageSystem<N>>(
         &mut self,
         sys: &Sys,

@@ -246,6 +246,10 @@ pub(super) struct MeshPass {
 }
 
 impl MeshPass {
+    /// The mesh pass: its pipelines, meshes and instance buffer.
+    ///
+    /// Long: the instanced mesh pipeline and its shadow pipeline made in order,
+    /// sharing one vertex layout.
     pub(super) fn new(
         device: &wgpu::Device,
         shared: &PipelineShared<'_>,

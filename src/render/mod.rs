@@ -344,6 +344,10 @@ pub struct Renderer {
 
 impl Renderer {
     /// Pipelines for targets of `format`, multisampled `sample_count` times (1 or 4).
+    ///
+    /// Long: the renderer's GPU objects made in order (layouts, the four
+    /// pipelines, the meshes and the shadow map), each part commented; split,
+    /// each part would need most of the others' handles.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
         let sample_count = if sample_count > 1 { 4 } else { 1 };
         let uniform_entry = |binding| wgpu::BindGroupLayoutEntry {

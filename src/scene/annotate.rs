@@ -48,6 +48,9 @@ fn arc(center: Vec3, a: Vec3, b: Vec3, radius: f32, angle: f32) -> Vec<Vec3> {
 
 /// Draws Fig. 1's quantities for the payload of sample `s` (drawn with the
 /// sway exaggerated by `f.x`, as the payload is).
+///
+/// Long: Fig. 1's quantities one after another in the figure's order (R, φ_e,
+/// A_st and l, the boom frame, A_dyn, α), each a short commented block.
 pub(super) fn fig1(scene: &mut render::Scene, f: &Frame, s: &Sample, gravity: f64) {
     let ink = ink();
     let panel = f.pal.panel;

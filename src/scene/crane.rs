@@ -115,6 +115,10 @@ pub(super) fn lab(scene: &mut render::Scene, f: &Frame) -> f32 {
 
 /// The tower crane at slew angle φ with the trolley at the current radius;
 /// returns the trolley's half height (where the cable leaves it, m).
+///
+/// Long: the tower crane's parts one after another (mast, slewing unit, jib,
+/// counter-jib and counterweight, cab, trolley, hook block), each a short
+/// commented block over the same frame.
 pub(super) fn tower(scene: &mut render::Scene, f: &Frame) -> f32 {
     let s = TowerSizes::new(f.d.radius.max(f.radius_now), f.d.length);
     let a = s.side;

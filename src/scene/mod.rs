@@ -311,6 +311,9 @@ fn axes(scene: &mut render::Scene, f: &Frame, boom_r: f32, labels: bool) {
 
 /// Each trail's paths, cable and payload (a ball, or a ring for
 /// [`TrailStyle::ring`]); returns the payloads' shadows on the ground.
+///
+/// Long: each trail's paths, cable, payload and shadow caster in one pass over
+/// the trails, each part commented.
 fn payloads(
     scene: &mut render::Scene,
     f: &Frame,

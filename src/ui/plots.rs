@@ -222,6 +222,10 @@ fn machine_ui(
 /// entry of the work ledger that is not zero (losses drawn negative, so the
 /// lines other than ΔT and ΔV add up to ΔT + ΔV), and under them the
 /// balance's residual on its own axis (it should sit at round-off).
+///
+/// Long: the energy panel's two plots (the ledger's entries and its residual)
+/// and their legend in one place, so the entries and their colours are listed
+/// once.
 fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
     let samples = input.history.exact_samples();
     let until = input.history.recorded_until();
@@ -325,8 +329,6 @@ const GHOST_COLOR: Color32 = Color32::from_rgb(
 /// run and its unshaped ghost, and the shaper's sensitivity curve with the
 /// current frequency ratio marked.
 fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
-    let p = *input.history.params();
-    let shaper = p.shaper;
     let (shaped, Some(unshaped)) = (input.history.motions(), input.history.ghost_motions()) else {
         title_ui(ui, "Anti-sway", "Input shaping of the start–stop slew");
         ui.weak(
@@ -340,6 +342,20 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
     let Some(command) = input.history.command_profile() else {
         return;
     };
+    command_plot(ui, input, &command, part, group);
+    residual_sway_plot(ui, input, (shaped, unshaped), part, group);
+    sensitivity_plot(ui, input, part);
+}
+
+/// The slew's rate command, shaped and unshaped (sampled by the run).
+fn command_plot(
+    ui: &mut egui::Ui,
+    input: &PlotInput<'_>,
+    command: &crate::sim::history::CommandProfile,
+    part: f32,
+    group: egui::Id,
+) {
+    let shaper = input.history.params().shaper;
     title_ui(
         ui,
         &format!(
@@ -366,6 +382,18 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
             );
             plot.vline(cursor(input.time));
         });
+}
+
+/// The payload's sway from the tip's vertical, shaped and unshaped, with
+/// the rest times marked.
+fn residual_sway_plot(
+    ui: &mut egui::Ui,
+    input: &PlotInput<'_>,
+    (shaped, unshaped): (&crate::physics::Motions, &crate::physics::Motions),
+    part: f32,
+    group: egui::Id,
+) {
+    let shaper = input.history.params().shaper;
     title_ui(
         ui,
         "Sway from the tip's vertical, mm: shaped and unshaped (ghost)",
@@ -405,6 +433,13 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
             }
             plot.vline(cursor(input.time));
         });
+}
+
+/// The shaper's sensitivity curve (computed in the background), the
+/// current frequency ratio marked.
+fn sensitivity_plot(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
+    let p = *input.history.params();
+    let shaper = p.shaper;
     let ratio_now = (shaper.length(p.length) / p.length).sqrt();
     title_ui(
         ui,

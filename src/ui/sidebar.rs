@@ -326,6 +326,9 @@ fn shown(row: &ParamRow, settings: &Settings) -> bool {
 
 /// The rows of one section of the parameter table, each a checked field;
 /// the motion's kind heads the motion section, the ω/T switch follows the rate.
+///
+/// Long: a section's head (the motion's kind or the drive's, each choice
+/// with its tooltip), then its rows of the parameter table and the ω/T switch.
 fn params_ui(
     ui: &mut egui::Ui,
     sec: Section,
@@ -668,6 +671,10 @@ fn path_row(ui: &mut egui::Ui, label: &str, path: &mut String) {
     });
 }
 
+/// The export section.
+///
+/// Long: the export section's rows one after another (CSV, PNG, animation,
+/// scenario save and load), each a file name and a button.
 fn export_ui(
     ui: &mut egui::Ui,
     settings: &mut Settings,

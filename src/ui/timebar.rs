@@ -145,6 +145,9 @@ pub struct Clock {
 }
 
 /// The bar at the bottom of the window. `speed` is edited in place.
+///
+/// Long: the time bar's widgets left to right (play, step, speed, scrubber,
+/// readouts, plots and help buttons).
 pub fn timebar_ui(
     ui: &mut egui::Ui,
     clock: &Clock,
