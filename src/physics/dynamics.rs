@@ -360,3 +360,61 @@ pub fn exact_equilibrium(params: &Params) -> (f64, f64) {
     }
     (a, l * a.sin())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::{Drive, DriveKind, MoveState, Params};
+
+    /// States spread over the sphere with slews, hoists and trolleys in
+    /// motion: (kinematics, u, Ω).
+    fn states() -> Vec<(Kinematics, DVec3, DVec3)> {
+        let m = |value: f64, rate: f64, accel: f64| MoveState { value, rate, accel };
+        (0..40)
+            .map(|i| {
+                let x = f64::from(i);
+                let u =
+                    DVec3::new((0.7 * x).sin(), (1.3 * x).cos(), -1.0 - 0.3 * x.cos()).normalize();
+                let w = DVec3::new(0.4 * (0.9 * x).cos(), -0.3 * (0.5 * x).sin(), 0.2);
+                let spin = w - w.dot(u) * u;
+                let k = Kinematics {
+                    slew: m(0.1 * x, 0.3 * (0.2 * x).sin(), 0.05 * (0.3 * x).cos()),
+                    length: m(0.5 + 0.1 * x, 0.02 * (0.4 * x).sin(), 0.01 * x.cos()),
+                    radius: m(1.0 + 0.05 * x, 0.03 * (0.6 * x).cos(), 0.02 * x.sin()),
+                };
+                (k, u, spin)
+            })
+            .collect()
+    }
+
+    /// The lean copies the steps evaluate ([`spin_rate`], [`Driven::rates`])
+    /// are the full equations' numbers: a wrong sign or factor in either
+    /// would differ here.
+    #[test]
+    fn the_lean_rates_are_the_full_equations() {
+        let close = |a: DVec3, b: DVec3| (a - b).length() <= 1e-12 * (1.0 + b.length());
+        let params = Params {
+            drive: Some(Drive::new(DriveKind::Motor, 0.05, 0.2)),
+            drag: 0.05,
+            ..Params::paper()
+        };
+        let motions = crate::physics::Motions::unshaped(&params);
+        let driven = Driven::new(&params, &motions).expect("a drive");
+        for (k, u, spin) in states() {
+            for drag in [0.0, 0.05] {
+                let full = dynamics(&k, 9.81, drag, u, spin);
+                assert!(close(spin_rate(&k, 9.81, drag, u, spin), full.spin_rate));
+                for torque in [-0.3, 0.0, 0.7] {
+                    let (d, accel) = driven.dynamics(torque, &k, 9.81, drag, u, spin);
+                    let (lean_spin, lean_accel) = driven.rates(torque, &k, 9.81, drag, u, spin);
+                    assert!(
+                        close(lean_spin, d.spin_rate),
+                        "{lean_spin} vs {}",
+                        d.spin_rate
+                    );
+                    assert!((lean_accel - accel).abs() <= 1e-12 * (1.0 + accel.abs()));
+                }
+            }
+        }
+    }
+}
