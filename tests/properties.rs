@@ -556,3 +556,104 @@ proptest! {
         }
     }
 }
+
+/// Values outside a row's range: below it (or negative where it starts at
+/// 0), above it, and not a number.
+fn bad_values(l: Limits) -> [f64; 3] {
+    let below = if l.min > 0.0 { 0.5 * l.min } else { -1.0 };
+    [below, 2.0 * l.max.max(1.0), f64::NAN]
+}
+
+/// Every row of the parameter table made invalid, in every front end (the
+/// library, a scenario file, a link, the command line), is refused with a
+/// sentence naming it; over a preset with a speed drive, a start–stop slew
+/// and a shaper, so that every section applies.
+#[test]
+fn every_row_made_invalid_is_refused_in_every_front_end() {
+    let preset = "tower-crane-shaped";
+    let base = slewsway::scenario::preset(preset).unwrap();
+    for row in ROWS {
+        let name = row.limits.name;
+        for bad in bad_values(row.limits) {
+            // The library.
+            let mut over = Scenario::default();
+            over.set(row, bad);
+            let e = base
+                .clone()
+                .overridden_by(&over)
+                .params("f")
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(name), "{}: {e}", row.key);
+            // A scenario file.
+            let mut text = format!("preset = \"{preset}\"\n");
+            if let Some(t) = row.section.toml_table() {
+                text.push_str(&format!("[{t}]\n"));
+            }
+            text.push_str(&format!("{} = {}\n", row.toml, toml_number(bad)));
+            match Scenario::parse(&text, "f.toml") {
+                Ok(s) => {
+                    let e = s.params("f.toml").unwrap_err().to_string();
+                    assert!(
+                        e.starts_with("f.toml: ") && e.contains(name),
+                        "{}: {e}",
+                        row.key
+                    );
+                }
+                Err(e) => assert!(e.to_string().contains(row.toml), "{}: {e}", row.key),
+            }
+            // A link: the value ignored, one sentence naming its key.
+            let value = format::round_trip(bad);
+            let (_, errors) =
+                share::params_from_query(&format!("preset={preset}&{}={value}", row.url));
+            assert!(
+                errors.len() == 1 && errors[0].starts_with(&format!("{}=", row.url)),
+                "{}: {errors:?}",
+                row.key
+            );
+        }
+        // The command line (one value a row: a process each).
+        let bad = bad_values(row.limits)[1];
+        let out = assert_cmd::Command::cargo_bin("slewsway")
+            .unwrap()
+            .args(["info", "--preset", preset])
+            .arg(format!("--{}={}", row.flag, format::round_trip(bad)))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "--{}: {stderr}", row.flag);
+        assert!(
+            stderr.contains(name) && stderr.lines().count() == 1,
+            "--{}: {stderr}",
+            row.flag
+        );
+    }
+}
+
+/// Every display setting given a wrong value in a link is ignored with one
+/// sentence naming its key (the table's name or an older one).
+#[test]
+fn every_display_setting_made_invalid_is_refused_in_a_link() {
+    use slewsway::settings::{DisplayValue, DISPLAY_ROWS};
+    for row in DISPLAY_ROWS {
+        let bad: Vec<String> = match row.value {
+            DisplayValue::Number { min, max, .. } => {
+                vec![
+                    format::round_trip(min - 1.0),
+                    format::round_trip(2.0 * max + 1.0),
+                    "x".into(),
+                ]
+            }
+            _ => vec!["bogus".into()],
+        };
+        for key in std::iter::once(&row.key).chain(row.aliases) {
+            for v in &bad {
+                let (_, errors) = share::params_from_query(&format!("{key}={v}"));
+                assert!(
+                    errors.len() == 1 && errors[0].starts_with(&format!("{key}={v} ignored")),
+                    "{key}={v}: {errors:?}"
+                );
+            }
+        }
+    }
+}
