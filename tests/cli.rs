@@ -416,6 +416,17 @@ fn shaping_writes_sensitivity_curves() {
         let num = |i: usize| -> f64 { r[i].parse().unwrap() };
         assert_eq!(num(1), 0.825);
         assert!((num(2) - 0.825 / (num(0) * num(0))).abs() < 1e-12);
+        // The linear theory's V at ζ = 0, written independently: ZV
+        // |cos(π r/2)|, ZVD cos²(π r/2).
+        let c = (std::f64::consts::FRAC_PI_2 * num(0)).cos();
+        let v = match r[3] {
+            "zv" => Some(c.abs()),
+            "zvd" => Some(c * c),
+            _ => None,
+        };
+        if let Some(v) = v {
+            assert!((num(6) - v).abs() < 1e-9, "{r:?}: V = {v}");
+        }
         assert!(num(4) >= 0.0 && num(5) >= 0.0 && num(6) >= 0.0);
         if num(0) == 1.0 && r[3] != "ei" {
             assert!(num(6) < 1e-12, "{r:?}");

@@ -89,7 +89,8 @@ fn small_slews_follow_the_linear_theory() {
             );
         }
     }
-    assert!(plain > 0.0);
+    // (`plain` divides every ratio above: were it 0, each would be NaN and fail.)
+    assert!(plain.is_finite());
 }
 
 #[test]
