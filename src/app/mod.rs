@@ -216,7 +216,7 @@ impl AppState {
 
     /// Gives the operated run the deflections `wanted` (slew, hoist,
     /// trolley) where they changed, at the head of the recording.
-    pub fn drive(&mut self, wanted: [f64; 3]) {
+    pub fn operate(&mut self, wanted: [f64; 3]) {
         let Some(now) = self.operating else { return };
         for (i, axis) in Axis::ALL.into_iter().enumerate() {
             if wanted[i] != now[i] {
@@ -699,7 +699,7 @@ impl eframe::App for SlewswayApp {
             if self.fps_input {
                 wanted = fps::scripted_input(st.history.recorded_until());
             }
-            st.drive(wanted);
+            st.operate(wanted);
         }
         let wall_dt = f64::from(ctx.input(|i| i.stable_dt));
         st.advance(wall_dt);

@@ -3,6 +3,7 @@
 //! shortcuts with their help popup.
 
 use crate::choices::{Plot, PlotToggles};
+use crate::physics::operator::Axis;
 use crate::settings::SPEED_RANGE;
 
 /// A single step, s.
@@ -29,7 +30,22 @@ pub struct TimeInput {
     pub view: Option<usize>,
 }
 
-/// The shortcuts, as the help popup lists them.
+/// The keys that operate each axis live, in [`Axis::ALL`]'s order: the key
+/// for a deflection of +1, the key for −1, and what the help says of them
+/// (in that order).
+pub const OPERATOR_KEYS: [(Axis, egui::Key, egui::Key, &str); 3] = [
+    (Axis::Slew, egui::Key::A, egui::Key::D, "slew left / right"),
+    (Axis::Hoist, egui::Key::S, egui::Key::W, "hoist down / up"),
+    (
+        Axis::Trolley,
+        egui::Key::E,
+        egui::Key::Q,
+        "trolley out / in",
+    ),
+];
+
+/// The shortcuts, as the help popup lists them (the operator's keys after
+/// them, from [`OPERATOR_KEYS`]).
 pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Space", "play / pause"),
     ("Right / Left arrow", "step 0.05 s forward / back"),
@@ -38,9 +54,6 @@ pub const SHORTCUTS: &[(&str, &str)] = &[
     ("Home / End", "go to the start / the latest time"),
     ("R", "reset: restart the run from t = 0"),
     ("1 … 6", "inertial / boom / top / follow / cab / hook view"),
-    ("A / D", "driving: slew left / right"),
-    ("W / S", "driving: hoist up / down"),
-    ("Q / E", "driving: trolley in / out"),
     ("F1 or H", "this help"),
     ("Mouse: drag", "orbit the camera"),
     ("Right or middle drag", "pan"),
@@ -117,16 +130,10 @@ pub fn operator_keys(ctx: &egui::Context) -> [f64; 3] {
     if ctx.egui_wants_keyboard_input() {
         return [0.0; 3];
     }
-    use egui::Key;
     ctx.input(|i| {
-        let axis = |plus: Key, minus: Key| {
+        OPERATOR_KEYS.map(|(_, plus, minus, _)| {
             f64::from(u8::from(i.key_down(plus))) - f64::from(u8::from(i.key_down(minus)))
-        };
-        [
-            axis(Key::A, Key::D),
-            axis(Key::S, Key::W),
-            axis(Key::E, Key::Q),
-        ]
+        })
     })
 }
 
@@ -340,6 +347,34 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                         ui.label(*what);
                         ui.end_row();
                     }
+                    for (_, plus, minus, what) in OPERATOR_KEYS {
+                        let keys = format!("{} / {}", plus.name(), minus.name());
+                        ui.label(egui::RichText::new(keys).strong());
+                        ui.label(format!("operating: {what}"));
+                        ui.end_row();
+                    }
                 });
         });
+}
+
+#[cfg(test)]
+mod operator_key_tests {
+    use super::*;
+
+    /// The keys' deflections are read into arrays in `Axis::ALL`'s order,
+    /// and no key serves two axes or a shortcut.
+    #[test]
+    fn the_operator_keys_follow_the_axes() {
+        assert_eq!(OPERATOR_KEYS.map(|(a, ..)| a), Axis::ALL);
+        let mut keys: Vec<&str> = OPERATOR_KEYS
+            .iter()
+            .flat_map(|(_, p, m, _)| [p.name(), m.name()])
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys.len(), 6);
+        for (shortcut, _) in SHORTCUTS {
+            assert!(!keys.contains(shortcut), "{shortcut}");
+        }
+    }
 }
