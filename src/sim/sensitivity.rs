@@ -98,7 +98,7 @@ impl Progress {
             return None;
         };
         let from = self.points.len();
-        for i in from..(from + points).min(plan.len()) {
+        for i in from..from.saturating_add(points).min(plan.len()) {
             match plan.point(i) {
                 Ok(p) => self.points.push(p),
                 Err(e) => return Some(failed(e.to_string())),
