@@ -66,7 +66,7 @@ use glam::DVec3;
 use std::fmt;
 
 /// Most halvings of a step that does not converge.
-const MAX_SPLITS: u32 = 16;
+const MAX_SPLITS: u32 = 40;
 /// A general step whose predictor missed by more than this many times its
 /// recent misses is checked by step doubling ([`ExactModel::resolve`]): on
 /// smooth motion the misses scale as (h ω)⁸ and vary by a few times from
@@ -536,7 +536,9 @@ impl ExactModel {
         for (from, size) in [(t, 0.5 * h), (t + 0.5 * h, 0.5 * h)] {
             match self.general_step(from, size) {
                 Some(half) => self.resolve(from, size, half, depth + 1)?,
-                None => self.step_split(from, size, MAX_SPLITS - 1)?,
+                // A half that does not converge is halved again, with the
+                // whole budget of splits.
+                None => self.step_split(from, size, 1)?,
             }
         }
         Ok(())
