@@ -342,13 +342,13 @@ fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: eg
     let Some(command) = input.history.command_profile() else {
         return;
     };
-    command_plot(ui, input, &command, part, group);
-    residual_sway_plot(ui, input, (shaped, unshaped), part, group);
-    sensitivity_plot(ui, input, part);
+    command_ui(ui, input, &command, part, group);
+    residual_sway_ui(ui, input, (shaped, unshaped), part, group);
+    sensitivity_ui(ui, input, part);
 }
 
 /// The slew's rate command, shaped and unshaped (sampled by the run).
-fn command_plot(
+fn command_ui(
     ui: &mut egui::Ui,
     input: &PlotInput<'_>,
     command: &crate::sim::history::CommandProfile,
@@ -386,7 +386,7 @@ fn command_plot(
 
 /// The payload's sway from the tip's vertical, shaped and unshaped, with
 /// the rest times marked.
-fn residual_sway_plot(
+fn residual_sway_ui(
     ui: &mut egui::Ui,
     input: &PlotInput<'_>,
     (shaped, unshaped): (&crate::physics::Motions, &crate::physics::Motions),
@@ -437,7 +437,7 @@ fn residual_sway_plot(
 
 /// The shaper's sensitivity curve (computed in the background), the
 /// current frequency ratio marked.
-fn sensitivity_plot(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
+fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
     let p = *input.history.params();
     let shaper = p.shaper;
     let ratio_now = (shaper.length(p.length) / p.length).sqrt();
