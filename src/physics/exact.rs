@@ -67,6 +67,9 @@ use std::fmt;
 
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 40;
+
+/// What [`ExactModel::checkpoint`] keeps: (u, Ω, boom, work, impulse, steps).
+type Checkpoint = (DVec3, DVec3, [f64; 3], Work, f64, u64);
 /// A general step whose predictor missed by more than this many times its
 /// recent misses is checked by step doubling ([`ExactModel::resolve`]): on
 /// smooth motion the misses scale as (h ω)⁸ and vary by a few times from
@@ -491,6 +494,31 @@ impl ExactModel {
         false
     }
 
+    /// The state a step changes: the cable, Ω, the boom, the ledger, the
+    /// impulse and the step count.
+    fn checkpoint(&self) -> Checkpoint {
+        (
+            self.cable,
+            self.spin,
+            self.boom,
+            self.work,
+            self.impulse,
+            self.steps,
+        )
+    }
+
+    /// Back to a [`ExactModel::checkpoint`].
+    fn restore(&mut self, c: Checkpoint) {
+        (
+            self.cable,
+            self.spin,
+            self.boom,
+            self.work,
+            self.impulse,
+            self.steps,
+        ) = c;
+    }
+
     /// Step doubling where the motion turns within a step (a drive leaving
     /// its torque limit, the tanh of a large gain): `full`, one step of
     /// size `h` from `t` not yet taken, against two of h/2. Where they
@@ -505,14 +533,7 @@ impl ExactModel {
         full: general_step::GeneralStepped,
         depth: u32,
     ) -> Result<(), IntegrationError> {
-        let start = (
-            self.cable,
-            self.spin,
-            self.boom,
-            self.work,
-            self.impulse,
-            self.steps,
-        );
+        let start = self.checkpoint();
         self.solver.reset_predictor();
         self.step_split_plain(t, 0.5 * h)?;
         self.step_split_plain(t + 0.5 * h, 0.5 * h)?;
@@ -524,14 +545,7 @@ impl ExactModel {
         if gap <= RESOLVED || depth + 1 >= MAX_REFINE {
             return Ok(());
         }
-        (
-            self.cable,
-            self.spin,
-            self.boom,
-            self.work,
-            self.impulse,
-            self.steps,
-        ) = start;
+        self.restore(start);
         self.solver.reset_predictor();
         for (from, size) in [(t, 0.5 * h), (t + 0.5 * h, 0.5 * h)] {
             match self.general_step(from, size) {
