@@ -325,11 +325,26 @@ impl ode_solvers::System<f64, Driven9> for &CraneRhs {
                     accel: 0.0,
                 };
                 let torque = d.drive_torque(t, y[7], y[8]) - d.friction_torque(y[7]);
-                let (dw, accel) = d.rates(torque, &k, p.gravity, p.drag, u, w);
+                let (dw, accel) = d.rates(
+                    torque,
+                    &k,
+                    p.gravity,
+                    p.drag,
+                    &slewsway::physics::air::Air::STILL,
+                    u,
+                    w,
+                );
                 (dw, accel, d.reference.state(t).rate)
             }
             None => (
-                slewsway::physics::dynamics::spin_rate(&k, p.gravity, p.drag, u, w),
+                slewsway::physics::dynamics::spin_rate(
+                    &k,
+                    p.gravity,
+                    p.drag,
+                    &slewsway::physics::air::Air::STILL,
+                    u,
+                    w,
+                ),
                 0.0,
                 0.0,
             ),

@@ -61,6 +61,66 @@ pub struct Info {
     /// The motions the run plans (its shaper's impulses resolved), or why
     /// they cannot be planned (the exact shaper's design failed).
     pub planned: Result<Motions, ParamError>,
+    /// The largest sway the gust causes, m: measured on the exact model
+    /// with the boom still and no turbulence, the payload's largest
+    /// horizontal excursion from where it hung under the mean wind.
+    pub gust_sway: Option<f64>,
+}
+
+/// The wind's static load (PHYSICS.md): the mean wind's force on the
+/// payload at rest (N) and the payload's horizontal deflection from the
+/// tip's vertical in the equilibrium it leans to, m.
+pub fn wind_load(p: &Params) -> Option<(f64, f64)> {
+    if !p.wind.loads() || p.wind.speed == 0.0 {
+        return None;
+    }
+    let force = p.wind.coefficient(p.mass) * p.mass * p.wind.speed * p.wind.speed;
+    let lean = |weight: f64, length: f64| length * force / force.hypot(weight);
+    let g = p.gravity;
+    let deflection = if p.has_hook() {
+        lean((p.mass + p.hook_mass) * g, p.length) + lean(p.mass * g, p.rigging_length)
+    } else {
+        lean(p.mass * g, p.length)
+    };
+    Some((force, deflection))
+}
+
+/// The largest sway a gust causes (see [`Info::gust_sway`]), m; `None`
+/// without a gust, or when the exact model fails.
+pub fn gust_sway(p: &Params) -> Option<f64> {
+    use crate::physics::{ExactModel, Motions};
+    let w = p.wind;
+    if !(w.has_gust() && w.loads()) {
+        return None;
+    }
+    let still = Params {
+        drive: None,
+        shaper: crate::physics::Shaping::NONE,
+        wind: crate::physics::params::Wind {
+            turbulence: 0.0,
+            ..w
+        },
+        ..*p
+    };
+    let motions = Motions::operated(&still, &[]).ok()?;
+    let mut m = ExactModel::operated(&still, motions).ok()?;
+    let w1 = if p.has_hook() {
+        crate::physics::hook::modes(p.gravity, p.length, p.rigging_length, p.hook_mass, p.mass).0
+    } else {
+        (p.gravity / p.length).sqrt()
+    };
+    // The gust and three periods of the first mode after it.
+    let end = w.gust_start + w.gust_duration + 3.0 * std::f64::consts::TAU / w1;
+    let dt = (0.02 * std::f64::consts::TAU / w1).min(0.1);
+    m.advance_to(w.gust_start).ok()?;
+    let hung = m.sample().payload_in_world.truncate();
+    let mut sway = 0.0_f64;
+    let n = ((end - w.gust_start) / dt).ceil() as u64;
+    for i in 1..=n {
+        m.advance_to(w.gust_start + i as f64 * dt).ok()?;
+        sway = sway.max((m.sample().payload_in_world.truncate() - hung).length());
+    }
+    Some(sway)
 }
 
 /// The residual sway of a motion that comes to rest (PHYSICS.md), with and
@@ -199,6 +259,7 @@ impl Info {
             uniformity: None,
             rest: None,
             planned,
+            gust_sway: None,
         }
     }
 
@@ -215,6 +276,7 @@ impl Info {
         Info {
             uniformity: planned.and_then(|m| Uniformity::measure(params, m)),
             rest: planned.and_then(|m| RestReport::measure(params, m, window)),
+            gust_sway: gust_sway(params),
             ..info
         }
     }
@@ -235,6 +297,19 @@ impl Info {
             group,
         };
         use InfoGroup::{Exact, Linear};
+        let modes = if p.has_hook() {
+            let (w1, w2) = crate::physics::hook::modes(
+                p.gravity,
+                p.length,
+                p.rigging_length,
+                p.hook_mass,
+                p.mass,
+            );
+            (w1, Some(w2))
+        } else {
+            (k, None)
+        };
+        let wind = wind_load(p);
         vec![
             row(
                 "k",
@@ -313,11 +388,67 @@ impl Info {
                 Linear,
             ),
             row(
+                "omega1",
+                "ω1",
+                Some(modes.0),
+                "rad/s",
+                "first sway mode, fixed pivot (with a hook block, the double pendulum's)",
+                Exact,
+            ),
+            row(
+                "omega2",
+                "ω2",
+                modes.1,
+                "rad/s",
+                "second sway mode: the hook block against the payload",
+                Exact,
+            ),
+            row(
+                "period1",
+                "2π/ω1",
+                Some(std::f64::consts::TAU / modes.0),
+                "s",
+                "period of the first mode",
+                Exact,
+            ),
+            row(
+                "period2",
+                "2π/ω2",
+                modes.1.map(|w| std::f64::consts::TAU / w),
+                "s",
+                "period of the second mode",
+                Exact,
+            ),
+            row(
+                "wind_force",
+                "mean wind's force",
+                wind.map(|w| w.0),
+                "N",
+                "½ ρ c_w A V0² on the payload at rest (ρ = 1.25 kg/m³)",
+                Exact,
+            ),
+            row(
+                "wind_deflection",
+                "static deflection",
+                wind.map(|w| w.1),
+                "m",
+                "the payload's lean from the tip's vertical under the mean wind",
+                Exact,
+            ),
+            row(
+                "gust_sway",
+                "sway from the gust",
+                self.gust_sway,
+                "m",
+                "largest excursion from where the payload hung, boom still",
+                Exact,
+            ),
+            row(
                 "tension_ratio_t0",
                 "N/mg at t = 0",
                 Some(self.tension_ratio_t0),
                 "",
-                "1 + (ωR)²/(gl) for a uniform slew",
+                "N_hoist/((m + m_h) g); 1 + (ωR)²/(gl) for a uniform slew",
                 Exact,
             ),
             row(
@@ -508,7 +639,8 @@ impl Info {
 pub const SIMULATE_HEADER: &str =
     "t,phi,x1,y1,z1,x2,y2,z2,tension_ratio,vx1,vy1,vz1,slew_rate,jacobi,tension,\
      length,radius,slew_accel,drive_torque,energy,energy_residual,\
-     kinetic,potential,work_slew,work_drive,loss_friction,loss_drag,work_hoist,work_trolley";
+     kinetic,potential,work_slew,work_drive,loss_friction,loss_drag,work_hoist,work_trolley,\
+     work_wind,hook_x2,hook_y2,hook_z2,rigging_tension_ratio,wind_speed";
 
 /// Appends one CSV row of `simulate` (the columns of [`SIMULATE_HEADER`], and
 /// a newline) for sample `s`; `weight` = m g, N. Every number in shortest
@@ -516,7 +648,10 @@ pub const SIMULATE_HEADER: &str =
 /// (rad/s²), the torque the slew needs against the cable (N·m), the payload's
 /// energy (J) and the energy balance's residual (J; empty for the linear
 /// model); then the energy's kinetic and potential parts (J) and the ledger
-/// of [`crate::physics::Work`] (J since t = 0; empty for the linear model).
+/// of [`crate::physics::Work`] (J since t = 0, the wind's work last; empty
+/// for the linear model); then the hook block's inertial position (m) and
+/// the rigging's tension over the payload's weight (empty without a hook
+/// block), and the wind speed at the payload (m/s).
 pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
     let b = s.payload_in_boom;
     let w = s.payload_in_world;
@@ -559,12 +694,25 @@ pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
         push_round_trip(line, x);
     }
     let work = s.work.map(|w| w.as_array());
-    for i in 0..6 {
+    for i in 0..7 {
         line.push(',');
         if let Some(w) = work {
             push_round_trip(line, w[i]);
         }
     }
+    let hook = s.hook_in_world.map(|h| h.to_array());
+    for i in 0..3 {
+        line.push(',');
+        if let Some(h) = hook {
+            push_round_trip(line, h[i]);
+        }
+    }
+    line.push(',');
+    if let Some(r) = s.rigging_tension_ratio {
+        push_round_trip(line, r);
+    }
+    line.push(',');
+    push_round_trip(line, s.wind_speed);
     line.push('\n');
 }
 

@@ -180,7 +180,7 @@ fn the_check_sees_a_broken_rule() {
 /// each other in a circle (ARCHITECTURE.md, "physics").
 const PHYSICS_LAYERS: &[&[&str]] = &[
     // Plain data and geometry.
-    &["kinematics", "frames", "sample", "task"],
+    &["kinematics", "frames", "sample", "task", "wind_field"],
     // Input shapers as impulses: pure formulas.
     &["shaper"],
     // The crane and its validation, the trapezoidal move, the paper's
@@ -188,10 +188,11 @@ const PHYSICS_LAYERS: &[&[&str]] = &[
     &["params", "moves", "linear"],
     // Operator command tracks through the rate limiter.
     &["operator"],
-    // The motions a run follows, shaped.
-    &["motions"],
-    // The equations of motion.
+    // The motions a run follows, shaped, and the wind it blows in.
+    &["motions", "air"],
+    // The equations of motion: the single pendulum, the hook block.
     &["dynamics"],
+    &["hook"],
     // The integrator: the method, the step size, the two steps, the model.
     &[
         "gauss_legendre",

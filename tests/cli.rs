@@ -100,8 +100,14 @@ fn simulate_writes_exact_time_grid_at_full_precision() {
     let cols = header.split(',').count();
     let rows: Vec<Vec<f64>> = lines
         .map(|l| {
-            let r: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
-            assert_eq!(r.len(), cols);
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells.len(), cols);
+            // (The hook block's columns are empty without one.)
+            let r: Vec<f64> = cells
+                .iter()
+                .filter(|x| !x.is_empty())
+                .map(|x| x.parse().unwrap())
+                .collect();
             r
         })
         .collect();
@@ -202,6 +208,7 @@ fn scenario_file_and_start_stop_flags() {
         .last()
         .unwrap()
         .split(',')
+        .filter(|x| !x.is_empty())
         .map(|x| x.parse().unwrap())
         .collect();
     assert_eq!(last[1], std::f64::consts::FRAC_PI_2);

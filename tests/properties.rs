@@ -9,7 +9,7 @@
 use proptest::prelude::*;
 use slewsway::format;
 use slewsway::physics::antisway;
-use slewsway::physics::params::{self, Limits};
+use slewsway::physics::params::{self, Limits, Wind};
 use slewsway::physics::*;
 use slewsway::report::Info;
 use slewsway::scenario::table::{ParamRow, Section, ROWS};
@@ -121,6 +121,64 @@ fn a_move(l: params::MoveLimits) -> impl Strategy<Value = Option<Move>> {
     )
 }
 
+/// A hook block (its mass, kg, and the rigging's length, m), or none (0, 0).
+fn a_hook() -> impl Strategy<Value = (f64, f64)> {
+    prop_oneof![
+        3 => Just((0.0, 0.0)),
+        1 => (
+            inside(Limits { min: 1e-3, ..params::HOOK_MASS }),
+            inside(Limits { min: params::RIGGING_MIN, ..params::RIGGING_LENGTH }),
+        ),
+    ]
+}
+
+/// A wind that goes together (a gust with its duration, turbulence with a
+/// mean wind, an area wherever the air moves), or still air.
+fn a_wind() -> impl Strategy<Value = Wind> {
+    let some = (
+        (
+            inside(params::WIND_SPEED),
+            0.0..=360.0f64,
+            inside(Limits {
+                min: 1e-3,
+                ..params::WIND_AREA
+            }),
+            inside(Limits {
+                min: 0.1,
+                ..params::WIND_CD
+            }),
+        ),
+        prop::option::of((
+            inside(Limits {
+                min: 0.1,
+                ..params::GUST_SPEED
+            }),
+            inside(params::GUST_START),
+            inside(Limits {
+                min: 0.1,
+                ..params::GUST_DURATION
+            }),
+        )),
+        prop_oneof![3 => Just(0.0), 1 => inside(Limits { min: 0.01, ..params::TURBULENCE })],
+        0u32..100_000,
+    )
+        .prop_map(|((speed, from_deg, area, cd), gust, turbulence, seed)| {
+            let (gust_speed, gust_start, gust_duration) = gust.unwrap_or((0.0, 0.0, 0.0));
+            Wind {
+                speed,
+                from_deg,
+                area,
+                cd,
+                gust_speed,
+                gust_start,
+                gust_duration,
+                turbulence: if speed > 0.0 { turbulence } else { 0.0 },
+                seed: f64::from(seed),
+            }
+        });
+    prop_oneof![3 => Just(Wind::default()), 1 => some]
+}
+
 fn valid_params() -> impl Strategy<Value = Params> {
     // Every valid machine, however stiff its drive: the model runs them all.
     any_params().prop_filter("valid", |p| p.validate().is_ok())
@@ -143,11 +201,13 @@ fn any_params() -> impl Strategy<Value = Params> {
             a_drive(),
             a_shaper(),
         ),
+        (a_hook(), a_wind()),
     )
         .prop_map(
             |(
                 (radius, length, omega, gravity, mass, motion),
                 (hoist, trolley, drag, drive, shaper),
+                ((hook_mass, rigging_length), wind),
             )| {
                 let p = Params {
                     radius,
@@ -161,6 +221,9 @@ fn any_params() -> impl Strategy<Value = Params> {
                     drag,
                     drive,
                     shaper,
+                    hook_mass,
+                    rigging_length,
+                    wind,
                 };
                 // A shaper only where there is a command to shape.
                 Params {
@@ -230,7 +293,9 @@ struct Given {
 fn given_rows() -> impl Strategy<Value = Vec<Given>> {
     let per_row: Vec<_> = ROWS
         .iter()
-        .filter(|row| row.section != Section::Shaper)
+        // The shaper's, the hook block's and the wind's rows go together
+        // by rules of their own (tests/hook_wind.rs, tests/cli.rs).
+        .filter(|row| !matches!(row.section, Section::Shaper | Section::Hook | Section::Wind))
         .map(|row| {
             prop_oneof![
                 2 => Just(None),
@@ -338,8 +403,15 @@ proptest! {
         m.advance_to(t).map_err(|e| TestCaseError::fail(format!("{e} for {p:?}")))?;
         let s = m.sample();
         prop_assert!(s.is_finite(), "{:?}", s);
-        let cable = s.payload_in_boom - glam::DVec3::new(0.0, 0.0, s.length);
-        prop_assert!((cable.length() - s.length).abs() < 1e-9 * s.length);
+        // Both lengths kept: the cable's (to the hook, if there is one) and
+        // the rigging's.
+        let tip = slewsway::physics::frames::boom_tip_in_world(s.slew_angle, s.radius);
+        let hook = s.hook_in_world.unwrap_or(s.payload_in_world);
+        prop_assert!(((hook - tip).length() - s.length).abs() < 1e-9 * s.length);
+        if let Some(h) = s.hook_in_world {
+            let l_r = p.rigging_length;
+            prop_assert!(((s.payload_in_world - h).length() - l_r).abs() < 1e-9 * l_r.max(s.length));
+        }
         match LinearModel::new(&p) {
             Ok(m) => prop_assert!(m.sample(1.0).is_finite()),
             Err(e) => prop_assert!(e.to_string().contains("linear model"), "{}", e),

@@ -99,7 +99,7 @@ pub fn impulses(params: &Params) -> Result<Impulses, ParamError> {
                 reason: e.to_string(),
             }),
         },
-        _ => Ok(s.design(params.gravity, params.length)),
+        _ => Ok(params.shaper_design()),
     }
 }
 
@@ -413,6 +413,7 @@ impl SensitivityPlan {
             kind,
             design_length: Some(params.shaper.length(params.length)),
             zeta: params.shaper.zeta,
+            modes: params.shaper.modes,
         };
         let design_length = spec.length(params.length);
         let impulses = impulses(&Params {

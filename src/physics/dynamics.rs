@@ -47,6 +47,7 @@
 //! by step between corners, so E − E(0) − W is a check of the model at the
 //! method's order.
 
+use super::air::Air;
 use super::frames;
 use super::kinematics::Kinematics;
 use super::motions::{Motions, SlewProfile};
@@ -78,13 +79,25 @@ pub struct Dynamics {
     pub hoist_power: f64,
     pub trolley_power: f64,
     pub drag_power: f64,
+    /// The wind's power on the payload per unit mass, f_w · v_in (W/kg;
+    /// negative while the air brakes it).
+    pub wind_power: f64,
+    /// The wind's force per unit mass f_w, boom axes, m/s².
+    pub wind_force: DVec3,
 }
 
 /// Ω̇ alone at time `k`, for `cable` u and `spin` Ω (the first equation
 /// of the module doc, without the tension and the powers of
-/// [`dynamics`]); `gravity` g (m/s²), `drag` c (1/s).
+/// [`dynamics`]); `gravity` g (m/s²), `drag` c (1/s), `air` the wind.
 #[inline]
-pub fn spin_rate(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVec3) -> DVec3 {
+pub fn spin_rate(
+    k: &Kinematics,
+    gravity: f64,
+    drag: f64,
+    air: &Air,
+    cable: DVec3,
+    spin: DVec3,
+) -> DVec3 {
     let (l, r) = (k.length.value, k.radius.value);
     let ldot = k.length.rate;
     let u = cable;
@@ -92,19 +105,38 @@ pub fn spin_rate(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DV
     let from_axis = DVec3::new(0.0, r, 0.0) + l * u;
     let velocity = DVec3::new(0.0, k.radius.rate, 0.0) + ldot * u + l * udot;
     let a = frames::applied_acceleration(gravity, k.slew.rate, k.slew.accel, from_axis, velocity);
-    let pushed = if drag == 0.0 {
+    let pushed = if drag == 0.0 && !air.loads() {
         a
     } else {
         let inertial_velocity = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
-        a - drag * inertial_velocity
+        a - drag * inertial_velocity + wind_force(air, k.slew.value, inertial_velocity)
     } - DVec3::new(0.0, k.radius.accel, 0.0);
     u.cross(pushed - 2.0 * ldot * udot) / l
 }
 
+/// The wind's force per unit payload mass (boom axes, m/s²), zero in air
+/// that does not load the payload (so that it adds nothing, not even a
+/// signed zero's rounding, to the equations without wind).
+#[inline(always)]
+pub fn wind_force(air: &Air, slew_angle: f64, inertial_velocity: DVec3) -> DVec3 {
+    if air.loads() {
+        air.force(slew_angle, inertial_velocity)
+    } else {
+        DVec3::ZERO
+    }
+}
+
 /// The equations of the module doc at time `k`, for `cable` u and `spin` Ω;
-/// `gravity` g (m/s²), `drag` c (1/s).
+/// `gravity` g (m/s²), `drag` c (1/s), `air` the wind's force.
 #[inline]
-pub fn dynamics(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVec3) -> Dynamics {
+pub fn dynamics(
+    k: &Kinematics,
+    gravity: f64,
+    drag: f64,
+    air: &Air,
+    cable: DVec3,
+    spin: DVec3,
+) -> Dynamics {
     let (l, r) = (k.length.value, k.radius.value);
     let (ldot, rdot) = (k.length.rate, k.radius.rate);
     let u = cable;
@@ -114,10 +146,16 @@ pub fn dynamics(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVe
     let a = frames::applied_acceleration(gravity, k.slew.rate, k.slew.accel, from_axis, velocity);
     // ẑ × ρ = (−ρ_y, ρ_x, 0)
     let inertial_velocity = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
-    let pushed = a - drag * inertial_velocity - DVec3::new(0.0, k.radius.accel, 0.0);
+    let wind = wind_force(air, k.slew.value, inertial_velocity);
+    let pushed = if air.loads() {
+        a - drag * inertial_velocity + wind
+    } else {
+        a - drag * inertial_velocity
+    } - DVec3::new(0.0, k.radius.accel, 0.0);
     let spin_rate = u.cross(pushed - 2.0 * ldot * udot) / l;
     let tension = u.dot(pushed) + l * udot.length_squared() - k.length.accel;
     let drag_power = -drag * inertial_velocity.length_squared();
+    let wind_power = wind.dot(inertial_velocity);
     let mut d = Dynamics {
         spin_rate,
         from_axis,
@@ -130,6 +168,8 @@ pub fn dynamics(k: &Kinematics, gravity: f64, drag: f64, cable: DVec3, spin: DVe
         hoist_power: 0.0,
         trolley_power: 0.0,
         drag_power,
+        wind_power,
+        wind_force: wind,
     };
     d.book_powers(k, u);
     d
@@ -145,7 +185,11 @@ impl Dynamics {
         self.slew_power = -self.cable_moment * k.slew.rate;
         self.hoist_power = -tension * k.length.rate;
         self.trolley_power = -tension * k.radius.rate * cable.y;
-        self.power = self.slew_power + self.hoist_power + self.trolley_power + self.drag_power;
+        self.power = self.slew_power
+            + self.hoist_power
+            + self.trolley_power
+            + self.drag_power
+            + self.wind_power;
     }
 }
 
@@ -239,34 +283,38 @@ impl Driven {
 
     /// φ̈ for the net torque `torque` = M_d − M_f, with the kinematics `k`
     /// (its slew acceleration unused) and the state (u, Ω), rad/s².
+    #[allow(clippy::too_many_arguments)] // the equations' whole input
     pub fn slew_accel(
         &self,
         torque: f64,
         k: &Kinematics,
         gravity: f64,
         drag: f64,
+        air: &Air,
         cable: DVec3,
         spin: DVec3,
     ) -> f64 {
-        self.dynamics(torque, k, gravity, drag, cable, spin).1
+        self.dynamics(torque, k, gravity, drag, air, cable, spin).1
     }
 
     /// The equations of the module doc for this driven boom, with its φ̈ for
     /// the net torque `torque` (N·m), from one evaluation: at φ̈ = 0, then
     /// with the Euler acceleration −φ̈ ẑ × ρ added (Ω̇ and N are linear in φ̈).
     #[inline]
+    #[allow(clippy::too_many_arguments)] // the equations' whole input
     pub fn dynamics(
         &self,
         torque: f64,
         k: &Kinematics,
         gravity: f64,
         drag: f64,
+        air: &Air,
         cable: DVec3,
         spin: DVec3,
     ) -> (Dynamics, f64) {
         let mut k0 = *k;
         k0.slew.accel = 0.0;
-        let mut d = dynamics(&k0, gravity, drag, cable, spin);
+        let mut d = dynamics(&k0, gravity, drag, air, cable, spin);
         let r = k.radius.value;
         let accel = (torque - self.mass * r * cable.x * d.tension)
             / (self.drive.inertia + self.mass * r * r * cable.x * cable.x);
@@ -284,12 +332,14 @@ impl Driven {
     /// Ω̇ and φ̈ alone for the net torque `torque` (N·m), the same numbers
     /// as [`Driven::dynamics`] without its powers: the step's inner loop.
     #[inline]
+    #[allow(clippy::too_many_arguments)] // the equations' whole input
     pub fn rates(
         &self,
         torque: f64,
         k: &Kinematics,
         gravity: f64,
         drag: f64,
+        air: &Air,
         cable: DVec3,
         spin: DVec3,
     ) -> (DVec3, f64) {
@@ -300,11 +350,11 @@ impl Driven {
         let from_axis = DVec3::new(0.0, r, 0.0) + l * u;
         let velocity = DVec3::new(0.0, k.radius.rate, 0.0) + ldot * u + l * udot;
         let a = frames::applied_acceleration(gravity, k.slew.rate, 0.0, from_axis, velocity);
-        let pushed = if drag == 0.0 {
+        let pushed = if drag == 0.0 && !air.loads() {
             a
         } else {
             let v_in = velocity + k.slew.rate * DVec3::new(-from_axis.y, from_axis.x, 0.0);
-            a - drag * v_in
+            a - drag * v_in + wind_force(air, k.slew.value, v_in)
         } - DVec3::new(0.0, k.radius.accel, 0.0);
         let tension = u.dot(pushed) + l * udot.length_squared() - k.length.accel;
         let accel = (torque - self.mass * r * u.x * tension)
@@ -387,6 +437,12 @@ mod tests {
             .collect()
     }
 
+    /// A gusty wind from the south-west on a light payload.
+    const WINDY: Air = Air {
+        coefficient: 0.02,
+        wind: [3.0, -2.0],
+    };
+
     /// The lean copies the steps evaluate ([`spin_rate`], [`Driven::rates`])
     /// are the full equations' numbers: a wrong sign or factor in either
     /// would differ here.
@@ -402,17 +458,23 @@ mod tests {
         let driven = Driven::new(&params, &motions).expect("a drive");
         for (k, u, spin) in states() {
             for drag in [0.0, 0.05] {
-                let full = dynamics(&k, 9.81, drag, u, spin);
-                assert!(close(spin_rate(&k, 9.81, drag, u, spin), full.spin_rate));
-                for torque in [-0.3, 0.0, 0.7] {
-                    let (d, accel) = driven.dynamics(torque, &k, 9.81, drag, u, spin);
-                    let (lean_spin, lean_accel) = driven.rates(torque, &k, 9.81, drag, u, spin);
-                    assert!(
-                        close(lean_spin, d.spin_rate),
-                        "{lean_spin} vs {}",
-                        d.spin_rate
-                    );
-                    assert!((lean_accel - accel).abs() <= 1e-12 * (1.0 + accel.abs()));
+                for air in [Air::STILL, WINDY] {
+                    let full = dynamics(&k, 9.81, drag, &air, u, spin);
+                    assert!(close(
+                        spin_rate(&k, 9.81, drag, &air, u, spin),
+                        full.spin_rate
+                    ));
+                    for torque in [-0.3, 0.0, 0.7] {
+                        let (d, accel) = driven.dynamics(torque, &k, 9.81, drag, &air, u, spin);
+                        let (lean_spin, lean_accel) =
+                            driven.rates(torque, &k, 9.81, drag, &air, u, spin);
+                        assert!(
+                            close(lean_spin, d.spin_rate),
+                            "{lean_spin} vs {}",
+                            d.spin_rate
+                        );
+                        assert!((lean_accel - accel).abs() <= 1e-12 * (1.0 + accel.abs()));
+                    }
                 }
             }
         }

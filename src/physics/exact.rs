@@ -52,10 +52,12 @@
 //! and [`ExactModel::advance_to`] lands exactly on the requested time, so
 //! output grids are exact multiples of their dt whatever the step.
 
+use super::air::AirField;
 use super::dynamics::{self, Driven};
 use super::frames;
 use super::gauss_legendre::Predictor;
-use super::general_step::{self, GeneralSolver};
+use super::general_step::{self, GeneralSolver, GeneralState};
+use super::hook::{self, Rigging};
 use super::kinematics::{Kinematics, MoveState};
 use super::motions::{Motions, SlewProfile};
 use super::paper_step;
@@ -68,8 +70,9 @@ use std::fmt;
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 40;
 
-/// What [`ExactModel::checkpoint`] keeps: (u, Ω, boom, work, impulse, steps).
-type Checkpoint = (DVec3, DVec3, [f64; 3], Work, f64, u64);
+/// What [`ExactModel::checkpoint`] keeps: (u, Ω, rigging u2 and Ω2, boom,
+/// work, impulse, steps).
+type Checkpoint = (DVec3, DVec3, [DVec3; 2], [f64; 3], Work, f64, u64);
 /// A general step whose predictor missed by more than this many times its
 /// recent misses is checked by step doubling ([`ExactModel::resolve`]): on
 /// smooth motion the misses scale as (h ω)⁸ and vary by a few times from
@@ -109,6 +112,15 @@ pub struct ExactModel {
     t: f64,
     cable: DVec3,
     spin: DVec3,
+    /// With a hook block: the rigging's unit vector u2 (hook → payload) and
+    /// its angular velocity Ω2, boom axes (`cable`, `spin` are then the
+    /// hoist cable's, tip → hook).
+    rigging: DVec3,
+    rigging_spin: DVec3,
+    /// The hook block and the rigging, if there is one.
+    rig: Option<Rigging>,
+    /// The wind on the payload.
+    air: AirField,
     steps: u64,
     /// Stage derivatives of the last steps, for the first guess of the
     /// next one (the paper's step).
@@ -170,26 +182,34 @@ impl ExactModel {
         } else {
             motions.slew.state(0.0).rate
         };
-        let cable = DVec3::new(0.0, 0.0, -1.0);
-        // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0)
-        // (moves start from rest: l̇ = Ṙ = 0 at t = 0).
-        let spin = DVec3::new(0.0, -rate0 * params.radius / params.length, 0.0);
+        let air = AirField::new(params);
+        let rig = Rigging::of(params);
+        let (cable, spin, rigging, rigging_spin) = start(params, rig, &air, rate0);
+        let breakpoints = breakpoints(&motions, &air);
         let mut m = ExactModel {
             params: *params,
-            breakpoints: motions.breakpoints(),
+            breakpoints,
             max_step,
             t: 0.0,
             cable,
             spin,
+            rigging,
+            rigging_spin,
+            rig,
             steps: 0,
             predictor: Predictor::new(),
-            solver: GeneralSolver::new(driven.is_some()),
+            solver: GeneralSolver::new(driven.is_some(), rig.is_some()),
             transient: transient_rate(params, &motions, max_step),
             typical_surprise: f64::INFINITY,
             ramp: f64::INFINITY,
             ramp_from: None,
             sweeps_hint: 0,
-            general: !(motions.is_rigid() && params.drag == 0.0 && driven.is_none()),
+            general: !(motions.is_rigid()
+                && params.drag == 0.0
+                && driven.is_none()
+                && rig.is_none()
+                && !air.loads()),
+            air,
             motions,
             work: Work::default(),
             energy0: 0.0,
@@ -219,7 +239,7 @@ impl ExactModel {
     /// the model's current time): the state, the step and the record stay.
     /// The new motions must agree with the old ones up to now.
     pub fn set_motions(&mut self, motions: Motions) {
-        self.breakpoints = motions.breakpoints();
+        self.breakpoints = breakpoints(&motions, &self.air);
         self.driven = self.driven.take().map(|d| d.following(&motions));
         self.motions = motions;
     }
@@ -233,35 +253,90 @@ impl ExactModel {
 
     /// The kinematics now: the prescribed ones, with the driven boom's slew.
     fn kinematics_now(&self) -> Kinematics {
+        self.load_now().k
+    }
+
+    /// The load now: where the payload (and the hook) are and how they
+    /// move, the tensions, and the energy and momentum per unit payload mass.
+    fn load_now(&self) -> Load {
+        let p = &self.params;
+        let (g, drag) = (p.gravity, p.drag);
         let mut k = self.motions.at(self.t);
-        if let Some(d) = &self.driven {
+        let air = self.air.at(self.t);
+        let driven = self.driven.as_ref().map(|d| {
             let [angle, rate, integral] = self.boom;
             let torque = d.drive_torque(self.t, rate, integral) - d.friction_torque(rate);
-            let p = &self.params;
             k.slew = MoveState {
                 value: angle,
                 rate,
                 accel: 0.0,
             };
-            k.slew.accel = d.slew_accel(torque, &k, p.gravity, p.drag, self.cable, self.spin);
+            (d, torque)
+        });
+        match self.rig {
+            None => {
+                if let Some((d, torque)) = driven {
+                    k.slew.accel = d.slew_accel(torque, &k, g, drag, &air, self.cable, self.spin);
+                }
+                let d = dynamics::dynamics(&k, g, drag, &air, self.cable, self.spin);
+                let kinetic = 0.5 * d.inertial_velocity.length_squared();
+                Load {
+                    k,
+                    from_axis: d.from_axis,
+                    velocity: d.velocity,
+                    tension: d.tension,
+                    rigging_tension: None,
+                    cable_moment: d.cable_moment,
+                    energy: dynamics::energy_per_mass(g, &d),
+                    kinetic,
+                    momentum: dynamics::axial_momentum_per_mass(&d),
+                    eq8: dynamics::paper_eq8_momentum(&d, k.slew.rate),
+                }
+            }
+            Some(rig) => {
+                let boom = driven.map(|(d, torque)| hook::BoomLoad {
+                    torque: torque / p.mass,
+                    inertia: d.drive.inertia / p.mass,
+                });
+                let state = hook::HookState {
+                    cable: self.cable,
+                    spin: self.spin,
+                    rigging: self.rigging,
+                    rigging_spin: self.rigging_spin,
+                };
+                let d = hook::hook_dynamics(&k, g, drag, &air, &rig, &state, boom);
+                k.slew.accel = d.slew_accel;
+                let (energy, kinetic) = d.energy_per_mass(g, rig.hook_ratio);
+                let rho = d.from_axis;
+                Load {
+                    k,
+                    from_axis: d.from_axis,
+                    velocity: d.velocity,
+                    tension: d.hoist_tension,
+                    rigging_tension: Some(d.rigging_tension),
+                    cable_moment: d.cable_moment,
+                    energy,
+                    kinetic,
+                    momentum: d.axial_momentum_per_mass(rig.hook_ratio),
+                    eq8: (rho.x * rho.x + rho.y * rho.y) * k.slew.rate,
+                }
+            }
         }
-        k
     }
 
     /// The system's energy and its kinetic part (J), and its angular
-    /// momentum about the axis (kg·m²/s) now: the payload's, and the driven
-    /// boom's ½Jφ̇² and Jφ̇.
+    /// momentum about the axis (kg·m²/s) now: the payload's (and the
+    /// hook's), and the driven boom's ½Jφ̇² and Jφ̇.
     fn totals(&self) -> (f64, f64, f64) {
-        let p = &self.params;
-        let k = self.kinematics_now();
-        let d = dynamics::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
-        let mut kinetic = 0.5 * p.mass * d.inertial_velocity.length_squared();
-        let potential = p.mass * (dynamics::energy_per_mass(p.gravity, &d) - kinetic / p.mass);
-        let mut momentum = p.mass * dynamics::axial_momentum_per_mass(&d);
+        let m = self.params.mass;
+        let load = self.load_now();
+        let mut kinetic = m * load.kinetic;
+        let potential = m * (load.energy - load.kinetic);
+        let mut momentum = m * load.momentum;
         if let Some(dr) = &self.driven {
-            let j = dr.drive.inertia;
-            kinetic += 0.5 * j * k.slew.rate * k.slew.rate;
-            momentum += j * k.slew.rate;
+            let (j, rate) = (dr.drive.inertia, load.k.slew.rate);
+            kinetic += 0.5 * j * rate * rate;
+            momentum += j * rate;
         }
         (kinetic + potential, kinetic, momentum)
     }
@@ -275,16 +350,13 @@ impl ExactModel {
     }
 
     /// The paper's eq 8 form of the total angular momentum next to the full
-    /// one, kg·m²/s: J φ̇ + m (x1² + (R + y1)²) φ̇ against J φ̇ + m (ρ × v)_z.
+    /// one, kg·m²/s: J φ̇ + m (x1² + (R + y1)²) φ̇ against J φ̇ + m (ρ × v)_z
+    /// (the payload's; a hook block's mass is in the full one).
     pub fn eq8_momenta(&self) -> (f64, f64) {
-        let p = &self.params;
-        let k = self.kinematics_now();
-        let d = dynamics::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
-        let j = self.driven.as_ref().map_or(0.0, |dr| dr.drive.inertia) * k.slew.rate;
-        (
-            j + p.mass * dynamics::paper_eq8_momentum(&d, k.slew.rate),
-            j + p.mass * dynamics::axial_momentum_per_mass(&d),
-        )
+        let m = self.params.mass;
+        let load = self.load_now();
+        let j = self.driven.as_ref().map_or(0.0, |dr| dr.drive.inertia) * load.k.slew.rate;
+        (j + m * load.eq8, j + m * load.momentum)
     }
 
     /// Replaces the largest step (s); the default comes from the fastest natural motion.
@@ -401,13 +473,20 @@ impl ExactModel {
     /// The state at the current time.
     pub fn sample(&self) -> Sample {
         let p = &self.params;
-        let k = self.kinematics_now();
+        let load = self.load_now();
+        let k = load.k;
         let slew = k.slew;
-        let d = dynamics::dynamics(&k, p.gravity, p.drag, self.cable, self.spin);
         let (l, r) = (k.length.value, k.radius.value);
-        let payload_in_boom = frames::boom_from_cable(l, self.cable);
+        let mut payload_in_boom = frames::boom_from_cable(l, self.cable);
+        let mut hook_in_world = None;
+        let mut weight_ratio = 1.0;
+        if let Some(rig) = self.rig {
+            hook_in_world = Some(frames::world_from_boom(slew.value, r, l, payload_in_boom));
+            payload_in_boom += rig.length * self.rigging;
+            weight_ratio += rig.hook_ratio;
+        }
         let (velocity, tension) = if self.general {
-            (d.velocity, d.tension)
+            (load.velocity, load.tension)
         } else {
             // The paper's formulas, as they always were (eq 13, exact).
             let from_axis = frames::axis_from_boom(r, l, payload_in_boom);
@@ -420,7 +499,7 @@ impl ExactModel {
         let (energy, kinetic, _) = self.totals();
         let drive_torque = match &self.driven {
             Some(dr) => dr.drive_torque(self.t, slew.rate, self.boom[2]),
-            None => -d.cable_moment * p.mass,
+            None => -load.cable_moment * p.mass,
         };
         Sample {
             t: self.t,
@@ -429,8 +508,8 @@ impl ExactModel {
             payload_in_boom,
             velocity_in_boom: velocity,
             payload_in_world: frames::world_from_boom(slew.value, r, l, payload_in_boom),
-            tension_ratio: tension / p.gravity,
-            jacobi: frames::jacobi_integral(p.gravity, slew.rate, d.from_axis, velocity),
+            tension_ratio: tension / (weight_ratio * p.gravity),
+            jacobi: frames::jacobi_integral(p.gravity, slew.rate, load.from_axis, velocity),
             length: l,
             radius: r,
             slew_accel: slew.accel,
@@ -439,6 +518,9 @@ impl ExactModel {
             kinetic,
             work: Some(self.work),
             energy_residual: Some(energy - self.energy0 - self.work.net()),
+            hook_in_world,
+            rigging_tension_ratio: load.rigging_tension.map(|n| n / p.gravity),
+            wind_speed: self.air.speed(self.t),
         }
     }
 
@@ -500,6 +582,7 @@ impl ExactModel {
         (
             self.cable,
             self.spin,
+            [self.rigging, self.rigging_spin],
             self.boom,
             self.work,
             self.impulse,
@@ -509,14 +592,17 @@ impl ExactModel {
 
     /// Back to a [`ExactModel::checkpoint`].
     fn restore(&mut self, c: Checkpoint) {
+        let rigging;
         (
             self.cable,
             self.spin,
+            rigging,
             self.boom,
             self.work,
             self.impulse,
             self.steps,
         ) = c;
+        [self.rigging, self.rigging_spin] = rigging;
     }
 
     /// Step doubling where the motion turns within a step (a drive leaving
@@ -538,10 +624,13 @@ impl ExactModel {
         self.step_split_plain(t, 0.5 * h)?;
         self.step_split_plain(t + 0.5 * h, 0.5 * h)?;
         let differ = |a: DVec3, b: DVec3, w: f64| (a - b).abs().max_element() * w;
-        let gap = differ(self.cable, full.cable, 1.0)
-            .max(differ(self.spin, full.spin, h))
-            .max((self.boom[0] - full.boom[0]).abs())
-            .max(h * (self.boom[1] - full.boom[1]).abs());
+        let f = &full.state;
+        let gap = differ(self.cable, f.cable, 1.0)
+            .max(differ(self.spin, f.spin, h))
+            .max(differ(self.rigging, f.rigging, 1.0))
+            .max(differ(self.rigging_spin, f.rigging_spin, h))
+            .max((self.boom[0] - f.boom[0]).abs())
+            .max(h * (self.boom[1] - f.boom[1]).abs());
         if gap <= RESOLVED || depth + 1 >= MAX_REFINE {
             return Ok(());
         }
@@ -572,20 +661,28 @@ impl ExactModel {
 
     /// One general step of size `h` from `t`, not yet taken.
     fn general_step(&mut self, t: f64, h: f64) -> Option<general_step::GeneralStepped> {
-        general_step::step(
-            &self.params,
-            &self.motions,
-            self.driven.as_ref(),
-            t,
-            h,
-            (self.cable, self.spin, self.boom),
-            &mut self.solver,
-        )
+        let crane = general_step::Crane {
+            params: &self.params,
+            motions: &self.motions,
+            driven: self.driven.as_ref(),
+            rig: self.rig,
+            air: &self.air,
+        };
+        let start = GeneralState {
+            cable: self.cable,
+            spin: self.spin,
+            rigging: self.rigging,
+            rigging_spin: self.rigging_spin,
+            boom: self.boom,
+        };
+        general_step::step(&crane, t, h, &start, &mut self.solver)
     }
 
     /// Takes the general step `s`.
     fn commit(&mut self, s: &general_step::GeneralStepped) {
-        (self.cable, self.spin, self.boom) = (s.cable, s.spin, s.boom);
+        let y = &s.state;
+        (self.cable, self.spin, self.boom) = (y.cable, y.spin, y.boom);
+        (self.rigging, self.rigging_spin) = (y.rigging, y.rigging_spin);
         let mut ledger = self.work.as_array();
         for (sum, w) in ledger.iter_mut().zip(s.work) {
             *sum += w;
@@ -614,4 +711,79 @@ impl ExactModel {
         self.steps += 1;
         true
     }
+}
+
+/// The load's state at one instant ([`ExactModel::load_now`]), per unit
+/// payload mass where a force, an energy or a momentum is meant.
+struct Load {
+    /// The kinematics, with a driven boom's slew.
+    k: Kinematics,
+    /// The payload from O2 (m) and its velocity relative to the boom (m/s), boom axes.
+    from_axis: DVec3,
+    velocity: DVec3,
+    /// The hoist cable's tension N/m, and the rigging's N2/m, m/s².
+    tension: f64,
+    rigging_tension: Option<f64>,
+    /// M_cable/m, m²/s².
+    cable_moment: f64,
+    /// Energy and its kinetic part, m²/s².
+    energy: f64,
+    kinetic: f64,
+    /// Angular momentum about the axis, and eq 8's form of the payload's, m²/s.
+    momentum: f64,
+    eq8: f64,
+}
+
+/// The times no step straddles: the motions' corners and the gust's ends.
+fn breakpoints(motions: &Motions, air: &AirField) -> Vec<f64> {
+    let mut b = motions.breakpoints();
+    b.extend(air.breakpoints());
+    b.sort_by(f64::total_cmp);
+    b.dedup();
+    b
+}
+
+/// The start (PHYSICS.md): the payload (and the hook) hanging in their
+/// static equilibrium under the mean wind, at rest in the inertial frame
+/// but for what the cable forces: under a uniform slew at `rate0` (rad/s)
+/// the tip already moves, and both masses start with its velocity
+/// projected on the leaning hoist cable, v = (Ḃ·e) e. Returns (u, Ω) of the
+/// cable and (u2, Ω2) of the rigging (−ẑ and 0 without a hook block).
+fn start(
+    params: &Params,
+    rig: Option<Rigging>,
+    air: &AirField,
+    rate0: f64,
+) -> (DVec3, DVec3, DVec3, DVec3) {
+    let down = DVec3::new(0.0, 0.0, -1.0);
+    let (l, r) = (params.length, params.radius);
+    let [fx, fy] = air.mean_force();
+    if rig.is_none() && fx == 0.0 && fy == 0.0 {
+        // v = l Ω × u = (φ̇(0) R, 0, 0) with u = −ẑ needs Ω = (0, −φ̇(0) R / l, 0)
+        // (moves start from rest: l̇ = Ṙ = 0 at t = 0).
+        return (
+            down,
+            DVec3::new(0.0, -rate0 * r / l, 0.0),
+            down,
+            DVec3::ZERO,
+        );
+    }
+    // The boom is at φ = 0: x1 = −y2, y1 = x2.
+    let force = DVec3::new(-fy, fx, 0.0);
+    let ratio = rig.map_or(0.0, |rig| rig.hook_ratio);
+    let (cable, rigging) = hook::hanging(params.gravity, ratio, force);
+    // Inertial velocity of both masses (Ḃ·e) e, Ḃ = φ̇ ẑ × (0, R, 0).
+    let tip = DVec3::new(-rate0 * r, 0.0, 0.0);
+    let v = tip.dot(cable) * cable;
+    let hook = DVec3::new(0.0, r, 0.0) + l * cable;
+    // Relative to the boom: v − φ̇ ẑ × ρ.
+    let relative = v - rate0 * DVec3::new(-hook.y, hook.x, 0.0);
+    let spin = cable.cross(relative) / l;
+    // The rigging keeps its inertial direction: Ω2 = −φ̇ (ẑ − (ẑ·u2) u2).
+    let z = DVec3::Z;
+    let rigging_spin = match rig {
+        Some(_) => -rate0 * (z - z.dot(rigging) * rigging),
+        None => DVec3::ZERO,
+    };
+    (cable, spin, rigging, rigging_spin)
 }

@@ -1,31 +1,55 @@
 //! The general step: the equations of [`super::dynamics`] (hoisting,
-//! trolley travel, drag, a boom driven through its inertia) as systems for
-//! the [`super::stage_solver`]: the state in one flat array, the rates at
-//! each node evaluated once per node and sweep, the work ledger's powers and
-//! a driven boom's angular impulse integrated by the same quadrature.
+//! trolley travel, drag, wind, a boom driven through its inertia) and of
+//! [`super::hook`] (the hook block as a second mass) as systems for the
+//! [`super::stage_solver`]: the state in one flat array, the rates at each
+//! node evaluated once per node and sweep, the work ledger's powers and a
+//! driven boom's angular impulse integrated by the same quadrature.
 //!
 //! States (boom axes):
 //!
 //! ```text
-//! prescribed slew  y = (u, Ω)                     N = 6, kinematic: u
-//! driven boom      y = (u, φ, Ω, φ̇, ∫(φ̇_ref − φ̇))  N = 9, kinematic: u, φ
+//! prescribed slew         y = (u, Ω)                              N = 6,  kinematic: u
+//! driven boom             y = (u, φ, Ω, φ̇, ∫(φ̇_ref − φ̇))           N = 9,  kinematic: u, φ
+//! hook block, prescribed  y = (u1, u2, Ω1, Ω2)                    N = 12, kinematic: u1, u2
+//! hook block, driven      y = (u1, u2, φ, Ω1, Ω2, φ̇, ∫)            N = 15, kinematic: u1, u2, φ
 //! ```
 
+use super::air::{Air, AirField};
 use super::dynamics::{self, Driven};
 use super::gauss_legendre::{C, S};
+use super::hook::{self, BoomLoad, HookState, Rigging};
 use super::kinematics::{Kinematics, MoveState};
 use super::motions::Motions;
 use super::params::Params;
-use super::stage_solver::{StageSolver, StageSystem, Stepped, EXTRAS};
+use super::stage_solver::{StageSolver, StageSystem, EXTRAS};
 use glam::DVec3;
 
 /// The extras' slots: the powers in the order of [`super::Work`], then the
 /// external torque about the slewing axis (a driven boom's angular impulse).
-const TORQUE: usize = 6;
+const TORQUE: usize = 7;
+/// The ledger's entries ([`super::Work::as_array`]).
+pub const LEDGER: usize = 7;
+/// The wind's slot in the ledger.
+const WIND: usize = 6;
+
+/// The state of a general step: the cable (and, with a hook block, the
+/// rigging) and the driven boom.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeneralState {
+    /// u and Ω of the cable, boom axes (tip → payload, or tip → hook).
+    pub cable: DVec3,
+    pub spin: DVec3,
+    /// u2 and Ω2 of the rigging (hook → payload; unused without a hook).
+    pub rigging: DVec3,
+    pub rigging_spin: DVec3,
+    /// A driven boom's (φ, φ̇, ∫ rate error).
+    pub boom: [f64; 3],
+}
 
 /// The crane on a prescribed slew at a step's nodes.
 struct Prescribed {
     nodes: [Kinematics; S],
+    air: [Air; S],
     gravity: f64,
     drag: f64,
     mass: f64,
@@ -57,19 +81,34 @@ impl StageSystem<6> for Prescribed {
         put(
             r,
             3,
-            dynamics::spin_rate(&self.nodes[node], self.gravity, self.drag, u, w),
+            dynamics::spin_rate(
+                &self.nodes[node],
+                self.gravity,
+                self.drag,
+                &self.air[node],
+                u,
+                w,
+            ),
         );
     }
 
     fn extras(&self, node: usize, y: &[f64; 6]) -> [f64; EXTRAS] {
         let (u, w) = (vec3(y, 0), vec3(y, 3));
-        let d = dynamics::dynamics(&self.nodes[node], self.gravity, self.drag, u, w);
+        let d = dynamics::dynamics(
+            &self.nodes[node],
+            self.gravity,
+            self.drag,
+            &self.air[node],
+            u,
+            w,
+        );
         let m = self.mass;
         let mut e = [0.0; EXTRAS];
         e[0] = m * d.slew_power;
         e[3] = -m * d.drag_power;
         e[4] = m * d.hoist_power;
         e[5] = m * d.trolley_power;
+        e[WIND] = m * d.wind_power;
         e
     }
 
@@ -85,6 +124,7 @@ struct DrivenBoom<'a> {
     nodes: [Kinematics; S],
     /// The speed drive's reference rate at the nodes, rad/s.
     reference: [f64; S],
+    air: [Air; S],
     driven: &'a Driven,
     /// The drive's stiffness λ, 1/s ([`super::params::Drive::stiffness`]).
     stiffness: f64,
@@ -108,7 +148,8 @@ impl DrivenBoom<'_> {
             rate,
             accel: 0.0,
         };
-        let (d, accel) = dr.dynamics(drive - friction, &k, self.gravity, self.drag, u, w);
+        let air = &self.air[node];
+        let (d, accel) = dr.dynamics(drive - friction, &k, self.gravity, self.drag, air, u, w);
         (d, accel, drive, friction)
     }
 }
@@ -143,7 +184,8 @@ impl StageSystem<9> for DrivenBoom<'_> {
             rate,
             accel: 0.0,
         };
-        let (spin_rate, accel) = dr.rates(torque, &k, self.gravity, self.drag, u, w);
+        let air = &self.air[node];
+        let (spin_rate, accel) = dr.rates(torque, &k, self.gravity, self.drag, air, u, w);
         put(r, 0, w.cross(u));
         r[3] = rate;
         put(r, 4, spin_rate);
@@ -163,7 +205,9 @@ impl StageSystem<9> for DrivenBoom<'_> {
         e[3] = -m * d.drag_power;
         e[4] = m * d.hoist_power;
         e[5] = m * d.trolley_power;
-        e[TORQUE] = drive - friction - m * self.drag * dynamics::axial_momentum_per_mass(&d);
+        e[WIND] = m * d.wind_power;
+        e[TORQUE] = drive - friction - m * self.drag * dynamics::axial_momentum_per_mass(&d)
+            + m * air_moment(&d);
         e
     }
 
@@ -171,6 +215,180 @@ impl StageSystem<9> for DrivenBoom<'_> {
     fn kinematic_rates(&self, y: &[f64; 9], r: &mut [f64; 9]) {
         put(r, 0, vec3(y, 4).cross(vec3(y, 0)));
         r[3] = y[7];
+    }
+}
+
+/// The wind's moment about the slewing axis per unit mass, (ρ × f_w)_z, m²/s².
+fn air_moment(d: &dynamics::Dynamics) -> f64 {
+    d.from_axis.x * d.wind_force.y - d.from_axis.y * d.wind_force.x
+}
+
+/// The hook block on a prescribed slew at a step's nodes.
+struct HookPrescribed {
+    nodes: [Kinematics; S],
+    air: [Air; S],
+    rig: Rigging,
+    gravity: f64,
+    drag: f64,
+    mass: f64,
+}
+
+/// The state (u1, u2, Ω1, Ω2) from a flat prescribed-hook array.
+#[inline(always)]
+fn hook_state(y: &[f64], spins: usize) -> HookState {
+    HookState {
+        cable: vec3(y, 0),
+        rigging: vec3(y, 3),
+        spin: vec3(y, spins),
+        rigging_spin: vec3(y, spins + 3),
+    }
+}
+
+impl StageSystem<12> for HookPrescribed {
+    const KINEMATIC: usize = 6;
+
+    fn is_rate(c: usize) -> bool {
+        c >= 6
+    }
+
+    #[inline]
+    fn rates(&self, node: usize, y: &[f64; 12], r: &mut [f64; 12]) {
+        let s = hook_state(y, 6);
+        let d = hook::hook_dynamics(
+            &self.nodes[node],
+            self.gravity,
+            self.drag,
+            &self.air[node],
+            &self.rig,
+            &s,
+            None,
+        );
+        put(r, 0, s.spin.cross(s.cable));
+        put(r, 3, s.rigging_spin.cross(s.rigging));
+        put(r, 6, d.spin_rate);
+        put(r, 9, d.rigging_spin_rate);
+    }
+
+    fn extras(&self, node: usize, y: &[f64; 12]) -> [f64; EXTRAS] {
+        let s = hook_state(y, 6);
+        let d = hook::hook_dynamics(
+            &self.nodes[node],
+            self.gravity,
+            self.drag,
+            &self.air[node],
+            &self.rig,
+            &s,
+            None,
+        );
+        let m = self.mass;
+        let mut e = [0.0; EXTRAS];
+        e[0] = m * d.slew_power;
+        e[3] = -m * d.drag_power;
+        e[4] = m * d.hoist_power;
+        e[5] = m * d.trolley_power;
+        e[WIND] = m * d.wind_power;
+        e
+    }
+
+    #[inline]
+    fn kinematic_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) {
+        put(r, 0, vec3(y, 6).cross(vec3(y, 0)));
+        put(r, 3, vec3(y, 9).cross(vec3(y, 3)));
+    }
+}
+
+/// The hook block under a boom driven through its inertia, at a step's
+/// nodes.
+struct HookDriven<'a> {
+    nodes: [Kinematics; S],
+    reference: [f64; S],
+    air: [Air; S],
+    rig: Rigging,
+    driven: &'a Driven,
+    stiffness: f64,
+    gravity: f64,
+    drag: f64,
+    mass: f64,
+}
+
+impl HookDriven<'_> {
+    /// The equations at `node` for `y`: the dynamics, and the drive's and
+    /// the friction's torques.
+    #[inline]
+    fn evaluate(&self, node: usize, y: &[f64; 15]) -> (hook::HookDynamics, f64, f64) {
+        let s = hook_state(y, 7);
+        let (angle, rate, integral) = (y[6], y[13], y[14]);
+        let dr = self.driven;
+        let drive = dr.drive_torque_at(self.reference[node], rate, integral);
+        let friction = dr.friction_torque(rate);
+        let mut k = self.nodes[node];
+        k.slew = MoveState {
+            value: angle,
+            rate,
+            accel: 0.0,
+        };
+        let boom = BoomLoad {
+            torque: (drive - friction) / self.mass,
+            inertia: dr.drive.inertia / self.mass,
+        };
+        let d = hook::hook_dynamics(
+            &k,
+            self.gravity,
+            self.drag,
+            &self.air[node],
+            &self.rig,
+            &s,
+            Some(boom),
+        );
+        (d, drive, friction)
+    }
+}
+
+impl StageSystem<15> for HookDriven<'_> {
+    const KINEMATIC: usize = 7;
+
+    fn is_rate(c: usize) -> bool {
+        (7..14).contains(&c)
+    }
+
+    fn rate_floor(&self, c: usize, h: f64) -> f64 {
+        if c == 13 {
+            1.0 / (h * (1.0 + h * self.stiffness))
+        } else {
+            1.0 / h
+        }
+    }
+
+    #[inline]
+    fn rates(&self, node: usize, y: &[f64; 15], r: &mut [f64; 15]) {
+        let (d, _, _) = self.evaluate(node, y);
+        self.kinematic_rates(y, r);
+        put(r, 7, d.spin_rate);
+        put(r, 10, d.rigging_spin_rate);
+        r[13] = d.slew_accel;
+        r[14] = self.reference[node] - y[13];
+    }
+
+    fn extras(&self, node: usize, y: &[f64; 15]) -> [f64; EXTRAS] {
+        let rate = y[13];
+        let (d, drive, friction) = self.evaluate(node, y);
+        let m = self.mass;
+        let mut e = [0.0; EXTRAS];
+        e[1] = drive * rate;
+        e[2] = friction * rate;
+        e[3] = -m * d.drag_power;
+        e[4] = m * d.hoist_power;
+        e[5] = m * d.trolley_power;
+        e[WIND] = m * d.wind_power;
+        e[TORQUE] = drive - friction + m * d.air_moment(self.drag);
+        e
+    }
+
+    #[inline]
+    fn kinematic_rates(&self, y: &[f64; 15], r: &mut [f64; 15]) {
+        put(r, 0, vec3(y, 7).cross(vec3(y, 0)));
+        put(r, 3, vec3(y, 10).cross(vec3(y, 3)));
+        r[6] = y[13];
     }
 }
 
@@ -182,15 +400,19 @@ impl StageSystem<9> for DrivenBoom<'_> {
 pub enum GeneralSolver {
     Prescribed(StageSolver<6>),
     Driven(StageSolver<9>),
+    HookPrescribed(StageSolver<12>),
+    HookDriven(StageSolver<15>),
 }
 
 impl GeneralSolver {
-    /// The solver for a run with (`driven`) or without a driven boom.
-    pub fn new(driven: bool) -> Self {
-        if driven {
-            GeneralSolver::Driven(StageSolver::default())
-        } else {
-            GeneralSolver::Prescribed(StageSolver::default())
+    /// The solver for a run with (`driven`) or without a driven boom, with
+    /// (`hook`) or without a hook block.
+    pub fn new(driven: bool, hook: bool) -> Self {
+        match (driven, hook) {
+            (true, false) => GeneralSolver::Driven(StageSolver::default()),
+            (false, false) => GeneralSolver::Prescribed(StageSolver::default()),
+            (true, true) => GeneralSolver::HookDriven(StageSolver::default()),
+            (false, true) => GeneralSolver::HookPrescribed(StageSolver::default()),
         }
     }
 
@@ -199,6 +421,8 @@ impl GeneralSolver {
         match self {
             GeneralSolver::Prescribed(s) => s.reset_predictor(),
             GeneralSolver::Driven(s) => s.reset_predictor(),
+            GeneralSolver::HookPrescribed(s) => s.reset_predictor(),
+            GeneralSolver::HookDriven(s) => s.reset_predictor(),
         }
     }
 
@@ -207,6 +431,8 @@ impl GeneralSolver {
         match self {
             GeneralSolver::Prescribed(s) => s.counters(),
             GeneralSolver::Driven(s) => s.counters(),
+            GeneralSolver::HookPrescribed(s) => s.counters(),
+            GeneralSolver::HookDriven(s) => s.counters(),
         }
     }
 }
@@ -214,40 +440,57 @@ impl GeneralSolver {
 /// What one general step gives.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeneralStepped {
-    /// u and Ω at the step's end (boom axes).
-    pub cable: DVec3,
-    pub spin: DVec3,
-    /// A driven boom's (φ, φ̇, ∫ rate error) at the step's end.
-    pub boom: [f64; 3],
+    /// The state at the step's end.
+    pub state: GeneralState,
     /// The work of each power over the step, J, in the order of [`super::Work`].
-    pub work: [f64; 6],
+    pub work: [f64; LEDGER],
     /// The angular impulse of the external torques over the step, N·m·s.
     pub impulse: f64,
-    /// The stage solver's [`Stepped::surprise`].
+    /// The stage solver's [`super::stage_solver::Stepped::surprise`].
     pub surprise: Option<f64>,
 }
 
+/// The crane of a general step: its parameters, the motions it follows,
+/// its boom's drive (if driven), its rigging (if it has a hook block) and
+/// the wind.
+pub struct Crane<'a> {
+    pub params: &'a Params,
+    pub motions: &'a Motions,
+    pub driven: Option<&'a Driven>,
+    pub rig: Option<Rigging>,
+    pub air: &'a AirField,
+}
+
 /// One Gauss–Legendre step of size `h` from time `t` of the general
-/// equations for the state (u, Ω, boom) of the crane of `p` following
-/// `motions` (its boom `driven` through its inertia, or prescribed);
-/// `None` if the stage equations did not converge.
-#[allow(clippy::too_many_arguments)] // the step's whole state
+/// equations for the state `start` of `crane`; `None` if the stage equations
+/// did not converge.
 pub fn step(
-    p: &Params,
-    motions: &Motions,
-    driven: Option<&Driven>,
+    crane: &Crane,
     t: f64,
     h: f64,
-    (u0, w0, b0): (DVec3, DVec3, [f64; 3]),
+    start: &GeneralState,
     solver: &mut GeneralSolver,
 ) -> Option<GeneralStepped> {
-    let nodes: [Kinematics; S] = std::array::from_fn(|i| motions.at(t + C[i] * h));
-    let work = |s: &Stepped<6>| -> [f64; 6] { std::array::from_fn(|i| s.extras[i]) };
-    match (solver, driven) {
-        (GeneralSolver::Driven(solver), Some(driven)) => {
+    let p = crane.params;
+    let nodes: [Kinematics; S] = std::array::from_fn(|i| crane.motions.at(t + C[i] * h));
+    let air: [Air; S] = std::array::from_fn(|i| crane.air.at(t + C[i] * h));
+    let reference = |driven: &Driven| -> [f64; S] {
+        std::array::from_fn(|i| driven.reference.state(t + C[i] * h).rate)
+    };
+    let done = |state: GeneralState, extras: &[f64; EXTRAS], surprise| GeneralStepped {
+        state,
+        work: std::array::from_fn(|i| extras[i]),
+        impulse: extras[TORQUE],
+        surprise,
+    };
+    let (u0, w0, b0) = (start.cable, start.spin, start.boom);
+    let (r0, v0) = (start.rigging, start.rigging_spin);
+    match (solver, crane.driven, crane.rig) {
+        (GeneralSolver::Driven(solver), Some(driven), None) => {
             let sys = DrivenBoom {
                 nodes,
-                reference: std::array::from_fn(|i| driven.reference.state(t + C[i] * h).rate),
+                reference: reference(driven),
+                air,
                 driven,
                 stiffness: driven.drive.stiffness(p.mass, p.radius),
                 gravity: p.gravity,
@@ -257,34 +500,83 @@ pub fn step(
             let y0 = [u0.x, u0.y, u0.z, b0[0], w0.x, w0.y, w0.z, b0[1], b0[2]];
             let s = solver.step(&sys, h, &y0)?;
             let y = &s.state;
-            Some(GeneralStepped {
+            let state = GeneralState {
                 cable: vec3(y, 0),
                 spin: vec3(y, 4),
                 boom: [y[3], y[7], y[8]],
-                work: std::array::from_fn(|i| s.extras[i]),
-                impulse: s.extras[TORQUE],
-                surprise: s.surprise,
-            })
+                ..*start
+            };
+            Some(done(state, &s.extras, s.surprise))
         }
-        (GeneralSolver::Prescribed(solver), None) => {
+        (GeneralSolver::Prescribed(solver), None, None) => {
             let sys = Prescribed {
                 nodes,
+                air,
                 gravity: p.gravity,
                 drag: p.drag,
                 mass: p.mass,
             };
             let y0 = [u0.x, u0.y, u0.z, w0.x, w0.y, w0.z];
             let s = solver.step(&sys, h, &y0)?;
-            Some(GeneralStepped {
+            let state = GeneralState {
                 cable: vec3(&s.state, 0),
                 spin: vec3(&s.state, 3),
-                boom: b0,
-                work: work(&s),
-                impulse: 0.0,
-                surprise: s.surprise,
-            })
+                ..*start
+            };
+            Some(done(state, &s.extras, s.surprise))
         }
-        // A solver made for the other kind of run: never, by construction.
+        (GeneralSolver::HookPrescribed(solver), None, Some(rig)) => {
+            let sys = HookPrescribed {
+                nodes,
+                air,
+                rig,
+                gravity: p.gravity,
+                drag: p.drag,
+                mass: p.mass,
+            };
+            let y0 = [
+                u0.x, u0.y, u0.z, r0.x, r0.y, r0.z, w0.x, w0.y, w0.z, v0.x, v0.y, v0.z,
+            ];
+            let s = solver.step(&sys, h, &y0)?;
+            let hs = hook_state(&s.state, 6);
+            let state = GeneralState {
+                cable: hs.cable,
+                spin: hs.spin,
+                rigging: hs.rigging,
+                rigging_spin: hs.rigging_spin,
+                boom: b0,
+            };
+            Some(done(state, &s.extras, s.surprise))
+        }
+        (GeneralSolver::HookDriven(solver), Some(driven), Some(rig)) => {
+            let sys = HookDriven {
+                nodes,
+                reference: reference(driven),
+                air,
+                rig,
+                driven,
+                stiffness: driven.drive.stiffness(p.mass, p.radius),
+                gravity: p.gravity,
+                drag: p.drag,
+                mass: p.mass,
+            };
+            let y0 = [
+                u0.x, u0.y, u0.z, r0.x, r0.y, r0.z, b0[0], w0.x, w0.y, w0.z, v0.x, v0.y, v0.z,
+                b0[1], b0[2],
+            ];
+            let s = solver.step(&sys, h, &y0)?;
+            let y = &s.state;
+            let hs = hook_state(y, 7);
+            let state = GeneralState {
+                cable: hs.cable,
+                spin: hs.spin,
+                rigging: hs.rigging,
+                rigging_spin: hs.rigging_spin,
+                boom: [y[6], y[13], y[14]],
+            };
+            Some(done(state, &s.extras, s.surprise))
+        }
+        // A solver made for another kind of run: never, by construction.
         _ => None,
     }
 }

@@ -109,6 +109,10 @@ impl LinearModel {
             params.validate()?;
             return Err(ParamError::LinearNeedsUniform);
         }
+        if params.has_hook() || params.wind.loads() {
+            params.validate()?;
+            return Err(ParamError::LinearNeedsSinglePendulum);
+        }
         if !params.is_rigid() {
             params.validate()?;
             return Err(ParamError::LinearNeedsRigid);
@@ -194,6 +198,9 @@ impl LinearModel {
             kinetic: 0.5 * p.mass * inertial.length_squared(),
             work: None,
             energy_residual: None,
+            hook_in_world: None,
+            rigging_tension_ratio: None,
+            wind_speed: 0.0,
         }
     }
 }

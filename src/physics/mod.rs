@@ -23,12 +23,14 @@
 //!   the exact shaper, sensitivity) and [`sweep`] (the amplitude–frequency
 //!   characteristic).
 
+pub mod air;
 pub mod antisway;
 pub mod dynamics;
 pub mod exact;
 pub mod frames;
 pub mod gauss_legendre;
 pub mod general_step;
+pub mod hook;
 pub mod kinematics;
 pub mod linalg;
 pub mod linear;
@@ -43,6 +45,7 @@ pub mod stage_solver;
 pub mod step_size;
 pub mod sweep;
 pub mod task;
+pub mod wind_field;
 
 pub use dynamics::exact_equilibrium;
 pub use exact::{ExactModel, IntegrationError};

@@ -16,6 +16,10 @@ use std::fmt;
 use std::sync::Arc;
 
 /// A slewing motion resolved for one cruise rate ω: cheap to evaluate at any t.
+// A start–stop profile holds its shaper's impulses inline (up to 16, a
+// two-mode ZVDD): made once per run and read at every node, where a box
+// would add an indirection to each evaluation.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum SlewProfile {
     /// φ_e = ωt (the paper's, eq 19: already turning at t = 0).
@@ -51,7 +55,7 @@ impl SlewProfile {
     /// exact shaper, its ZVD start): what a picture can draw before any
     /// sample of the run, without running the model.
     pub fn designed(params: &Params) -> Self {
-        Self::new(params, params.shaper.design(params.gravity, params.length))
+        Self::new(params, params.shaper_design())
     }
 
     /// φ_e, φ̇_e, φ̈_e at time `t` (s, t ≥ 0; earlier times are the start).
@@ -106,6 +110,8 @@ impl SlewProfile {
 
 /// How the hoist or the trolley moves: a trapezoidal move to a target, or
 /// an operator's commands through the rate limiter.
+// The move holds its impulses inline, as [`SlewProfile`] does.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 enum AxisMotion {
     Move(Trapezoid),
@@ -295,7 +301,7 @@ impl Motions {
             return Err(OperatorError::Shaped);
         }
         // The anti-sway assist: the operator's limited rates shaped live.
-        let impulses = params.shaper.design(params.gravity, params.length);
+        let impulses = params.shaper_design();
         let named = |axis: Axis| commands.iter().position(|c| c.get(axis).is_some());
         let slew_accel = match params.motion {
             SlewMotion::StartStop { max_accel, .. } => max_accel,

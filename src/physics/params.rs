@@ -5,7 +5,7 @@
 //! sidebar) checks against, so that a user is told, in one sentence, which
 //! parameter is wrong, what value it had and what it may be.
 
-use super::shaper::Shaping;
+use super::shaper::{self, Impulses, Shaping};
 use crate::format;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -468,6 +468,15 @@ pub const SHAPER_ZETA: Limits = Limits {
     max: 0.99,
 };
 
+/// How many sway modes a shaper cancels (1, or 2 with a hook block).
+pub const SHAPER_MODES: Limits = Limits {
+    name: "shaper modes",
+    symbol: "n",
+    unit: "",
+    min: 1.0,
+    max: 2.0,
+};
+
 /// Linear air drag on the payload, −m c v (PHYSICS.md), 1/s.
 pub const DRAG: Limits = Limits {
     name: "air drag",
@@ -476,6 +485,229 @@ pub const DRAG: Limits = Limits {
     min: 0.0,
     max: 100.0,
 };
+
+/// The hook block's mass m_h, kg (0: no hook block, the payload hangs from
+/// the tip; PHYSICS.md, "the hook block and the wind").
+pub const HOOK_MASS: Limits = Limits {
+    name: "hook mass",
+    symbol: "m_h",
+    unit: "kg",
+    min: 0.0,
+    max: 1e6,
+};
+/// The rigging's (slings') length l_r from the hook to the payload's mass
+/// point, m (0: none, without a hook block).
+pub const RIGGING_LENGTH: Limits = Limits {
+    name: "rigging length",
+    symbol: "l_r",
+    unit: "m",
+    min: 0.0,
+    max: 100.0,
+};
+/// The rigging's shortest length where there is a hook block, m.
+pub const RIGGING_MIN: f64 = 0.01;
+/// The mean wind V0 at the payload, m/s.
+pub const WIND_SPEED: Limits = Limits {
+    name: "wind speed",
+    symbol: "V0",
+    unit: "m/s",
+    min: 0.0,
+    max: 60.0,
+};
+/// The direction the wind blows from, θ, degrees counterclockwise from +x2
+/// seen from above.
+pub const WIND_FROM: Limits = Limits {
+    name: "wind direction",
+    symbol: "θ",
+    unit: "°",
+    min: 0.0,
+    max: 360.0,
+};
+/// The payload's area facing the wind A, m².
+pub const WIND_AREA: Limits = Limits {
+    name: "wind area",
+    symbol: "A",
+    unit: "m²",
+    min: 0.0,
+    max: 1000.0,
+};
+/// The payload's force coefficient c_w (about 1.2–2 for a box).
+pub const WIND_CD: Limits = Limits {
+    name: "wind force coefficient",
+    symbol: "c_w",
+    unit: "",
+    min: 0.0,
+    max: 5.0,
+};
+/// A discrete 1 − cos gust's peak G over the mean wind, m/s.
+pub const GUST_SPEED: Limits = Limits {
+    name: "gust speed",
+    symbol: "G",
+    unit: "m/s",
+    min: 0.0,
+    max: 60.0,
+};
+/// When the gust starts, t_g, s.
+pub const GUST_START: Limits = Limits {
+    name: "gust start",
+    symbol: "t_g",
+    unit: "s",
+    min: 0.0,
+    max: 1e6,
+};
+/// How long the gust lasts, T_g, s.
+pub const GUST_DURATION: Limits = Limits {
+    name: "gust duration",
+    symbol: "T_g",
+    unit: "s",
+    min: 0.0,
+    max: 3600.0,
+};
+/// The turbulence intensity I = σ/V0.
+pub const TURBULENCE: Limits = Limits {
+    name: "turbulence intensity",
+    symbol: "I",
+    unit: "",
+    min: 0.0,
+    max: 1.0,
+};
+/// The turbulence's seed, a whole number.
+pub const WIND_SEED: Limits = Limits {
+    name: "wind seed",
+    symbol: "N",
+    unit: "",
+    min: 0.0,
+    max: 4294967295.0,
+};
+
+/// The wind at the payload (PHYSICS.md, "the hook block and the wind"):
+/// air moving at w(t) = −V(t) (cos θ, sin θ, 0), blowing from θ, with V(t)
+/// = V0 + a 1 − cos gust + seeded Kaimal turbulence; it loads the payload
+/// with ½ ρ c_w A |w − v| (w − v). All zero: still air, and no quadratic
+/// drag.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Wind {
+    /// The mean wind V0, m/s.
+    pub speed: f64,
+    /// The direction it blows from θ, degrees counterclockwise from +x2.
+    pub from_deg: f64,
+    /// The payload's area facing the wind A, m².
+    pub area: f64,
+    /// The payload's force coefficient c_w.
+    pub cd: f64,
+    /// The gust's peak G over V0, m/s (0: no gust).
+    pub gust_speed: f64,
+    /// The gust's start t_g, s.
+    pub gust_start: f64,
+    /// The gust's duration T_g, s.
+    pub gust_duration: f64,
+    /// The turbulence intensity I = σ/V0 (0: none).
+    pub turbulence: f64,
+    /// The turbulence's seed (a whole number).
+    pub seed: f64,
+}
+
+/// The force coefficient a wind has until one is given (a box's low end).
+pub const DEFAULT_WIND_CD: f64 = 1.2;
+
+impl Default for Wind {
+    fn default() -> Self {
+        Wind {
+            speed: 0.0,
+            from_deg: 0.0,
+            area: 0.0,
+            cd: DEFAULT_WIND_CD,
+            gust_speed: 0.0,
+            gust_start: 0.0,
+            gust_duration: 0.0,
+            turbulence: 0.0,
+            seed: 0.0,
+        }
+    }
+}
+
+impl Wind {
+    /// Whether anything is set (not still air with the default coefficient).
+    pub fn is_set(&self) -> bool {
+        *self != Wind::default()
+    }
+
+    /// Whether the air loads the payload at all: an area and a force
+    /// coefficient (in still air the same term is a quadratic drag).
+    pub fn loads(&self) -> bool {
+        self.area > 0.0 && self.cd > 0.0
+    }
+
+    /// Whether the air moves (a mean wind, a gust or turbulence).
+    pub fn blows(&self) -> bool {
+        self.speed > 0.0 || self.gust_speed > 0.0
+    }
+
+    /// Whether a gust acts (a peak and a duration).
+    pub fn has_gust(&self) -> bool {
+        self.gust_speed > 0.0 && self.gust_duration > 0.0
+    }
+
+    /// ½ ρ c_w A / m, 1/m: the quadratic force per unit payload mass is
+    /// this times |w − v| (w − v).
+    pub fn coefficient(&self, mass: f64) -> f64 {
+        if self.loads() {
+            0.5 * super::wind_field::AIR_DENSITY * self.cd * self.area / mass
+        } else {
+            0.0
+        }
+    }
+
+    /// The unit vector the air moves along, inertial (x2, y2, 0): −(cos θ, sin θ, 0).
+    pub fn heading(&self) -> (f64, f64) {
+        let theta = self.from_deg.to_radians();
+        (-theta.cos(), -theta.sin())
+    }
+
+    /// Checks the wind's numbers and their combinations.
+    fn validate(&self) -> Result<(), ParamError> {
+        WIND_SPEED.check(self.speed)?;
+        WIND_FROM.check(self.from_deg)?;
+        WIND_AREA.check(self.area)?;
+        WIND_CD.check(self.cd)?;
+        GUST_SPEED.check(self.gust_speed)?;
+        GUST_START.check(self.gust_start)?;
+        GUST_DURATION.check(self.gust_duration)?;
+        TURBULENCE.check(self.turbulence)?;
+        WIND_SEED.check(self.seed)?;
+        let sentence = |s: &str| Err(ParamError::Combination(s.to_string()));
+        if self.seed.fract() != 0.0 {
+            return sentence(&format!(
+                "the wind seed N = {} must be a whole number from 0 to 4294967295",
+                self.seed
+            ));
+        }
+        if self.gust_speed > 0.0 && self.gust_duration == 0.0 {
+            return sentence(
+                "a gust (--gust-speed) needs a duration: give --gust-duration S (above 0, up to 3600 s)",
+            );
+        }
+        if self.gust_duration > 0.0 && self.gust_speed == 0.0 {
+            return sentence(
+                "a gust duration (--gust-duration) needs a gust: give --gust-speed M/S (above 0, up to 60 m/s)",
+            );
+        }
+        if self.turbulence > 0.0 && self.speed == 0.0 {
+            return sentence(
+                "turbulence (--turbulence I = σ/V0) is a fraction of the mean wind, and there is none: \
+                 give --wind-speed M/S (above 0, up to 60 m/s)",
+            );
+        }
+        if self.blows() && !self.loads() {
+            return sentence(
+                "the wind needs the payload's area facing it and its force coefficient: give \
+                 --wind-area M² (above 0, up to 1000 m²) and --wind-cd C (above 0, up to 5)",
+            );
+        }
+        Ok(())
+    }
+}
 
 /// Everything that defines one run: the crane, gravity, the payload and the slewing motion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -511,6 +743,17 @@ pub struct Params {
     /// drive's reference); [`Shaping::NONE`]: unshaped.
     #[serde(default, deserialize_with = "super::shaper::deserialize_shaping")]
     pub shaper: Shaping,
+    /// The hook block's mass m_h, kg (0: none; the payload hangs from the
+    /// tip on the cable).
+    #[serde(default)]
+    pub hook_mass: f64,
+    /// The rigging's length l_r from the hook to the payload, m (0 without
+    /// a hook block).
+    #[serde(default)]
+    pub rigging_length: f64,
+    /// The wind on the payload.
+    #[serde(default)]
+    pub wind: Wind,
 }
 
 impl Params {
@@ -528,7 +771,40 @@ impl Params {
             drag: 0.0,
             drive: None,
             shaper: Shaping::NONE,
+            hook_mass: 0.0,
+            rigging_length: 0.0,
+            wind: Wind::default(),
         }
+    }
+
+    /// The impulses of the linear shaper this crane plans with (for the
+    /// exact shaper, its starting point): designed at √(g/l_d), or with a
+    /// hook block at the double pendulum's first mode ω1 at the design
+    /// length, convolved with the same shaper at ω2 for two modes.
+    pub fn shaper_design(&self) -> Impulses {
+        let s = self.shaper;
+        if !self.has_hook() {
+            return s.design(self.gravity, self.length);
+        }
+        let (w1, w2) = shaper::pendulum_modes(
+            self.gravity,
+            s.length(self.length),
+            self.rigging_length,
+            self.hook_mass,
+            self.mass,
+        );
+        let first = shaper::design(s.kind, w1, s.zeta);
+        if s.modes == 2 {
+            first.then(&shaper::design(s.kind, w2, s.zeta))
+        } else {
+            first
+        }
+    }
+
+    /// Whether a hook block hangs between the cable and the rigging (a
+    /// double pendulum).
+    pub fn has_hook(&self) -> bool {
+        self.hook_mass > 0.0
     }
 
     /// True when the crane is the paper's: a fixed cable length and radius,
@@ -540,6 +816,8 @@ impl Params {
             && still(self.trolley, self.radius)
             && self.drag == 0.0
             && self.drive.is_none()
+            && !self.has_hook()
+            && !self.wind.loads()
     }
 
     /// Slewing period T = 2π/ω, s.
@@ -586,11 +864,40 @@ impl Params {
                 return Err(ParamError::DriveTooStiff { rate });
             }
         }
+        HOOK_MASS.check(self.hook_mass)?;
+        RIGGING_LENGTH.check(self.rigging_length)?;
+        if self.has_hook() && self.rigging_length < RIGGING_MIN {
+            return Err(ParamError::Combination(format!(
+                "a hook block (--hook-mass {} kg) needs the rigging from the hook to the payload: \
+                 give --rigging-length M (0.01 to 100 m)",
+                format::sig(self.hook_mass, 6)
+            )));
+        }
+        if !self.has_hook() && self.rigging_length > 0.0 {
+            return Err(ParamError::Combination(
+                "a rigging length (--rigging-length) needs a hook block to hang from: give \
+                 --hook-mass KG (above 0, up to 1e6 kg)"
+                    .to_string(),
+            ));
+        }
+        self.wind.validate()?;
         if self.shaper.is_on() {
             if let Some(l) = self.shaper.design_length {
                 SHAPER_LENGTH.check(l)?;
             }
             SHAPER_ZETA.check(self.shaper.zeta)?;
+            if !(1..=2).contains(&self.shaper.modes) {
+                return Err(ParamError::Combination(
+                    "the shaper cancels 1 or 2 sway modes: give --shaper-modes 1 or 2".to_string(),
+                ));
+            }
+            if self.shaper.modes == 2 && !self.has_hook() {
+                return Err(ParamError::Combination(
+                    "two-mode shaping (--shaper-modes 2) needs a second mode, a hook block: give \
+                     --hook-mass KG and --rigging-length M"
+                        .to_string(),
+                ));
+            }
             if !self.can_shape() {
                 return Err(ParamError::ShaperNeedsStartStop);
             }
@@ -636,6 +943,11 @@ pub enum ParamError {
     DriveTooStiff { rate: f64 },
     /// An input shaper on a motion that has no rate command to shape.
     ShaperNeedsStartStop,
+    /// Settings that are each in range but do not go together (one sentence
+    /// that names them and says what to give).
+    Combination(String),
+    /// The linear model has no hook block and no wind.
+    LinearNeedsSinglePendulum,
     /// The exact shaper's design failed (the exact model did not converge
     /// on a candidate command).
     ShaperFailed { reason: String },
@@ -674,6 +986,12 @@ impl fmt::Display for ParamError {
                 "an input shaper shapes the rate command of a start–stop slew (or a speed drive's \
                  reference), and a uniform slew or a motor drive has none: give --motion start-stop \
                  (or a stop angle) or --shaper none"
+            ),
+            ParamError::Combination(sentence) => f.write_str(sentence),
+            ParamError::LinearNeedsSinglePendulum => write!(
+                f,
+                "the linear model (the paper's analytic solution, eqs 18–23) is for a single pendulum \
+                 in still air; use the nonlinear model with a hook block or wind"
             ),
             ParamError::ShaperFailed { reason } => {
                 write!(f, "the exact shaper could not be designed: {reason}")

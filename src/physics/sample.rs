@@ -43,6 +43,14 @@ pub struct Sample {
     /// and the air, integrated by the model's own steps); `None` for the
     /// analytic model, which has no such record.
     pub energy_residual: Option<f64>,
+    /// The hook block (x2, y2, z2) in the inertial frame, m (`None`
+    /// without one).
+    pub hook_in_world: Option<DVec3>,
+    /// The rigging's tension over the payload's weight, N_rigging/(m g)
+    /// (`None` without a hook block).
+    pub rigging_tension_ratio: Option<f64>,
+    /// The wind speed V(t) at the payload, m/s (0 in still air).
+    pub wind_speed: f64,
 }
 
 impl Sample {
@@ -61,6 +69,8 @@ impl Sample {
             self.energy,
             self.kinetic,
             self.energy_residual.unwrap_or(0.0),
+            self.rigging_tension_ratio.unwrap_or(0.0),
+            self.wind_speed,
         ]
         .iter()
         .chain(self.work.unwrap_or_default().as_array().iter())
@@ -68,6 +78,7 @@ impl Sample {
             && self.payload_in_boom.is_finite()
             && self.velocity_in_boom.is_finite()
             && self.payload_in_world.is_finite()
+            && self.hook_in_world.is_none_or(|h| h.is_finite())
     }
 }
 
@@ -88,16 +99,19 @@ pub struct Work {
     pub hoist: f64,
     /// Done by the trolley drive, −∫ N Ṙ (d·e_r)/l dt.
     pub trolley: f64,
+    /// Done by the wind on the payload, ∫ F·v dt (negative while the air
+    /// brakes it; with no wind, the quadratic drag's loss).
+    pub wind: f64,
 }
 
 impl Work {
     /// The net work put into the system: what went in less what was lost.
     pub fn net(&self) -> f64 {
-        self.slew + self.drive + self.hoist + self.trolley - self.friction - self.drag
+        self.slew + self.drive + self.hoist + self.trolley + self.wind - self.friction - self.drag
     }
 
     /// The powers of one instant (W), in the ledger's order and signs.
-    pub fn as_array(&self) -> [f64; 6] {
+    pub fn as_array(&self) -> [f64; 7] {
         [
             self.slew,
             self.drive,
@@ -105,12 +119,13 @@ impl Work {
             self.drag,
             self.hoist,
             self.trolley,
+            self.wind,
         ]
     }
 
     /// The ledger from its entries in the order of [`Work::as_array`].
-    pub fn from_array(a: [f64; 6]) -> Self {
-        let [slew, drive, friction, drag, hoist, trolley] = a;
+    pub fn from_array(a: [f64; 7]) -> Self {
+        let [slew, drive, friction, drag, hoist, trolley, wind] = a;
         Work {
             slew,
             drive,
@@ -118,6 +133,7 @@ impl Work {
             drag,
             hoist,
             trolley,
+            wind,
         }
     }
 }

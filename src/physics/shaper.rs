@@ -38,7 +38,7 @@
 use super::kinematics::MoveState;
 
 /// Most impulses a shaper has.
-pub const MAX_IMPULSES: usize = 8;
+pub const MAX_IMPULSES: usize = 16;
 
 /// The residual-vibration tolerance of the EI shaper (5 %).
 pub const EI_TOLERANCE: f64 = 0.05;
@@ -63,7 +63,9 @@ impl Impulses {
     pub const UNIT: Impulses = Impulses {
         len: 1,
         times: [0.0; MAX_IMPULSES],
-        amps: [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        amps: [
+            1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+        ],
     };
 
     /// The impulses `amps` at `times` (as many of each, at most
@@ -78,6 +80,29 @@ impl Impulses {
         out.times[..len].copy_from_slice(&times[..len]);
         out.amps[..len].copy_from_slice(&amps[..len]);
         out
+    }
+
+    /// These impulses convolved with `other`'s: A_i B_j at t_i + s_j, in
+    /// time order, coincident times merged (at most [`MAX_IMPULSES`]; a
+    /// two-mode ZVDD has all 16). Its residual vibration is the product of
+    /// the two ([`Impulses::residual_vibration`]).
+    pub fn then(&self, other: &Impulses) -> Impulses {
+        let mut pairs: Vec<(f64, f64)> = Vec::with_capacity(self.len * other.len);
+        for (t, a) in self.iter() {
+            for (s, b) in other.iter() {
+                pairs.push((t + s, a * b));
+            }
+        }
+        pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut merged: Vec<(f64, f64)> = Vec::with_capacity(pairs.len());
+        for (t, a) in pairs {
+            match merged.last_mut() {
+                Some(last) if (t - last.0).abs() <= 1e-12 * t.abs().max(1.0) => last.1 += a,
+                _ => merged.push((t, a)),
+            }
+        }
+        let (times, amps): (Vec<f64>, Vec<f64>) = merged.into_iter().unzip();
+        Impulses::new(&times, &amps)
     }
 
     /// How many impulses.
@@ -258,6 +283,39 @@ pub struct Shaping {
     /// The damping ratio ζ it is designed for (0 ≤ ζ < 1).
     #[serde(default)]
     pub zeta: f64,
+    /// How many sway modes it cancels: 1 (the first), or 2 (with a hook
+    /// block, the same shaper at both of the double pendulum's modes,
+    /// convolved).
+    #[serde(default = "one_mode")]
+    pub modes: u8,
+}
+
+fn one_mode() -> u8 {
+    1
+}
+
+/// The small-sway angular frequencies (ω1, ω2) of the double pendulum — a
+/// hook of mass `hook_mass` on a cable `length` below a fixed pivot, a
+/// payload of `mass` on a rigging `rigging` below it — rad/s (PHYSICS.md):
+/// with r = m/m_h and a = 1/l + 1/l_r, ω²₁,₂ = (g/2)[(1 + r) a ∓ √((1 + r)²
+/// a² − 4(1 + r)/(l l_r))]; for equal masses and lengths (g/l)(2 ∓ √2).
+pub fn pendulum_modes(
+    gravity: f64,
+    length: f64,
+    rigging: f64,
+    hook_mass: f64,
+    mass: f64,
+) -> (f64, f64) {
+    let r = mass / hook_mass;
+    let a = 1.0 / length + 1.0 / rigging;
+    let b = (1.0 + r) * a;
+    let root = (b * b - 4.0 * (1.0 + r) / (length * rigging))
+        .max(0.0)
+        .sqrt();
+    // ω1² by the product of the roots, without the cancellation of b − root.
+    let w2_sq = 0.5 * gravity * (b + root);
+    let w1_sq = gravity * gravity * (1.0 + r) / (length * rigging) / w2_sq;
+    (w1_sq.sqrt(), w2_sq.sqrt())
 }
 
 impl Shaping {
@@ -266,6 +324,7 @@ impl Shaping {
         kind: ShaperKind::None,
         design_length: None,
         zeta: 0.0,
+        modes: 1,
     };
 
     /// A shaper of `kind` at the actual cable length, undamped.

@@ -51,6 +51,11 @@ pub const PRESETS: &[(&str, &str)] = &[
         "tower-crane-shaped",
         include_str!("../../assets/tower-crane-shaped.toml"),
     ),
+    (
+        "tower-crane-wind",
+        include_str!("../../assets/tower-crane-wind.toml"),
+    ),
+    ("heavy-hook", include_str!("../../assets/heavy-hook.toml")),
     ("task-paper", include_str!("../../assets/task-paper.toml")),
     ("task-tower", include_str!("../../assets/task-tower.toml")),
     (

@@ -15,9 +15,11 @@
 //! [`super::Scenario::motion_kind`]).
 
 use crate::physics::params::{
-    Limits, BOOM_INERTIA, COULOMB_FRICTION, DRAG, GAIN_I, GAIN_P, GRAVITY, HOIST, LENGTH, MASS,
-    MAX_ACCEL, NO_LOAD_RATE, OMEGA, PERIOD, RADIUS, SHAPER_LENGTH, SHAPER_ZETA, STALL_TORQUE,
-    STOP_ANGLE, TORQUE_LIMIT, TROLLEY, VISCOUS_FRICTION,
+    Limits, Wind, BOOM_INERTIA, COULOMB_FRICTION, DEFAULT_WIND_CD, DRAG, GAIN_I, GAIN_P, GRAVITY,
+    GUST_DURATION, GUST_SPEED, GUST_START, HOIST, HOOK_MASS, LENGTH, MASS, MAX_ACCEL, NO_LOAD_RATE,
+    OMEGA, PERIOD, RADIUS, RIGGING_LENGTH, RIGGING_MIN, SHAPER_LENGTH, SHAPER_MODES, SHAPER_ZETA,
+    STALL_TORQUE, STOP_ANGLE, TORQUE_LIMIT, TROLLEY, TURBULENCE, VISCOUS_FRICTION, WIND_AREA,
+    WIND_CD, WIND_FROM, WIND_SEED, WIND_SPEED,
 };
 use crate::physics::{Drive, DriveKind, Move, Params, ShaperKind, Shaping, SlewMotion};
 
@@ -45,12 +47,18 @@ pub enum Section {
     Drive,
     /// The input shaper (anti-sway): keys of the `[shaper]` table.
     Shaper,
+    /// The hook block as a second mass: keys of the `[hook]` table.
+    Hook,
+    /// The wind on the payload: keys of the `[wind]` table.
+    Wind,
 }
 
 impl Section {
     /// Every section, in the order of the sidebar and of scenario files.
-    pub const ALL: [Section; 6] = [
+    pub const ALL: [Section; 8] = [
         Section::Crane,
+        Section::Hook,
+        Section::Wind,
         Section::Motion,
         Section::Hoist,
         Section::Trolley,
@@ -67,6 +75,8 @@ impl Section {
             Section::Trolley => "Trolley",
             Section::Drive => "Boom drive (eq 8)",
             Section::Shaper => "Anti-sway (input shaping)",
+            Section::Hook => "Hook block",
+            Section::Wind => "Wind",
         }
     }
 
@@ -79,6 +89,8 @@ impl Section {
             Section::Trolley => Some("trolley"),
             Section::Drive => Some(DRIVE_KEY),
             Section::Shaper => Some(SHAPER_KEY),
+            Section::Hook => Some("hook"),
+            Section::Wind => Some("wind"),
         }
     }
 
@@ -86,7 +98,12 @@ impl Section {
     pub fn optional(self) -> bool {
         matches!(
             self,
-            Section::Hoist | Section::Trolley | Section::Drive | Section::Shaper
+            Section::Hoist
+                | Section::Trolley
+                | Section::Drive
+                | Section::Shaper
+                | Section::Hook
+                | Section::Wind
         )
     }
 
@@ -97,6 +114,8 @@ impl Section {
             Section::Trolley => params.trolley.is_some(),
             Section::Drive => params.drive.is_some(),
             Section::Shaper => params.shaper.is_on(),
+            Section::Hook => params.hook_mass > 0.0 || params.rigging_length > 0.0,
+            Section::Wind => params.wind.is_set(),
             Section::Crane | Section::Motion => true,
         }
     }
@@ -117,6 +136,32 @@ impl Section {
                     Shaping::new(ShaperKind::Zvd)
                 } else {
                     Shaping::NONE
+                }
+            }
+            Section::Hook => {
+                // A hook block of a tenth of the load on a quarter of the
+                // cable's length of rigging, by default.
+                let (mass, rigging) = if on {
+                    (
+                        (0.1 * params.mass).max(1e-3),
+                        (0.25 * params.length).max(RIGGING_MIN),
+                    )
+                } else {
+                    (0.0, 0.0)
+                };
+                params.hook_mass = mass;
+                params.rigging_length = rigging;
+            }
+            Section::Wind => {
+                // A fresh breeze (10 m/s) on a square metre, by default.
+                params.wind = if on {
+                    Wind {
+                        speed: 10.0,
+                        area: 1.0,
+                        ..Wind::default()
+                    }
+                } else {
+                    Wind::default()
                 }
             }
             Section::Crane | Section::Motion => {}
@@ -268,6 +313,32 @@ macro_rules! drive_row {
                     d.$field = v;
                 }
             },
+        }
+    };
+}
+
+/// One number of the hook block or the wind: `$get`/`$set` on [`Params`],
+/// left out of links and files at `$omit` (none, still air).
+macro_rules! load_row {
+    ($section:expr, $key:literal, $toml:literal, $flag:literal, $label:literal, $unit:literal,
+     $limits:expr, $omit:expr, $help:literal, |$p:ident| $get:expr, |$q:ident, $v:ident| $set:expr) => {
+        ParamRow {
+            key: $key,
+            toml: $toml,
+            flag: $flag,
+            url: $flag,
+            label: $label,
+            value_name: $unit,
+            help: $help,
+            limits: $limits,
+            section: $section,
+            excludes: &[],
+            start_stop: false,
+            drive_detail: false,
+            omitted_at: Some($omit),
+            derived: None,
+            get: |$p| $section.is_on($p).then(|| $get),
+            set: |$q, $v| $set,
         }
     };
 }
@@ -703,6 +774,172 @@ pub const ROWS: &[ParamRow] = &[
             }
         },
     },
+    ParamRow {
+        key: "shaper_modes",
+        toml: "modes",
+        flag: "shaper-modes",
+        url: "shaper_modes",
+        label: "Modes cancelled",
+        value_name: "1|2",
+        help: "1: the first sway mode; 2: with a hook block, both modes of the double pendulum",
+        limits: SHAPER_MODES,
+        section: Section::Shaper,
+        excludes: &[],
+        start_stop: false,
+        drive_detail: false,
+        omitted_at: Some(1.0),
+        derived: None,
+        get: |p| p.shaper.is_on().then_some(f64::from(p.shaper.modes)),
+        set: |p, v| {
+            if p.shaper.is_on() {
+                // Not a whole number: no mode count, which validation refuses.
+                p.shaper.modes = if v == 1.0 || v == 2.0 { v as u8 } else { 0 };
+            }
+        },
+    },
+    load_row!(
+        Section::Hook,
+        "hook_mass",
+        "mass",
+        "hook-mass",
+        "Hook mass m_h",
+        "KG",
+        HOOK_MASS,
+        0.0,
+        "the hook block's mass, a second pendulum mass (0: none)",
+        |p| p.hook_mass,
+        |p, v| p.hook_mass = v
+    ),
+    load_row!(
+        Section::Hook,
+        "rigging_length",
+        "rigging_length",
+        "rigging-length",
+        "Rigging length l_r",
+        "M",
+        RIGGING_LENGTH,
+        0.0,
+        "the slings from the hook to the payload's mass point (with a hook block)",
+        |p| p.rigging_length,
+        |p, v| p.rigging_length = v
+    ),
+    load_row!(
+        Section::Wind,
+        "wind_speed",
+        "speed",
+        "wind-speed",
+        "Mean wind V0",
+        "M/S",
+        WIND_SPEED,
+        0.0,
+        "the mean wind at the payload",
+        |p| p.wind.speed,
+        |p, v| p.wind.speed = v
+    ),
+    load_row!(
+        Section::Wind,
+        "wind_from",
+        "from",
+        "wind-from",
+        "Wind from θ",
+        "DEG",
+        WIND_FROM,
+        0.0,
+        "the direction the wind blows from, counterclockwise from +x2",
+        |p| p.wind.from_deg,
+        |p, v| p.wind.from_deg = v
+    ),
+    load_row!(
+        Section::Wind,
+        "wind_area",
+        "area",
+        "wind-area",
+        "Wind area A",
+        "M²",
+        WIND_AREA,
+        0.0,
+        "the payload's area facing the wind",
+        |p| p.wind.area,
+        |p, v| p.wind.area = v
+    ),
+    load_row!(
+        Section::Wind,
+        "wind_cd",
+        "cd",
+        "wind-cd",
+        "Force coefficient c_w",
+        "C",
+        WIND_CD,
+        DEFAULT_WIND_CD,
+        "the payload's force coefficient (about 1.2–2 for a box; default 1.2)",
+        |p| p.wind.cd,
+        |p, v| p.wind.cd = v
+    ),
+    load_row!(
+        Section::Wind,
+        "gust_speed",
+        "gust_speed",
+        "gust-speed",
+        "Gust peak G",
+        "M/S",
+        GUST_SPEED,
+        0.0,
+        "a discrete ½G(1 − cos) gust's peak over the mean wind",
+        |p| p.wind.gust_speed,
+        |p, v| p.wind.gust_speed = v
+    ),
+    load_row!(
+        Section::Wind,
+        "gust_start",
+        "gust_start",
+        "gust-start",
+        "Gust start t_g",
+        "S",
+        GUST_START,
+        0.0,
+        "when the gust starts",
+        |p| p.wind.gust_start,
+        |p, v| p.wind.gust_start = v
+    ),
+    load_row!(
+        Section::Wind,
+        "gust_duration",
+        "gust_duration",
+        "gust-duration",
+        "Gust duration T_g",
+        "S",
+        GUST_DURATION,
+        0.0,
+        "how long the gust lasts",
+        |p| p.wind.gust_duration,
+        |p, v| p.wind.gust_duration = v
+    ),
+    load_row!(
+        Section::Wind,
+        "turbulence",
+        "turbulence",
+        "turbulence",
+        "Turbulence I",
+        "I",
+        TURBULENCE,
+        0.0,
+        "the turbulence intensity σ/V0 (Kaimal spectrum, L = 340.2 m)",
+        |p| p.wind.turbulence,
+        |p, v| p.wind.turbulence = v
+    ),
+    load_row!(
+        Section::Wind,
+        "wind_seed",
+        "seed",
+        "wind-seed",
+        "Turbulence seed N",
+        "N",
+        WIND_SEED,
+        0.0,
+        "the turbulence's seed (the same seed, the same wind everywhere)",
+        |p| p.wind.seed,
+        |p, v| p.wind.seed = v
+    ),
 ];
 
 /// The row with this key.
@@ -746,6 +983,13 @@ mod tests {
             motion: SlewMotion::STOP_AT_180,
             drive: Some(Drive::new(DriveKind::Speed, 1.0, 0.2)),
             shaper: Shaping::new(ShaperKind::Zvd),
+            hook_mass: 2.0,
+            rigging_length: 0.5,
+            wind: Wind {
+                speed: 5.0,
+                area: 1.0,
+                ..Wind::default()
+            },
             ..Params::paper()
         };
         for r in ROWS {

@@ -657,6 +657,15 @@ fn interpolate(
             .energy_residual
             .zip(b.energy_residual)
             .map(|(x, y)| lerp(x, y)),
+        hook_in_world: a
+            .hook_in_world
+            .zip(b.hook_in_world)
+            .map(|(x, y)| x.lerp(y, s)),
+        rigging_tension_ratio: a
+            .rigging_tension_ratio
+            .zip(b.rigging_tension_ratio)
+            .map(|(x, y)| lerp(x, y)),
+        wind_speed: lerp(a.wind_speed, b.wind_speed),
     }
 }
 
