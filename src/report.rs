@@ -390,9 +390,9 @@ impl Info {
             row(
                 "omega1",
                 "ω1",
-                Some(modes.0),
+                modes.1.map(|_| modes.0),
                 "rad/s",
-                "first sway mode, fixed pivot (with a hook block, the double pendulum's)",
+                "the double pendulum's first sway mode, fixed pivot",
                 Exact,
             ),
             row(
@@ -406,7 +406,7 @@ impl Info {
             row(
                 "period1",
                 "2π/ω1",
-                Some(std::f64::consts::TAU / modes.0),
+                modes.1.map(|_| std::f64::consts::TAU / modes.0),
                 "s",
                 "period of the first mode",
                 Exact,

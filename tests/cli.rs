@@ -230,6 +230,7 @@ fn scenario_file_and_start_stop_flags() {
         .last()
         .unwrap()
         .split(',')
+        .filter(|x| !x.is_empty())
         .map(|x| x.parse().unwrap())
         .collect();
     assert_eq!(last[1], std::f64::consts::FRAC_PI_4);

@@ -274,7 +274,7 @@ impl ShaperKind {
 /// The shaper of a run: its kind and its design point. What impulses it
 /// gives a run is resolved once, into the run's motions
 /// ([`super::antisway::impulses`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Shaping {
     pub kind: ShaperKind,
     /// The cable length the shaper is designed for, m (`None`: the actual one).
@@ -316,6 +316,12 @@ pub fn pendulum_modes(
     let w2_sq = 0.5 * gravity * (b + root);
     let w1_sq = gravity * gravity * (1.0 + r) / (length * rigging) / w2_sq;
     (w1_sq.sqrt(), w2_sq.sqrt())
+}
+
+impl Default for Shaping {
+    fn default() -> Self {
+        Shaping::NONE
+    }
 }
 
 impl Shaping {

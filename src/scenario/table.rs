@@ -998,6 +998,10 @@ mod tests {
                 r.limits.max,
                 0.5 * (r.limits.min + r.limits.max),
             ] {
+                // A mode count is a whole number: 1 or 2.
+                if r.key == "shaper_modes" && v.fract() != 0.0 {
+                    continue;
+                }
                 let mut p = base;
                 (r.set)(&mut p, v);
                 let back = (r.get)(&p).unwrap();

@@ -152,6 +152,25 @@ pub(super) fn drawn_payload(s: &Sample, x: f64) -> DVec3 {
     )
 }
 
+/// Where the hook block is drawn (m, inertial), its sway exaggerated by `x`
+/// like the payload's ([`drawn_payload`]); `None` without a hook block.
+pub(super) fn drawn_hook(s: &Sample, x: f64) -> Option<DVec3> {
+    let h = s.hook_in_world?;
+    // Back into the boom frame (origin A_st), then out with the sway scaled.
+    let (sn, c) = s.slew_angle.sin_cos();
+    let b = DVec3::new(
+        sn * h.x - c * h.y,
+        c * h.x + sn * h.y - s.radius,
+        h.z + s.length,
+    );
+    Some(world_from_boom(
+        s.slew_angle,
+        s.radius,
+        s.length,
+        DVec3::new(x * b.x, x * b.y, b.z),
+    ))
+}
+
 pub(super) fn valid_exaggeration(x: f64) -> f64 {
     if x.is_finite() && x > 0.0 {
         x
@@ -363,7 +382,31 @@ fn payloads(
             continue;
         }
         let radius = f.at_least(f.d.payload_radius, p, 5.0);
-        let cable_from = boom_tip_in_world(s.slew_angle, s.radius).as_vec3();
+        let mut cable_from = boom_tip_in_world(s.slew_angle, s.radius).as_vec3();
+        if let Some(hook) = drawn_hook(s, f.x)
+            .map(|h| h.as_vec3())
+            .filter(|h| h.is_finite())
+        {
+            // The hoist cable to the hook block, the block, and from it the
+            // rigging to the load (drawn below as the load's own cable).
+            let block = 0.6 * f.at_least(f.d.payload_radius, hook, 4.0);
+            scene.shadow_casters.push(Cylinder {
+                start: cable_from,
+                end: hook,
+                radius: (0.004 * f.d.radius.max(f.d.length)) as f32,
+                color: f.pal.cable,
+            });
+            scene.polylines.push(Polyline {
+                points: vec![cable_from, hook],
+                style: LineStyle::solid(f.pal.cable, f.px(2.0)),
+            });
+            scene.spheres.push(Sphere {
+                center: hook,
+                radius: block,
+                color: f.pal.cable,
+            });
+            cable_from = hook;
+        }
         if f.model == crate::choices::CraneModel::Tower && !trail.style.ring && !trail.unshaped {
             // The load of its real size, never under 8 px across.
             let big = f.payload_size.iter().fold(0.0_f32, |m, &v| m.max(v));
