@@ -193,6 +193,25 @@ impl Dynamics {
     }
 }
 
+impl Dynamics {
+    /// The moment of the air's forces on the payload about the slewing
+    /// axis per unit mass, m²/s²: (ρ × (f_w − c v_in))_z for drag `drag`
+    /// (1/s).
+    pub fn air_moment(&self, drag: f64) -> f64 {
+        axial_moment(
+            self.from_axis,
+            self.wind_force - drag * self.inertial_velocity,
+        )
+    }
+}
+
+/// (ρ × f)_z: the moment of a force `force` (per unit mass) at `from_axis`
+/// about the slewing axis, m²/s².
+#[inline]
+pub fn axial_moment(from_axis: DVec3, force: DVec3) -> f64 {
+    from_axis.x * force.y - from_axis.y * force.x
+}
+
 /// The payload's energy per unit mass, ½|v_in|² + g z2 (z2 = ρ_z), m²/s².
 pub fn energy_per_mass(gravity: f64, d: &Dynamics) -> f64 {
     0.5 * d.inertial_velocity.length_squared() + gravity * d.from_axis.z

@@ -328,8 +328,12 @@ impl ExactModel {
     /// momentum about the axis (kg·m²/s) now: the payload's (and the
     /// hook's), and the driven boom's ½Jφ̇² and Jφ̇.
     fn totals(&self) -> (f64, f64, f64) {
+        self.totals_of(&self.load_now())
+    }
+
+    /// [`ExactModel::totals`] of the load now, `load`.
+    fn totals_of(&self, load: &Load) -> (f64, f64, f64) {
         let m = self.params.mass;
-        let load = self.load_now();
         let mut kinetic = m * load.kinetic;
         let potential = m * (load.energy - load.kinetic);
         let mut momentum = m * load.momentum;
@@ -496,7 +500,7 @@ impl ExactModel {
             let tension = frames::tension_per_mass(self.cable, applied, velocity, l);
             (velocity, tension)
         };
-        let (energy, kinetic, _) = self.totals();
+        let (energy, kinetic, _) = self.totals_of(&load);
         let drive_torque = match &self.driven {
             Some(dr) => dr.drive_torque(self.t, slew.rate, self.boom[2]),
             None => -load.cable_moment * p.mass,

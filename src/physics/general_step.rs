@@ -118,16 +118,66 @@ impl StageSystem<6> for Prescribed {
     }
 }
 
+/// A boom driven through its inertia at a step's nodes: what the driven
+/// systems (with and without a hook block) share.
+struct BoomNodes<'a> {
+    /// The speed drive's reference rate at the nodes, rad/s.
+    reference: [f64; S],
+    driven: &'a Driven,
+    /// The drive's stiffness λ, 1/s ([`super::params::Drive::stiffness`]).
+    stiffness: f64,
+}
+
+impl<'a> BoomNodes<'a> {
+    fn new(driven: &'a Driven, p: &Params, t: f64, h: f64) -> Self {
+        BoomNodes {
+            reference: std::array::from_fn(|i| driven.reference.state(t + C[i] * h).rate),
+            driven,
+            stiffness: driven.drive.stiffness(p.mass, p.radius),
+        }
+    }
+
+    /// The node's kinematics `k` with the state's slew (φ, φ̇; φ̈ is the
+    /// equations'), and the drive's and the friction's torques (N·m) for
+    /// the speed loop's `integral`.
+    #[inline]
+    fn at(
+        &self,
+        mut k: Kinematics,
+        node: usize,
+        angle: f64,
+        rate: f64,
+        integral: f64,
+    ) -> (Kinematics, f64, f64) {
+        let dr = self.driven;
+        k.slew = MoveState {
+            value: angle,
+            rate,
+            accel: 0.0,
+        };
+        let drive = dr.drive_torque_at(self.reference[node], rate, integral);
+        (k, drive, dr.friction_torque(rate))
+    }
+
+    /// The boom's rate (component `rate`) to 1/(h (1 + h λ)), λ the
+    /// drive's stiffness: a motor or a speed loop turns its error into
+    /// torque by a slope that can be large against J, and the ledger
+    /// integrates that torque's work. The other rates (`c`) to 1/h.
+    fn rate_floor(&self, c: usize, rate: usize, h: f64) -> f64 {
+        if c == rate {
+            1.0 / (h * (1.0 + h * self.stiffness))
+        } else {
+            1.0 / h
+        }
+    }
+}
+
 /// The crane with its boom driven through its inertia (eq 8) at a step's
 /// nodes: the hoist and trolley prescribed, the slew the state's.
 struct DrivenBoom<'a> {
     nodes: [Kinematics; S],
-    /// The speed drive's reference rate at the nodes, rad/s.
-    reference: [f64; S],
     air: [Air; S],
-    driven: &'a Driven,
-    /// The drive's stiffness λ, 1/s ([`super::params::Drive::stiffness`]).
-    stiffness: f64,
+    boom: BoomNodes<'a>,
     gravity: f64,
     drag: f64,
     mass: f64,
@@ -139,17 +189,12 @@ impl DrivenBoom<'_> {
     #[inline]
     fn evaluate(&self, node: usize, y: &[f64; 9]) -> (dynamics::Dynamics, f64, f64, f64) {
         let (u, angle, w, rate, integral) = (vec3(y, 0), y[3], vec3(y, 4), y[7], y[8]);
-        let dr = self.driven;
-        let drive = dr.drive_torque_at(self.reference[node], rate, integral);
-        let friction = dr.friction_torque(rate);
-        let mut k = self.nodes[node];
-        k.slew = MoveState {
-            value: angle,
-            rate,
-            accel: 0.0,
-        };
+        let (k, drive, friction) = self.boom.at(self.nodes[node], node, angle, rate, integral);
         let air = &self.air[node];
-        let (d, accel) = dr.dynamics(drive - friction, &k, self.gravity, self.drag, air, u, w);
+        let (d, accel) =
+            self.boom
+                .driven
+                .dynamics(drive - friction, &k, self.gravity, self.drag, air, u, w);
         (d, accel, drive, friction)
     }
 }
@@ -161,36 +206,24 @@ impl StageSystem<9> for DrivenBoom<'_> {
         (4..8).contains(&c)
     }
 
-    /// The boom's rate to 1/(h (1 + h λ)), λ the drive's stiffness: a
-    /// motor or a speed loop turns its error into torque by a slope that
-    /// can be large against J, and the ledger integrates that torque's work.
     fn rate_floor(&self, c: usize, h: f64) -> f64 {
-        if c == 7 {
-            1.0 / (h * (1.0 + h * self.stiffness))
-        } else {
-            1.0 / h
-        }
+        self.boom.rate_floor(c, 7, h)
     }
 
     #[inline]
     fn rates(&self, node: usize, y: &[f64; 9], r: &mut [f64; 9]) {
         let (u, angle, w, rate, integral) = (vec3(y, 0), y[3], vec3(y, 4), y[7], y[8]);
-        let dr = self.driven;
-        let torque =
-            dr.drive_torque_at(self.reference[node], rate, integral) - dr.friction_torque(rate);
-        let mut k = self.nodes[node];
-        k.slew = MoveState {
-            value: angle,
-            rate,
-            accel: 0.0,
-        };
+        let (k, drive, friction) = self.boom.at(self.nodes[node], node, angle, rate, integral);
         let air = &self.air[node];
-        let (spin_rate, accel) = dr.rates(torque, &k, self.gravity, self.drag, air, u, w);
+        let (spin_rate, accel) =
+            self.boom
+                .driven
+                .rates(drive - friction, &k, self.gravity, self.drag, air, u, w);
         put(r, 0, w.cross(u));
         r[3] = rate;
         put(r, 4, spin_rate);
         r[7] = accel;
-        r[8] = self.reference[node] - rate;
+        r[8] = self.boom.reference[node] - rate;
     }
 
     fn extras(&self, node: usize, y: &[f64; 9]) -> [f64; EXTRAS] {
@@ -206,8 +239,7 @@ impl StageSystem<9> for DrivenBoom<'_> {
         e[4] = m * d.hoist_power;
         e[5] = m * d.trolley_power;
         e[WIND] = m * d.wind_power;
-        e[TORQUE] = drive - friction - m * self.drag * dynamics::axial_momentum_per_mass(&d)
-            + m * air_moment(&d);
+        e[TORQUE] = drive - friction + m * d.air_moment(self.drag);
         e
     }
 
@@ -216,11 +248,6 @@ impl StageSystem<9> for DrivenBoom<'_> {
         put(r, 0, vec3(y, 4).cross(vec3(y, 0)));
         r[3] = y[7];
     }
-}
-
-/// The wind's moment about the slewing axis per unit mass, (ρ × f_w)_z, m²/s².
-fn air_moment(d: &dynamics::Dynamics) -> f64 {
-    d.from_axis.x * d.wind_force.y - d.from_axis.y * d.wind_force.x
 }
 
 /// The hook block on a prescribed slew at a step's nodes.
@@ -301,11 +328,9 @@ impl StageSystem<12> for HookPrescribed {
 /// nodes.
 struct HookDriven<'a> {
     nodes: [Kinematics; S],
-    reference: [f64; S],
     air: [Air; S],
     rig: Rigging,
-    driven: &'a Driven,
-    stiffness: f64,
+    boom: BoomNodes<'a>,
     gravity: f64,
     drag: f64,
     mass: f64,
@@ -317,19 +342,10 @@ impl HookDriven<'_> {
     #[inline]
     fn evaluate(&self, node: usize, y: &[f64; 15]) -> (hook::HookDynamics, f64, f64) {
         let s = hook_state(y, 7);
-        let (angle, rate, integral) = (y[6], y[13], y[14]);
-        let dr = self.driven;
-        let drive = dr.drive_torque_at(self.reference[node], rate, integral);
-        let friction = dr.friction_torque(rate);
-        let mut k = self.nodes[node];
-        k.slew = MoveState {
-            value: angle,
-            rate,
-            accel: 0.0,
-        };
+        let (k, drive, friction) = self.boom.at(self.nodes[node], node, y[6], y[13], y[14]);
         let boom = BoomLoad {
             torque: (drive - friction) / self.mass,
-            inertia: dr.drive.inertia / self.mass,
+            inertia: self.boom.driven.drive.inertia / self.mass,
         };
         let d = hook::hook_dynamics(
             &k,
@@ -352,11 +368,7 @@ impl StageSystem<15> for HookDriven<'_> {
     }
 
     fn rate_floor(&self, c: usize, h: f64) -> f64 {
-        if c == 13 {
-            1.0 / (h * (1.0 + h * self.stiffness))
-        } else {
-            1.0 / h
-        }
+        self.boom.rate_floor(c, 13, h)
     }
 
     #[inline]
@@ -366,7 +378,7 @@ impl StageSystem<15> for HookDriven<'_> {
         put(r, 7, d.spin_rate);
         put(r, 10, d.rigging_spin_rate);
         r[13] = d.slew_accel;
-        r[14] = self.reference[node] - y[13];
+        r[14] = self.boom.reference[node] - y[13];
     }
 
     fn extras(&self, node: usize, y: &[f64; 15]) -> [f64; EXTRAS] {
@@ -474,9 +486,6 @@ pub fn step(
     let p = crane.params;
     let nodes: [Kinematics; S] = std::array::from_fn(|i| crane.motions.at(t + C[i] * h));
     let air: [Air; S] = std::array::from_fn(|i| crane.air.at(t + C[i] * h));
-    let reference = |driven: &Driven| -> [f64; S] {
-        std::array::from_fn(|i| driven.reference.state(t + C[i] * h).rate)
-    };
     let done = |state: GeneralState, extras: &[f64; EXTRAS], surprise| GeneralStepped {
         state,
         work: std::array::from_fn(|i| extras[i]),
@@ -489,10 +498,8 @@ pub fn step(
         (GeneralSolver::Driven(solver), Some(driven), None) => {
             let sys = DrivenBoom {
                 nodes,
-                reference: reference(driven),
                 air,
-                driven,
-                stiffness: driven.drive.stiffness(p.mass, p.radius),
+                boom: BoomNodes::new(driven, p, t, h),
                 gravity: p.gravity,
                 drag: p.drag,
                 mass: p.mass,
@@ -551,11 +558,9 @@ pub fn step(
         (GeneralSolver::HookDriven(solver), Some(driven), Some(rig)) => {
             let sys = HookDriven {
                 nodes,
-                reference: reference(driven),
                 air,
                 rig,
-                driven,
-                stiffness: driven.drive.stiffness(p.mass, p.radius),
+                boom: BoomNodes::new(driven, p, t, h),
                 gravity: p.gravity,
                 drag: p.drag,
                 mass: p.mass,

@@ -86,7 +86,7 @@
 //! ```
 
 use super::air::Air;
-use super::dynamics::wind_force;
+use super::dynamics::{self, wind_force};
 use super::frames;
 use super::kinematics::Kinematics;
 use super::params::Params;
@@ -280,8 +280,10 @@ impl HookDynamics {
     /// The moment of the air's forces on the payload about the slewing
     /// axis per unit payload mass, m²/s²: (ρ_p × (f_w − c v_p,in))_z.
     pub fn air_moment(&self, drag: f64) -> f64 {
-        let f = self.wind_force - drag * self.inertial_velocity;
-        self.from_axis.x * f.y - self.from_axis.y * f.x
+        dynamics::axial_moment(
+            self.from_axis,
+            self.wind_force - drag * self.inertial_velocity,
+        )
     }
 }
 
