@@ -455,3 +455,49 @@ fn a_small_slew_leaves_what_the_two_mode_shaper_predicts() {
         );
     }
 }
+
+/// At the default step the double pendulum and the wind are as accurate
+/// as `physics::step_size` says: against a run at a quarter of the step
+/// over 600 s, the payload within 1e-6 of the cable and rigging length and
+/// the tension within 1e-6 (the turbulence's content above the step's
+/// Nyquist frequency is averaged differently at a quarter step: 1e-4).
+#[test]
+fn the_default_step_resolves_the_hook_and_the_wind() {
+    let preset = |name: &str| {
+        slewsway::scenario::preset(name)
+            .unwrap()
+            .params(name)
+            .unwrap()
+    };
+    let calm = Params {
+        wind: Wind {
+            turbulence: 0.0,
+            ..preset("tower-crane-wind").wind
+        },
+        ..preset("tower-crane-wind")
+    };
+    for (name, p, bound) in [
+        ("heavy-hook", preset("heavy-hook"), 1e-6),
+        ("tower-crane-wind without turbulence", calm, 1e-6),
+        ("tower-crane-wind", preset("tower-crane-wind"), 1e-4),
+    ] {
+        let a0 = antisway::model(&p).unwrap();
+        let h = a0.max_step();
+        let (mut a, mut b) = (a0.clone(), a0.with_max_step(h / 4.0));
+        let (mut position, mut tension) = (0.0_f64, 0.0_f64);
+        for k in 1..=600 {
+            let t = f64::from(k);
+            a.advance_to(t).unwrap();
+            b.advance_to(t).unwrap();
+            let (sa, sb) = (a.sample(), b.sample());
+            let reach = p.length + p.rigging_length;
+            position = position.max((sa.payload_in_world - sb.payload_in_world).length() / reach);
+            tension = tension.max((sa.tension_ratio - sb.tension_ratio).abs());
+        }
+        eprintln!("{name}: step {h} s, position {position:e} of l + l_r, tension {tension:e}");
+        assert!(
+            position < bound && tension < bound,
+            "{name}: {position:e}, {tension:e}"
+        );
+    }
+}

@@ -126,13 +126,4 @@ impl AirField {
             Vec::new()
         }
     }
-
-    /// The fastest rate the air's force changes the payload's velocity at,
-    /// 1/s: 2 ½ρc_wA/m (V_max + v_max), with v_max the payload's speed bound
-    /// `speed` (m/s).
-    pub fn rate(&self, speed: f64) -> f64 {
-        let w = &self.wind;
-        let gusty = w.speed + w.gust_speed + 4.0 * w.turbulence * w.speed;
-        2.0 * self.coefficient * (gusty + speed)
-    }
 }

@@ -659,6 +659,15 @@ impl Wind {
         }
     }
 
+    /// The fastest rate (1/s) at which the air's force on a payload of
+    /// `mass` (kg) changes its velocity, moving at up to `speed` (m/s)
+    /// through the air: d|F/m|/dv ≤ 2 ½ρc_wA/m |w − v|, with |w| bounded by
+    /// V0 + G + 4σ.
+    pub fn rate(&self, mass: f64, speed: f64) -> f64 {
+        let gusty = self.speed + self.gust_speed + 4.0 * self.turbulence * self.speed;
+        2.0 * self.coefficient(mass) * (gusty + speed)
+    }
+
     /// The unit vector the air moves along, inertial (x2, y2, 0): −(cos θ, sin θ, 0).
     pub fn heading(&self) -> (f64, f64) {
         let theta = self.from_deg.to_radians();

@@ -14,6 +14,15 @@
 //!   (a quadratic invariant of the linearised mode, kept to round-off),
 //!   only its phase is not followed, and it is small (the torque over J
 //!   ω_b²) and invisible at the sway's time scale.
+//! * **A hook block's second mode** (the hook swinging against the
+//!   payload, ω2 of the double pendulum, [`hook_rate`]) is resolved the
+//!   same way while it is at most [`STEP_OVER`] times faster; a faster one
+//!   (a light hook on short rigging, bouncing between cable and slings
+//!   while the payload hardly moves in it) is stepped over.
+//! * **The wind**: its drag's rate joins the sway's fastest motion, a gust
+//!   is resolved by at least [`STEPS_PER_GUST`] steps (and its two ends
+//!   are step boundaries), and turbulence faster than the step is
+//!   averaged by the step's nodes.
 //! * **A drive's decay** (friction, the motor's slope, the speed loop's
 //!   gains over J, [`transient_rate`]) is resolved the same way while it
 //!   is at most [`STEP_OVER`] times faster; a stiffer one is stepped over
@@ -48,6 +57,12 @@
 //!   (200 drawn machines: 7.8e-3, 2.5e-3 and 8.0e-3; below 1e-4 without
 //!   such saturation). Output times are step boundaries, so a finer
 //!   output step (`simulate --dt`) resolves it.
+//! * **A hook block and the wind** (`tests/hook_wind.rs`): the payload
+//!   within 1e-6 of l + l_r and the tension within 1e-6 (heavy-hook
+//!   1.8e-7 and 1.5e-8; tower-crane-wind with its gust 1.9e-9 and 5.0e-9);
+//!   with turbulence within 1e-4 (tower-crane-wind 5.0e-5 and 1.9e-5: the
+//!   wind's content above the step's Nyquist frequency is sampled at the
+//!   nodes, differently at a quarter step).
 //! * **At any step**: the cable length (|u| = 1) to round-off (1e-12),
 //!   for a uniform slew the Jacobi integral, and the energy ledger's
 //!   residual within 1e-9 of m g l or of the ledger's largest work term
@@ -75,22 +90,33 @@ pub const RADIANS_PER_STEP: f64 = 2.0;
 /// over, in time constants of its decay (the following steps double).
 pub const RAMP_START: f64 = 0.5;
 
+/// Steps per gust: a 1 − cos gust's duration is at least this many steps.
+pub const STEPS_PER_GUST: f64 = 8.0;
+
 /// The default largest step, s: [`STEPS_PER_PERIOD`] steps per
 /// [`sway_period`], shortened to resolve a driven boom's own oscillation
-/// ([`boom_rate`]) and its drive's decay (friction, the motor's slope, the
-/// speed loop) at [`RADIANS_PER_STEP`] while they are at most
-/// [`STEP_OVER`] times faster.
+/// ([`boom_rate`]), its drive's decay (friction, the motor's slope, the
+/// speed loop) and a hook block's second mode ([`hook_rate`]) at
+/// [`RADIANS_PER_STEP`] while they are at most [`STEP_OVER`] times
+/// faster, and to [`STEPS_PER_GUST`] steps over a gust.
 pub fn default_step(params: &Params, motions: &Motions) -> f64 {
-    let h = sway_period(params, motions) / STEPS_PER_PERIOD;
+    let mut h = sway_period(params, motions) / STEPS_PER_PERIOD;
+    if params.wind.has_gust() && params.wind.loads() {
+        h = h.min(params.wind.gust_duration / STEPS_PER_GUST);
+    }
     // The boom's own modes the step still resolves, at RADIANS_PER_STEP.
     let drive = params
         .drive
         .map_or(0.0, |d| d.stiffness(params.mass, params.radius));
     let resolved = RADIANS_PER_STEP;
-    [boom_rate(params, motions), drive]
-        .into_iter()
-        .filter(|&fast| h * fast > resolved && h * fast <= resolved * STEP_OVER)
-        .fold(h, |h, fast| h.min(resolved / fast))
+    [
+        boom_rate(params, motions),
+        drive,
+        hook_rate(params, motions),
+    ]
+    .into_iter()
+    .filter(|&fast| h * fast > resolved && h * fast <= resolved * STEP_OVER)
+    .fold(h, |h, fast| h.min(resolved / fast))
 }
 
 /// The period of the fastest motion the pendulum can have, s: 2π over
@@ -110,11 +136,24 @@ pub fn sway_period(params: &Params, motions: &Motions) -> f64 {
     let w = params.drive.map_or(profile.peak_rate(), |d| {
         profile.peak_rate().max(d.no_load_rate)
     });
-    let reach = r + l_max;
+    let reach = r + l_max + params.rigging_length;
     let a_max = params.gravity + w * w * reach + profile.peak_accel() * reach + move_accel;
     let v_max = w * reach + move_rate;
-    let fastest = (a_max / l).sqrt() + 2.0 * w + (v_max + 2.0 * move_rate) / l + params.drag;
+    let air = params.wind.rate(params.mass, v_max);
+    let fastest = (a_max / l).sqrt() + 2.0 * w + (v_max + 2.0 * move_rate) / l + params.drag + air;
     std::f64::consts::TAU / fastest
+}
+
+/// A hook block's second sway mode, rad/s (0 without one): the double
+/// pendulum's ω2 at the shortest cable of the run
+/// ([`super::shaper::pendulum_modes`]).
+pub fn hook_rate(params: &Params, motions: &Motions) -> f64 {
+    if !params.has_hook() {
+        return 0.0;
+    }
+    let (l, _, _, _, _) = motions.extremes();
+    let p = params;
+    super::shaper::pendulum_modes(p.gravity, l, p.rigging_length, p.hook_mass, p.mass).1
 }
 
 /// A driven boom's own oscillation, rad/s (0 for a prescribed slew): the
