@@ -686,3 +686,37 @@ fn a_task_driven_with_the_keys_is_done_and_kept() {
     assert!(st.message.as_ref().unwrap().0.contains("Task done"));
     h.snapshot("app_task_done");
 }
+
+/// The hook block and the wind in the app: the tower crane's container on
+/// its hook block in a gusty wind, the hook drawn on its cable, both
+/// tensions in the tension plot, the wind's work in the energy panel, and
+/// the sidebar's Hook block and Wind sections open with their rows.
+#[test]
+fn the_hook_block_and_the_wind_are_shown() {
+    let scenario = slewsway::scenario::preset("tower-crane-wind").unwrap();
+    let mut params = scenario.params("tower-crane-wind").unwrap();
+    // The gust early, so that a few steps of the clock see it.
+    params.wind.gust_start = 2.0;
+    params.wind.gust_duration = 6.0;
+    let mut plots = PlotToggles::NONE;
+    plots.energy = true;
+    plots.tension = true;
+    let mut h = harness(AppOptions {
+        start: StartUp {
+            params: Some((params, Some("tower-crane-wind".to_string()))),
+            plots: Some(plots),
+            paused: true,
+            ..StartUp::default()
+        },
+        ..AppOptions::default()
+    });
+    for _ in 0..6 {
+        h.key_press_modifiers(Modifiers::SHIFT, Key::ArrowRight);
+        h.run_steps(1);
+    }
+    h.run_steps(2);
+    for name in ["wind work", "Hook mass m_h", "Mean wind V0"] {
+        h.get_by_label(name);
+    }
+    h.snapshot("app_hook_wind");
+}

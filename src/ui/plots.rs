@@ -244,18 +244,19 @@ fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui:
             crate::format::sig(residual, 2)
         ),
         "ΔT and ΔV: the kinetic and potential energy of payload (and driven boom) since t = 0. \
-         The work of the prescribed slew, the drive, the hoist and the trolley, and the friction \
-         and drag losses (negative), each integrated by the model's own steps: they add up to \
+         The work of the prescribed slew, the drive, the hoist, the trolley and the wind, and the \
+         friction and drag losses (negative), each integrated by the model's own steps: they add up to \
          ΔT + ΔV, and what is left over is the residual below.",
     );
     // (label, sign, entry of `Work::as_array`)
-    const LEDGER: [(&str, f64, usize); 6] = [
+    const LEDGER: [(&str, f64, usize); 7] = [
         ("slew work", 1.0, 0),
         ("drive work", 1.0, 1),
         ("− friction loss", -1.0, 2),
         ("− drag loss", -1.0, 3),
         ("hoist work", 1.0, 4),
         ("trolley work", 1.0, 5),
+        ("wind work", 1.0, 6),
     ];
     let colors = [
         Color32::from_rgb(0x2e, 0x9e, 0x4f),
@@ -264,6 +265,7 @@ fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui:
         Color32::from_rgb(0x7f, 0x8c, 0x8d),
         Color32::from_rgb(0x16, 0xa0, 0x85),
         Color32::from_rgb(0xd3, 0x54, 0x00),
+        Color32::from_rgb(0x29, 0x80, 0xb9),
     ];
     // The ledger is cumulative: an entry the run books is not 0 at its end.
     let last = samples.last().and_then(|s| s.work).map(|w| w.as_array());
@@ -629,7 +631,9 @@ fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui
     title_ui(
         ui,
         "Cable tension N/mg against t (Fig. 2)",
-        "N/mg = 1 for a payload hanging at rest; the exact model uses eq 13 with the exact motion",
+        "N/mg = 1 for a payload hanging at rest; the exact model uses eq 13 with the exact motion. \
+         With a hook block: the hoist cable's N/((m + m_h) g) (solid) and the rigging's N/(m g) \
+         (dashed)",
     );
     let until = input.history.recorded_until();
     time_plot("tension", height, group).show(ui, |plot| {
@@ -639,6 +643,18 @@ fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui
                     .color(color)
                     .width(width),
             );
+            if samples
+                .last()
+                .is_some_and(|s| s.rigging_tension_ratio.is_some())
+            {
+                let rigging = |s: &Sample| [s.t, s.rigging_tension_ratio.unwrap_or(f64::NAN)];
+                plot.line(
+                    Line::new(format!("rigging {name}"), series(samples, until, rigging))
+                        .color(color)
+                        .width(width)
+                        .style(LineStyle::dashed_loose()),
+                );
+            }
         }
         plot.vline(cursor(input.time));
     });
