@@ -1,6 +1,9 @@
 //! Input shaping: a 256-point sensitivity curve of one shaper, the exact
 //! shaper's design, and one simulation of the same slew as their unit (the
-//! issue's cases: a 5 m boom with a 10 m cable, and a 20 m boom with 30 m).
+//! issue's cases: a 5 m boom with a 10 m cable, and a 20 m boom with 30 m),
+//! and the paper's crane slewing 180° without and with a hook block as
+//! heavy as its load (issue 20: the double pendulum's cost against the
+//! single one's, and the exact two-mode shaper's design).
 //! `bash scripts/bench-ratios.sh` prints the ratios.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -25,6 +28,15 @@ fn bench(c: &mut Criterion) {
     let cases = [
         ("boom5_cable10", crane(5.0, 10.0, 0.1, 0.02, 90.0)),
         ("boom20_cable30", crane(20.0, 30.0, 0.15, 0.05, 120.0)),
+        ("paper180", crane(0.492, 0.825, 0.2094, 0.1, 180.0)),
+        (
+            "paper180_heavy_hook",
+            Params {
+                hook_mass: 1.0,
+                rigging_length: 0.4,
+                ..crane(0.492, 0.825, 0.2094, 0.1, 180.0)
+            },
+        ),
     ];
     let mut g = c.benchmark_group("shaping");
     g.sample_size(10);

@@ -501,3 +501,40 @@ fn the_default_step_resolves_the_hook_and_the_wind() {
         );
     }
 }
+
+/// The exact shaper on a double pendulum brings the payload and the hook
+/// to rest: under 0.1 % of the unshaped residual sway, with a time penalty
+/// no larger than two-mode ZVD's.
+#[test]
+fn the_exact_shaper_stops_both_masses() {
+    use slewsway::physics::shaper::ShaperKind;
+    let base = slewsway::scenario::preset("heavy-hook")
+        .unwrap()
+        .params("heavy-hook")
+        .unwrap();
+    let with = |kind, modes| Params {
+        shaper: slewsway::physics::Shaping {
+            modes,
+            ..slewsway::physics::Shaping::new(kind)
+        },
+        ..base
+    };
+    let rest = |p: &Params| {
+        let motions = antisway::planned(p).unwrap();
+        antisway::residual(p, &motions, 20.0).unwrap().unwrap()
+    };
+    let unshaped = rest(&base);
+    let exact = rest(&with(ShaperKind::Exact, 1));
+    let zvd2 = rest(&with(ShaperKind::Zvd, 2));
+    let ratio = exact.sway / unshaped.sway;
+    let (penalty, zvd2_penalty) = (
+        exact.t_rest - unshaped.t_rest,
+        zvd2.t_rest - unshaped.t_rest,
+    );
+    eprintln!("exact on the double pendulum: residual ratio {ratio:e}, penalty {penalty} s (two-mode ZVD {zvd2_penalty} s, ratio {})", zvd2.sway / unshaped.sway);
+    assert!(ratio < 1e-3, "{ratio}");
+    assert!(
+        penalty <= zvd2_penalty + 1e-9,
+        "{penalty} vs {zvd2_penalty}"
+    );
+}

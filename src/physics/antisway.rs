@@ -210,6 +210,9 @@ fn state_at_rest(
 /// step with a backtracking line search, the stall test) kept in one place so
 /// that its stopping rules read together.
 pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
+    if params.has_hook() {
+        return exact_double(params);
+    }
     let spec = match params.shaper.kind {
         ShaperKind::None => Shaping::new(ShaperKind::Exact),
         _ => params.shaper,
@@ -218,8 +221,10 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let start = design(ShaperKind::Zvd, omega_n, spec.zeta);
     let td = start.duration();
     // At the design point: the design length is the actual one.
+    // (The wind is a disturbance the design does not plan for.)
     let design_params = Params {
         length: spec.length(params.length),
+        wind: super::params::Wind::default(),
         ..*params
     };
     let with = |x: &[f64; 4]| -> Impulses {
@@ -318,6 +323,193 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
         iterations,
         state_norm: norm(&f),
     })
+}
+
+/// The payload's and the hook's states relative to the tip when the crane
+/// of `params` (with a hook block), its commands shaped by `impulses`,
+/// comes to rest: each (x1, y1, ẋ1/ω1, ẏ1/ω1), m.
+fn double_state_at_rest(
+    params: &Params,
+    impulses: Impulses,
+    omega: f64,
+) -> Result<[f64; 8], ShapingError> {
+    let motions = Motions::new(params, impulses);
+    let t_rest = motions
+        .rest_time()
+        .ok_or(ShapingError::Params(ParamError::ShaperNeedsStartStop))?;
+    let mut m = ExactModel::new(params, motions)?;
+    m.advance_to(t_rest)?;
+    let s = m.sample();
+    let (p, v) = (s.payload_in_boom, s.velocity_in_boom);
+    let (h, hv) = m.hook_in_boom().unwrap_or_default();
+    Ok([
+        p.x,
+        p.y,
+        v.x / omega,
+        v.y / omega,
+        h.x,
+        h.y,
+        hv.x / omega,
+        hv.y / omega,
+    ])
+}
+
+/// The exact shaper on a double pendulum (a hook block): ZVD at the first
+/// mode ω1 convolved with ZV at the second ω2 (six impulses, a period of
+/// ω1 and half of ω2 long: shorter than two-mode ZVD), refined by
+/// Levenberg–Marquardt over its ten amplitudes and times until the payload
+/// and the hook both arrive at rest relative to the tip (eight residuals),
+/// under the same positivity and length bounds as the single-mode design.
+/// (`tests/hook_wind.rs`: heavy-hook's residual 2e-7 of the unshaped, its
+/// time penalty 2.50 s against two-mode ZVD's 2.86 s.)
+///
+/// Long: the same iteration as [`exact_shaper`]'s, over vectors.
+fn exact_double(params: &Params) -> Result<ExactShaper, ShapingError> {
+    let spec = match params.shaper.kind {
+        ShaperKind::None => Shaping::new(ShaperKind::Exact),
+        _ => params.shaper,
+    };
+    let p = params;
+    let design_length = spec.length(p.length);
+    let (w1, w2) = super::shaper::pendulum_modes(
+        p.gravity,
+        design_length,
+        p.rigging_length,
+        p.hook_mass,
+        p.mass,
+    );
+    let start = design(ShaperKind::Zvd, w1, spec.zeta).then(&design(ShaperKind::Zv, w2, spec.zeta));
+    let n = start.len();
+    let unknowns = 2 * (n - 1);
+    let td = start.duration();
+    // The design is for the crane's own sway; the wind is a disturbance
+    // it does not plan for.
+    let design_params = Params {
+        length: design_length,
+        wind: super::params::Wind::default(),
+        ..*params
+    };
+    // x = (A_2 … A_n, t_2 … t_n); A_1 = 1 − Σ.
+    let with = |x: &[f64]| -> Impulses {
+        let amps: Vec<f64> = std::iter::once(1.0 - x[..n - 1].iter().sum::<f64>())
+            .chain(x[..n - 1].iter().copied())
+            .collect();
+        let times: Vec<f64> = std::iter::once(0.0)
+            .chain(x[n - 1..].iter().copied())
+            .collect();
+        Impulses::new(&times, &amps)
+    };
+    let eval = |x: &[f64]| double_state_at_rest(&design_params, with(x), w1);
+    let norm = |f: &[f64; 8]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut x: Vec<f64> = start.amps()[1..]
+        .iter()
+        .chain(start.times()[1..].iter())
+        .copied()
+        .collect();
+    let mut f = eval(&x)?;
+    let unshaped = norm(&double_state_at_rest(&design_params, Impulses::UNIT, w1)?);
+    let goal = 1e-5 * unshaped.max(1e-12);
+    let feasible = |x: &[f64]| {
+        let (amps, times) = x.split_at(n - 1);
+        amps.iter().all(|&a| a >= 0.0)
+            && amps.iter().sum::<f64>() <= 1.0
+            && times[0] > 0.0
+            && times.windows(2).all(|w| w[1] > w[0])
+            && times[n - 2] <= 1.5 * td
+    };
+    let scale: Vec<f64> = (0..unknowns)
+        .map(|c| if c < n - 1 { 1.0 } else { td })
+        .collect();
+    let mut iterations = 0;
+    let mut lambda = 1e-3;
+    let mut history = vec![norm(&f)];
+    while norm(&f) > goal && iterations < MAX_DESIGN_ITERATIONS {
+        iterations += 1;
+        let columns: Vec<Result<[f64; 8], ShapingError>> = (0..unknowns)
+            .into_par_iter()
+            .map(|c| {
+                let h = 1e-6 * scale[c];
+                let mut xp = x.clone();
+                xp[c] += h;
+                let fp = eval(&xp)?;
+                Ok(std::array::from_fn(|r| (fp[r] - f[r]) / h))
+            })
+            .collect();
+        let mut jac = vec![[0.0; 8]; unknowns];
+        for (c, column) in columns.into_iter().enumerate() {
+            jac[c] = column?;
+        }
+        let mut improved = false;
+        for _ in 0..12 {
+            let Some(step) = lm_step_n(&jac, &f, &scale, lambda) else {
+                lambda = lambda.max(1e-9) * 10.0;
+                continue;
+            };
+            let mut t = 1.0;
+            let mut accepted = None;
+            for _ in 0..8 {
+                let cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
+                if feasible(&cand) {
+                    let fc = eval(&cand)?;
+                    if norm(&fc) < norm(&f) {
+                        accepted = Some((cand, fc));
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            if let Some((cand, fc)) = accepted {
+                x = cand;
+                f = fc;
+                lambda *= 0.1;
+                improved = true;
+                break;
+            }
+            lambda = lambda.max(1e-9) * 10.0;
+        }
+        if !improved {
+            break;
+        }
+        history.push(norm(&f));
+        if history.len() > 3 && history[history.len() - 1] > 0.8 * history[history.len() - 4] {
+            break;
+        }
+    }
+    Ok(ExactShaper {
+        impulses: with(&x),
+        iterations,
+        state_norm: norm(&f),
+    })
+}
+
+/// The Levenberg–Marquardt step for any number of unknowns (the columns
+/// of `jac`, eight residuals each), as [`lm_step`]: (JᵀJ + λ diag(JᵀJ)) δ
+/// = −Jᵀ F, the unknowns scaled by `scale`.
+fn lm_step_n(jac: &[[f64; 8]], f: &[f64; 8], scale: &[f64], lambda: f64) -> Option<Vec<f64>> {
+    let n = jac.len();
+    let j: Vec<[f64; 8]> = jac
+        .iter()
+        .zip(scale)
+        .map(|(col, s)| col.map(|v| v * s))
+        .collect();
+    let dot = |a: &[f64; 8], b: &[f64; 8]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let mut lu = super::linalg::Lu::new(n);
+    let m = lu.matrix_mut();
+    for r in 0..n {
+        for c in 0..n {
+            m[r * n + c] = dot(&j[r], &j[c]);
+        }
+        // A floor under the damping, for unknowns the residuals barely see.
+        m[r * n + r] = m[r * n + r] * (1.0 + lambda) + 1e-14 * lambda;
+    }
+    if !lu.factor() {
+        return None;
+    }
+    let mut b: Vec<f64> = j.iter().map(|col| -dot(col, f)).collect();
+    if !lu.solve(&mut b) {
+        return None;
+    }
+    Some(b.iter().zip(scale).map(|(d, s)| d * s).collect())
 }
 
 /// The Levenberg–Marquardt step δ of (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀ F, with

@@ -408,6 +408,18 @@ impl ExactModel {
         &self.motions
     }
 
+    /// With a hook block: the hook's offset from the tip (m) and its
+    /// velocity relative to the boom (m/s), boom axes.
+    pub fn hook_in_boom(&self) -> Option<(DVec3, DVec3)> {
+        self.rig?;
+        let k = self.motions.at(self.t);
+        let (l, ldot) = (k.length.value, k.length.rate);
+        let velocity = DVec3::new(0.0, k.radius.rate, 0.0)
+            + ldot * self.cable
+            + l * self.spin.cross(self.cable);
+        Some((l * self.cable, velocity))
+    }
+
     /// Unit vector from the boom tip to the payload, boom axes.
     pub fn cable(&self) -> DVec3 {
         self.cable
