@@ -225,6 +225,9 @@ pub enum Plot {
     Lengths,
     /// The energy balance: E − E(0) and the work done, against t.
     Energy,
+    /// The wind speed at the payload against t: the mean, the gust and
+    /// the turbulence.
+    Wind,
     /// Anti-sway: the rate command shaped and unshaped, the residual sway
     /// after the stop, and the shaper's sensitivity curve.
     AntiSway,
@@ -232,7 +235,7 @@ pub enum Plot {
 
 impl Plot {
     /// Every plot, in the order of the panel and the menus.
-    pub const ALL: [Plot; 9] = [
+    pub const ALL: [Plot; 10] = [
         Plot::Tension,
         Plot::Sway,
         Plot::Relative,
@@ -241,6 +244,7 @@ impl Plot {
         Plot::Slew,
         Plot::Lengths,
         Plot::Energy,
+        Plot::Wind,
         Plot::AntiSway,
     ];
 
@@ -255,6 +259,7 @@ impl Plot {
             Plot::Slew => "slew",
             Plot::Lengths => "lengths",
             Plot::Energy => "energy",
+            Plot::Wind => "wind",
             Plot::AntiSway => "antisway",
         }
     }
@@ -270,6 +275,7 @@ impl Plot {
             Plot::Slew => "Slew rate φ̇ and drive torque",
             Plot::Lengths => "Cable length l and radius R",
             Plot::Energy => "Energy balance",
+            Plot::Wind => "Wind speed V(t)",
             Plot::AntiSway => "Anti-sway: command, residual, sensitivity",
         }
     }
@@ -295,6 +301,8 @@ pub struct PlotToggles {
     pub lengths: bool,
     /// The energy balance.
     pub energy: bool,
+    /// The wind speed at the payload.
+    pub wind: bool,
     /// Anti-sway (input shaping).
     pub anti_sway: bool,
 }
@@ -320,6 +328,7 @@ impl PlotToggles {
         slew: true,
         lengths: true,
         energy: true,
+        wind: true,
         anti_sway: true,
     };
 
@@ -333,6 +342,7 @@ impl PlotToggles {
         slew: false,
         lengths: false,
         energy: false,
+        wind: false,
         anti_sway: false,
     };
 
@@ -347,6 +357,7 @@ impl PlotToggles {
             Plot::Slew => &mut self.slew,
             Plot::Lengths => &mut self.lengths,
             Plot::Energy => &mut self.energy,
+            Plot::Wind => &mut self.wind,
             Plot::AntiSway => &mut self.anti_sway,
         }
     }

@@ -689,7 +689,8 @@ fn a_task_driven_with_the_keys_is_done_and_kept() {
 
 /// The hook block and the wind in the app: the tower crane's container on
 /// its hook block in a gusty wind, the hook drawn on its cable, both
-/// tensions in the tension plot, the wind's work in the energy panel, and
+/// tensions in the tension plot, the wind's work in the energy panel, its
+/// speed in the wind plot, the windsock and the arrow at the tip, and
 /// the sidebar's Hook block and Wind sections open with their rows.
 #[test]
 fn the_hook_block_and_the_wind_are_shown() {
@@ -701,6 +702,7 @@ fn the_hook_block_and_the_wind_are_shown() {
     let mut plots = PlotToggles::NONE;
     plots.energy = true;
     plots.tension = true;
+    plots.wind = true;
     let mut h = harness(AppOptions {
         start: StartUp {
             params: Some((params, Some("tower-crane-wind".to_string()))),

@@ -266,6 +266,10 @@ pub fn build_scene(
         _ => crane::lab(&mut scene, &f),
     };
     tip_circle(&mut scene, &f);
+    if params.wind.blows() && params.wind.loads() {
+        let speed = latest.map_or(params.wind.speed, |s| s.wind_speed);
+        wind_sign(&mut scene, &f, params.wind.heading(), speed);
+    }
     axes(&mut scene, &f, boom_r, options.labels);
     if let Some(zone) = &options.zone {
         zone_lines(&mut scene, &f, zone);
@@ -282,6 +286,52 @@ pub fn build_scene(
         labels(&mut scene, &f, t, trails, options);
     }
     scene
+}
+
+/// A windsock on a short pole at the boom tip and an arrow above it, along
+/// the wind `heading` (the unit direction the air moves, x2 y2) at `speed`
+/// (m/s, the wind at the payload now): the sock lifts from hanging to
+/// straight out at 7.7 m/s (15 knots, as a windsock does); the arrow grows
+/// with the speed up to 20 m/s.
+fn wind_sign(scene: &mut render::Scene, f: &Frame, heading: (f64, f64), speed: f64) {
+    let span = f.d.radius.max(f.d.length) as f32;
+    let (c, s) = (f.slew.cos() as f32, f.slew.sin() as f32);
+    let tip = Vec3::new(f.radius_now as f32 * c, f.radius_now as f32 * s, 0.0);
+    let along = Vec3::new(heading.0 as f32, heading.1 as f32, 0.0) * speed.signum() as f32;
+    let strength = (speed.abs() as f32 / 7.7).min(1.0);
+    let top = tip + Vec3::new(0.0, 0.0, 0.1 * span);
+    scene.cylinders.push(Cylinder {
+        start: tip,
+        end: top,
+        radius: 0.003 * span,
+        color: f.pal.mast,
+    });
+    let lift = strength * std::f32::consts::FRAC_PI_2;
+    let sock = along * lift.sin() - Vec3::Z * lift.cos();
+    scene.cylinders.push(Cylinder {
+        start: top,
+        end: top + 0.1 * span * sock,
+        radius: 0.012 * span,
+        color: f.pal.wind,
+    });
+    let length = 0.3 * span * (speed.abs() as f32 / 20.0).clamp(0.25, 1.0);
+    let from = top + Vec3::new(0.0, 0.0, 0.06 * span) - 0.5 * length * along;
+    let head = from + length * along;
+    let side = Vec3::new(-along.y, along.x, 0.0);
+    let barb = 0.25 * length;
+    let style = LineStyle::solid(f.pal.wind, f.px(2.5));
+    scene.polylines.push(Polyline {
+        points: vec![from, head],
+        style,
+    });
+    scene.polylines.push(Polyline {
+        points: vec![
+            head - barb * (along + 0.6 * side),
+            head,
+            head - barb * (along - 0.6 * side),
+        ],
+        style,
+    });
 }
 
 /// The tip's circle: radius R at z2 = 0.

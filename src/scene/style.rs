@@ -66,6 +66,8 @@ pub(super) struct Palette {
     pub(super) text: Color,
     pub(super) panel: Color,
     pub(super) warning: Color,
+    /// The windsock and the wind arrow.
+    pub(super) wind: Color,
     pub(super) axes: [Color; 3],
 }
 
@@ -82,6 +84,7 @@ pub(super) fn palette() -> Palette {
         text: Color::srgb(0x1b, 0x21, 0x28),
         panel: Color::srgb(0xff, 0xff, 0xff).with_alpha(0.78),
         warning: Color::srgb(0xff, 0xc8, 0x3d),
+        wind: Color::srgb(0xe8, 0x6a, 0x1c),
         axes: [
             Color::srgb(0xd0, 0x2b, 0x2b),
             Color::srgb(0x2b, 0x9a, 0x3e),

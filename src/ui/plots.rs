@@ -97,6 +97,7 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
         t.slew,
         t.lengths,
         t.energy,
+        t.wind,
         t.anti_sway,
     ]
     .iter()
@@ -143,6 +144,9 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
             }
             if t.energy {
                 energy_ui(ui, input, per_row, time_group);
+            }
+            if t.wind {
+                wind_ui(ui, input, per_row, time_group);
             }
             if t.anti_sway {
                 anti_sway_ui(ui, input, per_row, time_group);
@@ -218,6 +222,27 @@ fn machine_ui(
     });
 }
 
+/// The wind speed V(t) at the payload (the exact model's record): the mean
+/// wind, the 1 − cos gust and the turbulence over it.
+fn wind_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
+    title_ui(
+        ui,
+        "Wind speed V at the payload, m/s",
+        "V(t) = V0 + the gust ½G(1 − cos) + the seeded Kaimal turbulence; 0 in still air. \
+         The wind blows from the sidebar's direction θ.",
+    );
+    let samples = input.history.exact_samples();
+    let until = input.history.recorded_until();
+    time_plot("wind", height, group).show(ui, |plot| {
+        plot.line(
+            Line::new("V", series(samples, until, |s| [s.t, s.wind_speed]))
+                .color(EXACT_COLOR)
+                .width(1.5),
+        );
+        plot.vline(cursor(input.time));
+    });
+}
+
 /// The energy panel: the changes of kinetic and potential energy and every
 /// entry of the work ledger that is not zero (losses drawn negative, so the
 /// lines other than ΔT and ΔV add up to ΔT + ΔV), and under them the
@@ -265,7 +290,7 @@ fn energy_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui:
         Color32::from_rgb(0x7f, 0x8c, 0x8d),
         Color32::from_rgb(0x16, 0xa0, 0x85),
         Color32::from_rgb(0xd3, 0x54, 0x00),
-        Color32::from_rgb(0x29, 0x80, 0xb9),
+        Color32::from_rgb(0xb7, 0x95, 0x0b),
     ];
     // The ledger is cumulative: an entry the run books is not 0 at its end.
     let last = samples.last().and_then(|s| s.work).map(|w| w.as_array());
