@@ -8,6 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo bench --bench nonlinear -- 'peer|machine' 2>&1 | grep -E "^(peer|machine|plain|driven)|time:|position error" || true
 cargo bench --bench shaping 2>&1 | grep -E "^(shaping|boom)|time:" || true
+cargo bench --bench control 2>&1 | grep -E "^(control|steps)|time:" || true
 python3 - <<'PY'
 import json, pathlib
 root = pathlib.Path("target/criterion")
@@ -35,4 +36,10 @@ for case in ("boom5_cable10", "boom20_cable30"):
     curve = mean("shaping", f"{case}/zvd_curve_256")
     print(f"shaping {case}: one simulation {one/1e3:.1f} us; exact design {design/1e6:.2f} ms "
           f"({design/one:.0f} simulations); 256-point ZVD curve {curve/1e6:.1f} ms ({curve/one:.0f} simulations)")
+open_loop = mean("control", "open_loop")
+general = mean("control", "open_loop_general_step")
+for case in ("pd_20hz", "lqr_20hz", "lqr_20hz_camera"):
+    t = mean("control", case)
+    print(f"control {case}: {t/1e6:.2f} ms per 40 s -> {t/open_loop:.2f}x the open loop "
+          f"({open_loop/1e6:.2f} ms, paper's step), {t/general:.2f}x it on the general step ({general/1e6:.2f} ms)")
 PY

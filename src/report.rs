@@ -12,7 +12,8 @@ use crate::physics::{
     exact_equilibrium, DriveKind, ExactModel, LinearConstants, LinearModel, Models, Motions,
     ParamError, Params, Sample, SlewMotion,
 };
-use crate::scenario::table::{self, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
+use crate::scenario::table::{self, CONTROLLER_KEY, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
+pub use crate::sim::measures::{Measures, SETTLE_BAND};
 use std::fmt::Write as _;
 
 /// Which part of the report a row belongs to.
@@ -65,6 +66,9 @@ pub struct Info {
     /// with the boom still and no turbulence, the payload's largest
     /// horizontal excursion from where it hung under the mean wind.
     pub gust_sway: Option<f64>,
+    /// How the run settles, stops and sways, and what its drives did
+    /// (`None` when the exact model fails).
+    pub measures: Option<Measures>,
 }
 
 /// The wind's static load (PHYSICS.md): the mean wind's force on the
@@ -260,6 +264,7 @@ impl Info {
             rest: None,
             planned,
             gust_sway: None,
+            measures: None,
         }
     }
 
@@ -277,6 +282,22 @@ impl Info {
             uniformity: planned.and_then(|m| Uniformity::measure(params, m)),
             rest: planned.and_then(|m| RestReport::measure(params, m, window)),
             gust_sway: gust_sway(params),
+            measures: Measures::measure(params, None, window, SETTLE_BAND),
+            ..info
+        }
+    }
+
+    /// [`Info::measured_with_window`] with the measures of the run
+    /// `motions` gives (an operator's track; `None`: the planned motion)
+    /// over `band` (m).
+    pub fn measured_run(params: &Params, motions: Option<Motions>, window: f64, band: f64) -> Self {
+        let info = Info::new(params);
+        let planned = info.planned.as_ref().ok();
+        Info {
+            uniformity: planned.and_then(|m| Uniformity::measure(params, m)),
+            rest: planned.and_then(|m| RestReport::measure(params, m, window)),
+            gust_sway: gust_sway(params),
+            measures: Measures::measure(params, motions, window, band),
             ..info
         }
     }
@@ -284,6 +305,7 @@ impl Info {
     /// The derived constants, in the order of the table. (Long: it is the
     /// table itself, one entry a constant.)
     pub fn rows(&self) -> Vec<InfoRow> {
+        let ms = self.measures.as_ref();
         let p = &self.params;
         let k = (p.gravity / p.length).sqrt();
         let lin = self.linear.as_ref().ok();
@@ -444,6 +466,70 @@ impl Info {
                 Exact,
             ),
             row(
+                "settle_time",
+                "settle time",
+                ms.and_then(|m| m.settle_time),
+                "s",
+                "after the reference ends, until the payload stays within the settle band",
+                Exact,
+            ),
+            row(
+                "stop_error",
+                "stop error",
+                ms.and_then(|m| m.stop_error),
+                "rad",
+                "final boom angle minus its target",
+                Exact,
+            ),
+            row(
+                "peak_sway",
+                "peak sway",
+                ms.map(|m| m.peak_sway),
+                "m",
+                "the payload's largest distance from the tip's vertical",
+                Exact,
+            ),
+            row(
+                "rms_sway",
+                "rms sway",
+                ms.map(|m| m.rms_sway),
+                "m",
+                "its root mean square over the run",
+                Exact,
+            ),
+            row(
+                "peak_slew_accel",
+                "largest |φ̈|",
+                ms.map(|m| m.peak_slew_accel),
+                "rad/s²",
+                "the slew drive's effort",
+                Exact,
+            ),
+            row(
+                "peak_trolley_accel",
+                "largest |R̈|",
+                ms.map(|m| m.peak_trolley_accel),
+                "m/s²",
+                "the trolley drive's effort",
+                Exact,
+            ),
+            row(
+                "peak_hoist_accel",
+                "largest |l̈|",
+                ms.map(|m| m.peak_hoist_accel),
+                "m/s²",
+                "the hoist drive's effort",
+                Exact,
+            ),
+            row(
+                "gust_excursion",
+                "gust excursion",
+                ms.and_then(|m| m.gust_excursion),
+                "m",
+                "the payload's largest excursion from where it hung when the gust began",
+                Exact,
+            ),
+            row(
                 "tension_ratio_t0",
                 "N/mg at t = 0",
                 Some(self.tension_ratio_t0),
@@ -557,6 +643,7 @@ impl Info {
         o.insert(MOTION_KEY.to_string(), p.motion.kind().name().into());
         o.insert(DRIVE_KEY.to_string(), p.drive.map(|d| d.kind.name()).into());
         o.insert(SHAPER_KEY.to_string(), p.shaper.kind.name().into());
+        o.insert(CONTROLLER_KEY.to_string(), p.control.kind.name().into());
         if let (true, Ok(motions)) = (p.shaper.is_on(), &self.planned) {
             let impulses: Vec<serde_json::Value> = motions
                 .impulses()
@@ -571,6 +658,9 @@ impl Info {
         }
         if let Some(r) = &self.rest {
             o.insert("residual_window".to_string(), r.window.into());
+        }
+        if let Some(m) = &self.measures {
+            o.insert("settle_band".to_string(), m.band.into());
         }
         for row in self.rows() {
             o.insert(row.key.to_string(), row.value.into());
@@ -840,6 +930,116 @@ pub fn task_json(
         ),
         ("task_arrival_sway", o.map(|o| o.arrival_sway).into()),
     ]
+}
+
+/// The columns of `slewsway compare --out`.
+pub const COMPARE_HEADER: &str = "shaper,controller,reference_end,settle_time,stop_error,peak_sway,rms_sway,peak_slew_accel,peak_trolley_accel,peak_hoist_accel,gust_excursion";
+
+/// One run's measures as the compare table's numbers (empty: none).
+fn compare_values(m: &Measures) -> [Option<f64>; 9] {
+    [
+        m.reference_end,
+        m.settle_time,
+        m.stop_error,
+        Some(m.peak_sway),
+        Some(m.rms_sway),
+        Some(m.peak_slew_accel),
+        Some(m.peak_trolley_accel),
+        Some(m.peak_hoist_accel),
+        m.gust_excursion,
+    ]
+}
+
+/// The headings of a run's measures in tables (`slewsway compare`'s and
+/// the app's pinned runs), in the order of [`measure_cells`].
+pub const MEASURE_HEADS: [&str; 9] = [
+    "ends (s)",
+    "settle (s)",
+    "stop err (°)",
+    "peak sway (m)",
+    "rms sway (m)",
+    "slew accel (rad/s²)",
+    "trolley accel (m/s²)",
+    "hoist accel (m/s²)",
+    "gust exc. (m)",
+];
+
+/// One run's measures as a table's cells, headed by [`MEASURE_HEADS`]:
+/// four significant digits, the stop error in degrees, "—" for none.
+pub fn measure_cells(m: &Measures) -> [String; 9] {
+    let values = compare_values(m);
+    std::array::from_fn(|i| {
+        // The stop error reads in degrees.
+        let v = if i == 2 {
+            values[i].map(f64::to_degrees)
+        } else {
+            values[i]
+        };
+        v.map_or("—".to_string(), |v| format::sig(v, 4))
+    })
+}
+
+/// `slewsway compare`'s CSV: a row per shaper and controller.
+pub fn compare_csv(
+    runs: &[(
+        crate::physics::ShaperKind,
+        crate::physics::ControllerKind,
+        Measures,
+    )],
+) -> String {
+    let mut out = format!("{COMPARE_HEADER}\n");
+    for (shaper, controller, m) in runs {
+        out.push_str(&format!("{},{}", shaper.name(), controller.name()));
+        for v in compare_values(m) {
+            out.push(',');
+            if let Some(v) = v {
+                out.push_str(&format::round_trip(v));
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// `slewsway compare`'s table for a terminal.
+pub fn compare_table(
+    runs: &[(
+        crate::physics::ShaperKind,
+        crate::physics::ControllerKind,
+        Measures,
+    )],
+) -> String {
+    let heads: Vec<&str> = ["shaper", "controller"]
+        .into_iter()
+        .chain(MEASURE_HEADS)
+        .collect();
+    let mut rows: Vec<Vec<String>> = vec![heads.iter().map(|h| h.to_string()).collect()];
+    for (shaper, controller, m) in runs {
+        let mut row = vec![shaper.name().to_string(), controller.name().to_string()];
+        row.extend(measure_cells(m));
+        rows.push(row);
+    }
+    let widths: Vec<usize> = (0..heads.len())
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for r in &rows {
+        let cells: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(c, w)| format!("{c:>w$}", w = *w))
+            .collect();
+        out.push_str(cells.join("  ").trim_end());
+        out.push('\n');
+    }
+    if let Some((_, _, m)) = runs.first() {
+        out.push_str(&format!(
+            "settle: within {} m of the static equilibrium below the tip, judged over {} s after the reference ends\n",
+            format::sig(m.band, 3),
+            format::sig(m.window, 4)
+        ));
+    }
+    out
 }
 
 #[cfg(test)]

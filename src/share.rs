@@ -26,8 +26,8 @@
 use crate::choices::PlotToggles;
 use crate::format;
 use crate::physics::params::Limits;
-use crate::physics::{DriveKind, MotionKind, ShaperKind};
-use crate::scenario::table::{self, Section, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
+use crate::physics::{ControllerKind, DriveKind, MotionKind, ShaperKind};
+use crate::scenario::table::{self, Section, CONTROLLER_KEY, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
 use crate::scenario::{self, Scenario};
 use crate::settings::{display_row, DisplayValue, RateInput, Settings, StartUp, DISPLAY_ROWS};
 
@@ -79,6 +79,7 @@ fn keys() -> Vec<&'static str> {
     k.push(MOTION_KEY);
     k.push(DRIVE_KEY);
     k.push(SHAPER_KEY);
+    k.push(CONTROLLER_KEY);
     k.extend(DISPLAY_ROWS.iter().map(|r| r.key));
     k.extend(START_KEYS);
     k
@@ -329,6 +330,10 @@ impl Reading {
                 let kind = parse_choice(k, v, &ShaperKind::ALL, ShaperKind::name, errors);
                 self.over.shaper = kind.or(self.over.shaper);
             }
+            CONTROLLER_KEY => {
+                let kind = parse_choice(k, v, &ControllerKind::ALL, ControllerKind::name, errors);
+                self.over.controller = kind.or(self.over.controller);
+            }
             "paused" => {
                 if let Some(b) = parse_bool(k, v, errors) {
                     self.link.start.paused = b;
@@ -402,6 +407,9 @@ pub fn query_from_state(settings: &Settings) -> String {
                 }
                 if sec == Section::Shaper && p.shaper.is_on() {
                     parts.push((SHAPER_KEY, p.shaper.kind.name().to_string()));
+                }
+                if sec == Section::Control && p.control.is_on() {
+                    parts.push((CONTROLLER_KEY, p.control.kind.name().to_string()));
                 }
                 for row in table::section(sec) {
                     let other_rate =

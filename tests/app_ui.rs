@@ -55,6 +55,10 @@ fn paused() -> AppOptions {
 
 /// Types `text` into the field labelled `label` and presses Enter.
 fn type_into(h: &mut Harness<'_, SlewswayApp>, label: &str, text: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run_steps(4);
+    h.get_by_label(label).hover();
+    h.run_steps(1);
     h.get_by_label(label).click();
     h.run_steps(1);
     h.key_press_modifiers(Modifiers::COMMAND, Key::A);
@@ -721,4 +725,51 @@ fn the_hook_block_and_the_wind_are_shown() {
         h.get_by_label(name);
     }
     h.snapshot("app_hook_wind");
+}
+
+/// Runs compared side by side: the open loop pinned, the controller
+/// switched to LQR; the pinned run follows the same clock, its ghost is
+/// named in the view's legend, it is a line in the plots, and its measures
+/// stand beside the current run's.
+#[test]
+fn a_pinned_run_is_compared_with_the_current_one() {
+    let scenario = slewsway::scenario::preset("feedback-stop").unwrap();
+    let mut params = scenario.params("feedback-stop").unwrap();
+    params.control.kind = slewsway::physics::ControllerKind::None;
+    let mut plots = PlotToggles::NONE;
+    plots.sway = true;
+    plots.tension = true;
+    let mut h = harness(AppOptions {
+        start: StartUp {
+            params: Some((params, Some("feedback-stop".to_string()))),
+            plots: Some(plots),
+            paused: true,
+            ..StartUp::default()
+        },
+        ..AppOptions::default()
+    });
+    h.run_steps(1);
+    click(&mut h, "Compare runs");
+    click(&mut h, "Pin run");
+    assert_eq!(h.state().state.pinned.runs().len(), 1);
+    assert_eq!(h.state().state.pinned.runs()[0].name, "open loop");
+    let mut lqr = params;
+    lqr.control.kind = slewsway::physics::ControllerKind::Lqr;
+    h.state_mut().state.set_params(lqr, None).unwrap();
+    h.state_mut().state.time = 30.0;
+    h.run_steps(3);
+    let state = &h.state().state;
+    let pinned = &state.pinned.runs()[0];
+    assert!(pinned.history().recorded_until() >= 30.0);
+    assert_eq!(
+        pinned.params().control.kind,
+        slewsway::physics::ControllerKind::None
+    );
+    // The open loop does not settle within the window; LQR does.
+    assert_eq!(pinned.measures.unwrap().settle_time, None);
+    assert!(state.info.measures.unwrap().settle_time.is_some());
+    // Named in the view's legend and in the plots' legend.
+    assert_eq!(h.query_all_by_label("pinned: open loop").count(), 2);
+    h.get_by_label("settle (s)");
+    h.snapshot("app_pinned");
 }

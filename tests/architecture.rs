@@ -181,15 +181,16 @@ fn the_check_sees_a_broken_rule() {
 const PHYSICS_LAYERS: &[&[&str]] = &[
     // Plain data and geometry.
     &["kinematics", "frames", "sample", "task", "wind_field"],
-    // Input shapers as impulses: pure formulas.
-    &["shaper"],
+    // Input shapers as impulses and the LQR's design: pure formulas.
+    &["shaper", "lqr"],
     // The crane and its validation, the trapezoidal move, the paper's
     // analytic solution.
     &["params", "moves", "linear"],
-    // Operator command tracks through the rate limiter.
-    &["operator"],
-    // The motions a run follows, shaped, and the wind it blows in.
-    &["motions", "air"],
+    // Operator command tracks through the rate limiter; the sway sensor.
+    &["operator", "sensor"],
+    // The motions a run follows, shaped, and the wind it blows in; the
+    // controllers and their loop.
+    &["motions", "air", "control"],
     // The equations of motion: the single pendulum, the hook block.
     &["dynamics"],
     &["hook"],

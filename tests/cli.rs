@@ -561,3 +561,170 @@ fn display_settings_read_under_their_old_link_names() {
     assert!(errors.is_empty(), "{errors:?}");
     assert_eq!(back.start.settings.unwrap(), s);
 }
+
+#[test]
+fn bad_feedback_input_is_refused_with_one_sentence() {
+    let fb = ["info", "--preset", "feedback-stop"];
+    let with = |extra: &[&'static str]| -> Vec<&'static str> {
+        fb.iter().copied().chain(extra.iter().copied()).collect()
+    };
+    for (flag, bad, words) in [
+        (
+            "--control-period",
+            "0",
+            "control period T_c = 0 s is out of range",
+        ),
+        (
+            "--control-period",
+            "11",
+            "control period T_c = 11 s is out of range",
+        ),
+        (
+            "--sensor-rate",
+            "-1",
+            "sensor rate f_s = -1 Hz is out of range",
+        ),
+        (
+            "--sensor-latency",
+            "11",
+            "sensor latency τ = 11 s is out of range",
+        ),
+        (
+            "--sensor-noise",
+            "-0.1",
+            "sensor noise σ = -0.1 m is out of range",
+        ),
+        ("--sensor-resolution", "nan", "sensor resolution q"),
+        (
+            "--sensor-seed",
+            "1.5",
+            "the sensor seed N = 1.5 must be a whole number",
+        ),
+        (
+            "--gain-sway-p",
+            "-1",
+            "sway gain g_p = -1 1/s is out of range",
+        ),
+        (
+            "--gain-sway-d",
+            "101",
+            "sway-rate gain g_d = 101 is out of range",
+        ),
+    ] {
+        refused(&with(&["--controller", "pd", flag, bad]), words);
+    }
+    refused(
+        &with(&["--controller", "kalman"]),
+        "unknown controller 'kalman'",
+    );
+    refused(
+        &with(&["--settle-band", "0"]),
+        "--settle-band = 0 m is out of range",
+    );
+    refused(
+        &with(&["--controller", "lqr", "--gain-sway-p", "1"]),
+        "are the PD controller's gains",
+    );
+    // What a controller needs to act on, named.
+    refused(
+        &["info", "--preset", "stop-at-180", "--controller", "lqr"],
+        "this crane has no trolley limits: give a [trolley] table (or --trolley-speed M/S and --trolley-accel M/S²)",
+    );
+    refused(
+        &[
+            "info",
+            "--preset",
+            "motor-start",
+            "--controller",
+            "pd",
+            "--trolley-speed",
+            "0.5",
+            "--trolley-accel",
+            "0.3",
+        ],
+        "which a motor drive (--drive motor) has no input for",
+    );
+    // A controller's detail without a controller.
+    refused(
+        &["info", "--preset", "paper", "--sensor-noise", "0.01"],
+        "the sensor noise belongs to a feedback controller; give the controller too",
+    );
+    refused(
+        &[
+            "compare",
+            "--preset",
+            "feedback-stop",
+            "--controllers",
+            "pd,mpc",
+        ],
+        "--controllers: unknown name 'mpc'",
+    );
+}
+
+#[test]
+fn compare_tables_the_measures_of_each_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("compare.csv");
+    stdout_of(&[
+        "compare",
+        "--preset",
+        "feedback-stop",
+        "--shapers",
+        "none,zv",
+        "--controllers",
+        "none,lqr",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next().unwrap(), slewsway::report::COMPARE_HEADER);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let names: Vec<(&str, &str)> = rows.iter().map(|r| (r[0], r[1])).collect();
+    assert_eq!(
+        names,
+        [
+            ("none", "none"),
+            ("none", "lqr"),
+            ("zv", "none"),
+            ("zv", "lqr")
+        ]
+    );
+    // Open loop never settles in the window; the LQR does, and stops on target.
+    assert_eq!(rows[0][3], "");
+    let settle: f64 = rows[1][3].parse().unwrap();
+    assert!(settle > 0.0 && settle < 11.0, "{settle}");
+    let stop: f64 = rows[1][4].parse().unwrap();
+    assert!(stop.abs() < 0.1f64.to_radians());
+    // The table for a terminal has the same runs.
+    let table = stdout_of(&[
+        "compare",
+        "--preset",
+        "feedback-stop",
+        "--shapers",
+        "none",
+        "--controllers",
+        "none,pd",
+    ]);
+    assert_eq!(
+        table.lines().filter(|l| l.contains("none")).count(),
+        2,
+        "{table}"
+    );
+    // info --json reports the measures.
+    let json: serde_json::Value =
+        serde_json::from_str(&stdout_of(&["info", "--preset", "feedback-stop", "--json"])).unwrap();
+    assert_eq!(json["controller"], "lqr");
+    assert!(json["settle_time"].as_f64().unwrap() < 11.0);
+    for key in [
+        "stop_error",
+        "peak_sway",
+        "rms_sway",
+        "peak_slew_accel",
+        "peak_trolley_accel",
+        "peak_hoist_accel",
+    ] {
+        assert!(json[key].is_number(), "{key}");
+    }
+    assert!(json["gust_excursion"].is_null());
+}

@@ -32,10 +32,10 @@ fn every_view_keeps_the_payload_in_the_picture() {
             for size in sizes {
                 let aspect = size[0] as f32 / size[1] as f32;
                 let mut tracks = Trails::new(&h, 1);
-                tracks.sync(&h, &h.snapshot(0.0), 30.0);
+                tracks.sync(&h, &[], &h.snapshot(0.0), 30.0);
                 let rig = scene::default_rig(view, &p, 0.0, tracks.all(), size, 1.0);
                 for t in times {
-                    tracks.sync(&h, &h.snapshot(t), 30.0);
+                    tracks.sync(&h, &[], &h.snapshot(t), 30.0);
                     let shown = tracks.shown(Models::Exact);
                     let options = SceneOptions {
                         rig,

@@ -134,6 +134,48 @@ fn a_hook() -> impl Strategy<Value = (f64, f64)> {
 
 /// A wind that goes together (a gust with its duration, turbulence with a
 /// mean wind, an area wherever the air moves), or still air.
+/// A controller (and its sensor) or none; it applies where the crane has
+/// trolley limits and no drive (validation refuses the rest, in a sentence).
+fn a_control() -> impl Strategy<Value = Control> {
+    let on = (
+        prop_oneof![Just(ControllerKind::Pd), Just(ControllerKind::Lqr)],
+        inside(Limits {
+            min: 0.01,
+            max: 1.0,
+            ..params::CONTROL_PERIOD
+        }),
+        prop_oneof![Just(0.0), 5.0..100.0f64],
+        prop_oneof![
+            Just(0.0),
+            inside(Limits {
+                max: 0.5,
+                ..params::SENSOR_LATENCY
+            })
+        ],
+        prop_oneof![
+            Just(0.0),
+            inside(Limits {
+                max: 0.05,
+                ..params::SENSOR_NOISE
+            })
+        ],
+        0u32..1000,
+    )
+        .prop_map(|(kind, period, rate, latency, noise, seed)| Control {
+            kind,
+            period,
+            sensor: SensorSpec {
+                rate,
+                latency,
+                noise,
+                resolution: 0.0,
+                seed: f64::from(seed),
+            },
+            ..Control::default()
+        });
+    prop_oneof![3 => Just(Control::default()), 1 => on]
+}
+
 fn a_wind() -> impl Strategy<Value = Wind> {
     let some = (
         (
@@ -201,13 +243,13 @@ fn any_params() -> impl Strategy<Value = Params> {
             a_drive(),
             a_shaper(),
         ),
-        (a_hook(), a_wind()),
+        (a_hook(), a_wind(), a_control()),
     )
         .prop_map(
             |(
                 (radius, length, omega, gravity, mass, motion),
                 (hoist, trolley, drag, drive, shaper),
-                ((hook_mass, rigging_length), wind),
+                ((hook_mass, rigging_length), wind, control),
             )| {
                 let p = Params {
                     radius,
@@ -224,10 +266,18 @@ fn any_params() -> impl Strategy<Value = Params> {
                     hook_mass,
                     rigging_length,
                     wind,
+                    control: Control::default(),
                 };
-                // A shaper only where there is a command to shape.
+                // A shaper only where there is a command to shape; a
+                // controller where it has a trolley and a prescribed slew.
+                let controllable = p.trolley.is_some() && p.drive.is_none();
                 Params {
                     shaper: if p.can_shape() { shaper } else { Shaping::NONE },
+                    control: if controllable {
+                        control
+                    } else {
+                        Control::default()
+                    },
                     ..p
                 }
             },
@@ -293,9 +343,15 @@ struct Given {
 fn given_rows() -> impl Strategy<Value = Vec<Given>> {
     let per_row: Vec<_> = ROWS
         .iter()
-        // The shaper's, the hook block's and the wind's rows go together
-        // by rules of their own (tests/hook_wind.rs, tests/cli.rs).
-        .filter(|row| !matches!(row.section, Section::Shaper | Section::Hook | Section::Wind))
+        // The shaper's, the hook block's, the wind's and the feedback's rows
+        // go together by rules of their own (tests/hook_wind.rs,
+        // tests/feedback.rs, tests/cli.rs).
+        .filter(|row| {
+            !matches!(
+                row.section,
+                Section::Shaper | Section::Hook | Section::Wind | Section::Control
+            )
+        })
         .map(|row| {
             prop_oneof![
                 2 => Just(None),

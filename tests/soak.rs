@@ -77,7 +77,7 @@ fn an_hour_of_driving_keeps_memory_flat_and_replays_exactly() {
         }
         let now = h.snapshot(time);
         assert!(now.exact.is_finite(), "t = {time}");
-        tracks.sync(&h, &now, 30.0);
+        tracks.sync(&h, &[], &now, 30.0);
         if time >= minute {
             memory.push(h.sample_bytes());
             trail_points.push(tracks.all().iter().map(|t| t.len()).sum::<usize>());

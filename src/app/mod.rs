@@ -24,9 +24,10 @@ use crate::physics::{ParamError, Params};
 use crate::report::Info;
 use crate::settings::{self, Settings, StartUp, ANIM_FPS, ANIM_SECONDS, SPEED_RANGE};
 use crate::sim::history::History;
+use crate::sim::pinned::{self, Pinned};
 use crate::ui::gpu_bridge;
 use crate::ui::plots;
-use crate::ui::sidebar::{self, Export, Fields, SidebarInput};
+use crate::ui::sidebar::{self, Export, Fields, PinAction, SidebarInput};
 use crate::ui::timebar::{self, Clock, TimeInput};
 use crate::ui::viewport::{self, ViewportInput, ViewportState};
 use background::{AmplitudeCache, SensitivityCache};
@@ -70,6 +71,8 @@ pub struct AppState {
     pub settings: Settings,
     pub fields: Fields,
     pub history: History,
+    /// Earlier runs pinned beside the current one, on the same clock.
+    pub pinned: Pinned,
     /// The derived constants of the current parameters.
     pub info: Info,
     /// The clock: the time shown, s.
@@ -120,6 +123,7 @@ impl AppState {
         AppState {
             info: Info::measured(&settings.params),
             history,
+            pinned: Pinned::default(),
             fields: Fields::default(),
             time: 0.0,
             playing: true,
@@ -260,6 +264,40 @@ impl AppState {
         }
     }
 
+    /// Pins the current run, or unpins or renames a pinned one.
+    pub fn pin(&mut self, action: PinAction) {
+        match action {
+            PinAction::Pin(name) => {
+                let name = if name.trim().is_empty() {
+                    pinned::describe(self.history.params())
+                } else {
+                    name
+                };
+                // An operated run's own track is measured; a planned one's
+                // measures are already in the report.
+                let measures = if self.history.commands().is_some() {
+                    pinned::measure(
+                        &self.history,
+                        crate::physics::antisway::RESIDUAL_WINDOW,
+                        crate::report::SETTLE_BAND,
+                    )
+                } else {
+                    self.info.measures
+                };
+                self.message = Some(match self.pinned.pin(&self.history, &name, measures) {
+                    Ok(()) => (
+                        format!("Pinned \"{name}\": change a parameter to compare."),
+                        false,
+                    ),
+                    Err(e) => (format!("Not pinned: {e}."), true),
+                });
+            }
+            PinAction::Unpin(i) => self.pinned.unpin(i),
+            PinAction::Rename(i, name) => self.pinned.rename(i, &name),
+            PinAction::UnpinAll => self.pinned.clear(),
+        }
+    }
+
     /// Why the linear model cannot run the current parameters, if it cannot.
     pub fn linear_unavailable(&self) -> Option<&ParamError> {
         self.history.linear_model().as_ref().err()
@@ -284,6 +322,7 @@ impl AppState {
             self.playing = false;
             let target = (self.time + input.step).max(self.history.recorded_from());
             self.history.extend_to(target, usize::MAX);
+            self.pinned.extend_to(target, usize::MAX);
             self.time = target.min(self.history.recorded_until());
         }
         if let Some(t) = input.seek {
@@ -312,6 +351,7 @@ impl AppState {
             self.time += dt * self.settings.speed;
         }
         self.history.extend_to(self.time, RECORD_BUDGET);
+        self.pinned.extend_to(self.time, RECORD_BUDGET);
         self.watch_task();
         let end = self.history.recorded_until();
         if self.time >= end {
@@ -354,12 +394,14 @@ impl AppState {
             return;
         };
         let history = &self.history;
+        let pinned = &self.pinned;
         let settings = &mut self.settings;
         let generation = self.run_generation;
         let status = job.step(rs, |vp, t, size| {
             let now = history.snapshot(t);
             let input = ViewportInput {
                 history,
+                pinned,
                 settings: &mut *settings,
                 now: &now,
                 run_generation: generation,
@@ -443,6 +485,7 @@ impl AppState {
                     let zone = self.zone();
                     let input = ViewportInput {
                         history: &self.history,
+                        pinned: &self.pinned,
                         settings: &mut self.settings,
                         now: &now,
                         run_generation: self.run_generation,

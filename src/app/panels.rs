@@ -42,6 +42,7 @@ impl AppState {
                         .task
                         .as_ref()
                         .map(|r| (r.status(), self.task_key.clone())),
+                    pinned: &self.pinned,
                 };
                 sidebar::sidebar_ui(ui, &mut self.settings, &mut self.fields, &input)
             })
@@ -52,6 +53,9 @@ impl AppState {
         self.held = out.held;
         if let Some(task) = out.task {
             self.set_task(task, "custom");
+        }
+        if let Some(action) = out.pin {
+            self.pin(action);
         }
         if let Some(key) = out.forget_best {
             self.settings.task_best.remove(&key);
@@ -108,6 +112,7 @@ impl AppState {
                     ui,
                     &plots::PlotInput {
                         history: &self.history,
+                        pinned: &self.pinned,
                         models: self.settings.models,
                         toggles: self.settings.plots,
                         time: self.time,
@@ -130,6 +135,7 @@ impl AppState {
         egui::CentralPanel::no_frame().show(ui, |ui| {
             let input = ViewportInput {
                 history: &self.history,
+                pinned: &self.pinned,
                 settings: &mut self.settings,
                 now: &now,
                 run_generation: self.run_generation,

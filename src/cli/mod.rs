@@ -11,7 +11,9 @@ pub mod render;
 use crate::format;
 use crate::physics::antisway;
 use crate::physics::sweep::{self, SweepVariable};
-use crate::physics::{DriveKind, ModelKind, Models, MotionKind, Motions, Params, ShaperKind};
+use crate::physics::{
+    ControllerKind, DriveKind, ModelKind, Models, MotionKind, Motions, Params, ShaperKind,
+};
 use crate::report::{simulate_row, sweep_csv, Info, SIMULATE_HEADER};
 use crate::scenario::table::{self, ParamRow};
 use crate::scenario::{self, Scenario, ScenarioError};
@@ -54,6 +56,11 @@ pub enum Command {
     /// actual to the design frequency, by the exact model, as CSV.
     #[command(allow_negative_numbers = true)]
     Shaping(ShapingArgs),
+    /// Runs the scenario under each of a list of shapers and controllers
+    /// and prints their measures side by side (settle time, stop error,
+    /// peak and rms sway, the drives' effort, a gust's excursion).
+    #[command(allow_negative_numbers = true)]
+    Compare(CompareArgs),
 }
 
 /// Which crane: a preset or a scenario file, then single-parameter overrides.
@@ -79,6 +86,13 @@ pub struct ScenarioArgs {
     /// cable length) and --shaper-zeta.
     #[arg(long, value_name = "KIND", value_parser = parse_shaper)]
     pub shaper: Option<ShaperKind>,
+    /// Feedback on top of the planned motion: none, pd (sway damping) or
+    /// lqr (designed on the paper's linear model), acting at
+    /// --control-period on the slew and the trolley through their rate
+    /// limiters, from the sway sensor (--sensor-rate, --sensor-latency,
+    /// --sensor-noise, --sensor-resolution; ideal unless given).
+    #[arg(long, value_name = "KIND", value_parser = parse_controller)]
+    pub controller: Option<ControllerKind>,
     /// The parameter flags, one for each row of the parameter table.
     #[command(flatten)]
     pub params: ParamFlags,
@@ -90,6 +104,16 @@ fn parse_shaper(s: &str) -> Result<ShaperKind, String> {
         format!(
             "unknown shaper '{s}': it must be one of {}",
             ShaperKind::ALL.map(ShaperKind::name).join(", ")
+        )
+    })
+}
+
+/// `--controller`'s value: a controller's name or `none`.
+fn parse_controller(s: &str) -> Result<ControllerKind, String> {
+    ControllerKind::from_name(s).ok_or_else(|| {
+        format!(
+            "unknown controller '{s}': it must be one of {}",
+            ControllerKind::ALL.map(ControllerKind::name).join(", ")
         )
     })
 }
@@ -159,6 +183,32 @@ pub struct InfoArgs {
     /// Window of the residual sway after the crane comes to rest, s.
     #[arg(long, default_value_t = antisway::RESIDUAL_WINDOW, value_name = "S")]
     pub residual_window: f64,
+    /// The band around the payload's static equilibrium below the tip that
+    /// settle_time is judged by, m.
+    #[arg(long, default_value_t = crate::report::SETTLE_BAND, value_name = "M")]
+    pub settle_band: f64,
+}
+
+/// `slewsway compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// The shapers to run (comma-separated, `none` for unshaped).
+    #[arg(long, value_name = "LIST", default_value = "none,zvd")]
+    pub shapers: String,
+    /// The controllers to run (comma-separated).
+    #[arg(long, value_name = "LIST", default_value = "none,pd,lqr")]
+    pub controllers: String,
+    /// Window after the reference motion ends (and after a gust), s.
+    #[arg(long, default_value_t = antisway::RESIDUAL_WINDOW, value_name = "S")]
+    pub residual_window: f64,
+    /// The band settle_time is judged by, m.
+    #[arg(long, default_value_t = crate::report::SETTLE_BAND, value_name = "M")]
+    pub settle_band: f64,
+    /// Write the table as CSV here instead of printing it.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `slewsway shaping`.
@@ -277,6 +327,7 @@ impl ScenarioArgs {
         self.motion.is_some()
             || self.drive.is_some()
             || self.shaper.is_some()
+            || self.controller.is_some()
             || !self.params.given.is_empty()
     }
 
@@ -291,6 +342,7 @@ impl ScenarioArgs {
         over.motion = self.motion;
         over.drive = self.drive;
         over.shaper = self.shaper;
+        over.controller = self.controller;
         for &(row, v) in &self.params.given {
             over.set(row, v);
         }
@@ -335,6 +387,7 @@ pub fn run(cli: Cli) -> i32 {
         Some(Command::Sweep(a)) => sweep_cmd(&a),
         Some(Command::Render(a)) => render::render(&a),
         Some(Command::Shaping(a)) => shaping_cmd(&a),
+        Some(Command::Compare(a)) => compare_cmd(&a),
     };
     match result {
         Ok(()) => 0,
@@ -462,10 +515,24 @@ fn check_window(window: f64) -> Result<(), CliError> {
     }
 }
 
+/// Checks a settle band, m.
+fn check_band(band: f64) -> Result<(), CliError> {
+    if band.is_finite() && band > 0.0 && band <= 100.0 {
+        Ok(())
+    } else {
+        Err(CliError::input(format!(
+            "--settle-band = {} m is out of range: it must be above 0 and at most 100 m",
+            format::short(band)
+        )))
+    }
+}
+
 fn info(a: &InfoArgs) -> Result<(), CliError> {
     let (params, source) = a.scenario.params()?;
     check_window(a.residual_window)?;
-    let info = Info::measured_with_window(&params, a.residual_window);
+    check_band(a.settle_band)?;
+    let (_, motions) = a.scenario.run()?;
+    let info = Info::measured_run(&params, motions, a.residual_window, a.settle_band);
     if let Err(e) = &info.planned {
         return Err(CliError::input(format!("{source}: {e}")));
     }
@@ -590,6 +657,84 @@ fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
         }
     }
     let text = crate::report::shaping_csv(&curves);
+    let mut out = open_out(&a.out)?;
+    finish(
+        out.write_all(text.as_bytes()).and_then(|()| out.flush()),
+        &a.out,
+    )
+}
+
+/// A comma-separated list of choices, each one of `all` by `name`.
+fn choices<T: Copy>(
+    flag: &str,
+    list: &str,
+    all: &[T],
+    name: fn(T) -> &'static str,
+) -> Result<Vec<T>, CliError> {
+    let mut out = Vec::new();
+    for item in list.split(',').map(str::trim).filter(|n| !n.is_empty()) {
+        match all.iter().copied().find(|k| name(*k) == item) {
+            Some(k) => out.push(k),
+            None => {
+                let names: Vec<&str> = all.iter().map(|k| name(*k)).collect();
+                return Err(CliError::input(format!(
+                    "{flag}: unknown name '{item}': each must be one of {}",
+                    names.join(", ")
+                )));
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(CliError::input(format!(
+            "{flag} is empty: name at least one"
+        )));
+    }
+    Ok(out)
+}
+
+/// `slewsway compare`: the scenario under each shaper × controller.
+fn compare_cmd(a: &CompareArgs) -> Result<(), CliError> {
+    check_window(a.residual_window)?;
+    check_band(a.settle_band)?;
+    let shapers = choices("--shapers", &a.shapers, &ShaperKind::ALL, ShaperKind::name)?;
+    let controllers = choices(
+        "--controllers",
+        &a.controllers,
+        &ControllerKind::ALL,
+        ControllerKind::name,
+    )?;
+    let mut runs = Vec::new();
+    for &shaper in &shapers {
+        for &controller in &controllers {
+            let mut flags = a.scenario.clone();
+            flags.shaper = Some(shaper);
+            flags.controller = Some(controller);
+            // A controller's details go with it: without one they are dropped.
+            if controller == ControllerKind::None {
+                flags
+                    .params
+                    .given
+                    .retain(|(r, _)| r.section != table::Section::Control);
+            }
+            let (params, source) = flags.params()?;
+            let (_, motions) = flags.run()?;
+            let m = crate::report::Measures::measure(
+                &params,
+                motions,
+                a.residual_window,
+                a.settle_band,
+            )
+            .ok_or_else(|| {
+                CliError::input(format!("{source}: the exact model failed on this run"))
+            })?;
+            runs.push((shaper, controller, m));
+        }
+    }
+    let text = if a.out.is_some() {
+        crate::report::compare_csv(&runs)
+    } else {
+        crate::report::compare_table(&runs)
+    };
     let mut out = open_out(&a.out)?;
     finish(
         out.write_all(text.as_bytes()).and_then(|()| out.flush()),

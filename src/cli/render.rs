@@ -267,7 +267,7 @@ fn simulate(
         if let Some(why) = history.failure() {
             return Err(CliError::input(why));
         }
-        tracks.sync(&history, &history.snapshot(t), window);
+        tracks.sync(&history, &[], &history.snapshot(t), window);
         shown = tracks.shown(job.models);
         frame(k, &shown)?;
     }

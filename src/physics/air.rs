@@ -116,6 +116,15 @@ impl AirField {
         [f * self.heading[0], f * self.heading[1]]
     }
 
+    /// The force per unit payload mass the wind at `t` puts on a payload
+    /// at rest, inertial (x2, y2), m/s²: ½ ρ c_w A |V| V / m along the wind
+    /// (what the crane's anemometer tells its controller).
+    pub fn force_at(&self, t: f64) -> [f64; 2] {
+        let v = if self.loads() { self.speed(t) } else { 0.0 };
+        let f = self.coefficient * v.abs() * v;
+        [f * self.heading[0], f * self.heading[1]]
+    }
+
     /// The times the wind's rate jumps (the gust's two ends), s: step
     /// boundaries.
     pub fn breakpoints(&self) -> Vec<f64> {

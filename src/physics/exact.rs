@@ -53,19 +53,23 @@
 //! output grids are exact multiples of their dt whatever the step.
 
 use super::air::AirField;
+use super::control::{self, AxisState, ControlInput, ControlLoop, Controller, Measured};
 use super::dynamics::{self, Driven};
 use super::frames;
 use super::gauss_legendre::Predictor;
 use super::general_step::{self, GeneralSolver, GeneralState};
 use super::hook::{self, Rigging};
 use super::kinematics::{Kinematics, MoveState};
+use super::lqr::HookModel;
 use super::motions::{Motions, SlewProfile};
+use super::operator::Axis;
 use super::paper_step;
 use super::params::{ParamError, Params};
 use super::sample::{Sample, Work};
 use super::step_size::{default_step, transient_rate, RAMP_START};
 use glam::DVec3;
 use std::fmt;
+use std::sync::Arc;
 
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 40;
@@ -165,6 +169,8 @@ pub struct ExactModel {
     /// momentum about the axis at t = 0, kg·m²/s.
     impulse: f64,
     momentum0: f64,
+    /// Feedback: the controller, its sensor and its record (`None`: open loop).
+    control: Option<Box<ControlLoop>>,
 }
 
 impl ExactModel {
@@ -175,6 +181,11 @@ impl ExactModel {
     /// 0); a driven boom starts at rest (PHYSICS.md).
     pub fn new(params: &Params, motions: Motions) -> Result<Self, ParamError> {
         params.validate()?;
+        let controller = control::built_in(params);
+        let motions = match controller {
+            Some(_) => motions.with_correction(Some(Arc::new(ControlLoop::correction(params)))),
+            None => motions,
+        };
         let driven = Driven::new(params, &motions);
         let max_step = default_step(params, &motions);
         let rate0 = if driven.is_some() {
@@ -217,9 +228,37 @@ impl ExactModel {
             boom: [0.0; 3],
             impulse: 0.0,
             momentum0: 0.0,
+            control: None,
         };
         (m.energy0, _, m.momentum0) = m.totals();
+        if let Some(c) = controller {
+            m = m.with_controller(c);
+        }
         Ok(m)
+    }
+
+    /// The same model (at t = 0) closed by `controller` through the sensor
+    /// of its parameters, at their control period (PHYSICS.md, "sensors and
+    /// feedback"; [`super::control`]): a built-in one, a recorded track
+    /// ([`control::Track`]) or one of the caller's own.
+    pub fn with_controller(mut self, controller: Box<dyn Controller>) -> Self {
+        if self.motions.correction().is_none() {
+            let correction = Arc::new(ControlLoop::correction(&self.params));
+            self.motions = self.motions.clone().with_correction(Some(correction));
+            self.general = true;
+        }
+        self.control = Some(Box::new(ControlLoop::new(
+            &self.params,
+            &self.motions,
+            controller,
+        )));
+        self
+    }
+
+    /// The control loop, if the run has one (its sensor and the commands
+    /// it gave).
+    pub fn control(&self) -> Option<&ControlLoop> {
+        self.control.as_deref()
     }
 
     /// The model of an operated run: the crane of `params` following
@@ -239,6 +278,14 @@ impl ExactModel {
     /// the model's current time): the state, the step and the record stay.
     /// The new motions must agree with the old ones up to now.
     pub fn set_motions(&mut self, motions: Motions) {
+        // A controller's correction goes on over the new plan.
+        let motions = match self.motions.correction() {
+            Some(c) => motions.with_correction(Some(Arc::new(c.clone()))),
+            None => motions,
+        };
+        if let Some(c) = &mut self.control {
+            c.replanned(&motions);
+        }
         self.breakpoints = breakpoints(&motions, &self.air);
         self.driven = self.driven.take().map(|d| d.following(&motions));
         self.motions = motions;
@@ -431,18 +478,174 @@ impl ExactModel {
         if !t_end.is_finite() {
             return Err(IntegrationError { t: self.t });
         }
+        // Feedback: to each control instant and sensor sample in turn (each
+        // a step boundary), handled there.
+        while let Some(next) = self.control.as_ref().map(|c| c.next_event()) {
+            if next > t_end {
+                break;
+            }
+            self.advance_open(next)?;
+            self.control_event(next);
+        }
+        self.advance_open(t_end)
+    }
+
+    /// The sensor's sample and the controller's turn at `t` (now).
+    fn control_event(&mut self, t: f64) {
+        let (measured, payload) = self.bodies();
+        let Some(mut control) = self.control.take() else {
+            return;
+        };
+        let k = self.motions.at(t);
+        let tip = [k.slew.value, k.radius.value];
+        control.sample(t, measured.offset, tip);
+        if control.is_instant(t) {
+            let lean = !control.follows_reference();
+            let input = self.control_input(t, (control.period(), lean), measured, payload);
+            let corners = control.act(input, &mut self.motions);
+            for c in corners {
+                let i = self.breakpoints.partition_point(|&b| b < c);
+                if self.breakpoints.get(i) != Some(&c) {
+                    self.breakpoints.insert(i, c);
+                }
+            }
+        }
+        self.control = Some(control);
+    }
+
+    /// The measured body (the hook, else the payload) and the payload now:
+    /// their horizontal offsets from the tip and rates, boom axes.
+    fn bodies(&self) -> (Measured, Measured) {
+        let k = self.motions.at(self.t);
+        let (l, ldot) = (k.length.value, k.length.rate);
+        let hook = l * self.cable;
+        let hook_rate = ldot * self.cable + l * self.spin.cross(self.cable);
+        let body = |p: DVec3, v: DVec3| Measured {
+            offset: [p.x, p.y],
+            rate: [v.x, v.y],
+        };
+        match self.rig {
+            None => (body(hook, hook_rate), body(hook, hook_rate)),
+            Some(rig) => {
+                let p = hook + rig.length * self.rigging;
+                let v = hook_rate + rig.length * self.rigging_spin.cross(self.rigging);
+                (body(hook, hook_rate), body(p, v))
+            }
+        }
+    }
+
+    /// What the controller is given at the control instant `t` (now).
+    fn control_input(
+        &self,
+        t: f64,
+        (period, lean): (f64, bool),
+        measured: Measured,
+        payload: Measured,
+    ) -> ControlInput<'static> {
+        let p = &self.params;
+        let k = self.motions.at(t);
+        let planned = self.motions.planned_at(t);
+        let correction = self.motions.correction();
+        let axis = |axis: Axis, now: MoveState, planned: MoveState| {
+            let r = correction.map(|c| c.axis(axis));
+            AxisState {
+                now,
+                planned,
+                correction: r.map_or(MoveState::default(), |r| r.state(t)),
+                max_rate: r.map_or(0.0, |r| r.max_rate()),
+                accel: r.map_or(0.0, |r| r.accel()),
+            }
+        };
+        // The static equilibrium below the tip: the wind's deflection now
+        // (inertial, turned into boom axes; the crane's anemometer reads
+        // the wind at the payload) and the slew's centrifugal pull.
+        let ratio = self.rig.map_or(0.0, |r| r.hook_ratio);
+        let l = k.length.value;
+        let rigging_length = self.rig.map_or(0.0, |r| r.length);
+        let (s, c) = k.slew.value.sin_cos();
+        let w2 = k.slew.rate * k.slew.rate;
+        // The plan's own accelerations lean the load back by u/g (the whole
+        // pendulum, hook block or not, hangs at that angle under a steady
+        // acceleration u of the tip): the sway a controller damps is about
+        // that moving equilibrium (unless the loop follows a shaped plan's
+        // own sway instead).
+        let (tangential, radial) = if lean {
+            (k.radius.value * planned.slew.accel, planned.radius.accel)
+        } else {
+            (0.0, 0.0)
+        };
+        let to_boom = |v: DVec3, reach: f64| {
+            let denominator = p.gravity - w2 * reach;
+            let centrifugal = if denominator > 0.0 {
+                w2 * k.radius.value * reach / denominator
+            } else {
+                0.0
+            };
+            let lean = reach / p.gravity;
+            [
+                s * v.x - c * v.y + tangential * lean,
+                c * v.x + s * v.y + centrifugal - radial * lean,
+            ]
+        };
+        let hanging = |[fx, fy]: [f64; 2]| {
+            let (cable, rigging) = hook::hanging(p.gravity, ratio, DVec3::new(fx, fy, 0.0));
+            let hook_w = l * cable;
+            (hook_w, hook_w + rigging_length * rigging)
+        };
+        let (hook_w, payload_w) = hanging(self.air.force_at(t));
+        let reach_p = l + rigging_length;
+        let equilibrium = if self.rig.is_some() {
+            (to_boom(hook_w, l), to_boom(payload_w, reach_p))
+        } else {
+            let e = to_boom(hook_w, l);
+            (e, e)
+        };
+        // Where the tip holds the payload still: against the wind's change
+        // from its mean, upwind by the payload's change of deflection.
+        let (_, mean_w) = hanging(self.air.mean_force());
+        let shift = payload_w - mean_w;
+        let shift = [s * shift.x - c * shift.y, c * shift.x + s * shift.y];
+        let hold = [shift[0], -shift[1]];
+        ControlInput {
+            t,
+            period,
+            slew: axis(Axis::Slew, k.slew, planned.slew),
+            trolley: axis(Axis::Trolley, k.radius, planned.radius),
+            hoist: p.hoist.map(|_| axis(Axis::Hoist, k.length, planned.length)),
+            gravity: p.gravity,
+            length: l,
+            hook: self.rig.map(|r| HookModel {
+                ratio: 1.0 / r.hook_ratio,
+                rigging: r.length,
+            }),
+            readings: &[],
+            exact: Some((measured, payload)),
+            equilibrium,
+            hold,
+            reference: [(0.0, 0.0); 2],
+        }
+    }
+
+    /// Advances to `t_end` without the controller (its instants handled by
+    /// [`ExactModel::advance_to`]).
+    fn advance_open(&mut self, t_end: f64) -> Result<(), IntegrationError> {
         while self.t < t_end {
             let t0 = self.t;
+            let threshold = t0 * (1.0 + 1e-15) + 1e-300;
+            let i = self.breakpoints.partition_point(|&b| b <= threshold);
             let segment_end = self
                 .breakpoints
-                .iter()
+                .get(i)
                 .copied()
-                .find(|&b| b > t0 * (1.0 + 1e-15) + 1e-300)
                 .map_or(t_end, |b| b.min(t_end));
             // A stiff drive's transient after t = 0 and each corner: steps
             // from half its time constant, doubling (`step_size`'s ramp).
             if let Some(rate) = self.transient {
-                let corner = t0 == 0.0 || self.breakpoints.contains(&t0);
+                let corner = t0 == 0.0
+                    || self
+                        .breakpoints
+                        .binary_search_by(|b| b.total_cmp(&t0))
+                        .is_ok();
                 if corner && self.ramp_from != Some(t0) {
                     self.ramp_from = Some(t0);
                     self.ramp = RAMP_START / rate;

@@ -25,6 +25,7 @@
 
 pub mod air;
 pub mod antisway;
+pub mod control;
 pub mod dynamics;
 pub mod exact;
 pub mod frames;
@@ -34,12 +35,14 @@ pub mod hook;
 pub mod kinematics;
 pub mod linalg;
 pub mod linear;
+pub mod lqr;
 pub mod motions;
 pub mod moves;
 pub mod operator;
 pub mod paper_step;
 pub mod params;
 pub mod sample;
+pub mod sensor;
 pub mod shaper;
 pub mod stage_solver;
 pub mod step_size;
@@ -52,7 +55,10 @@ pub use exact::{ExactModel, IntegrationError};
 pub use kinematics::{Kinematics, MoveState};
 pub use linear::{LinearConstants, LinearModel};
 pub use motions::{Motions, SlewProfile};
-pub use params::{Drive, DriveKind, MotionKind, Move, ParamError, Params, SlewMotion};
+pub use params::{
+    Control, ControllerKind, Drive, DriveKind, MotionKind, Move, ParamError, Params, SensorSpec,
+    SlewMotion,
+};
 pub use sample::{Sample, Work};
 pub use shaper::{ShaperKind, Shaping};
 

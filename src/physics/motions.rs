@@ -9,7 +9,7 @@
 
 use super::kinematics::{Kinematics, MoveState};
 use super::moves::Trapezoid;
-use super::operator::{validate, Axis, Command, RateLimited, TrackError};
+use super::operator::{validate, Axis, Command, Correction, RateLimited, TrackError};
 use super::params::{DriveKind, Limits, Move, Params, SlewMotion, LENGTH, RADIUS};
 use super::shaper::{Impulses, ShaperKind};
 use std::fmt;
@@ -243,6 +243,9 @@ pub struct Motions {
     settle: f64,
     /// The impulses every rate command here is convolved with.
     impulses: Impulses,
+    /// A controller's correction, added to the slew, the trolley and the
+    /// hoist (`None`: the motions as planned).
+    correction: Option<Arc<Correction>>,
 }
 
 impl Motions {
@@ -277,6 +280,7 @@ impl Motions {
             drive: params.drive.map(|d| d.kind),
             settle: settle_time(params),
             impulses,
+            correction: None,
         }
     }
 
@@ -346,6 +350,7 @@ impl Motions {
             length: params.length,
             radius: params.radius,
             impulses,
+            correction: None,
         })
     }
 
@@ -385,8 +390,32 @@ impl Motions {
         }
     }
 
-    /// Where everything is at time `t` (s).
+    /// Where everything is at time `t` (s): as planned, plus a
+    /// controller's correction.
     pub fn at(&self, t: f64) -> Kinematics {
+        let mut k = self.planned_at(t);
+        if let Some(c) = &self.correction {
+            // A correction still at rest at 0 adds nothing (not even the
+            // sign of a zero): a controller that never acts leaves the run
+            // as planned, bit for bit.
+            let add = |m: &mut MoveState, r: &RateLimited| {
+                let d = r.state(t);
+                if d.value != 0.0 || d.rate != 0.0 || d.accel != 0.0 {
+                    m.value += d.value;
+                    m.rate += d.rate;
+                    m.accel += d.accel;
+                }
+            };
+            add(&mut k.slew, &c.slew);
+            add(&mut k.radius, &c.trolley);
+            add(&mut k.length, &c.hoist);
+        }
+        k
+    }
+
+    /// Where everything is planned to be at time `t` (s): the reference a
+    /// controller corrects.
+    pub fn planned_at(&self, t: f64) -> Kinematics {
         let hold = MoveState::at_rest;
         Kinematics {
             slew: self.slew.state(t),
@@ -401,9 +430,48 @@ impl Motions {
         }
     }
 
-    /// True when neither the cable length nor the radius moves.
+    /// The controller's correction, if any.
+    pub fn correction(&self) -> Option<&Correction> {
+        self.correction.as_deref()
+    }
+
+    /// The same motions with a controller's `correction` added.
+    pub fn with_correction(mut self, correction: Option<Arc<Correction>>) -> Self {
+        self.correction = correction;
+        self
+    }
+
+    /// The correction, to push to (shared ones are copied first).
+    pub fn correction_mut(&mut self) -> Option<&mut Correction> {
+        self.correction.as_mut().map(Arc::make_mut)
+    }
+
+    /// The planned corners of `axis` (a driven boom's reference's for the
+    /// slew, too), sorted.
+    pub fn axis_breakpoints(&self, axis: Axis) -> Vec<f64> {
+        let mut v = match axis {
+            Axis::Slew => {
+                let mut v = self.slew.breakpoints();
+                if self.drive.is_some() {
+                    v.extend(self.reference.breakpoints());
+                }
+                v
+            }
+            Axis::Hoist => self.hoist.as_ref().map_or(Vec::new(), |m| m.breakpoints()),
+            Axis::Trolley => self
+                .trolley
+                .as_ref()
+                .map_or(Vec::new(), |m| m.breakpoints()),
+        };
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    /// True when neither the cable length nor the radius moves (nor can a
+    /// controller move them).
     pub fn is_rigid(&self) -> bool {
-        self.hoist.is_none() && self.trolley.is_none()
+        self.hoist.is_none() && self.trolley.is_none() && self.correction.is_none()
     }
 
     /// Every time an acceleration jumps, sorted: the corners of all the moves
@@ -415,6 +483,11 @@ impl Motions {
         }
         for m in [&self.hoist, &self.trolley].into_iter().flatten() {
             v.extend(m.breakpoints());
+        }
+        if let Some(c) = &self.correction {
+            for axis in Axis::ALL {
+                v.extend(c.axis(axis).breakpoints());
+            }
         }
         v.sort_by(f64::total_cmp);
         v.dedup();

@@ -219,22 +219,40 @@ impl RateLimited {
     /// command's time; a plan the previous command made beyond `t` is
     /// replaced).
     pub fn push(&mut self, t: f64, d: f64) {
+        self.push_within(t, d, self.accel);
+    }
+
+    /// [`RateLimited::push`] with the rate moving at ± `accel` (at most the
+    /// axis's acceleration; a controller's correction gets what the planned
+    /// motion leaves of it). Returns when the rate reaches its target, if
+    /// after `t` (the corners are `t` and that).
+    pub fn push_within(&mut self, t: f64, d: f64, accel: f64) -> Option<f64> {
         let now = self.base_state(t);
-        self.segments.retain(|s| s.t < t);
+        // The segments are in time order: drop those from t on.
+        let keep = self.segments.partition_point(|s| s.t < t);
+        self.segments.truncate(keep);
         let target = d * self.max_rate;
-        if now.rate == target || self.accel <= 0.0 {
+        let accel_limit = accel.min(self.accel);
+        if now.rate == target || self.accel <= 0.0 || accel_limit <= 0.0 {
+            // No limiter: the rate jumps to its target; no acceleration
+            // left: it holds.
+            let rate = if accel_limit <= 0.0 && self.accel > 0.0 {
+                now.rate
+            } else {
+                target
+            };
             self.segments.push(Segment {
                 t,
                 value: now.value,
-                rate: target,
+                rate,
                 accel: 0.0,
             });
-            return;
+            return None;
         }
         let accel = if target > now.rate {
-            self.accel
+            accel_limit
         } else {
-            -self.accel
+            -accel_limit
         };
         let span = (target - now.rate) / accel;
         self.segments.push(Segment {
@@ -249,6 +267,7 @@ impl RateLimited {
             rate: target,
             accel: 0.0,
         });
+        Some(t + span)
     }
 
     /// Value, rate and acceleration at time `t` (s).
@@ -341,6 +360,50 @@ impl RateLimited {
             }
         }
         (lo, hi)
+    }
+}
+
+/// A controller's correction of a run's planned motion: each axis's own
+/// rate-limited track from rest at 0 (the slew's in rad, the trolley's and
+/// the hoist's in m), added to the planned value, rate and acceleration
+/// ([`super::motions::Motions::at`]). A controller pushes a deflection on
+/// each axis at each control instant ([`RateLimited::push_within`], with
+/// the acceleration the plan leaves).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Correction {
+    pub slew: RateLimited,
+    pub trolley: RateLimited,
+    pub hoist: RateLimited,
+}
+
+impl Correction {
+    /// At rest at 0, with each axis's largest rate and acceleration
+    /// (`[slew, trolley, hoist]`: (rate, accel)).
+    pub fn new(limits: [(f64, f64); 3]) -> Self {
+        let axis = |(rate, accel): (f64, f64)| RateLimited::new(0.0, rate, accel);
+        Correction {
+            slew: axis(limits[0]),
+            trolley: axis(limits[1]),
+            hoist: axis(limits[2]),
+        }
+    }
+
+    /// The axis `axis`'s correction.
+    pub fn axis(&self, axis: Axis) -> &RateLimited {
+        match axis {
+            Axis::Slew => &self.slew,
+            Axis::Trolley => &self.trolley,
+            Axis::Hoist => &self.hoist,
+        }
+    }
+
+    /// The axis `axis`'s correction, to push to.
+    pub fn axis_mut(&mut self, axis: Axis) -> &mut RateLimited {
+        match axis {
+            Axis::Slew => &mut self.slew,
+            Axis::Trolley => &mut self.trolley,
+            Axis::Hoist => &mut self.hoist,
+        }
     }
 }
 

@@ -580,6 +580,195 @@ pub const WIND_SEED: Limits = Limits {
     max: 4294967295.0,
 };
 
+/// The built-in controllers (PHYSICS.md, "sensors and feedback"): none (the
+/// planned motion as it is), sway-damping PD feedback, or an LQR designed
+/// on the paper's linear boom-frame model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ControllerKind {
+    #[default]
+    None,
+    Pd,
+    Lqr,
+}
+
+impl ControllerKind {
+    /// Every choice, `none` first.
+    pub const ALL: [ControllerKind; 3] = [
+        ControllerKind::None,
+        ControllerKind::Pd,
+        ControllerKind::Lqr,
+    ];
+
+    /// The name in flags, files, links and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::None => "none",
+            ControllerKind::Pd => "pd",
+            ControllerKind::Lqr => "lqr",
+        }
+    }
+
+    /// The choice called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The sidebar's label.
+    pub fn label(self) -> &'static str {
+        match self {
+            ControllerKind::None => "none (open loop)",
+            ControllerKind::Pd => "PD sway damping",
+            ControllerKind::Lqr => "LQR",
+        }
+    }
+}
+
+/// The sway sensor (PHYSICS.md): the hook's (without a hook block, the
+/// payload's) horizontal offset from the tip in boom axes, sampled at
+/// `rate`, delivered `latency` later, with seeded white noise and a
+/// resolution. All zero: the ideal sensor, which reads the exact state at
+/// each control instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SensorSpec {
+    /// Samples per second f_s, Hz (0: one exact reading at each control instant).
+    pub rate: f64,
+    /// The delay τ from a sample to its delivery, s.
+    pub latency: f64,
+    /// The white noise's standard deviation σ on each axis, m.
+    pub noise: f64,
+    /// The quantisation step of a reading, m (0: none).
+    pub resolution: f64,
+    /// The noise's seed (a whole number).
+    pub seed: f64,
+}
+
+impl SensorSpec {
+    /// Whether it is the ideal sensor.
+    pub fn is_ideal(&self) -> bool {
+        self.rate == 0.0 && self.latency == 0.0 && self.noise == 0.0 && self.resolution == 0.0
+    }
+}
+
+/// A run's feedback: which controller, its control period, its gains and
+/// its sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Control {
+    pub kind: ControllerKind,
+    /// The control period T_c, s: the controller acts at t = k·T_c.
+    pub period: f64,
+    /// PD: the tip's speed per metre of sway g_p, 1/s (`None`: derived,
+    /// [`Control::pd_gains`]).
+    pub gain_p: Option<f64>,
+    /// PD: the tip's speed per unit sway speed g_d (`None`: derived).
+    pub gain_d: Option<f64>,
+    pub sensor: SensorSpec,
+}
+
+/// The control period a controller has until one is given, s (20 Hz).
+pub const DEFAULT_CONTROL_PERIOD: f64 = 0.05;
+
+/// The damping ratio the PD's default gains give the sway (ζ_c).
+pub const PD_DAMPING: f64 = 0.5;
+
+impl Default for Control {
+    fn default() -> Self {
+        Control {
+            kind: ControllerKind::None,
+            period: DEFAULT_CONTROL_PERIOD,
+            gain_p: None,
+            gain_d: None,
+            sensor: SensorSpec::default(),
+        }
+    }
+}
+
+impl Control {
+    /// Whether a controller closes the loop.
+    pub fn is_on(&self) -> bool {
+        self.kind != ControllerKind::None
+    }
+
+    /// The PD's gains (g_p in 1/s, g_d without unit) for sway frequency
+    /// `k` = √(g/l) (rad/s): the given ones, else g_p = 2 ζ_c k with ζ_c =
+    /// [`PD_DAMPING`] and g_d = 0. A tip moving at −g_p times the sway turns
+    /// the pendulum ẍ + k²x = 0 into ẍ + g_p ẋ + k² x = 0: damping ratio
+    /// g_p/(2k) (and g_d lowers its frequency to k/√(1 + g_d)).
+    pub fn pd_gains(&self, k: f64) -> (f64, f64) {
+        (
+            self.gain_p.unwrap_or(2.0 * PD_DAMPING * k),
+            self.gain_d.unwrap_or(0.0),
+        )
+    }
+}
+
+/// T_c, s.
+pub const CONTROL_PERIOD: Limits = Limits {
+    name: "control period",
+    symbol: "T_c",
+    unit: "s",
+    min: 1e-3,
+    max: 10.0,
+};
+/// g_p, 1/s.
+pub const GAIN_SWAY_P: Limits = Limits {
+    name: "sway gain",
+    symbol: "g_p",
+    unit: "1/s",
+    min: 0.0,
+    max: 100.0,
+};
+/// g_d, no unit.
+pub const GAIN_SWAY_D: Limits = Limits {
+    name: "sway-rate gain",
+    symbol: "g_d",
+    unit: "",
+    min: 0.0,
+    max: 100.0,
+};
+/// f_s, Hz (0: the ideal sensor).
+pub const SENSOR_RATE: Limits = Limits {
+    name: "sensor rate",
+    symbol: "f_s",
+    unit: "Hz",
+    min: 0.0,
+    max: 10000.0,
+};
+/// τ, s.
+pub const SENSOR_LATENCY: Limits = Limits {
+    name: "sensor latency",
+    symbol: "τ",
+    unit: "s",
+    min: 0.0,
+    max: 10.0,
+};
+/// σ, m.
+pub const SENSOR_NOISE: Limits = Limits {
+    name: "sensor noise",
+    symbol: "σ",
+    unit: "m",
+    min: 0.0,
+    max: 10.0,
+};
+/// The quantisation step, m.
+pub const SENSOR_RESOLUTION: Limits = Limits {
+    name: "sensor resolution",
+    symbol: "q",
+    unit: "m",
+    min: 0.0,
+    max: 10.0,
+};
+/// The sensor noise's seed, a whole number.
+pub const SENSOR_SEED: Limits = Limits {
+    name: "sensor seed",
+    symbol: "N",
+    unit: "",
+    min: 0.0,
+    max: 4294967295.0,
+};
+
 /// The wind at the payload (PHYSICS.md, "the hook block and the wind"):
 /// air moving at w(t) = −V(t) (cos θ, sin θ, 0), blowing from θ, with V(t)
 /// = V0 + a 1 − cos gust + seeded Kaimal turbulence; it loads the payload
@@ -763,6 +952,9 @@ pub struct Params {
     /// The wind on the payload.
     #[serde(default)]
     pub wind: Wind,
+    /// Feedback: a controller, its period and its sensor.
+    #[serde(default)]
+    pub control: Control,
 }
 
 impl Params {
@@ -783,6 +975,7 @@ impl Params {
             hook_mass: 0.0,
             rigging_length: 0.0,
             wind: Wind::default(),
+            control: Control::default(),
         }
     }
 
@@ -890,6 +1083,7 @@ impl Params {
             ));
         }
         self.wind.validate()?;
+        self.validate_control()?;
         if self.shaper.is_on() {
             if let Some(l) = self.shaper.design_length {
                 SHAPER_LENGTH.check(l)?;
@@ -924,6 +1118,59 @@ impl Params {
     }
 
     /// Validated copy: `Ok(self)` when every parameter is in range.
+    /// Checks the controller, its sensor and what it needs to act on.
+    fn validate_control(&self) -> Result<(), ParamError> {
+        let c = &self.control;
+        CONTROL_PERIOD.check(c.period)?;
+        for (g, limits) in [(c.gain_p, GAIN_SWAY_P), (c.gain_d, GAIN_SWAY_D)] {
+            if let Some(g) = g {
+                limits.check(g)?;
+            }
+        }
+        let s = &c.sensor;
+        SENSOR_RATE.check(s.rate)?;
+        SENSOR_LATENCY.check(s.latency)?;
+        SENSOR_NOISE.check(s.noise)?;
+        SENSOR_RESOLUTION.check(s.resolution)?;
+        SENSOR_SEED.check(s.seed)?;
+        let sentence = |s: String| Err(ParamError::Combination(s));
+        if s.seed.fract() != 0.0 {
+            return sentence(format!(
+                "the sensor seed N = {} must be a whole number from 0 to 4294967295",
+                s.seed
+            ));
+        }
+        if !c.is_on() {
+            return Ok(());
+        }
+        if c.kind == ControllerKind::Lqr && (c.gain_p.is_some() || c.gain_d.is_some()) {
+            return sentence(
+                "--gain-sway-p and --gain-sway-d are the PD controller's gains; the LQR derives its own from its weights: give --controller pd, or leave the gains out"
+                    .to_string(),
+            );
+        }
+        let name = c.kind.name();
+        if self.trolley.is_none() {
+            return sentence(format!(
+                "the {name} controller damps the radial sway with the trolley, and this crane has no trolley limits: give a [trolley] table (or --trolley-speed M/S and --trolley-accel M/S²)"
+            ));
+        }
+        match self.drive.map(|d| d.kind) {
+            Some(DriveKind::Motor) => {
+                return sentence(format!(
+                    "the {name} controller commands the slew rate, which a motor drive (--drive motor) has no input for: give a prescribed slew (no --drive)"
+                ))
+            }
+            Some(DriveKind::Speed) => {
+                return sentence(format!(
+                    "the {name} controller commands the slew rate on top of a prescribed one; on a speed-driven boom (--drive speed) that is not built yet: give a prescribed slew (no --drive)"
+                ))
+            }
+            None => {}
+        }
+        Ok(())
+    }
+
     pub fn validated(self) -> Result<Self, ParamError> {
         self.validate().map(|()| self)
     }

@@ -6,7 +6,7 @@ use super::{known_keys, Scenario, ScenarioError};
 use crate::choices::CraneModel;
 use crate::physics::operator::{Axis, Command};
 use crate::physics::task::{self, Task};
-use crate::physics::{DriveKind, MotionKind, ShaperKind};
+use crate::physics::{ControllerKind, DriveKind, MotionKind, ShaperKind};
 use std::path::Path;
 
 impl Scenario {
@@ -109,6 +109,15 @@ impl Scenario {
                         ShaperKind::ALL.map(ShaperKind::name).join(", ")
                     ))
                 })?);
+            } else if section == Section::Control && key == "kind" {
+                let kind = value.as_str().and_then(ControllerKind::from_name);
+                let names: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
+                self.controller = Some(kind.ok_or_else(|| {
+                    malformed(format!(
+                        "[control] kind must be one of {}",
+                        names.join(", ")
+                    ))
+                })?);
             } else {
                 self.read_value(section, key, value, malformed)?;
             }
@@ -176,6 +185,7 @@ impl Scenario {
                 Section::Motion => self.motion.map(MotionKind::name),
                 Section::Drive => self.drive.map(DriveKind::name),
                 Section::Shaper => self.shaper.map(ShaperKind::name),
+                Section::Control => self.controller.map(ControllerKind::name),
                 _ => None,
             };
             if let Some(kind) = kind {

@@ -27,7 +27,7 @@ pub mod table;
 use crate::choices::CraneModel;
 use crate::physics::operator::Command;
 use crate::physics::task::Task;
-use crate::physics::{DriveKind, MotionKind, ParamError, ShaperKind};
+use crate::physics::{ControllerKind, DriveKind, MotionKind, ParamError, ShaperKind};
 use std::collections::BTreeMap;
 use std::fmt;
 use table::{ParamRow, Section};
@@ -56,6 +56,14 @@ pub const PRESETS: &[(&str, &str)] = &[
         include_str!("../../assets/tower-crane-wind.toml"),
     ),
     ("heavy-hook", include_str!("../../assets/heavy-hook.toml")),
+    (
+        "feedback-stop",
+        include_str!("../../assets/feedback-stop.toml"),
+    ),
+    (
+        "gust-rejection",
+        include_str!("../../assets/gust-rejection.toml"),
+    ),
     ("task-paper", include_str!("../../assets/task-paper.toml")),
     ("task-tower", include_str!("../../assets/task-tower.toml")),
     (
@@ -83,6 +91,10 @@ pub struct Scenario {
     /// The input shaper: `Some(ShaperKind::None)` switches a base's shaper
     /// off (`--shaper none`), `None` leaves it as the base has it.
     pub shaper: Option<ShaperKind>,
+    /// The controller: `Some(ControllerKind::None)` switches a base's
+    /// controller off (`--controller none`), `None` leaves it as the base
+    /// has it.
+    pub controller: Option<ControllerKind>,
     /// An operator's command track (`[operator] commands = [...]`): it
     /// replaces the prescribed slewing motion.
     pub operator: Option<Vec<Command>>,
@@ -129,6 +141,11 @@ pub enum ScenarioError {
         source: String,
         detail: &'static ParamRow,
     },
+    /// A detail of the feedback was given without a controller.
+    DetailWithoutController {
+        source: String,
+        detail: &'static ParamRow,
+    },
 
     /// A parameter is invalid.
     Param { source: String, error: ParamError },
@@ -172,6 +189,12 @@ impl fmt::Display for ScenarioError {
                 "{source}: the {} belongs to an input shaper; give the shaper too (--shaper {})",
                 detail.limits.name,
                 ShaperKind::listed(&ShaperKind::SHAPERS)
+            ),
+            ScenarioError::DetailWithoutController { source, detail } => write!(
+                f,
+                "{source}: the {} belongs to a feedback controller; give the controller too \
+                 (--controller pd or lqr)",
+                detail.limits.name
             ),
             ScenarioError::DriveNeedsInertia { source } => write!(
                 f,
@@ -240,6 +263,7 @@ impl Scenario {
         self.motion.is_none()
             && self.drive.is_none()
             && self.shaper.is_none()
+            && self.controller.is_none()
             && self.operator.is_none()
             && self.task.is_none()
             && self.crane.is_none()

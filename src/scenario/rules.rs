@@ -3,7 +3,7 @@
 
 use super::table::{self, ParamRow, Section};
 use super::{Scenario, ScenarioError};
-use crate::physics::{Drive, MotionKind, Params, ShaperKind, Shaping};
+use crate::physics::{Control, ControllerKind, Drive, MotionKind, Params, ShaperKind, Shaping};
 
 impl Scenario {
     /// The scenario describing `params` exactly: every row that applies,
@@ -13,6 +13,7 @@ impl Scenario {
             motion: Some(params.motion.kind()),
             drive: params.drive.map(|d| d.kind),
             shaper: params.shaper.is_on().then_some(params.shaper.kind),
+            controller: params.control.is_on().then_some(params.control.kind),
             ..Scenario::default()
         };
         for row in table::ROWS {
@@ -67,6 +68,13 @@ impl Scenario {
             if shaper == ShaperKind::None {
                 self.values
                     .retain(|k, _| !table::row(k).is_some_and(|r| r.section == Section::Shaper));
+            }
+        }
+        if let Some(controller) = over.controller {
+            self.controller = Some(controller);
+            if controller == ControllerKind::None {
+                self.values
+                    .retain(|k, _| !table::row(k).is_some_and(|r| r.section == Section::Control));
             }
         }
         for (row, v) in over.values() {
@@ -151,6 +159,20 @@ impl Scenario {
             });
         }
         params.shaper = Shaping::new(shaper);
+        let controller = self.controller.unwrap_or_default();
+        if let (ControllerKind::None, Some((detail, _))) = (
+            controller,
+            self.values().find(|(r, _)| r.section == Section::Control),
+        ) {
+            return Err(ScenarioError::DetailWithoutController {
+                source: source.to_string(),
+                detail,
+            });
+        }
+        params.control = Control {
+            kind: controller,
+            ..Control::default()
+        };
         // The crane, the motion, the moves, the shaper; then the drive, on the final ω.
         for (row, v) in self.values().filter(|(r, _)| !r.drive_detail) {
             (row.set)(&mut params, v);

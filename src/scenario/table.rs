@@ -15,6 +15,10 @@
 //! [`super::Scenario::motion_kind`]).
 
 use crate::physics::params::{
+    Control, ControllerKind, CONTROL_PERIOD, DEFAULT_CONTROL_PERIOD, GAIN_SWAY_D, GAIN_SWAY_P,
+    SENSOR_LATENCY, SENSOR_NOISE, SENSOR_RATE, SENSOR_RESOLUTION, SENSOR_SEED,
+};
+use crate::physics::params::{
     Limits, Wind, BOOM_INERTIA, COULOMB_FRICTION, DEFAULT_WIND_CD, DRAG, GAIN_I, GAIN_P, GRAVITY,
     GUST_DURATION, GUST_SPEED, GUST_START, HOIST, HOOK_MASS, LENGTH, MASS, MAX_ACCEL, NO_LOAD_RATE,
     OMEGA, PERIOD, RADIUS, RIGGING_LENGTH, RIGGING_MIN, SHAPER_LENGTH, SHAPER_MODES, SHAPER_ZETA,
@@ -31,6 +35,10 @@ pub const DRIVE_KEY: &str = "drive";
 /// The key of the input shaper: `--shaper`, `shaper=`, `[shaper] kind`,
 /// `"shaper"` in `info --json`; its value is a [`ShaperKind`]'s name.
 pub const SHAPER_KEY: &str = "shaper";
+/// The key of the controller: `--controller`, `controller=`, `[control]
+/// kind`, `"controller"` in `info --json`; its value is a
+/// [`ControllerKind`]'s name.
+pub const CONTROLLER_KEY: &str = "controller";
 
 /// Where a row sits: a sidebar section, and the TOML table of scenario files.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -51,11 +59,13 @@ pub enum Section {
     Hook,
     /// The wind on the payload: keys of the `[wind]` table.
     Wind,
+    /// Feedback, its controller and its sensor: keys of the `[control]` table.
+    Control,
 }
 
 impl Section {
     /// Every section, in the order of the sidebar and of scenario files.
-    pub const ALL: [Section; 8] = [
+    pub const ALL: [Section; 9] = [
         Section::Crane,
         Section::Hook,
         Section::Wind,
@@ -64,6 +74,7 @@ impl Section {
         Section::Trolley,
         Section::Drive,
         Section::Shaper,
+        Section::Control,
     ];
 
     /// The sidebar's heading.
@@ -77,6 +88,7 @@ impl Section {
             Section::Shaper => "Anti-sway (input shaping)",
             Section::Hook => "Hook block",
             Section::Wind => "Wind",
+            Section::Control => "Feedback (sensor and controller)",
         }
     }
 
@@ -91,6 +103,7 @@ impl Section {
             Section::Shaper => Some(SHAPER_KEY),
             Section::Hook => Some("hook"),
             Section::Wind => Some("wind"),
+            Section::Control => Some("control"),
         }
     }
 
@@ -104,6 +117,7 @@ impl Section {
                 | Section::Shaper
                 | Section::Hook
                 | Section::Wind
+                | Section::Control
         )
     }
 
@@ -116,6 +130,7 @@ impl Section {
             Section::Shaper => params.shaper.is_on(),
             Section::Hook => params.hook_mass > 0.0 || params.rigging_length > 0.0,
             Section::Wind => params.wind.is_set(),
+            Section::Control => params.control.is_on(),
             Section::Crane | Section::Motion => true,
         }
     }
@@ -162,6 +177,21 @@ impl Section {
                     }
                 } else {
                     Wind::default()
+                }
+            }
+            Section::Control => {
+                // The LQR with the ideal sensor at 20 Hz, by default; it
+                // acts on the trolley too, which gets limits if it has none.
+                if on && params.trolley.is_none() {
+                    params.trolley = Some(Move::hold(params.radius));
+                }
+                params.control = if on {
+                    Control {
+                        kind: ControllerKind::Lqr,
+                        ..Control::default()
+                    }
+                } else {
+                    Control::default()
                 }
             }
             Section::Crane | Section::Motion => {}
@@ -339,6 +369,55 @@ macro_rules! load_row {
             derived: None,
             get: |$p| $section.is_on($p).then(|| $get),
             set: |$q, $v| $set,
+        }
+    };
+}
+
+/// One number of the feedback: `$get`/`$set` on [`Params`]' control,
+/// left out of links and files at `$omit`.
+macro_rules! control_row {
+    ($key:literal, $toml:literal, $flag:literal, $label:literal, $unit:literal,
+     $limits:expr, $omit:expr, $help:literal, |$p:ident| $get:expr, |$q:ident, $v:ident| $set:expr) => {
+        load_row!(
+            Section::Control,
+            $key,
+            $toml,
+            $flag,
+            $label,
+            $unit,
+            $limits,
+            $omit,
+            $help,
+            |$p| $get,
+            |$q, $v| $set
+        )
+    };
+}
+
+/// A PD gain: the given one or the one derived from the sway frequency.
+macro_rules! gain_row {
+    ($key:literal, $toml:literal, $flag:literal, $label:literal, $unit:literal, $limits:expr,
+     $help:literal, $field:ident, $index:tt) => {
+        ParamRow {
+            key: $key,
+            toml: $toml,
+            flag: $flag,
+            url: $flag,
+            label: $label,
+            value_name: $unit,
+            help: $help,
+            limits: $limits,
+            section: Section::Control,
+            excludes: &[],
+            start_stop: false,
+            drive_detail: false,
+            omitted_at: None,
+            derived: Some(|p| p.control.$field.is_none()),
+            get: |p| {
+                (p.control.kind == ControllerKind::Pd)
+                    .then(|| p.control.pd_gains((p.gravity / p.length).sqrt()).$index)
+            },
+            set: |p, v| p.control.$field = Some(v),
         }
     };
 }
@@ -940,6 +1019,100 @@ pub const ROWS: &[ParamRow] = &[
         |p| p.wind.seed,
         |p, v| p.wind.seed = v
     ),
+    control_row!(
+        "control_period",
+        "period",
+        "control-period",
+        "Control period T_c",
+        "S",
+        CONTROL_PERIOD,
+        DEFAULT_CONTROL_PERIOD,
+        "the controller acts at t = k·T_c (default 0.05 s, 20 Hz)",
+        |p| p.control.period,
+        |p, v| p.control.period = v
+    ),
+    gain_row!(
+        "gain_sway_p",
+        "gain_sway_p",
+        "gain-sway-p",
+        "Sway gain g_p",
+        "1/S",
+        GAIN_SWAY_P,
+        "PD: the tip's correction speed per metre of sway (default 2·0.5·√(g/l): sway damping ratio 0.5)",
+        gain_p,
+        0
+    ),
+    gain_row!(
+        "gain_sway_d",
+        "gain_sway_d",
+        "gain-sway-d",
+        "Sway-rate gain g_d",
+        "G",
+        GAIN_SWAY_D,
+        "PD: the tip's correction speed per unit sway speed (default 0)",
+        gain_d,
+        1
+    ),
+    control_row!(
+        "sensor_rate",
+        "sensor_rate",
+        "sensor-rate",
+        "Sensor rate f_s",
+        "HZ",
+        SENSOR_RATE,
+        0.0,
+        "the sway sensor's samples per second (0: the ideal sensor, read at each control instant)",
+        |p| p.control.sensor.rate,
+        |p, v| p.control.sensor.rate = v
+    ),
+    control_row!(
+        "sensor_latency",
+        "sensor_latency",
+        "sensor-latency",
+        "Sensor latency τ",
+        "S",
+        SENSOR_LATENCY,
+        0.0,
+        "the delay from a sample to the controller",
+        |p| p.control.sensor.latency,
+        |p, v| p.control.sensor.latency = v
+    ),
+    control_row!(
+        "sensor_noise",
+        "sensor_noise",
+        "sensor-noise",
+        "Sensor noise σ",
+        "M",
+        SENSOR_NOISE,
+        0.0,
+        "the seeded white noise on each sway reading (standard deviation)",
+        |p| p.control.sensor.noise,
+        |p, v| p.control.sensor.noise = v
+    ),
+    control_row!(
+        "sensor_resolution",
+        "sensor_resolution",
+        "sensor-resolution",
+        "Sensor resolution q",
+        "M",
+        SENSOR_RESOLUTION,
+        0.0,
+        "the step a reading is rounded to (0: none)",
+        |p| p.control.sensor.resolution,
+        |p, v| p.control.sensor.resolution = v
+    ),
+    control_row!(
+        "sensor_seed",
+        "sensor_seed",
+        "sensor-seed",
+        "Sensor noise seed N",
+        "N",
+        SENSOR_SEED,
+        0.0,
+        "the sensor noise's seed (the same seed, the same readings everywhere)",
+        |p| p.control.sensor.seed,
+        |p, v| p.control.sensor.seed = v
+    ),
 ];
 
 /// The row with this key.
@@ -989,6 +1162,10 @@ mod tests {
                 speed: 5.0,
                 area: 1.0,
                 ..Wind::default()
+            },
+            control: Control {
+                kind: ControllerKind::Pd,
+                ..Control::default()
             },
             ..Params::paper()
         };

@@ -457,7 +457,7 @@ fn payloads(
             });
             cable_from = hook;
         }
-        if f.model == crate::choices::CraneModel::Tower && !trail.style.ring && !trail.unshaped {
+        if f.model == crate::choices::CraneModel::Tower && !trail.style.ring && !trail.is_ghost() {
             // The load of its real size, never under 8 px across.
             let big = f.payload_size.iter().fold(0.0_f32, |m, &v| m.max(v));
             let k = (f.at_least(f64::from(big), p, 8.0) / big.max(1e-6)).max(1.0);
@@ -489,6 +489,16 @@ fn payloads(
                 radius,
                 color: trail.style.payload,
             });
+            if trail.pinned.is_some() {
+                // A pinned run's ghost carries its name.
+                scene.labels.push(Label {
+                    text: trail.label.clone(),
+                    place: LabelPlace::World(p + Vec3::Z * (1.6 * radius)),
+                    color: trail.style.payload,
+                    background: Some(f.pal.panel),
+                    swatch: None,
+                });
+            }
             if f.d.payload_radius < 0.95 * f64::from(radius) {
                 // Drawn larger than it is, so as not to vanish: outlined, to say so.
                 scene

@@ -53,6 +53,21 @@ impl TrailStyle {
     }
 }
 
+impl TrailStyle {
+    /// A pinned run's named ghost, in the colour of its `slot`.
+    pub fn pinned(slot: usize) -> Self {
+        let [r, g, b] = palette::pinned(slot);
+        let c = Color::srgb(r, g, b);
+        TrailStyle {
+            payload: c,
+            absolute: c,
+            relative: c,
+            ring: false,
+            path_width: 1.0,
+        }
+    }
+}
+
 /// The crane's and the image's colours.
 pub(super) struct Palette {
     pub(super) background: Color,

@@ -12,6 +12,7 @@ use crate::physics::frames::world_from_boom;
 use crate::physics::{ModelKind, Models, Sample};
 use crate::render::{TrailPoint, TrailPoints};
 use crate::sim::history::{index_at, History, Snapshot};
+use crate::sim::pinned::PinnedRun;
 use glam::DVec3;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -86,6 +87,9 @@ pub struct PayloadTrail {
     /// The run without its input shaper (the exact model): the ghost drawn
     /// beside the shaped payload.
     pub unshaped: bool,
+    /// A pinned run ([`crate::sim::pinned`]): its index in the pinned list
+    /// and its colour slot; drawn as a named ghost.
+    pub pinned: Option<(usize, usize)>,
     /// Shown in the legend, e.g. "exact (eqs 12–13)".
     pub label: String,
     pub style: TrailStyle,
@@ -111,6 +115,7 @@ impl PayloadTrail {
         PayloadTrail {
             kind,
             unshaped: false,
+            pinned: None,
             label: match kind {
                 ModelKind::Exact => "exact (eqs 12–13)",
                 ModelKind::Linear => "linear (eqs 18–23)",
@@ -141,6 +146,24 @@ impl PayloadTrail {
             id: 2,
             ..PayloadTrail::new(ModelKind::Exact, Models::Exact)
         }
+    }
+
+    /// The pinned run at `index` in the pinned list, named `name`, in the
+    /// colour of `slot`.
+    pub fn pinned(index: usize, slot: usize, name: &str) -> Self {
+        PayloadTrail {
+            pinned: Some((index, slot)),
+            label: name.to_string(),
+            style: TrailStyle::pinned(slot),
+            id: 3 + slot as u32,
+            ..PayloadTrail::new(ModelKind::Exact, Models::Exact)
+        }
+    }
+
+    /// A ghost beside the current run (its unshaped twin or a pinned run):
+    /// drawn as a plain ball, under the current run's payload.
+    pub fn is_ghost(&self) -> bool {
+        self.unshaped || self.pinned.is_some()
     }
 
     /// Appends a sample (samples must come in time order). A sample with any
@@ -219,6 +242,8 @@ pub struct Trails {
     /// in this order, the exact path lies on top where the two coincide.
     trails: Vec<PayloadTrail>,
     run_generation: u64,
+    /// The pinned list's generation these trails were made for.
+    pinned_generation: u64,
     /// Time of the first sample in the trails, s.
     start: f64,
     /// Time of the last sample pushed (grid or interpolated).
@@ -228,7 +253,18 @@ pub struct Trails {
 impl Trails {
     /// Empty trails for the run `history`; `run_generation` names the run.
     pub fn new(history: &History, run_generation: u64) -> Self {
-        let mut trails: Vec<PayloadTrail> = Vec::new();
+        Self::with_pinned(history, &[], (run_generation, 0))
+    }
+
+    /// Empty trails for the run `history` and the `pinned` runs beside it;
+    /// `generations` names the run and the pinned list.
+    pub fn with_pinned(history: &History, pinned: &[PinnedRun], generations: (u64, u64)) -> Self {
+        // The pinned runs first, then the ghost: drawn under the current run.
+        let mut trails: Vec<PayloadTrail> = pinned
+            .iter()
+            .enumerate()
+            .map(|(i, r)| PayloadTrail::pinned(i, r.slot, &r.name))
+            .collect();
         // The ghost first: drawn under the shaped payload.
         if history.params().shaper.is_on() {
             trails.push(PayloadTrail::ghost());
@@ -241,7 +277,8 @@ impl Trails {
         );
         Trails {
             trails,
-            run_generation,
+            run_generation: generations.0,
+            pinned_generation: generations.1,
             start: 0.0,
             last_t: f64::NEG_INFINITY,
         }
@@ -252,6 +289,11 @@ impl Trails {
         self.run_generation
     }
 
+    /// The pinned list these trails were made for.
+    pub fn pinned_generation(&self) -> u64 {
+        self.pinned_generation
+    }
+
     fn clear_from(&mut self, start: f64) {
         for t in &mut self.trails {
             t.clear();
@@ -260,8 +302,22 @@ impl Trails {
         self.last_t = f64::NEG_INFINITY;
     }
 
-    fn push(&mut self, nl: &Sample, lin: Option<&Sample>, ghost: Option<&Sample>) {
+    /// Pushes the current run's samples at one time, and each pinned run's
+    /// `pinned(index)` where it has one later than its trail's last.
+    fn push(
+        &mut self,
+        nl: &Sample,
+        lin: Option<&Sample>,
+        ghost: Option<&Sample>,
+        pinned: impl Fn(usize) -> Option<Sample>,
+    ) {
         for t in &mut self.trails {
+            if let Some((i, _)) = t.pinned {
+                if let Some(p) = pinned(i).filter(|p| t.latest().is_none_or(|l| p.t > l.t)) {
+                    t.push(&p);
+                }
+                continue;
+            }
             match t.kind {
                 ModelKind::Exact if t.unshaped => {
                     if let Some(g) = ghost {
@@ -281,8 +337,10 @@ impl Trails {
         self.last_t = nl.t;
     }
 
-    /// Brings the trails to time `now.t`, keeping about `window` seconds of path.
-    pub fn sync(&mut self, history: &History, now: &Snapshot, window: f64) {
+    /// Brings the trails to time `now.t`, keeping about `window` seconds of
+    /// path; the `pinned` runs (those the trails were made with) follow the
+    /// same clock, on the same grid.
+    pub fn sync(&mut self, history: &History, pinned: &[PinnedRun], now: &Snapshot, window: f64) {
         let nl = history.exact_samples();
         let lin = history.linear_samples();
         let ghost = history.ghost_samples();
@@ -299,11 +357,24 @@ impl Trails {
             self.clear_from(wanted);
         }
         let from = nl.partition_point(|s| s.t < self.start || s.t <= self.last_t);
+        // A pinned run's grid sample at the time `t` (none where it has not
+        // recorded that far, or thinned it).
+        let on_grid = |t: f64| {
+            move |j: usize| {
+                let samples = pinned.get(j)?.history().exact_samples();
+                let s = samples.get(index_at(samples, t))?;
+                ((s.t - t).abs() < 1e-9).then_some(*s)
+            }
+        };
         for (i, s) in nl.iter().enumerate().take(i_now + 1).skip(from) {
-            self.push(s, lin.get(i), ghost.get(i));
+            self.push(s, lin.get(i), ghost.get(i), on_grid(s.t));
         }
         if now.t > self.last_t {
-            self.push(&now.exact, now.linear.as_ref(), now.ghost.as_ref());
+            let between = |j: usize| {
+                let h = pinned.get(j)?.history();
+                (now.t <= h.recorded_until()).then(|| h.snapshot(now.t).exact)
+            };
+            self.push(&now.exact, now.linear.as_ref(), now.ghost.as_ref(), between);
         }
     }
 
@@ -318,7 +389,9 @@ impl Trails {
             .iter_mut()
             .filter(|t| models.includes(t.kind))
             .map(|t| {
-                t.style = if t.unshaped {
+                t.style = if let Some((_, slot)) = t.pinned {
+                    TrailStyle::pinned(slot)
+                } else if t.unshaped {
                     TrailStyle::ghost()
                 } else {
                     TrailStyle::for_model(t.kind, models)

@@ -526,6 +526,19 @@ impl History {
         (self.nl.capacity() + self.lin.capacity() + self.gh.capacity()) * per
     }
 
+    /// This run on its exact model only (no linear model, no unshaped
+    /// ghost): a copy that records onward exactly as this one would, at a
+    /// third of the cost (a pinned run, [`super::pinned`]).
+    pub fn exact_only(&self) -> History {
+        let mut h = self.clone();
+        h.linear = Err(ParamError::LinearNeedsUniform);
+        h.lin = Vec::new();
+        h.ghost = None;
+        h.gh = Vec::new();
+        h.command = None;
+        h
+    }
+
     /// The same run recomputed from its start up to [`Self::recorded_until`],
     /// keeping every sample at full rate: bit for bit the samples this
     /// history recorded (its parameters, and an operated run's command

@@ -5,9 +5,13 @@
 //! * [`history`]: both models recorded on a grid, as the app, its plots and
 //!   `slewsway render` read them.
 //! * [`amplitude`]: the amplitude–frequency curve the app plots.
+//! * [`measures`]: how a run settles, sways and what its drives do.
+//! * [`pinned`]: earlier runs pinned beside the current one for comparison.
 
 pub mod amplitude;
 pub mod history;
+pub mod measures;
+pub mod pinned;
 pub mod sensitivity;
 
 use crate::format;

@@ -9,6 +9,7 @@ use crate::physics::antisway::SensitivityPoint;
 use crate::physics::{Models, Sample};
 use crate::sim::amplitude::Curve;
 use crate::sim::history::{index_at, History};
+use crate::sim::pinned::{Pinned, PinnedRun};
 use egui::Color32;
 use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 
@@ -18,6 +19,8 @@ pub const MAX_POINTS: usize = 3000;
 /// Everything the plots read.
 pub struct PlotInput<'a> {
     pub history: &'a History,
+    /// The runs pinned beside it: extra lines in every plot of the run.
+    pub pinned: &'a Pinned,
     pub models: Models,
     pub toggles: PlotToggles,
     /// Current time, s.
@@ -65,22 +68,47 @@ fn cursor(time: f64) -> VLine {
         .allow_hover(false)
 }
 
-/// The models to draw, bottom first: the linear one as a wide orange line
-/// under the exact one's narrow blue line, so that both stay visible where
-/// they coincide (as the ring around the payload in the 3D view).
-fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(&'static str, Color32, f32, &'a [Sample])> {
-    let mut v = Vec::new();
+/// A pinned run's colour in the plots (as its ghost's in the view).
+fn pinned_color(run: &PinnedRun) -> Color32 {
+    let [r, g, b] = crate::palette::pinned(run.slot);
+    Color32::from_rgb(r, g, b)
+}
+
+/// The pinned runs' lines: name, colour, exact samples.
+fn pinned_shown<'a>(
+    input: &'a PlotInput<'_>,
+) -> impl Iterator<Item = (String, Color32, &'a [Sample])> {
+    input
+        .pinned
+        .runs()
+        .iter()
+        .map(|r| (r.name.clone(), pinned_color(r), r.history().exact_samples()))
+}
+
+/// The lines to draw, bottom first: the pinned runs, then the linear model
+/// as a wide orange line under the exact one's narrow blue line, so that
+/// both stay visible where they coincide (as the ring around the payload in
+/// the 3D view).
+fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(String, Color32, f32, &'a [Sample])> {
+    let mut v: Vec<(String, Color32, f32, &[Sample])> = pinned_shown(input)
+        .map(|(name, color, samples)| (name, color, 1.5, samples))
+        .collect();
     if input.models.linear() && !input.history.linear_samples().is_empty() {
         let width = if input.models.exact() { 3.5 } else { 1.5 };
         v.push((
-            "linear",
+            "linear".to_string(),
             LINEAR_COLOR,
             width,
             input.history.linear_samples(),
         ));
     }
     if input.models.exact() {
-        v.push(("exact", EXACT_COLOR, 1.5, input.history.exact_samples()));
+        v.push((
+            "exact".to_string(),
+            EXACT_COLOR,
+            1.5,
+            input.history.exact_samples(),
+        ));
     }
     v
 }
@@ -207,6 +235,25 @@ fn machine_ui(
                 Machine::Lengths => [s.length, s.radius],
             }
         };
+        for (name, color, pinned) in pinned_shown(input) {
+            plot.line(
+                Line::new(
+                    format!("{a} {name}"),
+                    series(pinned, until, |s| [s.t, f(s)[0]]),
+                )
+                .color(color)
+                .width(1.5),
+            );
+            plot.line(
+                Line::new(
+                    format!("{b} {name}"),
+                    series(pinned, until, |s| [s.t, f(s)[1]]),
+                )
+                .color(color)
+                .width(1.5)
+                .style(LineStyle::dashed_loose()),
+            );
+        }
         plot.line(
             Line::new(a, series(samples, until, |s| [s.t, f(s)[0]]))
                 .color(EXACT_COLOR)
@@ -234,6 +281,16 @@ fn wind_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::I
     let samples = input.history.exact_samples();
     let until = input.history.recorded_until();
     time_plot("wind", height, group).show(ui, |plot| {
+        for (name, color, pinned) in pinned_shown(input) {
+            plot.line(
+                Line::new(
+                    format!("V {name}"),
+                    series(pinned, until, |s| [s.t, s.wind_speed]),
+                )
+                .color(color)
+                .width(1.5),
+            );
+        }
         plot.line(
             Line::new("V", series(samples, until, |s| [s.t, s.wind_speed]))
                 .color(EXACT_COLOR)
@@ -432,6 +489,13 @@ fn residual_sway_ui(
         .legend(legend())
         .show(ui, |plot| {
             let offset = |s: &Sample| [s.t, 1e3 * s.payload_in_boom.x.hypot(s.payload_in_boom.y)];
+            for (name, color, pinned) in pinned_shown(input) {
+                plot.line(
+                    Line::new(name, series(pinned, until, offset))
+                        .color(color)
+                        .width(1.5),
+                );
+            }
             plot.line(
                 Line::new(
                     "unshaped",
@@ -547,6 +611,9 @@ fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
             } else {
                 entry(ui, LINEAR_COLOR, "linear");
             }
+        }
+        for r in input.pinned.runs() {
+            entry(ui, pinned_color(r), &format!("pinned: {}", r.name));
         }
         ui.weak("· grey: now");
     });
@@ -664,9 +731,12 @@ fn tension_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui
     time_plot("tension", height, group).show(ui, |plot| {
         for (name, color, width, samples) in models_shown(input) {
             plot.line(
-                Line::new(name, series(samples, until, |s| [s.t, s.tension_ratio]))
-                    .color(color)
-                    .width(width),
+                Line::new(
+                    name.as_str(),
+                    series(samples, until, |s| [s.t, s.tension_ratio]),
+                )
+                .color(color)
+                .width(width),
             );
             if samples
                 .last()
@@ -741,12 +811,16 @@ fn relative_path_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32) {
 fn paths(plot: &mut egui_plot::PlotUi<'_>, input: &PlotInput<'_>, f: impl Fn(&Sample) -> [f64; 2]) {
     for (name, color, width, samples) in models_shown(input) {
         plot.line(
-            Line::new(name, series(samples, input.time, &f))
+            Line::new(name.as_str(), series(samples, input.time, &f))
                 .color(color)
                 .width(width),
         );
         if let Some(now) = samples.get(index_at(samples, input.time)) {
-            plot.points(Points::new(name, vec![f(now)]).color(color).radius(3.5));
+            plot.points(
+                Points::new(name.as_str(), vec![f(now)])
+                    .color(color)
+                    .radius(3.5),
+            );
         }
     }
 }

@@ -15,6 +15,7 @@ use crate::render::{Orbit, Scene};
 use crate::scene::{self, CameraRig, PayloadTrail, SceneOptions, Trails};
 use crate::settings::Settings;
 use crate::sim::history::{History, Snapshot};
+use crate::sim::pinned::Pinned;
 use glam::Vec3;
 
 /// Zoom limits: factor on the distance (or the half height) per unit of the crane's size.
@@ -99,6 +100,7 @@ impl ViewportState {
     fn prepare(
         &mut self,
         history: &History,
+        pinned: &Pinned,
         settings: &Settings,
         now: &Snapshot,
         run_generation: u64,
@@ -113,11 +115,14 @@ impl ViewportState {
         } else {
             0.0
         };
+        let generations = (run_generation, pinned.generation());
         let trails = match &mut self.trails {
-            Some(t) if t.run_generation() == run_generation => t,
-            _ => self.trails.insert(Trails::new(history, run_generation)),
+            Some(t) if (t.run_generation(), t.pinned_generation()) == generations => t,
+            _ => self
+                .trails
+                .insert(Trails::with_pinned(history, pinned.runs(), generations)),
         };
-        trails.sync(history, now, window);
+        trails.sync(history, pinned.runs(), now, window);
         trails.shown(settings.models)
     }
 
@@ -232,6 +237,7 @@ pub fn scene_now(
 ) -> Scene {
     let trails = vp.prepare(
         input.history,
+        input.pinned,
         input.settings,
         input.now,
         input.run_generation,
@@ -269,6 +275,8 @@ fn scene_of(
 /// What the viewport reads from the app.
 pub struct ViewportInput<'a> {
     pub history: &'a History,
+    /// The runs pinned beside it, drawn as named ghosts.
+    pub pinned: &'a Pinned,
     pub settings: &'a mut Settings,
     pub now: &'a Snapshot,
     pub run_generation: u64,
@@ -303,6 +311,7 @@ pub fn viewport_ui(
     let x = f64::from(input.settings.exaggeration);
     let trails = vp.prepare(
         input.history,
+        input.pinned,
         input.settings,
         input.now,
         input.run_generation,
@@ -339,13 +348,18 @@ pub fn viewport_ui(
         ui,
         rect,
         input.settings,
-        input.linear_unavailable.as_deref(),
+        (input.linear_unavailable.as_deref(), input.pinned),
         response.hovered(),
     );
 }
 
 /// The legend: which colour is which model, and the exaggeration.
-fn legend_ui(ui: &mut egui::Ui, settings: &Settings, linear_unavailable: Option<&str>) {
+fn legend_ui(
+    ui: &mut egui::Ui,
+    settings: &Settings,
+    linear_unavailable: Option<&str>,
+    pinned: &Pinned,
+) {
     let m = settings.models;
     let row = |ui: &mut egui::Ui, color, text: &str| {
         ui.horizontal(|ui| {
@@ -375,6 +389,14 @@ fn legend_ui(ui: &mut egui::Ui, settings: &Settings, linear_unavailable: Option<
             row(ui, LINEAR_COLOR, "linear (eqs 18–23)");
         }
     }
+    for r in pinned.runs() {
+        let [red, g, b] = crate::palette::pinned(r.slot);
+        row(
+            ui,
+            egui::Color32::from_rgb(red, g, b),
+            &format!("pinned: {}", r.name),
+        );
+    }
     if settings.exaggeration > 1.0 {
         ui.weak(format!("sway drawn ×{:.0}", settings.exaggeration));
     }
@@ -385,7 +407,7 @@ fn overlay_ui(
     ui: &mut egui::Ui,
     rect: egui::Rect,
     settings: &mut Settings,
-    linear_unavailable: Option<&str>,
+    (linear_unavailable, pinned): (Option<&str>, &Pinned),
     hovered: bool,
 ) {
     let frame = egui::Frame::popup(ui.style())
@@ -427,7 +449,7 @@ fn overlay_ui(
         .constrain_to(rect)
         .interactable(false)
         .show(&ctx, |ui| {
-            frame.show(ui, |ui| legend_ui(ui, settings, linear_unavailable))
+            frame.show(ui, |ui| legend_ui(ui, settings, linear_unavailable, pinned))
         });
     if hovered {
         let hint = "drag: orbit · right-drag: pan · wheel: zoom · double-click: reset";

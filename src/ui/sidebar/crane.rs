@@ -83,6 +83,37 @@ pub(super) fn params_ui(
             );
         }
     }
+    if sec == Section::Control && p.control.is_on() {
+        let c = p.control;
+        ui.horizontal_wrapped(|ui| {
+            for kind in [ControllerKind::Pd, ControllerKind::Lqr] {
+                let tip = match kind {
+                    ControllerKind::None => "Open loop",
+                    ControllerKind::Pd => {
+                        "The tip follows the sway: v = −g_p λ − g_d λ̇, on the slew and the trolley"
+                    }
+                    ControllerKind::Lqr => {
+                        "Optimal feedback designed on the paper's linear model (eq 15) at the current l, R and φ̇"
+                    }
+                };
+                if ui
+                    .radio(c.kind == kind, kind.label())
+                    .on_hover_text(tip)
+                    .clicked()
+                {
+                    let mut next = p;
+                    next.control = Control {
+                        kind,
+                        // Gains are the PD's own.
+                        gain_p: None,
+                        gain_d: None,
+                        ..c
+                    };
+                    out.params = Some((next, None));
+                }
+            }
+        });
+    }
     if sec.optional() {
         let mut on = sec.is_on(&p);
         let label = format!("{} on", sec.title());

@@ -6,8 +6,8 @@ use super::model_color;
 use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
 use crate::physics::task::{self, Task, TaskStatus};
+use crate::physics::{Control, ControllerKind, ShaperKind, Shaping};
 use crate::physics::{Drive, DriveKind, ModelKind, Models, MotionKind, ParamError, Params};
-use crate::physics::{ShaperKind, Shaping};
 use crate::report::{Info, InfoGroup};
 use crate::scenario::{
     self,
@@ -17,11 +17,14 @@ use crate::settings::{RateInput, Settings, ANIM_FPS, ANIM_SECONDS, PNG_SIDE_RANG
 use crate::sim::history::Snapshot;
 use std::collections::HashMap;
 
+mod compare;
 mod crane;
 mod display;
 mod export;
 mod readouts;
 mod task_section;
+use compare::compare_ui;
+pub use compare::PinAction;
 use crane::params_ui;
 use display::{display_ui, plots_toggles_ui};
 use export::export_ui;
@@ -57,6 +60,8 @@ pub struct SidebarOutput {
     pub task: Option<Option<Task>>,
     /// Forget the best result of the task under this name.
     pub forget_best: Option<String>,
+    /// Pin the current run, or unpin or rename a pinned one.
+    pub pin: Option<PinAction>,
 }
 
 /// An export or import button.
@@ -82,6 +87,8 @@ pub struct SidebarInput<'a> {
     pub operating: Option<[f64; 3]>,
     /// The task's standing (with a task on), and the name its best result is kept under.
     pub task: Option<(TaskStatus, String)>,
+    /// The runs pinned for comparison.
+    pub pinned: &'a crate::sim::pinned::Pinned,
 }
 
 fn section(ui: &mut egui::Ui, title: &str, open: bool, add: impl FnOnce(&mut egui::Ui)) {
@@ -131,6 +138,9 @@ pub fn sidebar_ui(
                     params_ui(ui, sec, settings, fields, &mut out);
                 });
             }
+            section(ui, "Compare runs", !input.pinned.is_empty(), |ui| {
+                compare_ui(ui, input, &mut out)
+            });
             section(ui, "Model", true, |ui| model_ui(ui, settings, input));
             section(ui, "Readouts", true, |ui| readouts_ui(ui, settings, input));
             section(ui, "Display", true, |ui| display_ui(ui, settings));

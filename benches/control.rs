@@ -1,0 +1,76 @@
+//! Feedback's cost (issue 21): the `feedback-stop` crane's 90° slew and 20 s
+//! after it, open loop and closed by PD and by the LQR at a 20 Hz control
+//! period, with the ideal sensor and with a 20 Hz camera (latency and
+//! noise). The open-loop run of a rigid crane takes the paper's step, a
+//! controlled one the general step (its trolley may move): the open-loop
+//! run on the general step is here too, as the like-for-like baseline.
+//! `bash scripts/bench-ratios.sh` prints the ratios.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use slewsway::physics::params::SensorSpec;
+use slewsway::physics::{antisway, ControllerKind, ExactModel, Params};
+use slewsway::scenario;
+use std::hint::black_box;
+
+fn run(p: &Params, general: bool, t_end: f64) -> f64 {
+    let mut m = antisway::model(p).expect("valid");
+    if general {
+        m = m.on_general_step();
+    }
+    m.advance_to(t_end).expect("converges");
+    black_box(m.sample()).payload_in_world.x
+}
+
+fn bench(c: &mut Criterion) {
+    let base = scenario::preset("feedback-stop")
+        .and_then(|s| s.params("feedback-stop"))
+        .expect("the preset");
+    let with = |kind, sensor| {
+        let mut p = base;
+        p.control.kind = kind;
+        p.control.sensor = sensor;
+        p
+    };
+    let camera = SensorSpec {
+        rate: 20.0,
+        latency: 0.1,
+        noise: 0.005,
+        resolution: 0.0,
+        seed: 1.0,
+    };
+    let t_end = 40.0;
+    let mut g = c.benchmark_group("control");
+    g.sample_size(20);
+    let open = with(ControllerKind::None, SensorSpec::default());
+    g.bench_function("open_loop", |b| b.iter(|| run(&open, false, t_end)));
+    g.bench_function("open_loop_general_step", |b| {
+        b.iter(|| run(&open, true, t_end))
+    });
+    for (name, kind, sensor) in [
+        ("pd_20hz", ControllerKind::Pd, SensorSpec::default()),
+        ("lqr_20hz", ControllerKind::Lqr, SensorSpec::default()),
+        ("lqr_20hz_camera", ControllerKind::Lqr, camera),
+    ] {
+        let p = with(kind, sensor);
+        g.bench_function(name, |b| b.iter(|| run(&p, false, t_end)));
+    }
+    g.finish();
+    // What the steps were: the controlled run's against the open loop's.
+    let steps = |p: &Params, general: bool| {
+        let mut m: ExactModel = antisway::model(p).expect("valid");
+        if general {
+            m = m.on_general_step();
+        }
+        m.advance_to(t_end).expect("converges");
+        m.steps()
+    };
+    eprintln!(
+        "steps to {t_end} s: open loop {}, on the general step {}, LQR {}",
+        steps(&open, false),
+        steps(&open, true),
+        steps(&with(ControllerKind::Lqr, SensorSpec::default()), false)
+    );
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
