@@ -3,7 +3,8 @@
 //! period, with the ideal sensor and with a 20 Hz camera (latency and
 //! noise). The open-loop run of a rigid crane takes the paper's step, a
 //! controlled one the general step (its trolley may move): the open-loop
-//! run on the general step is here too, as the like-for-like baseline.
+//! run on the general step is here too, as the like-for-like baseline, and
+//! both sampled on simulate's default 0.01 s grid (as the app records).
 //! `bash scripts/bench-ratios.sh` prints the ratios.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -19,6 +20,21 @@ fn run(p: &Params, general: bool, t_end: f64) -> f64 {
     }
     m.advance_to(t_end).expect("converges");
     black_box(m.sample()).payload_in_world.x
+}
+
+/// The run sampled as `simulate --dt 0.01` and the app record it: advanced
+/// to each k/100 s in turn.
+fn run_on_grid(p: &Params, general: bool, t_end: f64) -> f64 {
+    let mut m = antisway::model(p).expect("valid");
+    if general {
+        m = m.on_general_step();
+    }
+    let mut x = 0.0;
+    for k in 1..=(t_end * 100.0).round() as u32 {
+        m.advance_to(f64::from(k) / 100.0).expect("converges");
+        x += m.sample().payload_in_world.x;
+    }
+    black_box(x)
 }
 
 fn bench(c: &mut Criterion) {
@@ -54,6 +70,18 @@ fn bench(c: &mut Criterion) {
         let p = with(kind, sensor);
         g.bench_function(name, |b| b.iter(|| run(&p, false, t_end)));
     }
+    // As a user sees it: the output grid of 0.01 s (simulate's default dt,
+    // the app's recording).
+    let lqr = with(ControllerKind::Lqr, SensorSpec::default());
+    g.bench_function("open_loop_grid_100hz", |b| {
+        b.iter(|| run_on_grid(&open, false, t_end))
+    });
+    g.bench_function("open_loop_general_step_grid_100hz", |b| {
+        b.iter(|| run_on_grid(&open, true, t_end))
+    });
+    g.bench_function("lqr_20hz_grid_100hz", |b| {
+        b.iter(|| run_on_grid(&lqr, false, t_end))
+    });
     g.finish();
     // What the steps were: the controlled run's against the open loop's.
     let steps = |p: &Params, general: bool| {
@@ -64,11 +92,25 @@ fn bench(c: &mut Criterion) {
         m.advance_to(t_end).expect("converges");
         m.steps()
     };
+    let grid_steps = |p: &Params, general: bool| {
+        let mut m: ExactModel = antisway::model(p).expect("valid");
+        if general {
+            m = m.on_general_step();
+        }
+        for k in 1..=(t_end * 100.0).round() as u32 {
+            m.advance_to(f64::from(k) / 100.0).expect("converges");
+        }
+        m.steps()
+    };
     eprintln!(
-        "steps to {t_end} s: open loop {}, on the general step {}, LQR {}",
+        "steps to {t_end} s: open loop {}, on the general step {}, LQR {}; \
+         on the 0.01 s grid: open loop {}, on the general step {}, LQR {}",
         steps(&open, false),
         steps(&open, true),
-        steps(&with(ControllerKind::Lqr, SensorSpec::default()), false)
+        steps(&lqr, false),
+        grid_steps(&open, false),
+        grid_steps(&open, true),
+        grid_steps(&lqr, false),
     );
 }
 

@@ -308,7 +308,14 @@ pub struct Lqr {
     /// The design and its point: both axes coupled (eq 15 at the slew rate)
     /// without a hook block; with one, each axis's double pendulum at rest.
     designs: Vec<(DesignPoint, Design)>,
+    /// Designs made before, the latest last (at most [`KEPT_DESIGNS`]): a
+    /// slew braking passes the rates it accelerated through, and the
+    /// design of each is kept rather than made again.
+    kept: Vec<Vec<(DesignPoint, Design)>>,
 }
+
+/// Most earlier LQR designs kept for reuse.
+const KEPT_DESIGNS: usize = 32;
 
 /// One axis's LQR weights, by Bryson's rule (the largest acceptable value
 /// of each term).
@@ -366,6 +373,16 @@ impl Lqr {
         if self.designs.first().is_some_and(|(p, _)| p.near(&point, k)) {
             return &self.designs;
         }
+        if let Some(i) = self
+            .kept
+            .iter()
+            .rposition(|d| d.first().is_some_and(|(p, _)| p.near(&point, k)))
+        {
+            let found = self.kept.remove(i);
+            let old = std::mem::replace(&mut self.designs, found);
+            self.keep(old);
+            return &self.designs;
+        }
         let accels = input.tip_accels();
         let weights = [0, 1].map(|i| {
             let w = LQR_WEIGHTS[i];
@@ -381,6 +398,8 @@ impl Lqr {
                 payload,
             }
         });
+        let old = std::mem::take(&mut self.designs);
+        self.keep(old);
         self.designs = match input.hook {
             None => lqr::design_coupled(
                 input.gravity,
@@ -400,6 +419,20 @@ impl Lqr {
                 .collect(),
         };
         &self.designs
+    }
+}
+
+impl Lqr {
+    /// Keeps `designs` for reuse (the oldest kept goes beyond
+    /// [`KEPT_DESIGNS`]).
+    fn keep(&mut self, designs: Vec<(DesignPoint, Design)>) {
+        if designs.is_empty() {
+            return;
+        }
+        if self.kept.len() >= KEPT_DESIGNS {
+            self.kept.remove(0);
+        }
+        self.kept.push(designs);
     }
 }
 

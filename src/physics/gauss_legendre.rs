@@ -256,18 +256,25 @@ impl Predictor {
     }
 }
 
-/// See [`Predictor::weights`].
+/// See [`Predictor::weights`]: h times weights that depend on the tableau
+/// only, computed once (a step cut short by a corner or a control instant
+/// changes h, and the predictor asks again).
 pub fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
-    let nodes: [f64; 2 * S] = std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
-    let basis = |j: usize, x: f64| -> f64 {
-        (0..2 * S)
-            .filter(|&m| m != j)
-            .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
-            .product()
-    };
-    std::array::from_fn(|i| {
-        std::array::from_fn(|j| h * (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
-    })
+    static UNIT: std::sync::OnceLock<[[f64; 2 * S]; S]> = std::sync::OnceLock::new();
+    let unit = UNIT.get_or_init(|| {
+        let nodes: [f64; 2 * S] =
+            std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
+        let basis = |j: usize, x: f64| -> f64 {
+            (0..2 * S)
+                .filter(|&m| m != j)
+                .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
+                .product()
+        };
+        std::array::from_fn(|i| {
+            std::array::from_fn(|j| (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
+        })
+    });
+    unit.map(|row| row.map(|w| h * w))
 }
 
 /// The Gauss–Legendre matrix A diagonalised for the stage solver's Newton

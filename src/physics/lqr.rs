@@ -78,14 +78,23 @@ impl Mat {
     pub fn mul(&self, other: &Mat) -> Mat {
         assert_eq!(self.cols, other.rows);
         let mut m = Mat::zeros(self.rows, other.cols);
-        for i in 0..self.rows {
-            for k in 0..self.cols {
-                let a = self[(i, k)];
+        let n = other.cols;
+        if n == 0 {
+            return m;
+        }
+        // Row by row over slices (row i of the product is Σ_k a_ik · row k
+        // of `other`): the same sums in the same order as by indices.
+        for (row, a_row) in m
+            .data
+            .chunks_exact_mut(n)
+            .zip(self.data.chunks_exact(self.cols.max(1)))
+        {
+            for (&a, b_row) in a_row.iter().zip(other.data.chunks_exact(n)) {
                 if a == 0.0 {
                     continue;
                 }
-                for j in 0..other.cols {
-                    m[(i, j)] += a * other[(k, j)];
+                for (x, &b) in row.iter_mut().zip(b_row) {
+                    *x += a * b;
                 }
             }
         }

@@ -277,7 +277,18 @@ impl RateLimited {
 
     /// The unshaped axis at time `t` (s; at rest at its start before 0).
     fn base_state(&self, t: f64) -> MoveState {
-        let i = self.segments.partition_point(|s| s.t <= t);
+        // A run asks about its latest segments (a controller pushes at the
+        // run's head): look there first, then search the rest.
+        let n = self.segments.len();
+        let recent = n.saturating_sub(3);
+        let i = match self.segments[recent..]
+            .iter()
+            .position(|s| s.t > t || t.is_nan())
+        {
+            Some(j) if j > 0 || recent == 0 => recent + j,
+            Some(_) => self.segments[..recent].partition_point(|s| s.t <= t),
+            None => n,
+        };
         let Some(s) = i.checked_sub(1).map(|i| self.segments[i]) else {
             return MoveState {
                 value: self.value0,
