@@ -13,7 +13,11 @@
 //! coming period the planned rate plus the correction's stays within ± the
 //! axis's largest rate, and the planned acceleration plus the correction's
 //! within ± its acceleration, so no controller can drive an axis beyond its
-//! limits. Each control instant (and each sensor sample) is a step boundary
+//! limits. The rate reaches its command at the next instant, at the constant
+//! acceleration that takes it there (the zero-order hold the LQR is
+//! designed with) where the room allows, else at the room it has
+//! ([`super::operator::RateLimited::push_by`]): the run's corners are the
+//! control instants. Each control instant (and each sensor sample) is a step boundary
 //! of the exact model, so a controlled run replays bit for bit from the
 //! commands it recorded ([`Track`]).
 //!
@@ -748,7 +752,7 @@ impl ControlLoop {
             command.set(axis, v);
         }
         self.record.push(command);
-        let t_end = t + self.period;
+        let t_end = self.instant(self.next);
         let mut pushes = Vec::new();
         let Some(correction) = motions.correction() else {
             return Vec::new();
@@ -802,15 +806,14 @@ impl ControlLoop {
             };
             pushes.push((axis, target / max_rate, room));
         }
-        let mut corners = vec![t];
+        // Each axis's rate reaches its command at the next instant (or moves
+        // at its room all period): the corners are the instants.
         if let Some(c) = motions.correction_mut() {
             for (axis, d, accel) in pushes {
-                corners.extend(c.axis_mut(axis).push_within(t, d, accel));
+                c.axis_mut(axis).push_by(t, t_end, d, accel);
             }
         }
-        corners.sort_by(f64::total_cmp);
-        corners.dedup();
-        corners
+        vec![t, t_end]
     }
 }
 

@@ -275,6 +275,41 @@ impl RateLimited {
         self.impulses.convolve(t, |s| self.base_state(s))
     }
 
+    /// [`RateLimited::push_within`] for a controller's period from `t` to
+    /// `until`: the rate reaches the deflection's at `until` exactly, at
+    /// the constant acceleration that takes it there (the zero-order hold
+    /// of an acceleration, as the LQR is designed), if that is within
+    /// ± `accel`; else it moves at ± `accel` and has not arrived by
+    /// `until`. The only corners are `t` and `until`, which the next
+    /// command replaces from (so the run steps at the control instants).
+    pub fn push_by(&mut self, t: f64, until: f64, d: f64, accel: f64) {
+        let span = until - t;
+        let now = self.base_state(t);
+        let target = d * self.max_rate;
+        let needed = (target - now.rate).abs() / span;
+        if !(span > 0.0 && needed <= accel.min(self.accel) && needed > 0.0) {
+            // Not reachable within the period (or nothing to do): at the
+            // limit, its corner beyond `until` (replaced by then).
+            self.push_within(t, d, accel);
+            return;
+        }
+        let keep = self.segments.partition_point(|s| s.t < t);
+        self.segments.truncate(keep);
+        let a = (target - now.rate) / span;
+        self.segments.push(Segment {
+            t,
+            value: now.value,
+            rate: now.rate,
+            accel: a,
+        });
+        self.segments.push(Segment {
+            t: until,
+            value: now.value + now.rate * span + 0.5 * a * span * span,
+            rate: target,
+            accel: 0.0,
+        });
+    }
+
     /// The unshaped axis at time `t` (s; at rest at its start before 0).
     fn base_state(&self, t: f64) -> MoveState {
         // A run asks about its latest segments (a controller pushes at the
@@ -421,6 +456,30 @@ impl Correction {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_controller_period_reaches_its_rate_at_the_next_instant() {
+        // 0.5 m/s at most, 0.3 m/s² at most.
+        let mut r = RateLimited::new(25.0, 0.5, 0.3);
+        r.push_by(0.0, 0.05, 0.02, 0.3);
+        // 0.01 m/s in 0.05 s: 0.2 m/s², held all period, arriving at 0.05.
+        let mid = r.state(0.025);
+        assert!((mid.accel - 0.2).abs() < 1e-12, "{mid:?}");
+        let end = r.state(0.05);
+        assert_eq!(end.rate, 0.01);
+        assert_eq!(end.accel, 0.0);
+        assert!((end.value - (25.0 + 0.5 * 0.2 * 0.05 * 0.05)).abs() < 1e-15);
+        assert_eq!(r.breakpoints(), vec![0.05]);
+        // Too far for the period: at the room given, not arrived by then;
+        // the next period replaces the rest from its start.
+        r.push_by(0.05, 0.1, 1.0, 0.1);
+        assert!((r.state(0.07).accel - 0.1).abs() < 1e-12);
+        assert!(r.state(0.1).rate < 0.5);
+        r.push_by(0.1, 0.15, 0.01, 0.3);
+        let s = r.state(0.15);
+        assert!(s.rate == 0.005 && s.accel == 0.0, "{s:?}");
+        assert!(r.breakpoints().iter().all(|&c| c <= 0.15 + 1e-12));
+    }
 
     fn cmd(t: f64, slew: Option<f64>, hoist: Option<f64>) -> Command {
         Command {
