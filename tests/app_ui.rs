@@ -6,7 +6,8 @@
 //! The clock is kittest's mocked one (a quarter second per step), and the 3D
 //! view renders without MSAA, so every frame is reproducible. Snapshots are in
 //! `tests/snapshots/app_*.png`, compared with kittest's default per-pixel
-//! threshold; `UPDATE_SNAPSHOTS=1 cargo test --test app_ui` rewrites them.
+//! threshold and at most `EDGE_PIXELS` pixels apart; `UPDATE_SNAPSHOTS=1
+//! cargo test --test app_ui` rewrites them.
 
 use egui::{Key, Modifiers};
 use egui_kittest::kittest::Queryable;
@@ -53,6 +54,20 @@ fn paused() -> AppOptions {
     }
 }
 
+/// Pixels of a 1280 × 720 snapshot that may differ: lavapipe rasterises a
+/// few edge pixels of the 3D view differently from run to run as the
+/// tests share the machine (measured: at most 2), while any change of what
+/// is drawn moves hundreds.
+const EDGE_PIXELS: usize = 8;
+
+/// Compares the window with `tests/snapshots/{name}.png`.
+fn snapshot(h: &mut Harness<'_, SlewswayApp>, name: &str) {
+    h.snapshot_options(
+        name,
+        &egui_kittest::SnapshotOptions::new().max_failed_pixels(EDGE_PIXELS),
+    );
+}
+
 /// Types `text` into the field labelled `label` and presses Enter.
 fn type_into(h: &mut Harness<'_, SlewswayApp>, label: &str, text: &str) {
     h.get_by_label(label).scroll_to_me();
@@ -76,7 +91,7 @@ fn whole_window_on_the_paper_preset() {
     h.run_steps(8);
     let t = h.state().state.time;
     assert!((t - t0 - 2.0).abs() < 1e-6, "{t0} → {t}");
-    h.snapshot("app_paper");
+    snapshot(&mut h, "app_paper");
 }
 
 #[test]
@@ -91,7 +106,7 @@ fn each_view() {
         h.key_press(key);
         h.run_steps(2);
         assert_eq!(h.state().state.settings.view, view);
-        h.snapshot(name);
+        snapshot(&mut h, name);
     }
 }
 
@@ -110,7 +125,7 @@ fn plots_panel_with_every_plot() {
     assert!(h.state_mut().state.amplitude.wait(&params).is_some());
     h.run_steps(2);
     assert!((h.state().state.time - 5.0).abs() < 1e-9);
-    h.snapshot("app_plots");
+    snapshot(&mut h, "app_plots");
 }
 
 #[test]
@@ -158,7 +173,7 @@ fn linear_model_at_omega_above_k_says_why() {
     h.get_by_label_contains(
         "Linear model unavailable: the linear model needs a slewing rate ω below",
     );
-    h.snapshot("app_linear_unavailable");
+    snapshot(&mut h, "app_linear_unavailable");
 }
 
 #[test]
@@ -360,7 +375,7 @@ fn a_narrow_window_keeps_room_for_the_view() {
     // goes under the view switch.
     let [w, _] = h.state().viewport_texture_size().unwrap();
     assert!(w >= 190, "the 3D view is {w} px wide in a 760 px window");
-    h.snapshot("app_narrow");
+    snapshot(&mut h, "app_narrow");
 }
 
 /// The app's "Save PNG" of a view at a time is, byte for byte, what
@@ -456,7 +471,7 @@ fn energy_panel_books_every_power() {
         h.query_by_label("trolley work").is_none(),
         "no trolley move, no line"
     );
-    h.snapshot("app_energy");
+    snapshot(&mut h, "app_energy");
 }
 
 /// The shaped stop: the anti-sway plots (the rate command shaped and
@@ -505,7 +520,7 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
         .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
         .unwrap();
     assert!(at_design.residual_ratio < 0.05, "{at_design:?}");
-    h.snapshot("app_anti_sway");
+    snapshot(&mut h, "app_anti_sway");
 }
 
 /// Driving live: keys held over some frames become commands at step
@@ -554,7 +569,7 @@ fn a_run_driven_live_replays_bit_for_bit() {
         "on the grid"
     );
     assert!(st.history.exact_samples().last().unwrap().slew_angle > 0.1);
-    h.snapshot("app_driving");
+    snapshot(&mut h, "app_driving");
     {
         let s = &mut h.state_mut().state.settings;
         s.scenario_path = path("run.toml");
@@ -688,7 +703,7 @@ fn a_task_driven_with_the_keys_is_done_and_kept() {
     assert!(o.arrival_sway <= 0.01 && o.time < 20.0, "{o:?}");
     assert_eq!(st.settings.task_best.get("task-paper"), Some(&o));
     assert!(st.message.as_ref().unwrap().0.contains("Task done"));
-    h.snapshot("app_task_done");
+    snapshot(&mut h, "app_task_done");
 }
 
 /// The hook block and the wind in the app: the tower crane's container on
@@ -724,7 +739,7 @@ fn the_hook_block_and_the_wind_are_shown() {
     for name in ["wind work", "Hook mass m_h", "Mean wind V0"] {
         h.get_by_label(name);
     }
-    h.snapshot("app_hook_wind");
+    snapshot(&mut h, "app_hook_wind");
 }
 
 /// Runs compared side by side: the open loop pinned, the controller
@@ -771,5 +786,5 @@ fn a_pinned_run_is_compared_with_the_current_one() {
     // Named in the view's legend and in the plots' legend.
     assert_eq!(h.query_all_by_label("pinned: open loop").count(), 2);
     h.get_by_label("settle (s)");
-    h.snapshot("app_pinned");
+    snapshot(&mut h, "app_pinned");
 }
