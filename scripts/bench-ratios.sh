@@ -42,4 +42,9 @@ for case in ("pd_20hz", "lqr_20hz", "lqr_20hz_camera"):
     t = mean("control", case)
     print(f"control {case}: {t/1e6:.2f} ms per 40 s -> {t/open_loop:.2f}x the open loop "
           f"({open_loop/1e6:.2f} ms, paper's step), {t/general:.2f}x it on the general step ({general/1e6:.2f} ms)")
+grid_open = mean("control", "open_loop_grid_100hz")
+grid_general = mean("control", "open_loop_general_step_grid_100hz")
+grid_lqr = mean("control", "lqr_20hz_grid_100hz")
+print(f"control on the 0.01 s grid: LQR {grid_lqr/1e6:.2f} ms -> {grid_lqr/grid_open:.2f}x the open loop "
+      f"({grid_open/1e6:.2f} ms), {grid_lqr/grid_general:.2f}x it on the general step ({grid_general/1e6:.2f} ms)")
 PY
