@@ -276,15 +276,7 @@ impl Info {
 
     /// [`Info::measured`] with the residual sway taken over `window` s.
     pub fn measured_with_window(params: &Params, window: f64) -> Self {
-        let info = Info::new(params);
-        let planned = info.planned.as_ref().ok();
-        Info {
-            uniformity: planned.and_then(|m| Uniformity::measure(params, m)),
-            rest: planned.and_then(|m| RestReport::measure(params, m, window)),
-            gust_sway: gust_sway(params),
-            measures: Measures::measure(params, None, window, SETTLE_BAND),
-            ..info
-        }
+        Self::measured_run(params, None, window, SETTLE_BAND)
     }
 
     /// [`Info::measured_with_window`] with the measures of the run

@@ -41,22 +41,16 @@ impl TrailStyle {
     /// The unshaped run's ghost: a pale grey payload and paths, under the
     /// models' colours.
     pub fn ghost() -> Self {
-        let [r, g, b] = palette::GHOST;
-        let c = Color::srgb(r, g, b);
-        TrailStyle {
-            payload: c,
-            absolute: c,
-            relative: c,
-            ring: false,
-            path_width: 1.0,
-        }
+        Self::plain(palette::GHOST)
     }
-}
 
-impl TrailStyle {
     /// A pinned run's named ghost, in the colour of its `slot`.
     pub fn pinned(slot: usize) -> Self {
-        let [r, g, b] = palette::pinned(slot);
+        Self::plain(palette::pinned(slot))
+    }
+
+    /// Payload and paths all in one colour, a ball, paths of the usual width.
+    fn plain([r, g, b]: palette::Rgb) -> Self {
         let c = Color::srgb(r, g, b);
         TrailStyle {
             payload: c,

@@ -29,3 +29,8 @@ pub const EXACT_COLOR: Color32 = color(palette::EXACT);
 pub fn model_color(kind: ModelKind) -> Color32 {
     color(palette::model(kind))
 }
+
+/// The colour of the pinned run in `slot` (its ghost's, its lines').
+pub fn pinned_color(slot: usize) -> Color32 {
+    color(palette::pinned(slot))
+}

@@ -3,13 +3,13 @@
 //! amplitude–frequency characteristic x_max(ω). Linear and exact overlaid
 //! where both are shown; a cursor at the current time.
 
-use super::{EXACT_COLOR, LINEAR_COLOR};
+use super::{pinned_color, EXACT_COLOR, LINEAR_COLOR};
 use crate::choices::PlotToggles;
 use crate::physics::antisway::SensitivityPoint;
 use crate::physics::{Models, Sample};
 use crate::sim::amplitude::Curve;
 use crate::sim::history::{index_at, History};
-use crate::sim::pinned::{Pinned, PinnedRun};
+use crate::sim::pinned::Pinned;
 use egui::Color32;
 use egui_plot::{AxisHints, Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 
@@ -68,21 +68,17 @@ fn cursor(time: f64) -> VLine {
         .allow_hover(false)
 }
 
-/// A pinned run's colour in the plots (as its ghost's in the view).
-fn pinned_color(run: &PinnedRun) -> Color32 {
-    let [r, g, b] = crate::palette::pinned(run.slot);
-    Color32::from_rgb(r, g, b)
-}
-
 /// The pinned runs' lines: name, colour, exact samples.
 fn pinned_shown<'a>(
     input: &'a PlotInput<'_>,
 ) -> impl Iterator<Item = (String, Color32, &'a [Sample])> {
-    input
-        .pinned
-        .runs()
-        .iter()
-        .map(|r| (r.name.clone(), pinned_color(r), r.history().exact_samples()))
+    input.pinned.runs().iter().map(|r| {
+        (
+            r.name.clone(),
+            pinned_color(r.slot),
+            r.history().exact_samples(),
+        )
+    })
 }
 
 /// The lines to draw, bottom first: the pinned runs, then the linear model
@@ -613,7 +609,7 @@ fn legend_row_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
             }
         }
         for r in input.pinned.runs() {
-            entry(ui, pinned_color(r), &format!("pinned: {}", r.name));
+            entry(ui, pinned_color(r.slot), &format!("pinned: {}", r.name));
         }
         ui.weak("· grey: now");
     });

@@ -390,10 +390,9 @@ fn legend_ui(
         }
     }
     for r in pinned.runs() {
-        let [red, g, b] = crate::palette::pinned(r.slot);
         row(
             ui,
-            egui::Color32::from_rgb(red, g, b),
+            crate::ui::pinned_color(r.slot),
             &format!("pinned: {}", r.name),
         );
     }

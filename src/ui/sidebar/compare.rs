@@ -72,8 +72,7 @@ pub(super) fn compare_ui(ui: &mut egui::Ui, input: &SidebarInput<'_>, out: &mut 
 fn pinned_list_ui(ui: &mut egui::Ui, list: &Pinned, out: &mut SidebarOutput) {
     for (i, run) in list.runs().iter().enumerate() {
         ui.horizontal(|ui| {
-            let [r, g, b] = crate::palette::pinned(run.slot);
-            swatch(ui, egui::Color32::from_rgb(r, g, b));
+            swatch(ui, crate::ui::pinned_color(run.slot));
             let id = ui.scope_id().with(("pinned name", run.slot));
             let mut text = ui
                 .data_mut(|d| d.get_temp::<String>(id))
@@ -111,10 +110,9 @@ fn measures_table_ui(ui: &mut egui::Ui, input: &SidebarInput<'_>) {
         Option<&crate::report::Measures>,
     )> = std::iter::once(("now".to_string(), None, input.info.measures.as_ref()))
         .chain(input.pinned.runs().iter().map(|r| {
-            let [red, g, b] = crate::palette::pinned(r.slot);
             (
                 r.name.clone(),
-                Some(egui::Color32::from_rgb(red, g, b)),
+                Some(crate::ui::pinned_color(r.slot)),
                 r.measures.as_ref(),
             )
         }))
