@@ -2,8 +2,11 @@
 # Runs every test of slewsway, on a fresh Debian 12 machine too: installs what
 # the tests need (the software Vulkan driver for the renderer and UI snapshot
 # tests; for the browser test, web/test.sh installs chromium, playwright-core,
-# the wasm target and wasm-bindgen-cli), then formatting, lints (benchmarks
-# included), the test suite and the browser test.
+# the wasm target and wasm-bindgen-cli; for the Python package, a virtual
+# environment in target/py-venv with maturin, pytest, gymnasium and dask from
+# the Python registry), then formatting, lints (benchmarks and the Python
+# package's crate included), the test suite, the Python package's tests and
+# the browser test.
 #
 #   bash scripts/test.sh
 set -euo pipefail
@@ -39,5 +42,18 @@ cargo test --locked
 echo "== the gamepad feature (gilrs): clippy and its tests"
 cargo clippy --all-targets --locked --features gamepad -- -D warnings
 cargo test --locked --features gamepad --lib app::gamepad
+echo "== the Python package (python/): its crate's lints, its wheel, pytest"
+cargo clippy --locked -p slewsway-python -- -D warnings
+venv=target/py-venv
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+"$venv/bin/pip" install -q --upgrade pip
+"$venv/bin/pip" install -q "maturin>=1.9.4,<2" pytest "gymnasium>=1.0" "dask[distributed]" numpy
+# Built from the target directory and profile the tests above used (the
+# core is compiled once); `pip install ./python` builds the same package in
+# release.
+rm -rf target/wheels
+"$venv/bin/maturin" build --locked --profile dev --strip -m python/Cargo.toml --out target/wheels
+"$venv/bin/pip" install -q --force-reinstall --no-deps target/wheels/slewsway-*.whl
+SLEWSWAY_BIN="$PWD/target/debug/slewsway" "$venv/bin/python" -m pytest -q python/tests
 echo "== browser test (web/test.sh)"
 bash web/test.sh

@@ -11,11 +11,14 @@
 //!   ([`scenario::table`]) every front end reads.
 //! * [`settings`]: the display settings and what a front end starts the app with.
 //! * [`report`]: the derived constants and the CSV rows.
+//! * [`jobs`]: the commands' work (`simulate`, `info`, `shaping`, `sweep`)
+//!   from a request, for every front end.
 //! * [`share`]: the state as URL query parameters (links).
 //! * [`choices`], [`palette`], [`format`]: the display choices, the models'
 //!   colours, numbers as text; leaves that everything may use.
 //! * [`scene`]: the simulation as a plain scene description for the renderer.
 //! * [`render`]: the wgpu renderer (scene description → pixels), headless or in a window.
+//! * [`picture`]: a run recorded and drawn off-screen (the headless renderer's pictures).
 //!
 //! Over the core:
 //! * [`ui`]: the egui panels: sidebar, time bar, plots, the 3D viewport and its GPU bridge.
@@ -27,8 +30,10 @@ pub mod app;
 pub mod choices;
 pub mod cli;
 pub mod format;
+pub mod jobs;
 pub mod palette;
 pub mod physics;
+pub mod picture;
 pub mod render;
 pub mod report;
 pub mod scenario;

@@ -735,10 +735,30 @@ pub const SIMULATE_HEADER: &str =
 /// the rigging's tension over the payload's weight (empty without a hook
 /// block), and the wind speed at the payload (m/s).
 pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
+    for (i, v) in simulate_values(s, weight).iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        if let Some(x) = v {
+            push_round_trip(line, *x);
+        }
+    }
+    line.push('\n');
+}
+
+/// How many columns [`SIMULATE_HEADER`] names.
+pub const SIMULATE_COLUMNS: usize = 35;
+
+/// The cells of one row of `simulate` for sample `s` ([`simulate_row`]'s
+/// numbers, in [`SIMULATE_HEADER`]'s order; `None` for an empty cell).
+pub fn simulate_values(s: &Sample, weight: f64) -> [Option<f64>; SIMULATE_COLUMNS] {
     let b = s.payload_in_boom;
     let w = s.payload_in_world;
     let v = s.velocity_in_boom;
-    let values = [
+    let work = s.work.map(|w| w.as_array());
+    let hook = s.hook_in_world.map(|h| h.to_array());
+    let mut out = [None; SIMULATE_COLUMNS];
+    let always = [
         s.t,
         s.slew_angle,
         b.x,
@@ -760,42 +780,22 @@ pub fn simulate_row(line: &mut String, s: &Sample, weight: f64) {
         s.drive_torque,
         s.energy,
     ];
-    for (i, &x) in values.iter().enumerate() {
-        if i > 0 {
-            line.push(',');
-        }
-        push_round_trip(line, x);
+    for (cell, x) in out.iter_mut().zip(always) {
+        *cell = Some(x);
     }
     // Empty where the model keeps no record of the work (the analytic one).
-    line.push(',');
-    if let Some(r) = s.energy_residual {
-        push_round_trip(line, r);
-    }
-    for x in [s.kinetic, s.energy - s.kinetic] {
-        line.push(',');
-        push_round_trip(line, x);
-    }
-    let work = s.work.map(|w| w.as_array());
+    out[20] = s.energy_residual;
+    out[21] = Some(s.kinetic);
+    out[22] = Some(s.energy - s.kinetic);
     for i in 0..7 {
-        line.push(',');
-        if let Some(w) = work {
-            push_round_trip(line, w[i]);
-        }
+        out[23 + i] = work.map(|w| w[i]);
     }
-    let hook = s.hook_in_world.map(|h| h.to_array());
     for i in 0..3 {
-        line.push(',');
-        if let Some(h) = hook {
-            push_round_trip(line, h[i]);
-        }
+        out[30 + i] = hook.map(|h| h[i]);
     }
-    line.push(',');
-    if let Some(r) = s.rigging_tension_ratio {
-        push_round_trip(line, r);
-    }
-    line.push(',');
-    push_round_trip(line, s.wind_speed);
-    line.push('\n');
+    out[33] = s.rigging_tension_ratio;
+    out[34] = Some(s.wind_speed);
+    out
 }
 
 /// The CSV of `samples` (header and rows).
@@ -1037,6 +1037,30 @@ pub fn compare_table(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_simulate_cells_are_the_header_s_columns() {
+        assert_eq!(SIMULATE_HEADER.split(',').count(), SIMULATE_COLUMNS);
+        let s = Sample {
+            t: 1.5,
+            wind_speed: 3.0,
+            ..Sample::default()
+        };
+        let mut line = String::new();
+        simulate_row(&mut line, &s, 2.0);
+        let cells: Vec<&str> = line.trim_end().split(',').collect();
+        assert_eq!(cells.len(), SIMULATE_COLUMNS);
+        let values = simulate_values(&s, 2.0);
+        for (cell, v) in cells.iter().zip(values) {
+            match v {
+                Some(x) => assert_eq!(cell.parse::<f64>().ok(), Some(x)),
+                None => assert!(cell.is_empty()),
+            }
+        }
+        assert_eq!(values[0], Some(1.5));
+        assert_eq!(values[34], Some(3.0));
+        assert_eq!(values[20], None, "no energy residual recorded");
+    }
 
     #[test]
     fn one_list_feeds_the_table_and_the_json() {

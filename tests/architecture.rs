@@ -22,6 +22,10 @@ fn allowed(module: &str) -> Option<&'static [&'static str]> {
         "report" => &["physics", "sim", "scenario", "format"],
         "share" => &["physics", "choices", "scenario", "settings", "format"],
         "scene" => &["physics", "sim", "render", "choices", "palette", "format"],
+        "jobs" => &["physics", "sim", "scenario", "report", "format"],
+        "picture" => &[
+            "physics", "sim", "scene", "render", "choices", "settings", "format",
+        ],
         "ui" => &[
             "physics", "sim", "scenario", "settings", "report", "share", "choices", "palette",
             "format", "scene", "render",
@@ -32,11 +36,11 @@ fn allowed(module: &str) -> Option<&'static [&'static str]> {
         ],
         "cli" => &[
             "physics", "sim", "scenario", "settings", "report", "share", "choices", "palette",
-            "format", "scene", "render", "app",
+            "format", "scene", "render", "jobs", "picture", "app",
         ],
         "web" => &[
             "physics", "sim", "scenario", "settings", "report", "share", "choices", "palette",
-            "format", "scene", "render", "app",
+            "format", "scene", "render", "jobs", "picture", "app",
         ],
         _ => return None,
     })
@@ -45,7 +49,7 @@ fn allowed(module: &str) -> Option<&'static [&'static str]> {
 /// The core: no egui, no eframe, no front end.
 const CORE: &[&str] = &[
     "format", "physics", "palette", "choices", "render", "sim", "scenario", "settings", "report",
-    "share", "scene",
+    "share", "scene", "jobs", "picture",
 ];
 
 fn rust_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
@@ -324,4 +328,29 @@ fn the_physics_check_sees_a_circle_and_an_upward_import() {
     ];
     assert_eq!(circles(&graph), ["moves", "shaper"]);
     assert!(layer_of("shaper") < layer_of("moves"));
+}
+
+/// The Python package's crate (python/) is a front end over the core: it
+/// names only core modules of slewsway, never another front end (cli, app,
+/// ui, web).
+#[test]
+fn the_python_package_uses_only_the_core() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("python/src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    assert!(!files.is_empty(), "python/src has the package's crate");
+    let mut broken = Vec::new();
+    for file in &files {
+        let text = code(&std::fs::read_to_string(file).unwrap()).replace("slewsway::", "crate::");
+        for used in named_modules(&text) {
+            if !CORE.contains(&used.as_str()) {
+                broken.push(format!("{} uses slewsway::{used}", file.display()));
+            }
+        }
+    }
+    assert!(
+        broken.is_empty(),
+        "front end rule broken:\n{}",
+        broken.join("\n")
+    );
 }

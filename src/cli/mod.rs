@@ -8,16 +8,16 @@
 pub mod app;
 pub mod render;
 
-use crate::format;
+use crate::jobs;
 use crate::physics::antisway;
-use crate::physics::sweep::{self, SweepVariable};
+use crate::physics::sweep::SweepVariable;
 use crate::physics::{
     ControllerKind, DriveKind, ModelKind, Models, MotionKind, Motions, Params, ShaperKind,
 };
-use crate::report::{simulate_row, sweep_csv, Info, SIMULATE_HEADER};
+use crate::report::{simulate_row, SIMULATE_HEADER};
 use crate::scenario::table::{self, ParamRow};
 use crate::scenario::{self, Scenario, ScenarioError};
-use crate::sim::{self, TimeGrid};
+use crate::sim;
 use clap::{Args, Parser, Subcommand};
 use std::io::{self, Write};
 use std::path::PathBuf;
@@ -310,6 +310,11 @@ impl From<ScenarioError> for CliError {
         CliError::input(e)
     }
 }
+impl From<String> for CliError {
+    fn from(message: String) -> Self {
+        CliError::input(message)
+    }
+}
 impl From<sim::SimError> for CliError {
     fn from(e: sim::SimError) -> Self {
         CliError::input(e)
@@ -331,13 +336,8 @@ impl ScenarioArgs {
             || !self.params.given.is_empty()
     }
 
-    /// The scenario these flags describe (base, then overrides), and its name for messages.
-    pub fn scenario(&self) -> Result<(Scenario, String), CliError> {
-        let (base, source) = match (&self.preset, &self.scenario) {
-            (_, Some(path)) => (Scenario::load(path)?, path.display().to_string()),
-            (Some(name), None) => (scenario::preset(name)?, format!("preset '{name}'")),
-            (None, None) => (scenario::preset("paper")?, "preset 'paper'".to_string()),
-        };
+    /// The request these flags make: the base, then the overrides.
+    pub fn request(&self) -> scenario::Request {
         let mut over = Scenario::default();
         over.motion = self.motion;
         over.drive = self.drive;
@@ -346,34 +346,27 @@ impl ScenarioArgs {
         for &(row, v) in &self.params.given {
             over.set(row, v);
         }
-        let source = if over.is_empty() {
-            source
-        } else {
-            format!("{source} with the given flags")
-        };
-        Ok((base.overridden_by(&over), source))
+        scenario::Request {
+            preset: self.preset.clone(),
+            file: self.scenario.clone(),
+            over,
+        }
+    }
+
+    /// The scenario these flags describe (base, then overrides), and its name for messages.
+    pub fn scenario(&self) -> Result<(Scenario, String), CliError> {
+        Ok(self.request().scenario()?)
     }
 
     /// The validated parameters, and the preset they are when no flag changed it.
     pub fn params(&self) -> Result<(Params, String), CliError> {
-        let (s, source) = self.scenario()?;
-        let p = s.params(&source)?;
-        Ok((p, source))
+        Ok(self.request().params()?)
     }
 
     /// The validated parameters and, when the scenario has an operator's
     /// command track, the motions it gives them.
     pub fn run(&self) -> Result<(Params, Option<Motions>), CliError> {
-        let (s, source) = self.scenario()?;
-        let p = s.params(&source)?;
-        let motions = match &s.operator {
-            Some(commands) => Some(
-                Motions::operated(&p, commands)
-                    .map_err(|e| CliError::input(format!("{source}: {e}")))?,
-            ),
-            None => None,
-        };
-        Ok((p, motions))
+        self.request().run().map_err(CliError::input)
     }
 }
 
@@ -429,239 +422,70 @@ fn finish(res: io::Result<()>, path: &Option<PathBuf>) -> Result<(), CliError> {
 }
 
 fn simulate(a: &SimulateArgs) -> Result<(), CliError> {
-    let (params, motions) = a.scenario.run()?;
-    let grid = TimeGrid::new(a.duration, a.dt).map_err(CliError::input)?;
-    // Check that the model applies before creating the output file.
-    let simulation = match &motions {
-        Some(_) if a.model == ModelKind::Linear => {
-            return Err(CliError::input(
-                "the linear model (the paper's analytic solution) is for a uniform slew; \
-                 an operator's command track drives this run: use --model nonlinear",
-            ))
-        }
-        Some(_) => None,
-        None => Some(sim::Simulation::new(a.model, &params).map_err(CliError::input)?),
-    };
+    // Checked (the model applies) before the output file is created.
+    let job = jobs::simulate(&a.scenario.request(), a.model, a.duration, a.dt)
+        .map_err(CliError::input)?;
     let mut out = open_out(&a.out)?;
     let mut io_result = writeln!(out, "{SIMULATE_HEADER}");
     let mut line = String::with_capacity(320);
-    let weight = params.mass * params.gravity;
-    let mut row = |s: &crate::physics::Sample| {
+    let weight = job.weight();
+    job.run(|s| {
         if io_result.is_err() {
             return;
         }
         line.clear();
         simulate_row(&mut line, s, weight);
         io_result = out.write_all(line.as_bytes());
-    };
-    match (motions, simulation) {
-        (Some(m), _) => sim::run_motions_with(&params, m, &grid, &mut row)?,
-        (None, Some(s)) => s.run(&grid, &mut row)?,
-        (None, None) => {}
-    }
+    })?;
     finish(io_result.and_then(|()| out.flush()), &a.out)
 }
 
 fn sweep_cmd(a: &SweepArgs) -> Result<(), CliError> {
-    let (params, _) = a.scenario.params()?;
-    let (variable, from, to, limits) = match (a.omega_from, a.omega_to, a.length_from, a.length_to) {
-        (Some(f), Some(t), None, None) => (SweepVariable::Omega, f, t, crate::physics::params::OMEGA),
-        (None, None, Some(f), Some(t)) => (SweepVariable::Length, f, t, crate::physics::params::LENGTH),
-        _ => {
-            return Err(CliError::input(
-                "give the sweep range as --omega-from A --omega-to B (rad/s) or --length-from A --length-to B (m)",
-            ))
-        }
+    let (variable, from, to) = match (a.omega_from, a.omega_to, a.length_from, a.length_to) {
+        (Some(f), Some(t), None, None) => (SweepVariable::Omega, f, t),
+        (None, None, Some(f), Some(t)) => (SweepVariable::Length, f, t),
+        _ => return Err(CliError::input(jobs::SWEEP_RANGE_NEEDED)),
     };
-    for v in [from, to] {
-        limits.check(v).map_err(CliError::input)?;
-    }
-    if !(1..=100_000).contains(&a.points) {
-        return Err(CliError::input(format::out_of_range(
-            "--points",
-            a.points as f64,
-            "",
-            1.0,
-            1e5,
-        )));
-    }
-    if !(a.duration.is_finite() && a.duration > 0.0 && a.duration <= 1e5) {
-        return Err(CliError::input(format!(
-            "--duration = {} s is out of range: it must be above 0 and at most 100000 s",
-            format::short(a.duration)
-        )));
-    }
-    let models = a.model;
-    let values = sweep::linspace(from, to, a.points);
-    let points =
-        sweep::sweep(&params, variable, &values, a.duration, models).map_err(CliError::input)?;
-    let mut out = open_out(&a.out)?;
-    let text = sweep_csv(&points, models);
+    let range = jobs::SweepRange { variable, from, to };
+    let text = jobs::sweep(&a.scenario.request(), range, a.points, a.duration, a.model)
+        .map_err(CliError::input)?;
+    write_text(&text, &a.out)
+}
+
+/// Writes `text` to `path` (standard output when `None`).
+fn write_text(text: &str, path: &Option<PathBuf>) -> Result<(), CliError> {
+    let mut out = open_out(path)?;
     finish(
         out.write_all(text.as_bytes()).and_then(|()| out.flush()),
-        &a.out,
+        path,
     )
-}
-
-/// Checks a residual window, s.
-fn check_window(window: f64) -> Result<(), CliError> {
-    if window.is_finite() && window > 0.0 && window <= 1e4 {
-        Ok(())
-    } else {
-        Err(CliError::input(format!(
-            "--residual-window = {} s is out of range: it must be above 0 and at most 10000 s",
-            format::short(window)
-        )))
-    }
-}
-
-/// Checks a settle band, m.
-fn check_band(band: f64) -> Result<(), CliError> {
-    if band.is_finite() && band > 0.0 && band <= 100.0 {
-        Ok(())
-    } else {
-        Err(CliError::input(format!(
-            "--settle-band = {} m is out of range: it must be above 0 and at most 100 m",
-            format::short(band)
-        )))
-    }
 }
 
 fn info(a: &InfoArgs) -> Result<(), CliError> {
-    let (params, source) = a.scenario.params()?;
-    check_window(a.residual_window)?;
-    check_band(a.settle_band)?;
-    let (_, motions) = a.scenario.run()?;
-    let info = Info::measured_run(&params, motions, a.residual_window, a.settle_band);
-    if let Err(e) = &info.planned {
-        return Err(CliError::input(format!("{source}: {e}")));
-    }
-    // A scenario with a task: how its run (a command track, or the
-    // prescribed motion) does it.
-    let (scenario, _) = a.scenario.scenario()?;
-    let task = match &scenario.task {
-        Some(task) => {
-            let (_, motions) = a.scenario.run()?;
-            let status = crate::sim::task_status(&params, motions, task)
-                .map_err(|e| CliError::input(format!("{source}: {e}")))?;
-            Some(status)
-        }
-        None => None,
-    };
-    let text = if a.json {
-        let mut json = info.json();
-        if let (Some(status), Some(o)) = (&task, json.as_object_mut()) {
-            for (k, v) in crate::report::task_json(status) {
-                o.insert(k.to_string(), v);
-            }
-        }
-        format!("{json}\n")
-    } else {
-        let mut t = info.table(&source);
-        if let Some(status) = &task {
-            t.push_str(&crate::report::task_text(status));
-        }
-        t
-    };
-    let path = None;
-    let mut out = open_out(&path)?;
-    finish(
-        out.write_all(text.as_bytes()).and_then(|()| out.flush()),
-        &path,
+    let text = jobs::info(
+        &a.scenario.request(),
+        a.residual_window,
+        a.settle_band,
+        a.json,
     )
+    .map_err(CliError::input)?;
+    write_text(&text, &None)
 }
 
-/// `slewsway shaping`.
-///
-/// Long: `shaping`'s steps in order (the design, the sensitivity curve or the
-/// robust band, the CSV or JSON), each commented.
+/// `slewsway shaping`: the curves as CSV, each shaper's robust band on stderr.
 fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
-    let (params, _) = a.scenario.params()?;
-    check_window(a.residual_window)?;
-    let mut kinds = Vec::new();
-    for name in a
-        .shapers
-        .split(',')
-        .map(str::trim)
-        .filter(|n| !n.is_empty())
-    {
-        match ShaperKind::from_name(name).filter(|k| *k != ShaperKind::None) {
-            Some(k) => kinds.push(k),
-            None => {
-                return Err(CliError::input(format!(
-                    "--shapers: unknown shaper '{name}': each must be one of {}",
-                    ShaperKind::SHAPERS.map(ShaperKind::name).join(", ")
-                )))
-            }
-        }
+    let study = jobs::ShapingStudy {
+        shapers: a.shapers.clone(),
+        ratio_from: a.ratio_from,
+        ratio_to: a.ratio_to,
+        points: a.points,
+        residual_window: a.residual_window,
+    };
+    let result = jobs::shaping(&a.scenario.request(), &study).map_err(CliError::input)?;
+    for band in &result.bands {
+        eprintln!("{band}");
     }
-    if kinds.is_empty() {
-        return Err(CliError::input(
-            "--shapers is empty: name at least one shaper",
-        ));
-    }
-    if !(1..=10_000).contains(&a.points) {
-        return Err(CliError::input(format::out_of_range(
-            "--points",
-            a.points as f64,
-            "",
-            1.0,
-            1e4,
-        )));
-    }
-    for (flag, v) in [("--ratio-from", a.ratio_from), ("--ratio-to", a.ratio_to)] {
-        if !(v.is_finite() && (0.1..=10.0).contains(&v)) {
-            return Err(CliError::input(format::out_of_range(
-                flag, v, "", 0.1, 10.0,
-            )));
-        }
-    }
-    let design_length = params.shaper.length(params.length);
-    for (flag, r) in [("--ratio-from", a.ratio_from), ("--ratio-to", a.ratio_to)] {
-        let l = design_length / (r * r);
-        let limits = crate::physics::params::LENGTH;
-        if limits.check(l).is_err() {
-            return Err(CliError::input(format!(
-                "{flag} {} asks for a cable of l_d / ratio² = {} m, outside the {} to {} m allowed: \
-                 give a ratio between {} and {} for l_d = {} m",
-                format::short(r),
-                format::sig(l, 4),
-                format::short(limits.min),
-                format::short(limits.max),
-                format::sig((design_length / limits.max).sqrt(), 4),
-                format::sig((design_length / limits.min).sqrt(), 4),
-                format::short(design_length)
-            )));
-        }
-    }
-    let ratios = sweep::linspace(a.ratio_from, a.ratio_to, a.points);
-    let mut curves = Vec::new();
-    for kind in kinds {
-        let curve = antisway::sensitivity(&params, kind, &ratios, a.residual_window)
-            .map_err(CliError::input)?;
-        curves.push(curve);
-    }
-    for curve in &curves {
-        if let Some(first) = curve.first() {
-            let band = antisway::robust_band(curve, 0.05).map_or(
-                "over 5 % at the design point".to_string(),
-                |(lo, hi)| {
-                    format!(
-                        "under 5 % for l / l_d in [{}, {}]",
-                        format::sig(lo, 4),
-                        format::sig(hi, 4)
-                    )
-                },
-            );
-            eprintln!("{}: residual sway {band}", first.shaper.name());
-        }
-    }
-    let text = crate::report::shaping_csv(&curves);
-    let mut out = open_out(&a.out)?;
-    finish(
-        out.write_all(text.as_bytes()).and_then(|()| out.flush()),
-        &a.out,
-    )
+    write_text(&result.csv, &a.out)
 }
 
 /// A comma-separated list of choices, each one of `all` by `name`.
@@ -694,8 +518,8 @@ fn choices<T: Copy>(
 
 /// `slewsway compare`: the scenario under each shaper × controller.
 fn compare_cmd(a: &CompareArgs) -> Result<(), CliError> {
-    check_window(a.residual_window)?;
-    check_band(a.settle_band)?;
+    jobs::check_window(a.residual_window).map_err(CliError::input)?;
+    jobs::check_band(a.settle_band).map_err(CliError::input)?;
     let shapers = choices("--shapers", &a.shapers, &ShaperKind::ALL, ShaperKind::name)?;
     let controllers = choices(
         "--controllers",

@@ -9,14 +9,12 @@
 //! VK_ICD_FILENAMES=/nonexistent` simulates a machine without a driver.
 
 use super::{CliError, ScenarioArgs};
-use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, View};
 use crate::format;
-use crate::physics::Motions;
-use crate::physics::{Models, Params};
+use crate::physics::Models;
+use crate::picture::{self, Canvas, CanvasError, Picture};
 use crate::render::video::{VideoError, VideoKind, VideoWriter};
-use crate::render::{GpuContext, GpuError, HeadlessTarget, Renderer, RgbaImage, TARGET_FORMAT};
-use crate::scene::{self, CameraRig, PayloadTrail, SceneOptions, Trails};
-use crate::sim::history::History;
+use crate::render::RgbaImage;
 use crate::sim::Simulation;
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -24,12 +22,6 @@ use std::path::{Path, PathBuf};
 /// Exit code when no graphics adapter can be had.
 pub const EXIT_NO_GPU: i32 = 3;
 
-/// Longest simulated time a picture may show, s (a million path points per model).
-pub const MAX_TIME: f64 = 10_000.0;
-/// Image sides allowed, px (the device may allow less): the app's PNG
-/// export's ([`crate::settings::PNG_SIDE_RANGE`]).
-pub const MIN_SIDE: u32 = *crate::settings::PNG_SIDE_RANGE.start();
-pub const MAX_SIDE: u32 = *crate::settings::PNG_SIDE_RANGE.end();
 /// The highest frame rate of a sequence, frames per simulated second.
 pub const MAX_FPS: f64 = 1000.0;
 /// Most frames in one sequence.
@@ -103,24 +95,13 @@ pub struct RenderArgs {
 
 /// The checked request.
 struct Job {
-    params: Params,
-    /// An operator's command track's motions, if the scenario has one.
-    motions: Option<Motions>,
-    models: Models,
+    picture: Picture,
     /// Times of the frames, s.
     frames: Vec<f64>,
-    view: View,
-    size: [u32; 2],
-    trails: bool,
-    paths: Paths,
-    exaggeration: f64,
     sequence: bool,
     /// With --frames: an animation file instead of a directory of PNGs.
     video: Option<VideoKind>,
     fps: f64,
-    crane: CraneModel,
-    payload_size: Option<[f64; 3]>,
-    annotate: bool,
 }
 
 /// The checked request of `render`'s flags.
@@ -138,24 +119,8 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
             )))
         }
     };
-    for (name, v) in [("--width", a.width), ("--height", a.height)] {
-        in_range(
-            name,
-            f64::from(v),
-            "px",
-            f64::from(MIN_SIDE),
-            f64::from(MAX_SIDE),
-        )?;
-    }
-    in_range(
-        "--exaggerate",
-        a.exaggerate,
-        "",
-        EXAGGERATION.min,
-        EXAGGERATION.max,
-    )?;
     let start = a.time.unwrap_or(0.0);
-    in_range("--time", start, "s", 0.0, MAX_TIME)?;
+    picture::check([a.width, a.height], a.exaggerate, start).map_err(CliError::input)?;
     let frames = match a.frames {
         None => vec![start],
         Some(n) => {
@@ -167,10 +132,11 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
                 )));
             }
             let end = start + f64::from(n - 1) / a.fps;
-            if end > MAX_TIME {
+            if end > picture::MAX_TIME {
                 return Err(CliError::input(format!(
-                    "the sequence ends at t = {} s, past the {MAX_TIME} s allowed; use fewer frames, a higher --fps or an earlier --time",
-                    format::short(end)
+                    "the sequence ends at t = {} s, past the {} s allowed; use fewer frames, a higher --fps or an earlier --time",
+                    format::short(end),
+                    picture::MAX_TIME
                 )));
             }
             (0..n).map(|k| start + f64::from(k) / a.fps).collect()
@@ -192,21 +158,23 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
         Simulation::new(k, &params).map_err(CliError::input)?;
     }
     Ok(Job {
-        params,
-        motions,
-        models: a.model,
+        picture: Picture {
+            params,
+            motions,
+            models: a.model,
+            view: a.view,
+            size: [a.width, a.height],
+            trails: a.trails == OnOff::On,
+            paths: a.paths,
+            exaggeration: a.exaggerate,
+            crane: a.crane.or(scenario.crane).unwrap_or_default(),
+            payload_size: scenario.payload_size,
+            annotate: a.annotate,
+        },
         frames,
-        view: a.view,
-        size: [a.width, a.height],
-        trails: a.trails == OnOff::On,
-        paths: a.paths,
-        exaggeration: a.exaggerate,
         sequence: a.frames.is_some(),
         video: VideoKind::of(&a.out),
         fps: a.fps,
-        crane: a.crane.or(scenario.crane).unwrap_or_default(),
-        payload_size: scenario.payload_size,
-        annotate: a.annotate,
     })
 }
 
@@ -246,62 +214,6 @@ fn prepare_output(out: &Path, sequence: bool) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Records the run (the app's [`History`]) up to the last frame and keeps
-/// the tracks in step with it (the app's [`Trails`], the whole path in the
-/// window), calling `frame(k, tracks)` at each frame's time.
-fn simulate(
-    job: &Job,
-    mut frame: impl FnMut(usize, &[PayloadTrail]) -> Result<(), CliError>,
-) -> Result<Vec<PayloadTrail>, CliError> {
-    let end = job.frames.last().copied().unwrap_or(0.0);
-    let mut history = match &job.motions {
-        Some(m) => History::with_motions(&job.params, m.clone(), end),
-        None => History::with_max_duration(&job.params, end),
-    }
-    .map_err(CliError::input)?;
-    let mut tracks = Trails::new(&history, 0);
-    let window = if job.trails { end + 1.0 } else { 0.0 };
-    let mut shown = Vec::new();
-    for (k, &t) in job.frames.iter().enumerate() {
-        history.extend_to(t, usize::MAX);
-        if let Some(why) = history.failure() {
-            return Err(CliError::input(why));
-        }
-        tracks.sync(&history, &[], &history.snapshot(t), window);
-        shown = tracks.shown(job.models);
-        frame(k, &shown)?;
-    }
-    Ok(shown)
-}
-
-fn render_frame(
-    ctx: &GpuContext,
-    renderer: &mut Renderer,
-    target: &HeadlessTarget,
-    job: &Job,
-    rig: CameraRig,
-    t: f64,
-    tracks: &[PayloadTrail],
-) -> Result<RgbaImage, CliError> {
-    let (absolute, relative) = job.paths.in_view(job.view);
-    let options = SceneOptions {
-        rig,
-        size: job.size,
-        absolute_paths: job.trails && absolute,
-        relative_paths: job.trails && relative,
-        exaggeration: job.exaggeration,
-        labels: true,
-        zone: None,
-        crane: job.crane,
-        payload_size: job.payload_size,
-        annotate: job.annotate,
-    };
-    let scene = scene::build_scene(&job.params, t, tracks, &options);
-    renderer
-        .render_to_image(&ctx.device, &ctx.queue, target, &scene)
-        .map_err(|message| CliError { code: 1, message })
-}
-
 /// A video error as the CLI reports it: exit 3 for a missing tool (as for a
 /// missing GPU), 1 for a file that could not be written.
 fn video_error(e: VideoError) -> CliError {
@@ -324,67 +236,35 @@ fn save(image: &RgbaImage, path: &Path) -> Result<(), CliError> {
 pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     let job = check(a)?;
     prepare_output(&a.out, job.sequence)?;
-    let ctx = GpuContext::headless().map_err(|e: GpuError| CliError {
-        code: EXIT_NO_GPU,
-        message: e.to_string(),
+    let picture = &job.picture;
+    let mut canvas = Canvas::new(picture.size, a.deterministic).map_err(|e| match e {
+        CanvasError::NoAdapter(message) => CliError {
+            code: EXIT_NO_GPU,
+            message,
+        },
+        CanvasError::TooLarge(message) => CliError::input(message),
     })?;
-    let max = ctx.max_image_side();
-    if job.size[0] > max || job.size[1] > max {
-        return Err(CliError::input(format!(
-            "{}×{} px is larger than this graphics adapter allows ({max} px a side)",
-            job.size[0], job.size[1]
-        )));
-    }
-    let samples = if a.deterministic {
-        1
-    } else {
-        ctx.msaa_sample_count(TARGET_FORMAT)
-    };
-    let mut renderer = Renderer::new(&ctx.device, TARGET_FORMAT, samples);
-    let target = HeadlessTarget::new(&ctx.device, job.size);
     let last = job.frames.len() - 1;
+    let drawn = |message| CliError { code: 1, message };
 
     if !job.sequence {
-        let tracks = simulate(&job, |_, _| Ok(()))?;
-        let t = job.frames[last];
-        let rig = scene::default_rig(
-            job.view,
-            &job.params,
-            t,
-            &tracks,
-            job.size,
-            job.exaggeration,
-        );
-        let image = render_frame(&ctx, &mut renderer, &target, &job, rig, t, &tracks)?;
+        let image = picture
+            .still(&mut canvas, job.frames[last])
+            .map_err(CliError::input)?;
         return save(&image, &a.out);
     }
 
     // A sequence keeps one camera, framed for the whole run: simulate once to
     // find it, then again, rendering as the paths grow.
-    let full = simulate(&job, |_, _| Ok(()))?;
-    let rig = scene::default_rig(
-        job.view,
-        &job.params,
-        job.frames[last],
-        &full,
-        job.size,
-        job.exaggeration,
-    );
-    drop(full);
+    let full = picture.record::<CliError>(&job.frames, |_, _| Ok(()))?;
+    let rig = picture.rig(job.frames[last], &full);
     let mut video = match job.video {
         Some(kind) => {
             // The palette from the last frame, which shows the whole paths.
             let sample = if kind == VideoKind::Gif {
-                let full = simulate(&job, |_, _| Ok(()))?;
-                render_frame(
-                    &ctx,
-                    &mut renderer,
-                    &target,
-                    &job,
-                    rig,
-                    job.frames[last],
-                    &full,
-                )?
+                picture
+                    .draw(&mut canvas, rig, job.frames[last], &full)
+                    .map_err(drawn)?
             } else {
                 RgbaImage {
                     width: 0,
@@ -393,12 +273,13 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
                 }
             };
             Some(
-                VideoWriter::create(kind, &a.out, job.size, job.fps, &sample)
+                VideoWriter::create(kind, &a.out, picture.size, job.fps, &sample)
                     .map_err(video_error)?,
             )
         }
         None => None,
     };
+    drop(full);
     let digits = (last.max(1).ilog10() + 1).max(4) as usize;
     let bar = indicatif::ProgressBar::new(job.frames.len() as u64);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -406,16 +287,10 @@ pub fn render(a: &RenderArgs) -> Result<(), CliError> {
     ) {
         bar.set_style(style);
     }
-    simulate(&job, |k, tracks| {
-        let image = render_frame(
-            &ctx,
-            &mut renderer,
-            &target,
-            &job,
-            rig,
-            job.frames[k],
-            tracks,
-        )?;
+    picture.record::<CliError>(&job.frames, |k, tracks| {
+        let image = picture
+            .draw(&mut canvas, rig, job.frames[k], tracks)
+            .map_err(drawn)?;
         match &mut video {
             Some(v) => v.push(&image).map_err(video_error)?,
             None => save(&image, &a.out.join(format!("frame_{k:0digits$}.png")))?,

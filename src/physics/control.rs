@@ -134,7 +134,7 @@ pub struct Deflections {
 }
 
 /// A feedback controller, called at each control instant.
-pub trait Controller: fmt::Debug + Send {
+pub trait Controller: fmt::Debug + Send + Sync {
     /// The correction's deflections for `input`.
     fn command(&mut self, input: &ControlInput<'_>) -> Deflections;
     /// A copy (models are cloned to be rewound).
@@ -485,6 +485,18 @@ impl Controller for Lqr {
     }
 }
 
+/// The control instant k·T_c of the period `period` (s): k/q when T_c =
+/// 1/q for a whole q (so that 20 Hz gives 0.15, on the output grid and the
+/// sensor's j/f_s, not 0.15000000000000002), else k times T_c; never a sum.
+pub fn instant(period: f64, k: u64) -> f64 {
+    let q = (1.0 / period).round();
+    if q >= 1.0 && (q * period - 1.0).abs() < 1e-12 {
+        k as f64 / q
+    } else {
+        k as f64 * period
+    }
+}
+
 /// A recorded command track played back as a controller: at each control
 /// instant the deflections the track holds there (the replay of a
 /// controlled run, without its controller).
@@ -634,10 +646,7 @@ impl ControlLoop {
     /// The correction `params`' axes allow: the slew at ω and its
     /// acceleration, the trolley's and the hoist's speeds and accelerations.
     pub fn correction(params: &Params) -> Correction {
-        let slew_accel = match params.motion {
-            super::params::SlewMotion::StartStop { max_accel, .. } => max_accel,
-            super::params::SlewMotion::Uniform => super::motions::DEFAULT_OPERATOR_ACCEL,
-        };
+        let slew_accel = super::motions::operator_slew_accel(params);
         let axis = |m: Option<super::params::Move>| m.map_or((0.0, 0.0), |m| (m.speed, m.accel));
         Correction::new([
             (params.omega, slew_accel),
@@ -660,12 +669,7 @@ impl ControlLoop {
     /// that 20 Hz gives 0.15, on the output grid and the sensor's j/f_s,
     /// not 0.15000000000000002), else k times T_c; never a sum.
     pub fn instant(&self, k: u64) -> f64 {
-        let q = (1.0 / self.period).round();
-        if q >= 1.0 && (q * self.period - 1.0).abs() < 1e-12 {
-            k as f64 / q
-        } else {
-            k as f64 * self.period
-        }
+        instant(self.period, k)
     }
 
     /// The next event after the last handled: a control instant or a

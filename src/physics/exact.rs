@@ -61,8 +61,8 @@ use super::general_step::{self, GeneralSolver, GeneralState};
 use super::hook::{self, Rigging};
 use super::kinematics::{Kinematics, MoveState};
 use super::lqr::HookModel;
-use super::motions::{Motions, SlewProfile};
-use super::operator::Axis;
+use super::motions::{Motions, OperatorError, SlewProfile};
+use super::operator::{Axis, Command};
 use super::paper_step;
 use super::params::{ParamError, Params};
 use super::sample::{Sample, Work};
@@ -291,6 +291,36 @@ impl ExactModel {
         self.motions = motions;
     }
 
+    /// An operator's next command `c` at the model's current time, on an
+    /// operated run ([`ExactModel::operated`]) whose track so far has
+    /// `index` commands: [`ExactModel::set_motions`] with the track one
+    /// command longer, the motions and the corners ahead updated in place
+    /// (the same steps as the replay of the whole track, at a cost that
+    /// does not grow with it). The model's motions then forget the track
+    /// before now (it only goes forward): its memory does not grow either.
+    pub fn command(&mut self, c: &Command, index: usize) -> Result<(), OperatorError> {
+        self.motions.push_command(&self.params, c, index)?;
+        if let Some(control) = &mut self.control {
+            control.replanned(&self.motions);
+        }
+        let now = self.t;
+        // The model only goes forward: the corners passed are dropped (but
+        // the last, where the step stands), those ahead are the new motions'.
+        let passed = self.breakpoints.partition_point(|&b| b <= now);
+        self.breakpoints.truncate(passed);
+        if passed > 64 {
+            self.breakpoints.drain(..passed - 1);
+        }
+        self.motions.forget_before(now);
+        let mut ahead = self.motions.breakpoints_after(now);
+        ahead.extend(self.air.breakpoints().into_iter().filter(|&b| b > now));
+        ahead.sort_by(f64::total_cmp);
+        ahead.dedup();
+        self.breakpoints.extend(ahead);
+        self.driven = self.driven.take().map(|d| d.following(&self.motions));
+        Ok(())
+    }
+
     /// The same model on the general step of [`super::dynamics`] even where
     /// the paper's step applies (to check one against the other).
     pub fn on_general_step(mut self) -> Self {
@@ -515,7 +545,7 @@ impl ExactModel {
 
     /// The measured body (the hook, else the payload) and the payload now:
     /// their horizontal offsets from the tip and rates, boom axes.
-    fn bodies(&self) -> (Measured, Measured) {
+    pub fn bodies(&self) -> (Measured, Measured) {
         let k = self.motions.at(self.t);
         let (l, ldot) = (k.length.value, k.length.rate);
         let hook = l * self.cable;

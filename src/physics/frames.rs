@@ -32,6 +32,17 @@ pub fn world_from_boom_vector(slew_angle: f64, v_boom: DVec3) -> DVec3 {
     )
 }
 
+/// Rotates a vector from inertial axes to boom axes (the inverse of
+/// [`world_from_boom_vector`]).
+pub fn boom_from_world_vector(slew_angle: f64, v_world: DVec3) -> DVec3 {
+    let (s, c) = slew_angle.sin_cos();
+    DVec3::new(
+        s * v_world.x - c * v_world.y,
+        c * v_world.x + s * v_world.y,
+        v_world.z,
+    )
+}
+
 /// Position of a payload, in the boom frame (origin A_st), from the unit
 /// vector `cable` (boom axes) pointing from the boom tip B to the payload.
 pub fn boom_from_cable(length: f64, cable: DVec3) -> DVec3 {
@@ -97,6 +108,19 @@ pub fn axis_from_boom(radius: f64, length: f64, p_boom: DVec3) -> DVec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn boom_from_world_undoes_world_from_boom() {
+        let v = DVec3::new(0.3, -1.2, 0.7);
+        for phi in [0.0, 0.4, 2.5, -1.1] {
+            let back = boom_from_world_vector(phi, world_from_boom_vector(phi, v));
+            assert!((back - v).length() < 1e-15, "{phi}: {back}");
+        }
+        // At φ = 0 the boom points along x2: radial y1 is x2, trailing x1 is −y2.
+        let radial = world_from_boom_vector(0.0, DVec3::Y);
+        assert!((radial - DVec3::X).length() < 1e-15);
+        assert!((boom_from_world_vector(0.0, -DVec3::Y) - DVec3::X).length() < 1e-15);
+    }
 
     #[test]
     fn eq22_maps_a_st_to_below_the_tip() {

@@ -307,10 +307,7 @@ impl Motions {
         // The anti-sway assist: the operator's limited rates shaped live.
         let impulses = params.shaper_design();
         let named = |axis: Axis| commands.iter().position(|c| c.get(axis).is_some());
-        let slew_accel = match params.motion {
-            SlewMotion::StartStop { max_accel, .. } => max_accel,
-            SlewMotion::Uniform => DEFAULT_OPERATOR_ACCEL,
-        };
+        let slew_accel = operator_slew_accel(params);
         let slew = RateLimited::from_track(Axis::Slew, commands, 0.0, params.omega, slew_accel)
             .shaped(impulses);
         let axis = |axis: Axis,
@@ -494,6 +491,115 @@ impl Motions {
         v
     }
 
+    /// An operator's next command `c` on operated motions
+    /// ([`Motions::operated`]), taken where the track ends: the same
+    /// motions as [`Motions::operated`] of the track with `c` appended
+    /// (each axis pushed the same way), without going over the track
+    /// again. `index` is the command's place in the track (for messages);
+    /// `params` the crane's (its moves and the operator's bounds).
+    pub fn push_command(
+        &mut self,
+        params: &Params,
+        c: &Command,
+        index: usize,
+    ) -> Result<(), OperatorError> {
+        let limits = operator_limits(params);
+        if let Some(d) = c.get(Axis::Slew) {
+            // The reference is the same track: let go of it so that the
+            // slew's limiter is not copied, then share it again.
+            self.reference = SlewProfile::Uniform { omega: 0.0 };
+            if let SlewProfile::Operated(r) = &mut self.slew {
+                Arc::make_mut(r).push(c.t, d);
+            }
+            self.reference = self.slew.clone();
+        }
+        for (axis, m, bounds, drive, v0) in [
+            (
+                Axis::Hoist,
+                &mut self.hoist,
+                limits.0,
+                params.hoist,
+                self.length,
+            ),
+            (
+                Axis::Trolley,
+                &mut self.trolley,
+                limits.1,
+                params.trolley,
+                self.radius,
+            ),
+        ] {
+            let Some(d) = c.get(axis) else { continue };
+            // The first command naming the axis starts its limiter, as
+            // [`Motions::operated`] does.
+            if m.is_none() {
+                let drive = drive.ok_or(OperatorError::NoDrive { index, axis })?;
+                let r = RateLimited::new(v0, drive.speed, drive.accel).shaped(self.impulses);
+                *m = Some(AxisMotion::Operated(Arc::new(r)));
+            }
+            let Some(AxisMotion::Operated(r)) = m else {
+                return Err(OperatorError::NoDrive { index, axis });
+            };
+            let r = Arc::make_mut(r);
+            r.push(c.t, d);
+            let (lo, hi) = r.range_from(c.t);
+            for v in [lo, hi] {
+                if bounds.check(v).is_err() {
+                    return Err(OperatorError::Range {
+                        axis,
+                        value: v,
+                        limits: bounds,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Forgets what no time from `t` (s) on looks at, for operated motions
+    /// that only go forward ([`RateLimited::forget_before`]): their state
+    /// from `t` on is the same to the bit; before `t` they are no longer
+    /// the track's (what a replay of the whole track gives there).
+    pub fn forget_before(&mut self, t: f64) {
+        self.reference = SlewProfile::Uniform { omega: 0.0 };
+        if let SlewProfile::Operated(r) = &mut self.slew {
+            Arc::make_mut(r).forget_before(t);
+        }
+        self.reference = self.slew.clone();
+        for m in [&mut self.hoist, &mut self.trolley].into_iter().flatten() {
+            if let AxisMotion::Operated(r) = m {
+                Arc::make_mut(r).forget_before(t);
+            }
+        }
+    }
+
+    /// The corners after `t` (s), in order: [`Motions::breakpoints`] from
+    /// `t` on, for operated motions without going over their past.
+    pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
+        let profile = |p: &SlewProfile| match p {
+            SlewProfile::Operated(r) => r.breakpoints_after(t),
+            other => other.breakpoints().into_iter().filter(|&b| b > t).collect(),
+        };
+        let mut v = profile(&self.slew);
+        if self.drive.is_some() {
+            v.extend(profile(&self.reference));
+        }
+        for m in [&self.hoist, &self.trolley].into_iter().flatten() {
+            match m {
+                AxisMotion::Operated(r) => v.extend(r.breakpoints_after(t)),
+                other => v.extend(other.breakpoints().into_iter().filter(|&b| b > t)),
+            }
+        }
+        if let Some(c) = &self.correction {
+            for axis in Axis::ALL {
+                v.extend(c.axis(axis).breakpoints_after(t));
+            }
+        }
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
     /// When the crane has come to rest, s: the end of the slew (for a
     /// speed drive, of its reference and the creep after it,
     /// [`settle_time`]) and of the hoist and trolley moves. `None` for a
@@ -569,6 +675,42 @@ pub fn settle_time(params: &Params) -> f64 {
     } else {
         cap
     }
+}
+
+/// The boom's acceleration limit under an operator, rad/s²: the
+/// start–stop slew's, else [`DEFAULT_OPERATOR_ACCEL`].
+pub fn operator_slew_accel(params: &Params) -> f64 {
+    match params.motion {
+        SlewMotion::StartStop { max_accel, .. } => max_accel,
+        SlewMotion::Uniform => DEFAULT_OPERATOR_ACCEL,
+    }
+}
+
+/// Whether the hoist or the trolley of `params`, where `k` has it and
+/// moving toward its operator bound ([`operator_limits`]) under the
+/// deflection `d`, must brake now to stop before it, with `margin` s of
+/// travel at its rate to spare (the time until the next command). The
+/// slew has no bound.
+pub fn must_brake(params: &Params, k: &Kinematics, axis: Axis, d: f64, margin: f64) -> bool {
+    let (hoist, trolley) = operator_limits(params);
+    let (state, limits, m) = match axis {
+        Axis::Slew => return false,
+        Axis::Hoist => (k.length, hoist, params.hoist),
+        Axis::Trolley => (k.radius, trolley, params.trolley),
+    };
+    let Some(m) = m else { return false };
+    let rate = if d == 0.0 { state.rate } else { d * m.speed };
+    let dir = rate.signum();
+    if rate == 0.0 {
+        return false;
+    }
+    let room = if dir > 0.0 {
+        limits.max - state.value
+    } else {
+        state.value - limits.min
+    };
+    let v = rate.abs().max(state.rate.abs());
+    room <= v * v / (2.0 * m.accel) + v * margin
 }
 
 /// Where an operator may take the cable and the trolley: the cable down to

@@ -340,11 +340,34 @@ impl RateLimited {
 
     /// Every corner (a command, a rate reaching its target), in order.
     pub fn breakpoints(&self) -> Vec<f64> {
+        self.breakpoints_after(0.0)
+    }
+
+    /// Forgets the segments no time from `t` (s) on looks at (those that
+    /// ended, shaped impulses' delays included, before it): a run that
+    /// only goes forward keeps what it needs, its state from `t` on the
+    /// same to the bit. Before `t` it is no longer the track's.
+    pub fn forget_before(&mut self, t: f64) {
+        let latest = self.impulses.iter().map(|(ti, _)| ti).fold(0.0, f64::max);
+        // The segment in effect at t − latest stays, and all after it.
+        let in_effect = self.segments.partition_point(|s| s.t <= t - latest);
+        let drop = in_effect.saturating_sub(1);
+        if drop > 64 {
+            self.segments.drain(..drop);
+        }
+    }
+
+    /// The corners after `t` (s), in order: [`RateLimited::breakpoints`]
+    /// from `t` on, found without going over the older segments.
+    pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
+        let latest = self.impulses.iter().map(|(ti, _)| ti).fold(0.0, f64::max);
+        let from = self.segments.partition_point(|s| s.t + latest <= t);
+        let recent = &self.segments[from..];
         let mut v: Vec<f64> = self
             .impulses
             .iter()
-            .flat_map(|(ti, _)| self.segments.iter().map(move |s| s.t + ti))
-            .filter(|&t| t > 0.0)
+            .flat_map(|(ti, _)| recent.iter().map(move |s| s.t + ti))
+            .filter(|&c| c > t)
             .collect();
         v.sort_by(f64::total_cmp);
         v.dedup();
@@ -385,8 +408,20 @@ impl RateLimited {
     /// (for a track that ends at rest: at all times; shaped by positive
     /// impulses, the values are averages of these, so inside the same range).
     pub fn range(&self) -> (f64, f64) {
-        let (mut lo, mut hi) = (self.value0, self.value0);
-        for (i, s) in self.segments.iter().enumerate() {
+        self.range_from(f64::NEG_INFINITY)
+    }
+
+    /// [`RateLimited::range`] from time `t` (s) on: the values of the
+    /// segments that start at or after it, and the value at `t`.
+    pub fn range_from(&self, t: f64) -> (f64, f64) {
+        let start = if t.is_finite() {
+            self.base_state(t).value
+        } else {
+            self.value0
+        };
+        let (mut lo, mut hi) = (start, start);
+        let from = self.segments.partition_point(|s| s.t < t);
+        for (i, s) in self.segments.iter().enumerate().skip(from) {
             let end = self.segments.get(i + 1).map_or(s.t, |n| n.t);
             let mut probe = |t: f64| {
                 let v = self.base_state(t).value;

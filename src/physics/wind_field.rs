@@ -262,10 +262,11 @@ fn cubic([c0, c1, c2, c3]: [f64; 4]) -> (f64, f64, f64, f64) {
 /// splitmix64 (Steele, Lea & Flood 2014): a 64-bit state stepped by the
 /// golden-ratio increment and mixed; integer arithmetic only, so the same
 /// everywhere.
-struct SplitMix64(u64);
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
+    pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
@@ -274,7 +275,7 @@ impl SplitMix64 {
     }
 
     /// Uniform in [0, 1) on the 2⁻⁵³ grid.
-    fn next_unit(&mut self) -> f64 {
+    pub fn next_unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 }

@@ -21,8 +21,11 @@
 //! ```
 
 mod file;
+mod request;
 mod rules;
 pub mod table;
+
+pub use request::Request;
 
 use crate::choices::CraneModel;
 use crate::physics::operator::Command;

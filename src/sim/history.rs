@@ -297,28 +297,10 @@ impl History {
     /// deflection `d`, must brake now to stop before it (with `margin` s of
     /// travel at its rate to spare, for the next grid step).
     fn braking_distance_reached(&self, axis: Axis, d: f64, margin: f64) -> bool {
-        let (hoist, trolley) = motions::operator_limits(&self.params);
         let t = self.recorded_until();
         // The commanded (unassisted) motion: an assist only lags it.
         let k = self.ghost.as_ref().map_or(&self.motions, |(_, m)| m).at(t);
-        let (state, limits, m) = match axis {
-            Axis::Slew => return false,
-            Axis::Hoist => (k.length, hoist, self.params.hoist),
-            Axis::Trolley => (k.radius, trolley, self.params.trolley),
-        };
-        let Some(m) = m else { return false };
-        let rate = if d == 0.0 { state.rate } else { d * m.speed };
-        let dir = rate.signum();
-        if rate == 0.0 {
-            return false;
-        }
-        let room = if dir > 0.0 {
-            limits.max - state.value
-        } else {
-            state.value - limits.min
-        };
-        let v = rate.abs().max(state.rate.abs());
-        room <= v * v / (2.0 * m.accel) + v * margin
+        motions::must_brake(&self.params, &k, axis, d, margin)
     }
 
     /// The parameters of this run.

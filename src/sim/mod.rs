@@ -11,8 +11,10 @@
 pub mod amplitude;
 pub mod history;
 pub mod measures;
+pub mod operated;
 pub mod pinned;
 pub mod sensitivity;
+pub mod task_env;
 
 use crate::format;
 use crate::physics::{
