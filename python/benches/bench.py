@@ -52,9 +52,10 @@ def main(cli):
 
     venv = gym.make_vec("slewsway/SlewingCrane-v0", num_envs=1024, vectorization_mode="vector_entry_point")
     venv.reset(seed=0)
-    actions = np.random.default_rng(1).uniform(-1, 1, (1024, 3))
     steps = 100
-    t = best(lambda: [venv.step(actions) for _ in range(steps)], 3)
+    # A new action for every environment at every step (as an agent's).
+    actions = np.random.default_rng(1).uniform(-1, 1, (steps, 1024, 3))
+    t = best(lambda: [venv.step(a) for a in actions], 3)
     print(f"vector env: 1024 environments, {1024 * steps / t:,.0f} env-steps/s ({t / steps * 1e3:.2f} ms a step)")
 
     python = best(lambda: slewsway.simulate(duration=1000.0, dt=0.01))

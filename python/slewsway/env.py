@@ -111,8 +111,7 @@ class SlewingCraneEnv(gym.Env):
         return obs, self._core.episode_info()
 
     def step(self, action):
-        obs, reward, terminated, truncated = self._core.step(action)
-        return obs, reward, terminated, truncated, self._core.info()
+        return self._core.step(action)
 
     def render(self):
         if self.render_mode == "rgb_array":
@@ -175,7 +174,7 @@ class SlewingCraneVectorEnv(VectorEnv):
 
     def step(self, actions):
         actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 3)
-        obs, rewards, terminations, truncations = self._core.step(actions)
+        obs, rewards, terminations, truncations, _ = self._core.step(actions)
         return obs, rewards, terminations, truncations, {}
 
     def env_info(self, i):

@@ -643,6 +643,15 @@ fn action3(action: &Bound<'_, PyAny>) -> PyResult<[f64; 3]> {
 /// the hoist's deflections (`None`: unchanged).
 type TrackEntry = (f64, Option<f64>, Option<f64>, Option<f64>);
 
+/// What a step gives: Gymnasium's five.
+type EnvStep<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    f64,
+    bool,
+    bool,
+    Bound<'py, PyDict>,
+);
+
 /// The task environment's core, one episode at a time (the Gymnasium
 /// environment `slewsway.env.SlewingCraneEnv` wraps it).
 #[pyclass(module = "slewsway._core")]
@@ -689,16 +698,18 @@ impl Env {
     }
 
     /// One control period under `action` (slew, trolley, hoist: a float32
-    /// or float64 array, or a sequence): (observation, reward, terminated,
-    /// truncated).
-    fn step<'py>(
-        &mut self,
-        py: Python<'py>,
-        action: &Bound<'py, PyAny>,
-    ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64, bool, bool)> {
+    /// or float64 array, or a sequence): Gymnasium's (observation, reward,
+    /// terminated, truncated, info).
+    fn step<'py>(&mut self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<EnvStep<'py>> {
         let a = action3(action)?;
         let s = self.env.step(a);
-        Ok((self.observation(py), s.reward, s.terminated, s.truncated))
+        Ok((
+            self.observation(py),
+            s.reward,
+            s.terminated,
+            s.truncated,
+            self.info(py)?,
+        ))
     }
 
     fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -803,10 +814,16 @@ impl Env {
 /// cores, one call per step), with Gymnasium's next-step autoreset: the
 /// step after an episode ends resets that environment (its action is
 /// ignored, its reward 0, neither flag set).
+///
+/// With `autoreset="same-step"` (Stable-Baselines3's convention) an
+/// environment whose episode ends is reset in the same step: the
+/// observation returned is the new episode's first, the last one of the
+/// ended episode is in the fifth array returned (NaN rows elsewhere).
 #[pyclass(module = "slewsway._core")]
 struct VecEnv {
     envs: Vec<TaskEnv>,
     ended: Vec<bool>,
+    same_step: bool,
 }
 
 type VecStep<'py> = (
@@ -814,12 +831,13 @@ type VecStep<'py> = (
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<bool>>,
     Bound<'py, PyArray1<bool>>,
+    Option<Bound<'py, PyArray2<f64>>>,
 );
 
 #[pymethods]
 impl VecEnv {
     #[new]
-    #[pyo3(signature = (num_envs, preset=None, scenario=None, *, time_limit=120.0, seed=0, randomize=None, **params))]
+    #[pyo3(signature = (num_envs, preset=None, scenario=None, *, time_limit=120.0, seed=0, randomize=None, autoreset="next-step", **params))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         num_envs: usize,
@@ -828,8 +846,18 @@ impl VecEnv {
         time_limit: f64,
         seed: u64,
         randomize: Option<&Bound<'_, PyDict>>,
+        autoreset: &str,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
+        let same_step = match autoreset {
+            "next-step" => false,
+            "same-step" => true,
+            _ => {
+                return Err(value_error(format!(
+                    "unknown autoreset '{autoreset}': it must be next-step or same-step"
+                )))
+            }
+        };
         if !(1..=1_000_000).contains(&num_envs) {
             return Err(value_error(format!(
                 "num_envs = {num_envs} is out of range: it must be from 1 to 1000000"
@@ -849,6 +877,7 @@ impl VecEnv {
         Ok(VecEnv {
             ended: vec![false; envs.len()],
             envs,
+            same_step,
         })
     }
 
@@ -881,7 +910,8 @@ impl VecEnv {
     }
 
     /// One control period of every environment under `actions` (N, 3):
-    /// (observations (N, 15), rewards, terminations, truncations).
+    /// (observations (N, 15), rewards, terminations, truncations, and with
+    /// same-step autoreset the ended episodes' last observations).
     fn step<'py>(
         &mut self,
         py: Python<'py>,
@@ -901,6 +931,12 @@ impl VecEnv {
         let mut rewards = vec![0.0; n];
         let mut terminated = vec![false; n];
         let mut truncated = vec![false; n];
+        let mut last = vec![f64::NAN; if self.same_step { n * width } else { 0 }];
+        let mut last_rows: Vec<Option<&mut [f64]>> = if self.same_step {
+            last.chunks_exact_mut(width).map(Some).collect()
+        } else {
+            (0..n).map(|_| None).collect()
+        };
         let envs = &mut self.envs;
         let ended = &mut self.ended;
         py.detach(|| {
@@ -911,7 +947,8 @@ impl VecEnv {
                 .zip(terminated.par_iter_mut())
                 .zip(truncated.par_iter_mut())
                 .zip(actions.par_iter())
-                .for_each(|((((((e, ended), o), r), term), trunc), a)| {
+                .zip(last_rows.par_iter_mut())
+                .for_each(|(((((((e, ended), o), r), term), trunc), a), last)| {
                     if *ended {
                         // Next-step autoreset: the generator goes on.
                         *ended = e.reset(None).is_err();
@@ -921,15 +958,28 @@ impl VecEnv {
                         *term = s.terminated;
                         *trunc = s.truncated;
                         *ended = s.terminated || s.truncated;
+                        if let (true, Some(last)) = (*ended, last.as_deref_mut()) {
+                            // Same-step autoreset: the last observation
+                            // aside, the new episode's first returned.
+                            e.observe(last);
+                            *ended = e.reset(None).is_err();
+                        }
                     }
                     e.observe(o);
                 });
         });
+        drop(last_rows);
+        let last = if self.same_step {
+            Some(PyArray1::from_vec(py, last).reshape([n, width])?)
+        } else {
+            None
+        };
         Ok((
             PyArray1::from_vec(py, obs).reshape([n, width])?,
             PyArray1::from_vec(py, rewards),
             PyArray1::from_vec(py, terminated),
             PyArray1::from_vec(py, truncated),
+            last,
         ))
     }
 

@@ -125,3 +125,50 @@ def test_a_pd_policy_scores_clearly_higher_than_a_random_one():
     assert min(pd_returns) > max(random_returns) + 50.0, (pd_returns, random_returns)
     # The PD does the task: the load in the zone, still, for the hold time.
     assert all(info["done_time"] is not None for _, info in pd), [info for _, info in pd]
+
+
+def test_same_step_autoreset_for_stable_baselines3():
+    """SB3's convention: the step that ends an episode returns the new
+    episode's first observation, the ended one's last aside."""
+    from slewsway import _core
+
+    n = 3
+    core = _core.VecEnv(n, "task-tower", time_limit=1.0, seed=11, autoreset="same-step")
+    singles = [SlewingCraneEnv(time_limit=1.0) for _ in range(n)]
+    obs = core.reset(11)
+    for i, e in enumerate(singles):
+        assert np.array_equal(obs[i], e.reset(seed=11 + i)[0])
+    rng = np.random.default_rng(3)
+    ends = 0
+    for step in range(45):  # 2.25 s: two episode ends each
+        actions = rng.uniform(-1, 1, (n, 3))
+        obs, rewards, term, trunc, last = core.step(actions)
+        for i, e in enumerate(singles):
+            o, r, te, tr, _ = e.step(actions[i])
+            assert rewards[i] == r and term[i] == te and trunc[i] == tr
+            if te or tr:
+                ends += 1
+                assert np.array_equal(last[i], o)
+                o, _ = e.reset()
+            else:
+                assert np.isnan(last[i]).all()
+            assert np.array_equal(obs[i], o), (step, i)
+    assert ends == 2 * n
+
+
+def test_stable_baselines3_takes_the_native_vector_environment():
+    pytest.importorskip("stable_baselines3")
+    from slewsway.sb3 import SlewingCraneSB3
+
+    venv = SlewingCraneSB3(num_envs=2, seed=0, time_limit=0.5)
+    obs = venv.reset()
+    assert obs.shape == (2, 15)
+    seen = 0
+    for _ in range(10):  # the episodes end at the 10th step (0.5 s)
+        obs, rewards, dones, infos = venv.step(np.zeros((2, 3)))
+        for done, info in zip(dones, infos):
+            if done:
+                seen += 1
+                assert info["terminal_observation"].shape == (15,)
+                assert info["TimeLimit.truncated"]
+    assert seen == 2

@@ -312,11 +312,16 @@ impl ExactModel {
             self.breakpoints.drain(..passed - 1);
         }
         self.motions.forget_before(now);
-        let mut ahead = self.motions.breakpoints_after(now);
-        ahead.extend(self.air.breakpoints().into_iter().filter(|&b| b > now));
-        ahead.sort_by(f64::total_cmp);
-        ahead.dedup();
-        self.breakpoints.extend(ahead);
+        let start = self.breakpoints.len();
+        self.motions
+            .extend_breakpoints_after(now, &mut self.breakpoints);
+        if self.air.loads() {
+            let air = self.air.breakpoints();
+            self.breakpoints
+                .extend(air.into_iter().filter(|&b| b > now));
+        }
+        self.breakpoints[start..].sort_by(f64::total_cmp);
+        self.breakpoints.dedup();
         self.driven = self.driven.take().map(|d| d.following(&self.motions));
         Ok(())
     }

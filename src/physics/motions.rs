@@ -576,28 +576,34 @@ impl Motions {
     /// The corners after `t` (s), in order: [`Motions::breakpoints`] from
     /// `t` on, for operated motions without going over their past.
     pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
-        let profile = |p: &SlewProfile| match p {
-            SlewProfile::Operated(r) => r.breakpoints_after(t),
-            other => other.breakpoints().into_iter().filter(|&b| b > t).collect(),
+        let mut v = Vec::new();
+        self.extend_breakpoints_after(t, &mut v);
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    }
+
+    /// Appends the corners after `t` (s) to `out`, unsorted.
+    pub fn extend_breakpoints_after(&self, t: f64, out: &mut Vec<f64>) {
+        let profile = |p: &SlewProfile, out: &mut Vec<f64>| match p {
+            SlewProfile::Operated(r) => r.extend_breakpoints_after(t, out),
+            other => out.extend(other.breakpoints().into_iter().filter(|&b| b > t)),
         };
-        let mut v = profile(&self.slew);
+        profile(&self.slew, out);
         if self.drive.is_some() {
-            v.extend(profile(&self.reference));
+            profile(&self.reference, out);
         }
         for m in [&self.hoist, &self.trolley].into_iter().flatten() {
             match m {
-                AxisMotion::Operated(r) => v.extend(r.breakpoints_after(t)),
-                other => v.extend(other.breakpoints().into_iter().filter(|&b| b > t)),
+                AxisMotion::Operated(r) => r.extend_breakpoints_after(t, out),
+                other => out.extend(other.breakpoints().into_iter().filter(|&b| b > t)),
             }
         }
         if let Some(c) = &self.correction {
             for axis in Axis::ALL {
-                v.extend(c.axis(axis).breakpoints_after(t));
+                c.axis(axis).extend_breakpoints_after(t, out);
             }
         }
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
     }
 
     /// When the crane has come to rest, s: the end of the slew (for a

@@ -360,18 +360,21 @@ impl RateLimited {
     /// The corners after `t` (s), in order: [`RateLimited::breakpoints`]
     /// from `t` on, found without going over the older segments.
     pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
-        let latest = self.impulses.iter().map(|(ti, _)| ti).fold(0.0, f64::max);
-        let from = self.segments.partition_point(|s| s.t + latest <= t);
-        let recent = &self.segments[from..];
-        let mut v: Vec<f64> = self
-            .impulses
-            .iter()
-            .flat_map(|(ti, _)| recent.iter().map(move |s| s.t + ti))
-            .filter(|&c| c > t)
-            .collect();
+        let mut v = Vec::new();
+        self.extend_breakpoints_after(t, &mut v);
         v.sort_by(f64::total_cmp);
         v.dedup();
         v
+    }
+
+    /// Appends the corners after `t` (s) to `out`, unsorted.
+    pub fn extend_breakpoints_after(&self, t: f64, out: &mut Vec<f64>) {
+        let latest = self.impulses.iter().map(|(ti, _)| ti).fold(0.0, f64::max);
+        let from = self.segments.partition_point(|s| s.t + latest <= t);
+        let recent = &self.segments[from..];
+        for (ti, _) in self.impulses.iter() {
+            out.extend(recent.iter().map(|s| s.t + ti).filter(|&c| c > t));
+        }
     }
 
     /// The largest |rate| the axis can reach.

@@ -173,11 +173,8 @@ impl OperatedRun {
     /// reads, and the measurement the controller is given.
     pub fn measure(&mut self) -> Measurement {
         let t = self.model.time();
-        let (measured, _) = self.model.bodies();
-        let motions = self.model.motions();
-        let k = motions.at(t);
-        self.sensor
-            .read_now(t, measured.offset, [k.slew.value, k.radius.value]);
+        let (reading, (measured, _)) = self.read();
+        let k = self.model.motions().at(t);
         let (hoist_bounds, trolley_bounds) = motions::operator_limits(&self.params);
         let p = &self.params;
         let axis = |now: MoveState, m: Option<Move>, bounds: Limits| {
@@ -190,7 +187,7 @@ impl OperatedRun {
         };
         Measurement {
             t,
-            reading: self.sensor.delivered(t).last().copied(),
+            reading,
             exact: self.params.control.sensor.is_ideal().then_some(measured),
             slew: AxisReading {
                 now: k.slew,
@@ -201,6 +198,19 @@ impl OperatedRun {
             trolley: axis(k.radius, p.trolley, trolley_bounds),
             hoist: axis(k.length, p.hoist, hoist_bounds),
         }
+    }
+
+    /// At the next control instant (the model must be there): the sensor
+    /// reads, and the reading delivered by now ([`OperatedRun::measure`]
+    /// without the axes), with the measured body's and the payload's
+    /// exact offsets and rates.
+    pub fn read(&mut self) -> (Option<Reading>, (Measured, Measured)) {
+        let t = self.model.time();
+        let bodies = self.model.bodies();
+        let k = self.model.motions().at(t);
+        self.sensor
+            .read_now(t, bodies.0.offset, [k.slew.value, k.radius.value]);
+        (self.sensor.delivered(t).last().copied(), bodies)
     }
 
     /// The controller's deflections at the control instant the model is

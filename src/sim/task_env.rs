@@ -239,9 +239,8 @@ impl TaskEnv {
 
     /// The sensor's readings now (the step's start).
     fn measure(&mut self) {
-        let m = self.run.measure();
-        let read = m.reading.map_or([0.0; 2], |r| r.offset);
-        let exact = self.run.model().bodies();
+        let (reading, exact) = self.run.read();
+        let read = reading.map_or([0.0; 2], |r| r.offset);
         self.readings = if self.params.hook_mass > 0.0 {
             (exact.1.offset, read)
         } else {
