@@ -60,11 +60,28 @@ def _spaces():
     return observation, action
 
 
-def _seed_from(rng):
-    return int(rng.integers(0, 2**63 - 1))
+class _Seeding:
+    """Gymnasium's seeding for the Rust side's own generator: a reset's
+    seed reseeds it; the first reset without one draws a seed from the
+    environment's ``np_random``; later ones let it go on. Options may
+    change what the next resets draw (``{"randomize": {...}}``)."""
+
+    _seeded = False
+
+    def _core_seed(self, seed, options):
+        if options and "randomize" in options:
+            self._core.set_randomize(options["randomize"])
+        if seed is not None:
+            core_seed = seed
+        elif not self._seeded:
+            core_seed = int(self.np_random.integers(0, 2**63 - 1))
+        else:
+            core_seed = None  # the generator goes on
+        self._seeded = True
+        return core_seed
 
 
-class SlewingCraneEnv(gym.Env):
+class SlewingCraneEnv(_Seeding, gym.Env):
     """The task mode, one crane (see the module's doc)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
@@ -93,21 +110,11 @@ class SlewingCraneEnv(gym.Env):
         self.render_mode = render_mode
         self._size = (width, height)
         self._view = view
-        self._seeded = False
         self.metadata = dict(self.metadata, render_fps=round(1.0 / self._core.period))
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
-        if options and "randomize" in options:
-            self._core.set_randomize(options["randomize"])
-        if seed is not None:
-            core_seed = seed
-        elif not self._seeded:
-            core_seed = _seed_from(self.np_random)
-        else:
-            core_seed = None  # the generator goes on
-        self._seeded = True
-        obs = self._core.reset(core_seed)
+        obs = self._core.reset(self._core_seed(seed, options))
         return obs, self._core.episode_info()
 
     def step(self, action):
@@ -124,7 +131,7 @@ class SlewingCraneEnv(gym.Env):
         return self._core.commands()
 
 
-class SlewingCraneVectorEnv(VectorEnv):
+class SlewingCraneVectorEnv(_Seeding, VectorEnv):
     """``num_envs`` task environments stepped together inside Rust (threads
     across the cores, one call per step, observations in one array), with
     Gymnasium's next-step autoreset. Environment i of ``reset(seed=s)`` is
@@ -155,22 +162,12 @@ class SlewingCraneVectorEnv(VectorEnv):
         self.observation_space = batch_space(self.single_observation_space, num_envs)
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.render_mode = None
-        self._seeded = False
 
     def reset(self, *, seed=None, options=None):
         if isinstance(seed, (list, tuple)):
             raise ValueError("give one seed: environment i is seeded seed + i")
         super().reset(seed=seed)
-        if options and "randomize" in options:
-            self._core.set_randomize(options["randomize"])
-        if seed is not None:
-            core_seed = seed
-        elif not self._seeded:
-            core_seed = _seed_from(self.np_random)
-        else:
-            core_seed = None
-        self._seeded = True
-        return self._core.reset(core_seed), {}
+        return self._core.reset(self._core_seed(seed, options)), {}
 
     def step(self, actions):
         actions = np.asarray(actions, dtype=np.float64).reshape(self.num_envs, 3)

@@ -573,17 +573,9 @@ impl Motions {
         }
     }
 
-    /// The corners after `t` (s), in order: [`Motions::breakpoints`] from
-    /// `t` on, for operated motions without going over their past.
-    pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
-        let mut v = Vec::new();
-        self.extend_breakpoints_after(t, &mut v);
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    }
-
-    /// Appends the corners after `t` (s) to `out`, unsorted.
+    /// Appends the corners after `t` (s) to `out`, unsorted: those of
+    /// [`Motions::breakpoints`] from `t` on, for operated motions without
+    /// going over their past.
     pub fn extend_breakpoints_after(&self, t: f64, out: &mut Vec<f64>) {
         let profile = |p: &SlewProfile, out: &mut Vec<f64>| match p {
             SlewProfile::Operated(r) => r.extend_breakpoints_after(t, out),

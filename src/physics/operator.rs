@@ -340,7 +340,11 @@ impl RateLimited {
 
     /// Every corner (a command, a rate reaching its target), in order.
     pub fn breakpoints(&self) -> Vec<f64> {
-        self.breakpoints_after(0.0)
+        let mut v = Vec::new();
+        self.extend_breakpoints_after(0.0, &mut v);
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
     }
 
     /// Forgets the segments no time from `t` (s) on looks at (those that
@@ -357,17 +361,9 @@ impl RateLimited {
         }
     }
 
-    /// The corners after `t` (s), in order: [`RateLimited::breakpoints`]
-    /// from `t` on, found without going over the older segments.
-    pub fn breakpoints_after(&self, t: f64) -> Vec<f64> {
-        let mut v = Vec::new();
-        self.extend_breakpoints_after(t, &mut v);
-        v.sort_by(f64::total_cmp);
-        v.dedup();
-        v
-    }
-
-    /// Appends the corners after `t` (s) to `out`, unsorted.
+    /// Appends the corners after `t` (s) to `out`, unsorted: those of
+    /// [`RateLimited::breakpoints`] from `t` on, found without going over
+    /// the older segments.
     pub fn extend_breakpoints_after(&self, t: f64, out: &mut Vec<f64>) {
         let latest = self.impulses.iter().map(|(ti, _)| ti).fold(0.0, f64::max);
         let from = self.segments.partition_point(|s| s.t + latest <= t);
