@@ -11,20 +11,17 @@ import sys
 import numpy as np
 import gymnasium as gym
 from stable_baselines3 import PPO
-from stable_baselines3.common.vec_env import VecNormalize
 
 import slewsway  # noqa: F401  (registers slewsway/SlewingCrane-v0)
 from slewsway.sb3 import SlewingCraneSB3
 
 steps = int(sys.argv[1]) if len(sys.argv) > 1 else 200_000
-# Observations in metres and radians of very different scales: normalised.
-venv = VecNormalize(SlewingCraneSB3(num_envs=16, seed=0, time_limit=60.0), gamma=0.995)
+venv = SlewingCraneSB3(num_envs=16, seed=0, time_limit=60.0)
 model = PPO("MlpPolicy", venv, n_steps=256, batch_size=1024, gamma=0.995, verbose=1, seed=0)
 model.learn(total_timesteps=steps)
-venv.training = False
 
 env = gym.make("slewsway/SlewingCrane-v0", time_limit=60.0)
-for name, act in [("PPO", lambda o: model.predict(venv.normalize_obs(o), deterministic=True)[0]),
+for name, act in [("PPO", lambda o: model.predict(o, deterministic=True)[0]),
                   ("random", lambda o: env.action_space.sample())]:
     returns = []
     for seed in range(5):
