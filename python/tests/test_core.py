@@ -202,3 +202,11 @@ def test_a_controller_error_stops_the_run_with_its_own_exception():
         slewsway.simulate("task-tower", controller=lambda t, m: 0.5, duration=1)
     with pytest.raises(ValueError, match="axes are slew, trolley and hoist"):
         slewsway.simulate("task-tower", controller=lambda t, m: {"boom": 1.0}, duration=1)
+
+
+def test_a_controller_drives_a_crane_without_trolley_or_hoist():
+    run = slewsway.simulate("paper", controller=lambda t, m: {"slew": 0.5, "hoist": 1.0},
+                            control_period=0.1, duration=10, sensor_noise=0.001)
+    # The slew at half its ω after the operator's 0.1 rad/s² ramp; no hoist to move.
+    assert run["slew_rate"][-1] == pytest.approx(0.5 * slewsway.info()["omega"])
+    assert np.all(run["length"] == run["length"][0])

@@ -4,6 +4,7 @@
 //! parameters, so that every front end refuses a bad value with the same
 //! sentence.
 
+use super::table::{ParamRow, Section};
 use super::{preset, Scenario, ScenarioError};
 use crate::physics::{ControllerKind, Motions, Params};
 use std::path::PathBuf;
@@ -61,23 +62,32 @@ impl Request {
 
     /// The parameters for a run driven by a controller of the caller's own
     /// ([`crate::sim::operated`]): the control section's rows (the period,
-    /// the sensor) apply to it as to a built-in one, which gives way to it;
-    /// an operator's track in the scenario is refused (the controller is
-    /// the operator).
+    /// the sensor) apply to it, checked as for a built-in controller (the
+    /// same sentences), and a scenario's built-in controller gives way to
+    /// it; an operator's track in the scenario is refused (the controller
+    /// is the operator; an empty one, a boom left where it is, gives way).
     pub fn outside_controlled(&self) -> Result<Params, String> {
-        let (_, source) = self.scenario().map_err(|e| e.to_string())?;
-        let mut request = self.clone();
-        // Checked as for a built-in controller (the same sentences), then
-        // switched off: the caller's takes its place.
-        request.over.controller = Some(ControllerKind::Pd);
-        let (s, _) = request.scenario().map_err(|e| e.to_string())?;
+        let (mut s, source) = self.scenario().map_err(|e| e.to_string())?;
         if s.operator.as_ref().is_some_and(|track| !track.is_empty()) {
             return Err(format!(
                 "{source}: its [operator] track drives the crane; a controller of your own drives it instead: leave one out"
             ));
         }
+        s.operator = None;
+        // The crane without a built-in controller, then the control rows
+        // on it, validated as the built-in controllers' are.
+        let control: Vec<(&'static ParamRow, f64)> = s
+            .values()
+            .filter(|(r, _)| r.section == Section::Control)
+            .collect();
+        s.values
+            .retain(|k, _| !control.iter().any(|(r, _)| r.key == *k));
+        s.controller = Some(ControllerKind::None);
         let mut p = s.params(&source).map_err(|e| e.to_string())?;
-        p.control.kind = ControllerKind::None;
+        for (row, v) in control {
+            (row.set)(&mut p, v);
+        }
+        p.validate().map_err(|e| format!("{source}: {e}"))?;
         Ok(p)
     }
 }
