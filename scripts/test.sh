@@ -20,10 +20,10 @@ missing=()
 for p in "${packages[@]}"; do
     dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
 done
+sudo_cmd=""
+[ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
 if [ "${#missing[@]}" -gt 0 ]; then
     echo "== installing ${missing[*]}"
-    sudo_cmd=""
-    [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
     $sudo_cmd apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
@@ -45,7 +45,13 @@ cargo test --locked --features gamepad --lib app::gamepad
 echo "== the Python package (python/): its crate's lints, its wheel, pytest"
 cargo clippy --locked -p slewsway-python -- -D warnings
 venv=target/py-venv
-[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+if [ ! -x "$venv/bin/python" ] && ! python3 -m venv "$venv"; then
+    # Debian's own python3 makes environments with its python3-venv package.
+    rm -rf "$venv"
+    $sudo_cmd apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends python3-venv
+    python3 -m venv "$venv"
+fi
 "$venv/bin/pip" install -q --upgrade pip
 "$venv/bin/pip" install -q "maturin>=1.9.4,<2" pytest "gymnasium>=1.0" "dask[distributed]" numpy
 # Built from the target directory and profile the tests above used (the
