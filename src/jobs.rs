@@ -4,7 +4,7 @@
 //! package turns it into arrays and dicts. Nothing here prints.
 
 use crate::format;
-use crate::physics::antisway;
+use crate::physics::antisway::{self, SensitivityAxis};
 use crate::physics::params::Limits;
 use crate::physics::sweep::{self, SweepVariable};
 use crate::physics::{ModelKind, Models, Motions, Params, Sample, ShaperKind};
@@ -157,6 +157,10 @@ pub struct ShapingStudy {
     pub points: usize,
     /// Window of the residual sway after the crane comes to rest, s.
     pub residual_window: f64,
+    /// What the curve varies: the cable (the ratio is the frequency's,
+    /// √(l_d / l)), the rigging or the hook mass (the ratio is the value's
+    /// over the crane's).
+    pub axis: SensitivityAxis,
 }
 
 impl Default for ShapingStudy {
@@ -167,6 +171,7 @@ impl Default for ShapingStudy {
             ratio_to: 1.5,
             points: 101,
             residual_window: antisway::RESIDUAL_WINDOW,
+            axis: SensitivityAxis::Length,
         }
     }
 }
@@ -225,7 +230,8 @@ pub fn shaping(request: &Request, study: &ShapingStudy) -> Result<ShapingResult,
         }
     }
     let design_length = params.shaper.length(params.length);
-    for (flag, r) in ratios {
+    let along_cable = study.axis == SensitivityAxis::Length;
+    for (flag, r) in ratios.into_iter().filter(|_| along_cable) {
         let l = design_length / (r * r);
         let limits = crate::physics::params::LENGTH;
         if limits.check(l).is_err() {
@@ -246,7 +252,7 @@ pub fn shaping(request: &Request, study: &ShapingStudy) -> Result<ShapingResult,
     let mut curves = Vec::new();
     for kind in kinds {
         curves.push(
-            antisway::sensitivity(&params, kind, &ratios, study.residual_window)
+            antisway::sensitivity_along(&params, kind, study.axis, &ratios, study.residual_window)
                 .map_err(|e| e.to_string())?,
         );
     }
@@ -255,9 +261,18 @@ pub fn shaping(request: &Request, study: &ShapingStudy) -> Result<ShapingResult,
         if let Some(first) = curve.first() {
             let band = antisway::robust_band(curve, 0.05).map_or(
                 "over 5 % at the design point".to_string(),
-                |(lo, hi)| {
+                |(r_lo, r_hi)| {
+                    let (name, lo, hi) = match study.axis {
+                        // l / l_d = 1 / ratio²: the high frequency end is
+                        // the short cable.
+                        SensitivityAxis::Length => {
+                            ("l / l_d", 1.0 / (r_hi * r_hi), 1.0 / (r_lo * r_lo))
+                        }
+                        SensitivityAxis::RiggingLength => ("l_r / l_r,d", r_lo, r_hi),
+                        SensitivityAxis::HookMass => ("m_h / m_h,d", r_lo, r_hi),
+                    };
                     format!(
-                        "under 5 % for l / l_d in [{}, {}]",
+                        "under 5 % for {name} in [{}, {}]",
                         format::sig(lo, 4),
                         format::sig(hi, 4)
                     )

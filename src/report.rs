@@ -846,7 +846,7 @@ pub fn sweep_csv(points: &[SweepPoint], models: Models) -> String {
 
 /// CSV columns of `shaping`.
 pub const SHAPING_HEADER: &str =
-    "ratio,design_length,length,shaper,residual_sway,residual_ratio,linear_v,t_rest";
+    "ratio,design_length,length,shaper,residual_sway,residual_ratio,linear_v,t_rest,rigging_length,hook_mass";
 
 /// The CSV of sensitivity curves (header and rows, curve after curve).
 pub fn shaping_csv(curves: &[Vec<antisway::SensitivityPoint>]) -> String {
@@ -861,7 +861,14 @@ pub fn shaping_csv(curves: &[Vec<antisway::SensitivityPoint>]) -> String {
         }
         out.push(',');
         out.push_str(p.shaper.name());
-        for v in [p.residual_sway, p.residual_ratio, p.linear_v, p.t_rest] {
+        for v in [
+            p.residual_sway,
+            p.residual_ratio,
+            p.linear_v,
+            p.t_rest,
+            p.rigging_length,
+            p.hook_mass,
+        ] {
             out.push(',');
             push_round_trip(&mut out, v);
         }

@@ -416,7 +416,7 @@ fn shaping_writes_sensitivity_curves() {
     let mut lines = out.lines();
     assert_eq!(
         lines.next(),
-        Some("ratio,design_length,length,shaper,residual_sway,residual_ratio,linear_v,t_rest")
+        Some("ratio,design_length,length,shaper,residual_sway,residual_ratio,linear_v,t_rest,rigging_length,hook_mass")
     );
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 15);
@@ -727,4 +727,47 @@ fn compare_tables_the_measures_of_each_run() {
         assert!(json[key].is_number(), "{key}");
     }
     assert!(json["gust_excursion"].is_null());
+}
+
+#[test]
+fn shaping_along_the_rigging_and_the_hook_mass() {
+    let out = stdout_of(&[
+        "shaping",
+        "--preset",
+        "heavy-hook",
+        "--axis",
+        "rigging-length",
+        "--shapers",
+        "zvd",
+        "--ratio-from",
+        "0.5",
+        "--ratio-to",
+        "1.5",
+        "--points",
+        "3",
+    ]);
+    let rows: Vec<Vec<&str>> = out
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    let l_r: Vec<&str> = rows.iter().map(|r| r[8]).collect();
+    assert_eq!(l_r, ["0.2", "0.4", "0.6000000000000001"]);
+    assert!(
+        rows.iter().all(|r| r[9] == "1.0" && r[2] == "0.825"),
+        "{rows:?}"
+    );
+    refused(
+        &[
+            "shaping",
+            "--preset",
+            "shaped-stop",
+            "--axis",
+            "hook-mass",
+            "--points",
+            "3",
+        ],
+        "the hook-mass axis varies the hook block's mass",
+    );
+    refused(&["shaping", "--axis", "boom"], "unknown axis 'boom'");
 }

@@ -186,3 +186,71 @@ fn hoist_trolley_and_speed_drive_are_shaped_too() {
     );
     assert!(end.energy_residual.unwrap().abs() < 1e-9 * d.mass * d.gravity * d.length);
 }
+
+/// The sensitivity curves along the hook block's rigging and mass: the
+/// exact shaper designed on heavy-hook leaves ~nothing at the design point
+/// and more on either side; the design point is the same crane on every
+/// axis (bit for bit); the curve's cranes are ratio × the design's.
+#[test]
+fn sensitivity_curves_vary_the_rigging_and_the_hook_mass() {
+    use slewsway::physics::antisway::{sensitivity_along, SensitivityAxis};
+    let mut over = slewsway::scenario::Scenario::default();
+    over.shaper = Some(ShaperKind::Exact);
+    let p = slewsway::scenario::preset("heavy-hook")
+        .unwrap()
+        .overridden_by(&over)
+        .params("test")
+        .unwrap();
+    let ratios = [0.8, 1.0, 1.2];
+    let along_cable = sensitivity_along(
+        &p,
+        ShaperKind::Exact,
+        SensitivityAxis::Length,
+        &ratios,
+        20.0,
+    )
+    .unwrap();
+    for axis in [SensitivityAxis::RiggingLength, SensitivityAxis::HookMass] {
+        let curve = sensitivity_along(&p, ShaperKind::Exact, axis, &ratios, 20.0).unwrap();
+        assert_eq!(
+            curve[1].residual_sway.to_bits(),
+            along_cable[1].residual_sway.to_bits(),
+            "{axis:?}: the design point is the same crane"
+        );
+        assert!(curve[1].residual_ratio < 1e-5, "{axis:?}: {curve:?}");
+        for off in [&curve[0], &curve[2]] {
+            assert!(
+                off.residual_ratio > 100.0 * curve[1].residual_ratio,
+                "{axis:?}: {off:?}"
+            );
+        }
+        for (pt, r) in curve.iter().zip(ratios) {
+            let (l_r, m_h) = match axis {
+                SensitivityAxis::RiggingLength => (p.rigging_length * r, p.hook_mass),
+                _ => (p.rigging_length, p.hook_mass * r),
+            };
+            assert_eq!(
+                (pt.rigging_length, pt.hook_mass, pt.length),
+                (l_r, m_h, p.length)
+            );
+        }
+    }
+    // A single pendulum has neither.
+    let single = slewsway::scenario::preset("shaped-stop")
+        .unwrap()
+        .params("test")
+        .unwrap();
+    let e = sensitivity_along(
+        &single,
+        ShaperKind::Zvd,
+        SensitivityAxis::HookMass,
+        &ratios,
+        20.0,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("hook-mass axis") && e.contains("--hook-mass"),
+        "{e}"
+    );
+}

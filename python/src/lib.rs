@@ -14,6 +14,7 @@ use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
 use slewsway::choices::{CraneModel, Paths, View};
 use slewsway::jobs;
+use slewsway::physics::antisway::SensitivityAxis;
 use slewsway::physics::control::Deflections;
 use slewsway::physics::sweep::SweepVariable;
 use slewsway::physics::task::Task;
@@ -397,15 +398,17 @@ fn info<'py>(
     py.import("json")?.call_method1("loads", (text,))
 }
 
-/// `slewsway shaping`'s CSV as arrays (the `shaper` column as names).
+/// `slewsway shaping`'s CSV as arrays (the `shaper` column as names);
+/// `axis` is `length`, `rigging-length` or `hook-mass` (as `--axis`).
 #[pyfunction]
-#[pyo3(signature = (preset=None, scenario=None, *, shapers="zv,zvd,zvdd,ei,exact", ratio_from=0.5, ratio_to=1.5, points=101, residual_window=slewsway::physics::antisway::RESIDUAL_WINDOW, **params))]
+#[pyo3(signature = (preset=None, scenario=None, *, shapers="zv,zvd,zvdd,ei,exact", axis="length", ratio_from=0.5, ratio_to=1.5, points=101, residual_window=slewsway::physics::antisway::RESIDUAL_WINDOW, **params))]
 #[allow(clippy::too_many_arguments)]
 fn shaping<'py>(
     py: Python<'py>,
     preset: Option<String>,
     scenario: Option<PathBuf>,
     shapers: &str,
+    axis: &str,
     ratio_from: f64,
     ratio_to: f64,
     points: usize,
@@ -419,6 +422,12 @@ fn shaping<'py>(
         ratio_to,
         points,
         residual_window,
+        axis: SensitivityAxis::from_name(axis).ok_or_else(|| {
+            value_error(format!(
+                "unknown axis '{axis}': it must be one of {}",
+                SensitivityAxis::ALL.map(SensitivityAxis::name).join(", ")
+            ))
+        })?,
     };
     let result = py
         .detach(|| jobs::shaping(&request, &study))

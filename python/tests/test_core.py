@@ -70,6 +70,11 @@ def test_info_shaping_and_sweep_are_the_commands(cli):
         else:
             assert np.array_equal(sh[name], np.array([float(c) if c else math.nan for c in column]),
                                   equal_nan=True), name
+    along = slewsway.shaping("heavy-hook", axis="hook-mass", shapers="zvd", points=3)
+    want = csv_columns(cli("shaping", "--preset", "heavy-hook", "--axis", "hook-mass",
+                           "--shapers", "zvd", "--points", 3).stdout.replace("zvd", "0"))
+    assert np.array_equal(along["hook_mass"], want["hook_mass"])
+    assert np.array_equal(along["residual_sway"], want["residual_sway"])
     sw = slewsway.sweep(omega_from=0.1, omega_to=2, points=6, duration=20)
     want = cli("sweep", "--omega-from", 0.1, "--omega-to", 2, "--points", 6, "--duration", 20).stdout
     assert_same_bits(sw, csv_columns(want))

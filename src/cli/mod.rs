@@ -10,6 +10,7 @@ pub mod render;
 
 use crate::jobs;
 use crate::physics::antisway;
+use crate::physics::antisway::SensitivityAxis;
 use crate::physics::sweep::SweepVariable;
 use crate::physics::{
     ControllerKind, DriveKind, ModelKind, Models, MotionKind, Motions, Params, ShaperKind,
@@ -104,6 +105,16 @@ fn parse_shaper(s: &str) -> Result<ShaperKind, String> {
         format!(
             "unknown shaper '{s}': it must be one of {}",
             ShaperKind::ALL.map(ShaperKind::name).join(", ")
+        )
+    })
+}
+
+/// `--axis`'s value.
+fn parse_axis(s: &str) -> Result<SensitivityAxis, String> {
+    SensitivityAxis::from_name(s).ok_or_else(|| {
+        format!(
+            "unknown axis '{s}': it must be one of {}",
+            SensitivityAxis::ALL.map(SensitivityAxis::name).join(", ")
         )
     })
 }
@@ -219,7 +230,14 @@ pub struct ShapingArgs {
     /// The shapers to compare (comma-separated; default: all of them).
     #[arg(long, value_name = "LIST", default_value = "zv,zvd,zvdd,ei,exact")]
     pub shapers: String,
-    /// First ratio of the actual to the design frequency, √(l_d / l).
+    /// What the curve varies: the cable length (the ratio is the actual
+    /// over the design frequency, √(l_d / l)), or with a hook block the
+    /// rigging length or the hook mass (the ratio is the value's over the
+    /// crane's, at which the shaper is designed).
+    #[arg(long, default_value = "length", value_name = "AXIS", value_parser = parse_axis)]
+    pub axis: SensitivityAxis,
+    /// First ratio of the actual to the design frequency, √(l_d / l) (or
+    /// of the rigging length or hook mass to the crane's).
     #[arg(long, default_value_t = 0.5, value_name = "A")]
     pub ratio_from: f64,
     /// Last ratio.
@@ -480,6 +498,7 @@ fn shaping_cmd(a: &ShapingArgs) -> Result<(), CliError> {
         ratio_to: a.ratio_to,
         points: a.points,
         residual_window: a.residual_window,
+        axis: a.axis,
     };
     let result = jobs::shaping(&a.scenario.request(), &study).map_err(CliError::input)?;
     for band in &result.bands {

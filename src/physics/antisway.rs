@@ -574,6 +574,64 @@ pub struct SensitivityPoint {
     pub linear_v: f64,
     /// When the shaped motion comes to rest, s.
     pub t_rest: f64,
+    /// The point's crane's rigging length l_r, m, and hook mass m_h, kg
+    /// (0 without a hook block).
+    pub rigging_length: f64,
+    pub hook_mass: f64,
+}
+
+/// What a sensitivity curve varies away from the shaper's design point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SensitivityAxis {
+    /// The hoist cable: l = l_d / ratio² (the ratio is the frequency's,
+    /// √(l_d / l)).
+    #[default]
+    Length,
+    /// The rigging from the hook to the load: l_r = ratio · l_r,d.
+    RiggingLength,
+    /// The hook block: m_h = ratio · m_h,d.
+    HookMass,
+}
+
+impl SensitivityAxis {
+    pub const ALL: [SensitivityAxis; 3] = [
+        SensitivityAxis::Length,
+        SensitivityAxis::RiggingLength,
+        SensitivityAxis::HookMass,
+    ];
+
+    /// The name in flags and keywords.
+    pub fn name(self) -> &'static str {
+        match self {
+            SensitivityAxis::Length => "length",
+            SensitivityAxis::RiggingLength => "rigging-length",
+            SensitivityAxis::HookMass => "hook-mass",
+        }
+    }
+
+    /// The axis called `name`.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+
+    /// The crane of `params` at `ratio` along the axis, the cable's design
+    /// length being `design_length` (m).
+    fn crane(self, params: &Params, design_length: f64, ratio: f64) -> Params {
+        match self {
+            SensitivityAxis::Length => Params {
+                length: design_length / (ratio * ratio),
+                ..*params
+            },
+            SensitivityAxis::RiggingLength => Params {
+                rigging_length: params.rigging_length * ratio,
+                ..*params
+            },
+            SensitivityAxis::HookMass => Params {
+                hook_mass: params.hook_mass * ratio,
+                ..*params
+            },
+        }
+    }
 }
 
 /// A sensitivity curve to compute, point by point ([`SensitivityPlan::point`])
@@ -583,6 +641,7 @@ pub struct SensitivityPoint {
 /// ratio; residual sways over `window` s by the exact model.
 #[derive(Debug, Clone)]
 pub struct SensitivityPlan {
+    axis: SensitivityAxis,
     kind: ShaperKind,
     zeta: f64,
     omega_n: f64,
@@ -601,6 +660,27 @@ impl SensitivityPlan {
         ratios: &[f64],
         window: f64,
     ) -> Result<Self, ParamError> {
+        Self::along(params, kind, SensitivityAxis::Length, ratios, window)
+    }
+
+    /// [`SensitivityPlan::new`] varying `axis` instead of the cable's
+    /// length: the shaper designed once at `params` (its hook block and
+    /// rigging, with two modes both), applied to the crane with the rigging
+    /// length or the hook mass at ratio × `params`' (those need a hook block).
+    pub fn along(
+        params: &Params,
+        kind: ShaperKind,
+        axis: SensitivityAxis,
+        ratios: &[f64],
+        window: f64,
+    ) -> Result<Self, ParamError> {
+        if axis != SensitivityAxis::Length && !params.has_hook() {
+            return Err(ParamError::Combination(format!(
+                "the {} axis varies the hook block's {}: give the crane a hook block (--hook-mass KG and --rigging-length M)",
+                axis.name(),
+                if axis == SensitivityAxis::HookMass { "mass" } else { "rigging" }
+            )));
+        }
         let spec = Shaping {
             kind,
             design_length: Some(params.shaper.length(params.length)),
@@ -617,14 +697,14 @@ impl SensitivityPlan {
             .iter()
             .map(|&r| {
                 let p = Params {
-                    length: design_length / (r * r),
                     shaper: spec,
-                    ..*params
+                    ..axis.crane(params, design_length, r)
                 };
                 p.validated().map(|p| (r, p))
             })
             .collect::<Result<_, _>>()?;
         Ok(SensitivityPlan {
+            axis,
             kind,
             zeta: spec.zeta,
             omega_n: spec.omega_n(params.gravity, params.length),
@@ -672,11 +752,36 @@ impl SensitivityPlan {
             } else {
                 0.0
             },
-            linear_v: self
-                .impulses
-                .residual_vibration(r * self.omega_n, self.zeta),
+            linear_v: self.linear_v(p, *r),
             t_rest: shaped.t_rest,
+            rigging_length: p.rigging_length,
+            hook_mass: p.hook_mass,
         })
+    }
+
+    /// The linear theory's residual V of the impulses on the point's crane
+    /// `p`: at r ω_n along the cable; along the rigging or the hook mass at
+    /// the crane's first mode ω1 (the larger of its two modes' with a
+    /// two-mode shaper).
+    fn linear_v(&self, p: &Params, r: f64) -> f64 {
+        if self.axis == SensitivityAxis::Length {
+            return self
+                .impulses
+                .residual_vibration(r * self.omega_n, self.zeta);
+        }
+        let (w1, w2) = super::shaper::pendulum_modes(
+            p.gravity,
+            p.length,
+            p.rigging_length,
+            p.hook_mass,
+            p.mass,
+        );
+        let v1 = self.impulses.residual_vibration(w1, self.zeta);
+        if p.shaper.modes == 2 {
+            v1.max(self.impulses.residual_vibration(w2, self.zeta))
+        } else {
+            v1
+        }
     }
 }
 
@@ -689,18 +794,30 @@ pub fn sensitivity(
     ratios: &[f64],
     window: f64,
 ) -> Result<Vec<SensitivityPoint>, ParamError> {
-    let plan = SensitivityPlan::new(params, kind, ratios, window)?;
+    sensitivity_along(params, kind, SensitivityAxis::Length, ratios, window)
+}
+
+/// [`sensitivity`] along `axis` ([`SensitivityPlan::along`]).
+pub fn sensitivity_along(
+    params: &Params,
+    kind: ShaperKind,
+    axis: SensitivityAxis,
+    ratios: &[f64],
+    window: f64,
+) -> Result<Vec<SensitivityPoint>, ParamError> {
+    let plan = SensitivityPlan::along(params, kind, axis, ratios, window)?;
     (0..plan.len())
         .into_par_iter()
         .map(|i| plan.point(i))
         .collect()
 }
 
-/// The band of cable lengths, as l / l_d, around the design point where a
+/// The band of ratios (low, high) around the design point where a
 /// sensitivity curve stays under `limit` (a fraction of the unshaped
 /// residual): the contiguous run of points containing the one nearest ratio
 /// 1, its ends at the neighbouring points' linear interpolation. `None` when
-/// the curve is over the limit at its design point.
+/// the curve is over the limit at its design point. Along the cable the
+/// ratio is the frequency's: l / l_d = 1 / ratio².
 pub fn robust_band(curve: &[SensitivityPoint], limit: f64) -> Option<(f64, f64)> {
     let centre = curve
         .iter()
@@ -732,6 +849,5 @@ pub fn robust_band(curve: &[SensitivityPoint], limit: f64) -> Option<(f64, f64)>
     } else {
         curve[hi].ratio
     };
-    // l / l_d = 1 / ratio²: the high frequency end is the short cable.
-    Some((1.0 / (r_hi * r_hi), 1.0 / (r_lo * r_lo)))
+    Some((r_lo, r_hi))
 }
