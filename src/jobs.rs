@@ -5,9 +5,10 @@
 
 use crate::format;
 use crate::physics::antisway::{self, SensitivityAxis};
+use crate::physics::control::Controller;
 use crate::physics::params::Limits;
 use crate::physics::sweep::{self, SweepVariable};
-use crate::physics::{ModelKind, Models, Motions, Params, Sample, ShaperKind};
+use crate::physics::{ExactModel, ModelKind, Models, Motions, Params, Sample, ShaperKind};
 use crate::report::{self, Info};
 use crate::scenario::Request;
 use crate::sim::{self, SimError, TimeGrid};
@@ -26,6 +27,8 @@ enum SimulateRun {
     Operated(Box<Motions>),
     /// The model of the scenario's prescribed motion.
     Prescribed(Box<sim::Simulation>),
+    /// The exact model closed by a controller of the caller's own.
+    Controlled(Box<ExactModel>),
 }
 
 /// Checks a `simulate` of `request` by `model` over `duration` s, one
@@ -54,6 +57,34 @@ pub fn simulate(
     Ok(SimulateJob { params, grid, run })
 }
 
+/// Checks a `simulate` of `request` closed by `controller`, a controller
+/// of the caller's own, through the controller interface
+/// ([`crate::physics::control`]): it corrects the run's planned motion
+/// (the prescribed slew, the moves, a shaped reference, an operator's
+/// track) at the control period, from the sensor of the request's control
+/// rows, as the built-in ones do (`Request::outside_controlled`).
+pub fn simulate_corrected(
+    request: &Request,
+    controller: Box<dyn Controller>,
+    duration: f64,
+    dt: f64,
+) -> Result<SimulateJob, String> {
+    let params = request.outside_controlled_keeping_track()?;
+    let (_, motions) = request.run()?;
+    let grid = TimeGrid::new(duration, dt).map_err(|e| e.to_string())?;
+    let model = match motions {
+        Some(m) => ExactModel::operated(&params, m),
+        None => antisway::model(&params),
+    }
+    .map_err(|e| e.to_string())?
+    .with_controller(controller);
+    Ok(SimulateJob {
+        params,
+        grid,
+        run: SimulateRun::Controlled(Box::new(model)),
+    })
+}
+
 impl SimulateJob {
     /// The parameters of the run.
     pub fn params(&self) -> &Params {
@@ -75,6 +106,7 @@ impl SimulateJob {
         match self.run {
             SimulateRun::Operated(m) => sim::run_motions_with(&self.params, *m, &self.grid, row),
             SimulateRun::Prescribed(s) => s.run(&self.grid, row),
+            SimulateRun::Controlled(m) => sim::run_model_with(*m, &self.grid, row),
         }
     }
 }

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use slewsway::choices::{CraneModel, Paths, View};
 use slewsway::jobs;
 use slewsway::physics::antisway::SensitivityAxis;
-use slewsway::physics::control::Deflections;
+use slewsway::physics::control::{ControlInput, Controller, Deflections};
 use slewsway::physics::sweep::SweepVariable;
 use slewsway::physics::task::Task;
 use slewsway::physics::{
@@ -28,7 +28,7 @@ use slewsway::sim::operated::{AxisReading, Measurement, OperatedRun};
 use slewsway::sim::task_env::{Randomize, TaskEnv, OBSERVATION};
 use slewsway::sim::TimeGrid;
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The choices that are names, not numbers, among the keywords.
 const KINDS: [&str; 4] = ["motion", "drive", "shaper", "controller"];
@@ -272,6 +272,128 @@ fn measurement_dict<'py>(py: Python<'py>, m: &Measurement) -> PyResult<Bound<'py
     Ok(d)
 }
 
+/// A Python callable as a controller of the core's interface
+/// ([`Controller`]): it corrects the run's planned motion. Its first
+/// exception (or a bad return) is kept and raised after the run; the
+/// correction is then 0.
+#[derive(Debug)]
+struct PyController {
+    f: Py<PyAny>,
+    error: Arc<Mutex<Option<PyErr>>>,
+}
+
+impl Controller for PyController {
+    fn command(&mut self, input: &ControlInput<'_>) -> Deflections {
+        Python::attach(|py| {
+            let mut kept = match self.error.lock() {
+                Ok(k) => k,
+                Err(poisoned) => poisoned.into_inner(),
+            };
+            if kept.is_some() {
+                return Deflections::default();
+            }
+            let called = control_input_dict(py, input)
+                .and_then(|arg| self.f.bind(py).call1((input.t, arg)))
+                .and_then(|out| deflections(&out, input.t));
+            match called {
+                Ok(d) if d.slew.is_finite() && d.trolley.is_finite() && d.hoist.is_finite() => {
+                    Deflections {
+                        slew: d.slew.clamp(-1.0, 1.0),
+                        trolley: d.trolley.clamp(-1.0, 1.0),
+                        hoist: d.hoist.clamp(-1.0, 1.0),
+                    }
+                }
+                Ok(_) => {
+                    *kept = Some(value_error(format!(
+                        "the controller's deflection at t = {} s is not a number: each must be in [-1, 1]",
+                        input.t
+                    )));
+                    Deflections::default()
+                }
+                Err(e) => {
+                    *kept = Some(e);
+                    Deflections::default()
+                }
+            }
+        })
+    }
+
+    fn clone_box(&self) -> Box<dyn Controller> {
+        Box::new(PyController {
+            f: Python::attach(|py| self.f.clone_ref(py)),
+            error: Arc::clone(&self.error),
+        })
+    }
+}
+
+fn state_dict<'py>(
+    py: Python<'py>,
+    m: &slewsway::physics::MoveState,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("value", m.value)?;
+    d.set_item("rate", m.rate)?;
+    d.set_item("accel", m.accel)?;
+    Ok(d)
+}
+
+/// What a correcting controller is given (see `simulate`'s doc).
+fn control_input_dict<'py>(
+    py: Python<'py>,
+    input: &ControlInput<'_>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("t", input.t)?;
+    d.set_item("period", input.period)?;
+    let last = input.readings.last();
+    match (input.exact, last) {
+        (Some((m, _)), _) => {
+            d.set_item("offset", (m.offset[0], m.offset[1]))?;
+            d.set_item("offset_time", input.t)?;
+            d.set_item("rate", (m.rate[0], m.rate[1]))?;
+        }
+        (None, Some(r)) => {
+            d.set_item("offset", (r.offset[0], r.offset[1]))?;
+            d.set_item("offset_time", r.t)?;
+            d.set_item("rate", py.None())?;
+        }
+        (None, None) => {
+            d.set_item("offset", py.None())?;
+            d.set_item("offset_time", py.None())?;
+            d.set_item("rate", py.None())?;
+        }
+    }
+    let readings: Vec<(f64, f64, f64)> = input
+        .readings
+        .iter()
+        .map(|r| (r.t, r.offset[0], r.offset[1]))
+        .collect();
+    d.set_item("readings", readings)?;
+    d.set_item(
+        "equilibrium",
+        (input.equilibrium.0[0], input.equilibrium.0[1]),
+    )?;
+    d.set_item("length", input.length)?;
+    for (name, a) in [
+        ("slew", Some(&input.slew)),
+        ("trolley", Some(&input.trolley)),
+        ("hoist", input.hoist.as_ref()),
+    ] {
+        match a {
+            Some(a) => {
+                let ad = state_dict(py, &a.now)?;
+                ad.set_item("planned", state_dict(py, &a.planned)?)?;
+                ad.set_item("correction", state_dict(py, &a.correction)?)?;
+                ad.set_item("max_rate", a.max_rate)?;
+                ad.set_item("max_accel", a.accel)?;
+                d.set_item(name, ad)?;
+            }
+            None => d.set_item(name, py.None())?,
+        }
+    }
+    Ok(d)
+}
+
 /// An error of a run driven by a Python controller: the controller's own
 /// exception, or the core's sentence.
 enum RunError {
@@ -309,8 +431,19 @@ impl From<RunError> for PyErr {
 /// the ideal sensor (else None); and `slew`, `trolley`, `hoist` (None
 /// without a drive), each with `value`, `rate`, `accel`, `max_rate`,
 /// `max_accel`, `min` and `max`.
+///
+/// `controller_mode="correction"` calls it through the core's controller
+/// interface instead, as the built-in PD and LQR are: its deflections
+/// correct the run's planned motion (a start–stop slew, the moves, a shaped
+/// reference), within what the plan leaves of each axis's rate and
+/// acceleration; any sensor of the control rows (a sampled one too). Its
+/// `measurement` has `t`, `period`, `offset`, `offset_time`, `rate` (ideal
+/// sensor), `readings` (the delivered samples, (t, x1, y1)),
+/// `equilibrium`, `length`, and per axis `value`, `rate`, `accel`,
+/// `planned` and `correction` (each value, rate, accel), `max_rate`,
+/// `max_accel`. Its first exception is raised after the run.
 #[pyfunction]
-#[pyo3(signature = (preset=None, scenario=None, *, model="nonlinear", duration=30.0, dt=0.01, controller=None, control_period=None, **params))]
+#[pyo3(signature = (preset=None, scenario=None, *, model="nonlinear", duration=30.0, dt=0.01, controller=None, control_period=None, controller_mode="operator", **params))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -321,8 +454,18 @@ fn simulate<'py>(
     dt: f64,
     controller: Option<Bound<'py, PyAny>>,
     control_period: Option<f64>,
+    controller_mode: &str,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let correcting = match controller_mode {
+        "operator" => false,
+        "correction" => true,
+        _ => {
+            return Err(value_error(format!(
+                "unknown controller_mode '{controller_mode}': it must be operator or correction"
+            )))
+        }
+    };
     let mut request = request("simulate", preset, scenario, params)?;
     let header: Vec<&str> = SIMULATE_HEADER.split(',').collect();
     let mut columns = vec![Vec::new(); SIMULATE_COLUMNS];
@@ -352,12 +495,30 @@ fn simulate<'py>(
             py.detach(|| job.run(|s| push(weight, s)))
                 .map_err(value_error)?;
         }
-        Some(f) => {
-            if model == ModelKind::Linear {
-                return Err(value_error(
-                    "the linear model (the paper's analytic solution) is for a uniform slew; a controller drives this run: use model=\"nonlinear\"",
-                ));
+        Some(_) if model == ModelKind::Linear => {
+            return Err(value_error(
+                "the linear model (the paper's analytic solution) is for a uniform slew; a controller drives this run: use model=\"nonlinear\"",
+            ));
+        }
+        Some(f) if correcting => {
+            let error = Arc::new(Mutex::new(None));
+            let controller = PyController {
+                f: f.unbind(),
+                error: Arc::clone(&error),
+            };
+            let job = jobs::simulate_corrected(&request, Box::new(controller), duration, dt)
+                .map_err(value_error)?;
+            let weight = job.weight();
+            job.run(|s| push(weight, s)).map_err(value_error)?;
+            let raised = match error.lock() {
+                Ok(mut k) => k.take(),
+                Err(poisoned) => poisoned.into_inner().take(),
+            };
+            if let Some(e) = raised {
+                return Err(e);
             }
+        }
+        Some(f) => {
             let params = request.outside_controlled().map_err(value_error)?;
             let grid = TimeGrid::new(duration, dt).map_err(value_error)?;
             let mut run = OperatedRun::new(&params).map_err(value_error)?;

@@ -215,3 +215,36 @@ def test_a_controller_drives_a_crane_without_trolley_or_hoist():
     # The slew at half its ω after the operator's 0.1 rad/s² ramp; no hoist to move.
     assert run["slew_rate"][-1] == pytest.approx(0.5 * slewsway.info()["omega"])
     assert np.all(run["length"] == run["length"][0])
+
+
+def test_a_python_controller_corrects_a_plan_through_the_controller_interface():
+    """controller_mode="correction": the callable damps the sway of
+    feedback-stop's planned slew as the built-in PD does, on top of the plan."""
+    g = 9.81
+    gp = 2 * 0.5 * math.sqrt(g / 30.0)  # the PD's default gain, ζ_c = 0.5
+
+    def pd(t, m):
+        # The tip toward the payload's offset (the PD of physics::control
+        # without its return-to-plan term), as rate deflections.
+        x, y = m["offset"]
+        ex, ey = m["equilibrium"]
+        r = m["trolley"]["value"]
+        return {"slew": -gp * (x - ex) / (r * m["slew"]["max_rate"]),
+                "trolley": gp * (y - ey) / m["trolley"]["max_rate"]}
+
+    open_loop = slewsway.simulate("feedback-stop", controller="none", duration=60, dt=0.05)
+    mine = slewsway.simulate("feedback-stop", controller=pd, controller_mode="correction",
+                             duration=60, dt=0.05)
+    late = open_loop["t"] > 40
+    sway = lambda r: np.hypot(r["x1"], r["y1"])[late].max()
+    assert sway(mine) < 0.5 * sway(open_loop), (sway(mine), sway(open_loop))
+    # The plan still stops the boom at 90° (the correction adds to it).
+    assert abs(math.degrees(mine["phi"][-1]) - 90.0) < 5.0
+
+    def broken(t, m):
+        raise RuntimeError("mine")
+
+    with pytest.raises(RuntimeError, match="mine"):
+        slewsway.simulate("feedback-stop", controller=broken, controller_mode="correction", duration=2)
+    with pytest.raises(ValueError, match="controller_mode"):
+        slewsway.simulate(controller=pd, controller_mode="both")

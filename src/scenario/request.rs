@@ -67,12 +67,19 @@ impl Request {
     /// it; an operator's track in the scenario is refused (the controller
     /// is the operator; an empty one, a boom left where it is, gives way).
     pub fn outside_controlled(&self) -> Result<Params, String> {
-        let (mut s, source) = self.scenario().map_err(|e| e.to_string())?;
+        let (s, source) = self.scenario().map_err(|e| e.to_string())?;
         if s.operator.as_ref().is_some_and(|track| !track.is_empty()) {
             return Err(format!(
                 "{source}: its [operator] track drives the crane; a controller of your own drives it instead: leave one out"
             ));
         }
+        self.outside_controlled_keeping_track()
+    }
+
+    /// [`Request::outside_controlled`] for a controller that corrects the
+    /// run's plan, an operator's track included (which stays).
+    pub fn outside_controlled_keeping_track(&self) -> Result<Params, String> {
+        let (mut s, source) = self.scenario().map_err(|e| e.to_string())?;
         s.operator = None;
         // The crane without a built-in controller, then the control rows
         // on it, validated as the built-in controllers' are.

@@ -243,9 +243,18 @@ pub fn run_motions_with(
     params: &Params,
     motions: Motions,
     grid: &TimeGrid,
+    row: impl FnMut(&Sample),
+) -> Result<(), SimError> {
+    run_model_with(ExactModel::operated(params, motions)?, grid, row)
+}
+
+/// Runs the exact model `m` (from t = 0: its motions, its controller) over
+/// `grid`, calling `row` for each sample.
+pub fn run_model_with(
+    mut m: ExactModel,
+    grid: &TimeGrid,
     mut row: impl FnMut(&Sample),
 ) -> Result<(), SimError> {
-    let mut m = ExactModel::operated(params, motions)?;
     for t in grid.times() {
         m.advance_to(t)?;
         let s = m.sample();
