@@ -47,6 +47,17 @@ impl CraneModel {
         CraneModel::ALL.into_iter().find(|m| m.name() == name)
     }
 
+    /// What it draws, in a few words (the sidebar's tooltip).
+    pub fn description(self) -> &'static str {
+        match self {
+            CraneModel::Auto => "the lab crane below 5 m, the tower crane above",
+            CraneModel::Lab => "the paper's experimental crane: a slewing beam on a post",
+            CraneModel::Tower => {
+                "a tower crane: lattice mast and jib, counter-jib, cab, trolley, hook block, a container"
+            }
+        }
+    }
+
     /// The model drawn for a crane of boom radius `radius` and cable
     /// `length` (m): [`CraneModel::Auto`] resolved.
     pub fn resolve(self, radius: f64, length: f64) -> CraneModel {

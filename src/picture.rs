@@ -3,42 +3,41 @@
 //! renderer. The command line's `render` and the Python package's
 //! `render` are front ends over this.
 
-use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
+use crate::choices::{CraneModel, Paths, View};
 use crate::format;
 use crate::physics::{Models, Motions, Params};
 use crate::render::{GpuContext, HeadlessTarget, Renderer, RgbaImage, TARGET_FORMAT};
 use crate::scene::{self, CameraRig, PayloadTrail, SceneOptions, Trails};
-use crate::settings::PNG_SIDE_RANGE;
+use crate::settings::{display_row, Settings};
 use crate::sim::history::History;
 
-/// Checks a picture's size (px), the sway's exaggeration and the time
-/// shown (s); the sentence names the flag and its range.
-pub fn check(size: [u32; 2], exaggeration: f64, time: f64) -> Result<(), String> {
-    let in_range = |name: &str, v: f64, unit: &str, min: f64, max: f64| {
-        if v.is_finite() && (min..=max).contains(&v) {
-            Ok(())
-        } else {
-            Err(format::out_of_range(name, v, unit, min, max))
-        }
-    };
-    let sides = PNG_SIDE_RANGE;
-    for (name, v) in [("--width", size[0]), ("--height", size[1])] {
-        in_range(
-            name,
-            f64::from(v),
-            "px",
-            f64::from(*sides.start()),
-            f64::from(*sides.end()),
-        )?;
+/// What a picture draws where nothing is chosen: the exact model in the
+/// inertial view at 1280×720 px, both paths, the sway to scale, the crane
+/// model that suits the crane's size, 30 frames per simulated second for a
+/// sequence. Front ends set the display table's rows on these.
+pub fn defaults() -> Settings {
+    Settings {
+        models: Models::Exact,
+        view: View::Inertial,
+        png_size: [1280, 720],
+        trails: true,
+        paths: Paths::Both,
+        exaggeration: 1.0,
+        anim_fps: 30.0,
+        crane: CraneModel::Auto,
+        payload_size: None,
+        annotate: false,
+        ..Settings::default()
     }
-    in_range(
-        "--exaggerate",
-        exaggeration,
-        "",
-        EXAGGERATION.min,
-        EXAGGERATION.max,
-    )?;
-    in_range("--time", time, "s", 0.0, MAX_TIME)
+}
+
+/// Checks `v` against the display table's row `key` (`--key = v is out
+/// of range: …`).
+fn check_row(key: &str, v: f64) -> Result<f64, String> {
+    match display_row(key) {
+        Some(row) => row.check(v),
+        None => Ok(v),
+    }
 }
 
 /// Longest simulated time a picture may show, s (a million path points per model).
@@ -119,6 +118,48 @@ impl std::fmt::Display for CanvasError {
 }
 
 impl Picture {
+    /// The picture of `params` (and an operator's `motions`) that the
+    /// display settings `shown` describe.
+    pub fn new(params: Params, motions: Option<Motions>, shown: &Settings) -> Picture {
+        Picture {
+            params,
+            motions,
+            models: shown.models,
+            view: shown.view,
+            size: shown.png_size,
+            trails: shown.trails,
+            paths: shown.paths,
+            exaggeration: f64::from(shown.exaggeration),
+            crane: shown.crane,
+            payload_size: shown.payload_size,
+            annotate: shown.annotate,
+        }
+    }
+
+    /// Checks the picture at `time` (s) before any work: its size and
+    /// exaggeration against the display table's rows, the time against
+    /// [`MAX_TIME`], and that each model shown can run (the linear one
+    /// needs a uniform slew and ω < k); the sentence names the flag.
+    pub fn check(&self, time: f64) -> Result<(), String> {
+        check_row("width", f64::from(self.size[0]))?;
+        check_row("height", f64::from(self.size[1]))?;
+        check_row("exaggerate", self.exaggeration)?;
+        if !(time.is_finite() && (0.0..=MAX_TIME).contains(&time)) {
+            return Err(format::out_of_range("--time", time, "s", 0.0, MAX_TIME));
+        }
+        for k in self.models.kinds() {
+            if self.motions.is_some() && k == crate::physics::ModelKind::Linear {
+                return Err(
+                    "the linear model is for a uniform slew; an operator's command track drives \
+                     this run: use --model nonlinear"
+                        .to_string(),
+                );
+            }
+            crate::sim::Simulation::new(k, &self.params).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
     /// Records the run up to the last of `times` (s, in order) and keeps
     /// the paths in step with it (the whole path in the window), calling
     /// `frame(k, paths)` at each time; returns the paths at the last.

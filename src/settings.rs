@@ -15,15 +15,25 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// One display setting, declared once: its name (the link key, and the
-/// command-line flag where `slewsway render` or `slewsway app` has one),
-/// the spellings links used before (still read), and its value.
+/// command-line flag of the subcommands in [`DisplayRow::flag_in`]), the
+/// spellings used before (still read), its label and help, and its value.
+/// The clap flags (`cli::DisplayFlags`), links ([`crate::share`]), the
+/// sidebar's labels, tooltips and ranges, and `tests/` all read these rows.
 #[derive(Clone, Copy)]
 pub struct DisplayRow {
     pub key: &'static str,
-    /// Older link keys, read as this one.
+    /// Older spellings, read as this one (in links and as hidden flags).
     pub aliases: &'static [&'static str],
     /// The command-line subcommands that have it as `--KEY`.
     pub flag_in: &'static [&'static str],
+    /// Links carry it (the export's image size and frame rate they do not).
+    pub in_links: bool,
+    /// The sidebar's label.
+    pub label: &'static str,
+    /// The flag's value name in `--help`.
+    pub value_name: &'static str,
+    /// What it is, for `--help` and tooltips.
+    pub help: &'static str,
     pub value: DisplayValue,
 }
 
@@ -35,6 +45,8 @@ pub enum DisplayValue {
         min: f64,
         max: f64,
         unit: &'static str,
+        /// Whole numbers only (pixels).
+        whole: bool,
         get: fn(&Settings) -> f64,
         set: fn(&mut Settings, f64),
     },
@@ -54,102 +66,372 @@ pub enum DisplayValue {
     Plots,
 }
 
-/// The display settings (views, models, exaggeration, trails, paths, crane,
-/// speed, plots), each once: links read and write them through this table,
-/// and `tests/cli.rs` checks that the flags it names exist.
-pub const DISPLAY_ROWS: &[DisplayRow] = &[
-    DisplayRow {
-        key: "model",
-        aliases: &[],
-        flag_in: &["render", "app"],
-        value: DisplayValue::Choice {
-            names: || Models::ALL.iter().map(|m| m.name()).collect(),
-            get: |s| s.models.name(),
-            set: |s, v| Models::from_name(v).map(|m| s.models = m).is_some(),
-        },
-    },
-    DisplayRow {
-        key: "view",
-        aliases: &[],
-        flag_in: &["render", "app"],
-        value: DisplayValue::Choice {
-            names: || View::ALL.iter().map(|v| v.name()).collect(),
-            get: |s| s.view.name(),
-            set: |s, v| View::from_name(v).map(|x| s.view = x).is_some(),
-        },
-    },
-    DisplayRow {
-        key: "crane",
-        aliases: &[],
-        flag_in: &["render"],
-        value: DisplayValue::Choice {
-            names: || CraneModel::ALL.iter().map(|c| c.name()).collect(),
-            get: |s| s.crane.name(),
-            set: |s, v| CraneModel::from_name(v).map(|c| s.crane = c).is_some(),
-        },
-    },
-    DisplayRow {
-        key: "exaggerate",
-        aliases: &["sway"],
-        flag_in: &["render"],
-        value: DisplayValue::Number {
-            min: EXAGGERATION.min,
-            max: EXAGGERATION.max,
-            unit: "",
-            get: |s| f64::from(s.exaggeration),
-            set: |s, x| s.exaggeration = x as f32,
-        },
-    },
-    DisplayRow {
-        key: "trails",
-        aliases: &["traces"],
-        flag_in: &["render"],
-        value: DisplayValue::Switch {
-            get: |s| s.trails,
-            set: |s, b| s.trails = b,
-        },
-    },
-    DisplayRow {
-        key: "trail",
-        aliases: &["trace"],
-        flag_in: &[],
-        value: DisplayValue::Number {
-            min: *TRAIL_RANGE.start(),
-            max: *TRAIL_RANGE.end(),
-            unit: " s",
-            get: |s| s.trail_seconds,
-            set: |s, x| s.trail_seconds = x,
-        },
-    },
-    DisplayRow {
-        key: "paths",
-        aliases: &[],
-        flag_in: &["render"],
-        value: DisplayValue::Choice {
-            names: || Paths::ALL.iter().map(|p| p.name()).collect(),
-            get: |s| s.paths.name(),
-            set: |s, v| Paths::from_name(v).map(|p| s.paths = p).is_some(),
-        },
-    },
-    DisplayRow {
-        key: "speed",
-        aliases: &[],
-        flag_in: &[],
-        value: DisplayValue::Number {
-            min: *SPEED_RANGE.start(),
-            max: *SPEED_RANGE.end(),
-            unit: "×",
-            get: |s| s.speed,
-            set: |s, x| s.speed = x,
-        },
-    },
-    DisplayRow {
-        key: "plots",
-        aliases: &[],
-        flag_in: &["app"],
-        value: DisplayValue::Plots,
-    },
+/// The spellings of on and off a switch accepts (the first two are written).
+pub const SWITCH_WORDS: [(&str, bool); 8] = [
+    ("on", true),
+    ("off", false),
+    ("1", true),
+    ("0", false),
+    ("true", true),
+    ("false", false),
+    ("yes", true),
+    ("no", false),
 ];
+
+impl DisplayRow {
+    /// The value of `s` as links write it (and `--help` shows a default).
+    pub fn text(&self, s: &Settings) -> String {
+        match self.value {
+            DisplayValue::Number { get, .. } => crate::format::sig(get(s), 12),
+            DisplayValue::Switch { get, .. } => if get(s) { "on" } else { "off" }.to_string(),
+            DisplayValue::Choice { get, .. } => get(s).to_string(),
+            DisplayValue::Plots => s.plots.list(),
+        }
+    }
+
+    /// What it allows, in a few words (`1 to 1000`, `one of a, b`, …).
+    pub fn allowed(&self) -> String {
+        use crate::format::sig;
+        match self.value {
+            DisplayValue::Number { min, max, unit, .. } => {
+                format!("{} to {}{unit}", sig(min, 6), sig(max, 6))
+            }
+            DisplayValue::Switch { .. } => "on or off".to_string(),
+            DisplayValue::Choice { names, .. } => format!("one of {}", names().join(", ")),
+            DisplayValue::Plots => format!(
+                "a comma-separated list of {}; or all, or none",
+                crate::choices::Plot::ALL.map(|p| p.name()).join(", ")
+            ),
+        }
+    }
+
+    /// One line for `--help` and tooltips: what it is and what it allows.
+    pub fn help_line(&self) -> String {
+        format!("{} ({})", self.help, self.allowed())
+    }
+
+    /// Reads `text` into `s`. The error says why it cannot be read ("it
+    /// must be …"); the caller names the key.
+    pub fn read(&self, text: &str, s: &mut Settings) -> Result<(), String> {
+        let word = text.trim().to_ascii_lowercase();
+        match self.value {
+            DisplayValue::Number {
+                min,
+                max,
+                unit,
+                whole,
+                set,
+                ..
+            } => {
+                let x = word
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| "not a number".to_string())?;
+                self.check(x).map_err(|_| {
+                    let f = |v| crate::format::sig(v, 12);
+                    let kind = if whole { "a whole number " } else { "" };
+                    format!("it must be {kind}between {} and {}{unit}", f(min), f(max))
+                })?;
+                set(s, x);
+            }
+            DisplayValue::Switch { set, .. } => {
+                let (_, on) = SWITCH_WORDS
+                    .iter()
+                    .find(|(w, _)| *w == word)
+                    .ok_or_else(|| {
+                        let words: Vec<&str> = SWITCH_WORDS.iter().map(|(w, _)| *w).collect();
+                        format!("it must be one of {}", words.join(", "))
+                    })?;
+                set(s, *on);
+            }
+            DisplayValue::Choice { names, set, .. } => {
+                if !set(s, &word) {
+                    return Err(format!("it must be one of {}", names().join(", ")));
+                }
+            }
+            DisplayValue::Plots => s.plots = PlotToggles::parse_list(text)?,
+        }
+        Ok(())
+    }
+
+    /// A number checked against the row's range (and whole where the row
+    /// counts pixels); the sentence names the flag (`--KEY = v is out of
+    /// range: …`).
+    pub fn check(&self, x: f64) -> Result<f64, String> {
+        let DisplayValue::Number {
+            min,
+            max,
+            unit,
+            whole,
+            ..
+        } = self.value
+        else {
+            return Err(format!("--{} is not a number", self.key));
+        };
+        let flag = format!("--{}", self.key);
+        if !(x.is_finite() && (min..=max).contains(&x)) {
+            return Err(crate::format::out_of_range(&flag, x, unit.trim(), min, max));
+        }
+        if whole && x.fract() != 0.0 {
+            return Err(format!(
+                "{flag} = {} must be a whole number",
+                crate::format::short(x)
+            ));
+        }
+        Ok(x)
+    }
+
+    /// The row's range, where it is a number.
+    pub fn range(&self) -> Option<std::ops::RangeInclusive<f64>> {
+        match self.value {
+            DisplayValue::Number { min, max, .. } => Some(min..=max),
+            _ => None,
+        }
+    }
+}
+
+/// The display settings (views, models, exaggeration, trails, paths, crane,
+/// speed, plots, the image's size and frame rate), each once.
+pub const DISPLAY_ROWS: &[DisplayRow] = &[
+    MODEL_ROW,
+    VIEW_ROW,
+    CRANE_ROW,
+    ANNOTATE_ROW,
+    EXAGGERATE_ROW,
+    TRAILS_ROW,
+    TRAIL_ROW,
+    PATHS_ROW,
+    SPEED_ROW,
+    PLOTS_ROW,
+    WIDTH_ROW,
+    HEIGHT_ROW,
+    FPS_ROW,
+];
+
+/// The display setting `model`.
+pub const MODEL_ROW: DisplayRow = DisplayRow {
+    key: "model",
+    aliases: &["models"],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Models",
+    value_name: "MODEL",
+    help: "Which model moves the payload; both overlays the two (the linear one as a ring)",
+    value: DisplayValue::Choice {
+        names: || Models::ALL.iter().map(|m| m.name()).collect(),
+        get: |s| s.models.name(),
+        set: |s, v| Models::from_name(v).map(|m| s.models = m).is_some(),
+    },
+};
+
+/// The display setting `view`.
+pub const VIEW_ROW: DisplayRow = DisplayRow {
+    key: "view",
+    aliases: &[],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "View",
+    value_name: "VIEW",
+    help: "The camera",
+    value: DisplayValue::Choice {
+        names: || View::ALL.iter().map(|v| v.name()).collect(),
+        get: |s| s.view.name(),
+        set: |s, v| View::from_name(v).map(|x| s.view = x).is_some(),
+    },
+};
+
+/// The display setting `crane`.
+pub const CRANE_ROW: DisplayRow = DisplayRow {
+    key: "crane",
+    aliases: &[],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Crane",
+    value_name: "MODEL",
+    help: "The crane model drawn (the scenario's unless given; auto: the lab crane below 5 m, \
+           the tower crane above)",
+    value: DisplayValue::Choice {
+        names: || CraneModel::ALL.iter().map(|c| c.name()).collect(),
+        get: |s| s.crane.name(),
+        set: |s, v| CraneModel::from_name(v).map(|c| s.crane = c).is_some(),
+    },
+};
+
+/// The display setting `annotate`.
+pub const ANNOTATE_ROW: DisplayRow = DisplayRow {
+    key: "annotate",
+    aliases: &[],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Fig. 1 on the view",
+    value_name: "ON",
+    help: "Draw the paper's Fig. 1 on the scene: R, l, φe, the cable angle α, the frames \
+           x1 y1 z1 and x2 y2 z2, A_st and A_dyn",
+    value: DisplayValue::Switch {
+        get: |s| s.annotate,
+        set: |s, b| s.annotate = b,
+    },
+};
+
+/// The display setting `exaggerate`.
+pub const EXAGGERATE_ROW: DisplayRow = DisplayRow {
+    key: "exaggerate",
+    aliases: &["sway"],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Sway ×",
+    value_name: "X",
+    help: "Draw the sway (the payload's horizontal offset from below the boom tip) this many \
+           times larger; drawing only (plots and readouts stay true), and said on the image",
+    value: DisplayValue::Number {
+        min: EXAGGERATION.min,
+        max: EXAGGERATION.max,
+        unit: "",
+        whole: false,
+        get: |s| f64::from(s.exaggeration),
+        set: |s, x| s.exaggeration = x as f32,
+    },
+};
+
+/// The display setting `trails`.
+pub const TRAILS_ROW: DisplayRow = DisplayRow {
+    key: "trails",
+    aliases: &["traces"],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Trails",
+    value_name: "ON",
+    help: "Draw the payload's paths up to the time shown (--trails alone: on)",
+    value: DisplayValue::Switch {
+        get: |s| s.trails,
+        set: |s, b| s.trails = b,
+    },
+};
+
+/// The display setting `trail`.
+pub const TRAIL_ROW: DisplayRow = DisplayRow {
+    key: "trail",
+    aliases: &["trace"],
+    flag_in: &["app"],
+    in_links: true,
+    label: "Trail length",
+    value_name: "S",
+    help: "How much of the payload's path to draw, s",
+    value: DisplayValue::Number {
+        min: *TRAIL_RANGE.start(),
+        max: *TRAIL_RANGE.end(),
+        unit: " s",
+        whole: false,
+        get: |s| s.trail_seconds,
+        set: |s, x| s.trail_seconds = x,
+    },
+};
+
+/// The display setting `paths`.
+pub const PATHS_ROW: DisplayRow = DisplayRow {
+    key: "paths",
+    aliases: &[],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Paths",
+    value_name: "PATHS",
+    help: "Which paths: absolute (over the ground, Fig. 5), relative (seen from the boom, \
+           Fig. 3), both, or auto (the one that suits the view)",
+    value: DisplayValue::Choice {
+        names: || Paths::ALL.iter().map(|p| p.name()).collect(),
+        get: |s| s.paths.name(),
+        set: |s, v| Paths::from_name(v).map(|p| s.paths = p).is_some(),
+    },
+};
+
+/// The display setting `speed`.
+pub const SPEED_ROW: DisplayRow = DisplayRow {
+    key: "speed",
+    aliases: &[],
+    flag_in: &["app"],
+    in_links: true,
+    label: "Speed",
+    value_name: "X",
+    help: "Playback speed, simulated seconds per second",
+    value: DisplayValue::Number {
+        min: *SPEED_RANGE.start(),
+        max: *SPEED_RANGE.end(),
+        unit: "×",
+        whole: false,
+        get: |s| s.speed,
+        set: |s, x| s.speed = x,
+    },
+};
+
+/// The display setting `plots`.
+pub const PLOTS_ROW: DisplayRow = DisplayRow {
+    key: "plots",
+    aliases: &[],
+    flag_in: &["app"],
+    in_links: true,
+    label: "Plots",
+    value_name: "LIST",
+    help: "Plots to open",
+    value: DisplayValue::Plots,
+};
+
+/// The display setting `width`.
+pub const WIDTH_ROW: DisplayRow = DisplayRow {
+    key: "width",
+    aliases: &[],
+    flag_in: &["render"],
+    in_links: false,
+    label: "Width",
+    value_name: "PX",
+    help: "Image width, px",
+    value: DisplayValue::Number {
+        min: *PNG_SIDE_RANGE.start() as f64,
+        max: *PNG_SIDE_RANGE.end() as f64,
+        unit: " px",
+        whole: true,
+        get: |s| f64::from(s.png_size[0]),
+        set: |s, x| s.png_size[0] = x.round() as u32,
+    },
+};
+
+/// The display setting `height`.
+pub const HEIGHT_ROW: DisplayRow = DisplayRow {
+    key: "height",
+    aliases: &[],
+    flag_in: &["render"],
+    in_links: false,
+    label: "Height",
+    value_name: "PX",
+    help: "Image height, px",
+    value: DisplayValue::Number {
+        min: *PNG_SIDE_RANGE.start() as f64,
+        max: *PNG_SIDE_RANGE.end() as f64,
+        unit: " px",
+        whole: true,
+        get: |s| f64::from(s.png_size[1]),
+        set: |s, x| s.png_size[1] = x.round() as u32,
+    },
+};
+
+/// The display setting `fps`.
+pub const FPS_ROW: DisplayRow = DisplayRow {
+    key: "fps",
+    aliases: &[],
+    flag_in: &["render"],
+    in_links: false,
+    label: "fps",
+    value_name: "F",
+    help: "Frames per simulated second of a sequence or an animation",
+    value: DisplayValue::Number {
+        min: MIN_FPS,
+        max: MAX_FPS,
+        unit: "",
+        whole: false,
+        get: |s| s.anim_fps,
+        set: |s, x| s.anim_fps = x,
+    },
+};
 
 /// The display setting named `key` or by one of its older spellings.
 pub fn display_row(key: &str) -> Option<&'static DisplayRow> {
@@ -252,6 +534,10 @@ pub const PNG_SIDE_RANGE: std::ops::RangeInclusive<u32> = 16..=8192;
 /// The animation export's length (s) and frame rate (1/s).
 pub const ANIM_SECONDS: std::ops::RangeInclusive<f64> = 0.5..=120.0;
 pub const ANIM_FPS: std::ops::RangeInclusive<f64> = 1.0..=60.0;
+/// The frame rates of `slewsway render`'s sequences, frames per simulated
+/// second (a frame every 1000 s to a thousand a second, for slow motion).
+pub const MIN_FPS: f64 = 1e-3;
+pub const MAX_FPS: f64 = 1000.0;
 
 impl Default for Settings {
     fn default() -> Self {
@@ -364,9 +650,9 @@ pub struct StartUp {
     /// With the parameters: their scenario's load size (`None`: the crane
     /// model's own).
     pub payload_size: Option<[f64; 3]>,
-    pub view: Option<View>,
-    pub models: Option<Models>,
-    pub plots: Option<PlotToggles>,
+    /// Display settings given one by one (`--view boom`): each row's key
+    /// and its text, already checked (applied last, over the rest).
+    pub display: Vec<(&'static str, String)>,
     /// Start paused at t = 0.
     pub paused: bool,
 }
@@ -395,14 +681,11 @@ impl StartUp {
         if let Some(m) = self.crane {
             stored.crane = m;
         }
-        if let Some(v) = self.view {
-            stored.view = v;
-        }
-        if let Some(m) = self.models {
-            stored.models = m;
-        }
-        if let Some(p) = self.plots {
-            stored.plots = p;
+        for (key, text) in &self.display {
+            if let Some(row) = display_row(key) {
+                // Checked by the front end that gave it; a wrong one leaves the stored value.
+                let _ = row.read(text, &mut stored);
+            }
         }
         stored
     }

@@ -23,13 +23,12 @@
 //! value that does not parse or is out of range is reported, one sentence
 //! each, and ignored; so is an unknown key. Nothing here panics on input.
 
-use crate::choices::PlotToggles;
 use crate::format;
 use crate::physics::params::Limits;
 use crate::physics::{ControllerKind, DriveKind, MotionKind, ShaperKind};
 use crate::scenario::table::{self, Section, CONTROLLER_KEY, DRIVE_KEY, MOTION_KEY, SHAPER_KEY};
 use crate::scenario::{self, Scenario};
-use crate::settings::{display_row, DisplayValue, RateInput, Settings, StartUp, DISPLAY_ROWS};
+use crate::settings::{display_row, RateInput, Settings, StartUp, DISPLAY_ROWS, SWITCH_WORDS};
 
 /// Which graphics API the web app asks wgpu for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -80,7 +79,7 @@ fn keys() -> Vec<&'static str> {
     k.push(DRIVE_KEY);
     k.push(SHAPER_KEY);
     k.push(CONTROLLER_KEY);
-    k.extend(DISPLAY_ROWS.iter().map(|r| r.key));
+    k.extend(DISPLAY_ROWS.iter().filter(|r| r.in_links).map(|r| r.key));
     k.extend(START_KEYS);
     k
 }
@@ -132,27 +131,6 @@ fn parse_limited(key: &str, value: &str, limits: &Limits, errors: &mut Errors) -
     }
 }
 
-fn parse_in_range(
-    key: &str,
-    value: &str,
-    range: (f64, f64),
-    unit: &str,
-    errors: &mut Errors,
-) -> Option<f64> {
-    let v = parse_number(key, value, errors)?;
-    if v >= range.0 && v <= range.1 {
-        Some(v)
-    } else {
-        let (lo, hi) = (format_number(range.0), format_number(range.1));
-        errors.ignored(
-            key,
-            value,
-            format!("it must be between {lo} and {hi}{unit}"),
-        );
-        None
-    }
-}
-
 /// One of `choices` by its name (`name(choice)`), or the sentence listing them.
 fn parse_choice<T: Copy>(
     key: &str,
@@ -175,18 +153,17 @@ fn parse_choice<T: Copy>(
 }
 
 fn parse_bool(key: &str, value: &str, errors: &mut Errors) -> Option<bool> {
-    match value.trim().to_ascii_lowercase().as_str() {
-        "on" | "1" | "true" | "yes" => Some(true),
-        "off" | "0" | "false" | "no" => Some(false),
-        _ => {
-            errors.ignored(
-                key,
-                value,
-                "it must be one of on, off, 1, 0, true, false, yes, no",
-            );
-            None
-        }
+    let word = value.trim().to_ascii_lowercase();
+    let found = SWITCH_WORDS.iter().find(|(w, _)| *w == word);
+    if found.is_none() {
+        let words: Vec<&str> = SWITCH_WORDS.iter().map(|(w, _)| *w).collect();
+        errors.ignored(
+            key,
+            value,
+            format!("it must be one of {}", words.join(", ")),
+        );
     }
+    found.map(|(_, on)| *on)
 }
 
 /// Decoded key–value pairs of a query (with or without its leading `?`).
@@ -199,37 +176,14 @@ fn pairs(query: &str) -> Vec<(String, String)> {
 }
 
 /// Reads one display setting into `s` through its row of
-/// [`DISPLAY_ROWS`] (false: not a display setting's key or alias).
+/// [`DISPLAY_ROWS`] (false: not a display setting's key or alias, or not
+/// one links carry).
 fn display_setting(k: &str, v: &str, s: &mut Settings, errors: &mut Errors) -> bool {
-    let Some(row) = display_row(k) else {
+    let Some(row) = display_row(k).filter(|r| r.in_links) else {
         return false;
     };
-    match row.value {
-        DisplayValue::Number {
-            min,
-            max,
-            unit,
-            set,
-            ..
-        } => {
-            if let Some(x) = parse_in_range(k, v, (min, max), unit, errors) {
-                set(s, x);
-            }
-        }
-        DisplayValue::Switch { set, .. } => {
-            if let Some(b) = parse_bool(k, v, errors) {
-                set(s, b);
-            }
-        }
-        DisplayValue::Choice { names, set, .. } => {
-            if !set(s, &v.trim().to_ascii_lowercase()) {
-                errors.ignored(k, v, format!("it must be one of {}", names().join(", ")));
-            }
-        }
-        DisplayValue::Plots => match PlotToggles::parse_list(v) {
-            Ok(p) => s.plots = p,
-            Err(e) => errors.ignored(k, v, e),
-        },
+    if let Err(why) = row.read(v, s) {
+        errors.ignored(k, v, why);
     }
     true
 }
@@ -422,15 +376,9 @@ pub fn query_from_state(settings: &Settings) -> String {
         }
     }
     let d = Settings::default();
-    for row in DISPLAY_ROWS {
-        let text = |s: &Settings| match row.value {
-            DisplayValue::Number { get, .. } => format_number(get(s)),
-            DisplayValue::Switch { get, .. } => if get(s) { "on" } else { "off" }.to_string(),
-            DisplayValue::Choice { get, .. } => get(s).to_string(),
-            DisplayValue::Plots => s.plots.list(),
-        };
-        let value = text(settings);
-        if value != text(&d) {
+    for row in DISPLAY_ROWS.iter().filter(|r| r.in_links) {
+        let value = row.text(settings);
+        if value != row.text(&d) {
             parts.push((row.key, value));
         }
     }
@@ -463,6 +411,7 @@ pub fn with_backend(query: String, backend: Backend) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::choices::PlotToggles;
     use crate::physics::{Params, SlewMotion};
 
     use crate::choices::{Paths, View};

@@ -445,7 +445,7 @@ fn energy_panel_books_every_power() {
     let mut h = harness(AppOptions {
         start: StartUp {
             params: Some((params, None)),
-            plots: Some(plots),
+            display: vec![("plots", plots.list())],
             paused: true,
             ..StartUp::default()
         },
@@ -486,7 +486,7 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
     let mut h = harness(AppOptions {
         start: StartUp {
             params: Some((params, Some("shaped-stop".to_string()))),
-            plots: Some(plots),
+            display: vec![("plots", plots.list())],
             paused: true,
             ..StartUp::default()
         },
@@ -725,7 +725,7 @@ fn the_hook_block_and_the_wind_are_shown() {
     let mut h = harness(AppOptions {
         start: StartUp {
             params: Some((params, Some("tower-crane-wind".to_string()))),
-            plots: Some(plots),
+            display: vec![("plots", plots.list())],
             paused: true,
             ..StartUp::default()
         },
@@ -757,7 +757,7 @@ fn a_pinned_run_is_compared_with_the_current_one() {
     let mut h = harness(AppOptions {
         start: StartUp {
             params: Some((params, Some("feedback-stop".to_string()))),
-            plots: Some(plots),
+            display: vec![("plots", plots.list())],
             paused: true,
             ..StartUp::default()
         },

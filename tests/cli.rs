@@ -541,6 +541,117 @@ fn the_display_table_names_the_flags() {
     }
 }
 
+/// Every display setting made invalid in every subcommand that has its flag
+/// is refused: exit code 2 and a sentence naming the flag and what it allows.
+#[test]
+fn every_display_flag_made_invalid_is_refused() {
+    use slewsway::settings::{DisplayValue, DISPLAY_ROWS};
+    for row in DISPLAY_ROWS {
+        let bad: Vec<String> = match row.value {
+            DisplayValue::Number { min, max, .. } => vec![
+                slewsway::format::round_trip(min - 1.0),
+                slewsway::format::round_trip(2.0 * max + 1.0),
+            ],
+            _ => vec!["bogus".into()],
+        };
+        for sub in row.flag_in {
+            for v in &bad {
+                let flag = format!("--{}", row.key);
+                let mut args = vec![*sub, flag.as_str(), v.as_str()];
+                if *sub == "render" {
+                    args.extend(["--time", "1", "--out", "/nonexistent/x.png"]);
+                    if row.key == "fps" {
+                        args.extend(["--frames", "2"]);
+                    }
+                }
+                refused(&args, &flag);
+                let out = slewsway().args(&args).output().unwrap();
+                let err = String::from_utf8_lossy(&out.stderr);
+                let allowed = row.allowed();
+                let says = match row.value {
+                    DisplayValue::Number { .. } => err.contains("it must be between"),
+                    DisplayValue::Switch { .. } => err.contains("it must be one of on, off"),
+                    DisplayValue::Choice { .. } => err.contains(&allowed),
+                    DisplayValue::Plots => err.contains("the plots are tension, sway"),
+                };
+                assert!(
+                    says,
+                    "{args:?}: {err} does not say what it allows ({allowed})"
+                );
+            }
+        }
+    }
+}
+
+/// Every display flag, given a value other than the default, reaches what
+/// the subcommand draws: `render` applies it over its defaults, `app` hands
+/// it to the settings it starts with; and each row's text reads back.
+#[test]
+fn every_display_flag_sets_its_setting() {
+    use clap::Parser;
+    use slewsway::cli::{Cli, Command as Sub};
+    use slewsway::settings::{DisplayValue, Settings, DISPLAY_ROWS};
+    // A value of each row other than `base`'s.
+    let other = |row: &slewsway::settings::DisplayRow, base: &Settings| -> String {
+        let now = row.text(base);
+        match row.value {
+            DisplayValue::Number { min, max, .. } => {
+                let v = if now == slewsway::format::sig(max, 12) {
+                    min
+                } else {
+                    max
+                };
+                slewsway::format::round_trip(v)
+            }
+            DisplayValue::Switch { get, .. } => if get(base) { "off" } else { "on" }.into(),
+            DisplayValue::Choice { names, .. } => {
+                names().into_iter().find(|n| *n != now).unwrap().to_string()
+            }
+            DisplayValue::Plots => "tension,sway".into(),
+        }
+    };
+    for sub in ["render", "app"] {
+        let base = match sub {
+            "render" => slewsway::picture::defaults(),
+            _ => Settings::default(),
+        };
+        let rows: Vec<_> = DISPLAY_ROWS
+            .iter()
+            .filter(|r| r.flag_in.contains(&sub))
+            .collect();
+        let mut args = vec!["slewsway".to_string(), sub.to_string()];
+        let mut want = Vec::new();
+        for row in &rows {
+            let v = other(row, &base);
+            args.extend([format!("--{}", row.key), v.clone()]);
+            want.push((row.key, v));
+        }
+        if sub == "render" {
+            args.extend(["--time", "1", "--frames", "2", "--out", "x"].map(String::from));
+        }
+        let cli = Cli::try_parse_from(&args).unwrap();
+        let got = match cli.command {
+            Some(Sub::Render(a)) => {
+                let mut s = base.clone();
+                a.display.apply(&mut s).unwrap();
+                s
+            }
+            Some(Sub::App(a)) => a.start_up().unwrap().settings_from(base.clone()),
+            _ => unreachable!(),
+        };
+        for (row, (key, v)) in rows.iter().zip(&want) {
+            let mut expected = base.clone();
+            row.read(v, &mut expected).unwrap();
+            assert_eq!(row.text(&got), row.text(&expected), "{sub} --{key} {v}");
+            assert_ne!(
+                row.text(&got),
+                row.text(&base),
+                "{sub} --{key} {v} changed nothing"
+            );
+        }
+    }
+}
+
 /// Links written with the display table's names read back, and links in
 /// the older spellings (`sway=`, `traces=`, `trace=`) still read.
 #[test]

@@ -815,7 +815,7 @@ fn every_row_made_invalid_is_refused_in_every_front_end() {
 #[test]
 fn every_display_setting_made_invalid_is_refused_in_a_link() {
     use slewsway::settings::{DisplayValue, DISPLAY_ROWS};
-    for row in DISPLAY_ROWS {
+    for row in DISPLAY_ROWS.iter().filter(|r| r.in_links) {
         let bad: Vec<String> = match row.value {
             DisplayValue::Number { min, max, .. } => {
                 vec![

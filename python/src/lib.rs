@@ -12,7 +12,7 @@ use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use rayon::prelude::*;
-use slewsway::choices::{CraneModel, Paths, View};
+use slewsway::choices::Paths;
 use slewsway::jobs;
 use slewsway::physics::antisway::SensitivityAxis;
 use slewsway::physics::control::{ControlInput, Controller, Deflections};
@@ -24,6 +24,7 @@ use slewsway::physics::{
 use slewsway::picture::{self, Canvas, Picture};
 use slewsway::report::{simulate_values, SIMULATE_COLUMNS, SIMULATE_HEADER};
 use slewsway::scenario::{self, table, Request, Scenario};
+use slewsway::settings::{display_row, Settings};
 use slewsway::sim::operated::{AxisReading, Measurement, OperatedRun};
 use slewsway::sim::task_env::{Randomize, TaskEnv, OBSERVATION};
 use slewsway::sim::TimeGrid;
@@ -654,6 +655,22 @@ fn draw(picture: &Picture, time: f64, deterministic: bool) -> Result<Vec<u8>, St
         .collect())
 }
 
+/// Sets each display setting of `given` (a key of the display table and
+/// its value as text) on `shown`; a wrong value raises `ValueError` with
+/// the sentence the command line gives.
+fn show(shown: &mut Settings, given: &[(&str, String)]) -> PyResult<()> {
+    for (key, text) in given {
+        let row =
+            display_row(key).ok_or_else(|| value_error(format!("no display setting {key}")))?;
+        if let (Some(_), Ok(x)) = (row.range(), text.parse::<f64>()) {
+            row.check(x).map_err(value_error)?;
+        }
+        row.read(text, shown)
+            .map_err(|why| value_error(format!("invalid value '{text}' for {key}: {why}")))?;
+    }
+    Ok(())
+}
+
 fn image_array<'py>(py: Python<'py>, rgb: Vec<u8>, size: [u32; 2]) -> PyResult<Bound<'py, PyAny>> {
     let array = PyArray1::from_vec(py, rgb);
     Ok(array
@@ -684,34 +701,31 @@ fn render<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let request = request("render", preset, scenario, params)?;
-    let view: View = named("view", view)?;
-    let paths: Paths = named("paths", paths)?;
-    let crane: Option<CraneModel> = crane.map(|c| value_enum("crane", &c)).transpose()?;
-    let models = models(model)?;
     let (params, motions) = request.run().map_err(value_error)?;
     let (scenario, _) = request.scenario().map_err(value_error)?;
-    picture::check([width, height], exaggerate, time).map_err(value_error)?;
-    for k in models.kinds() {
-        if motions.is_some() && k == ModelKind::Linear {
-            return Err(value_error(
-                "the linear model is for a uniform slew; an operator's command track drives this run: use --model nonlinear",
-            ));
-        }
-        slewsway::sim::Simulation::new(k, &params).map_err(value_error)?;
+    let mut shown = picture::defaults();
+    shown.crane = scenario.crane.unwrap_or(shown.crane);
+    shown.payload_size = scenario.payload_size;
+    let on = |b: bool| if b { "on" } else { "off" }.to_string();
+    let mut given = vec![
+        ("view", view.to_string()),
+        ("width", width.to_string()),
+        ("height", height.to_string()),
+        ("model", model.to_string()),
+        ("trails", on(trails)),
+        ("paths", paths.to_string()),
+        ("exaggerate", slewsway::format::round_trip(exaggerate)),
+        ("annotate", on(annotate)),
+    ];
+    if let Some(c) = crane {
+        let name: String = c
+            .extract()
+            .map_err(|_| PyTypeError::new_err("crane must be a name, not a number"))?;
+        given.push(("crane", name));
     }
-    let picture = Picture {
-        params,
-        motions,
-        models,
-        view,
-        size: [width, height],
-        trails,
-        paths,
-        exaggeration: exaggerate,
-        crane: crane.or(scenario.crane).unwrap_or_default(),
-        payload_size: scenario.payload_size,
-        annotate,
-    };
+    show(&mut shown, &given)?;
+    let picture = Picture::new(params, motions, &shown);
+    picture.check(time).map_err(value_error)?;
     let rgb = py
         .detach(|| draw(&picture, time, deterministic))
         .map_err(PyRuntimeError::new_err)?;
@@ -954,25 +968,21 @@ impl Env {
         height: u32,
         view: &str,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let view: View = named("view", view)?;
         let params = *self.env.params();
         let t = self.env.sample().t;
-        picture::check([width, height], 1.0, t).map_err(value_error)?;
         let motions = Motions::operated(&params, self.env.run().commands())
             .map_err(|e| value_error(e.to_string()))?;
-        let picture = Picture {
-            params,
-            motions: Some(motions),
-            models: Models::Exact,
-            view,
-            size: [width, height],
-            trails: self.trails,
-            paths: Paths::Auto,
-            exaggeration: 1.0,
-            crane: CraneModel::default(),
-            payload_size: None,
-            annotate: false,
-        };
+        let mut shown = picture::defaults();
+        shown.paths = Paths::Auto;
+        shown.trails = self.trails;
+        let given = [
+            ("view", view.to_string()),
+            ("width", width.to_string()),
+            ("height", height.to_string()),
+        ];
+        show(&mut shown, &given)?;
+        let picture = Picture::new(params, Some(motions), &shown);
+        picture.check(t).map_err(value_error)?;
         let rgb = py
             .detach(|| draw(&picture, t, false))
             .map_err(PyRuntimeError::new_err)?;

@@ -4,31 +4,36 @@
 //! (neither `DISPLAY` nor `WAYLAND_DISPLAY` is set: the other subcommands
 //! still work); 1 the window could not be opened for another reason.
 
+use super::display::{DisplayFlags, FlagsOf};
 use super::{CliError, ScenarioArgs};
 use crate::app::AppOptions;
-use crate::choices::{PlotToggles, View};
-use crate::physics::Models;
-use crate::settings::StartUp;
+use crate::settings::{Settings, StartUp};
 use clap::Args;
 
 /// Exit code when there is no display to open the window on.
 pub const EXIT_NO_DISPLAY: i32 = 4;
+
+/// `app`'s display flags: without them the app keeps what it showed last.
+#[derive(Debug, Clone, Default)]
+pub struct App;
+
+impl FlagsOf for App {
+    const SUBCOMMAND: &'static str = "app";
+    fn defaults() -> Option<Settings> {
+        None
+    }
+}
 
 /// `slewsway app`.
 #[derive(Debug, Args, Clone, Default)]
 pub struct AppArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// The view to start in.
-    #[arg(long, value_enum, value_name = "VIEW")]
-    pub view: Option<View>,
-    /// Which models to show (`--models` is the older spelling).
-    #[arg(long = "model", alias = "models", value_enum, value_name = "MODEL")]
-    pub models: Option<Models>,
-    /// Plots to open: a comma-separated list of tension, sway, relative, absolute,
-    /// amplitude; or all, or none.
-    #[arg(long, value_name = "LIST", value_parser = PlotToggles::parse_list)]
-    pub plots: Option<PlotToggles>,
+    /// The display flags (--view, --model, --crane, --exaggerate, --trails,
+    /// --trail, --paths, --speed, --plots, --annotate), from the display
+    /// table; those not given keep the stored settings.
+    #[command(flatten)]
+    pub display: DisplayFlags<App>,
     /// Start paused at t = 0.
     #[arg(long)]
     pub paused: bool,
@@ -75,9 +80,7 @@ impl AppArgs {
             task,
             crane,
             payload_size,
-            view: self.view,
-            models: self.models,
-            plots: self.plots,
+            display: self.display.checked()?,
             paused: self.paused && self.fps.is_none(),
         })
     }

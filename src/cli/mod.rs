@@ -6,6 +6,7 @@
 //! stderr; nothing here panics on input, and no NaN or infinity is printed.
 
 pub mod app;
+pub mod display;
 pub mod render;
 
 use crate::jobs;

@@ -8,30 +8,30 @@
 //! `WGPU_ADAPTER_NAME` picks an adapter by name. `WGPU_BACKEND=vulkan
 //! VK_ICD_FILENAMES=/nonexistent` simulates a machine without a driver.
 
+use super::display::{DisplayFlags, FlagsOf};
 use super::{CliError, ScenarioArgs};
-use crate::choices::{CraneModel, Paths, View};
 use crate::format;
-use crate::physics::Models;
 use crate::picture::{self, Canvas, CanvasError, Picture};
 use crate::render::video::{VideoError, VideoKind, VideoWriter};
 use crate::render::RgbaImage;
-use crate::sim::Simulation;
-use clap::{Args, ValueEnum};
+use crate::settings::Settings;
+use clap::Args;
 use std::path::{Path, PathBuf};
 
 /// Exit code when no graphics adapter can be had.
 pub const EXIT_NO_GPU: i32 = 3;
 
-/// The highest frame rate of a sequence, frames per simulated second.
-pub const MAX_FPS: f64 = 1000.0;
 /// Most frames in one sequence.
 pub const MAX_FRAMES: u32 = 100_000;
 
-/// On or off.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum OnOff {
-    On,
-    Off,
+/// `render`'s display flags; without them it draws [`picture::defaults`].
+pub struct Render;
+
+impl FlagsOf for Render {
+    const SUBCOMMAND: &'static str = "render";
+    fn defaults() -> Option<Settings> {
+        Some(picture::defaults())
+    }
 }
 
 /// `slewsway render`.
@@ -44,49 +44,19 @@ pub enum OnOff {
 pub struct RenderArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Which model moves the payload; `both` overlays the two (the linear one as a ring).
-    #[arg(long, value_enum, default_value = "nonlinear")]
-    pub model: Models,
+    /// The display flags (--model, --view, --crane, --exaggerate, --trails,
+    /// --paths, --annotate, --width, --height, --fps), from the display table.
+    #[command(flatten)]
+    pub display: DisplayFlags<Render>,
     /// Simulated time shown, s; with --frames, the time of the first frame (default 0).
     #[arg(long, value_name = "S", required_unless_present = "frames")]
     pub time: Option<f64>,
-    /// Camera.
-    #[arg(long, value_enum, default_value = "inertial")]
-    pub view: View,
-    /// Image width, px.
-    #[arg(long, default_value_t = 1280, value_name = "PX")]
-    pub width: u32,
-    /// Image height, px.
-    #[arg(long, default_value_t = 720, value_name = "PX")]
-    pub height: u32,
-    /// Draw the payload's paths up to the time shown.
-    #[arg(long, value_enum, default_value = "on")]
-    pub trails: OnOff,
-    /// Which paths: absolute (over the ground), relative (seen from the boom),
-    /// both, or auto (the one that suits the view, as the app's default).
-    #[arg(long, value_enum, default_value = "both")]
-    pub paths: Paths,
-    /// Draw the sway (the payload's horizontal offset from below the boom tip) this many
-    /// times larger; drawing only, and said on the image.
-    #[arg(long, default_value_t = 1.0, value_name = "X")]
-    pub exaggerate: f64,
     /// Write this many frames, --fps apart, into the directory --out (frame_0000.png, …).
     #[arg(long, value_name = "N")]
     pub frames: Option<u32>,
-    /// Frames per simulated second of a sequence.
-    #[arg(long, default_value_t = 30.0, value_name = "F", requires = "frames")]
-    pub fps: f64,
     /// No anti-aliasing: the same bytes on every run on the same driver (for tests).
     #[arg(long)]
     pub deterministic: bool,
-    /// The crane model drawn (default: the scenario's, else auto: the lab
-    /// crane below 5 m, the tower crane above).
-    #[arg(long, value_enum, value_name = "MODEL")]
-    pub crane: Option<CraneModel>,
-    /// Draw the paper's Fig. 1 on the scene: R, l, φ_e, the cable angle α,
-    /// the frames x1 y1 z1 and x2 y2 z2, A_st and A_dyn.
-    #[arg(long)]
-    pub annotate: bool,
     /// The PNG file to write; with --frames, the directory for the sequence,
     /// or an animation: FILE.gif (looping), FILE.mp4 or FILE.webm (through ffmpeg).
     #[arg(long, value_name = "PATH")]
@@ -119,19 +89,24 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
             )))
         }
     };
+    let mut shown = picture::defaults();
+    if let Some(crane) = scenario.crane {
+        shown.crane = crane;
+    }
+    shown.payload_size = scenario.payload_size;
+    a.display.apply(&mut shown)?;
+    if a.display.has("fps") && a.frames.is_none() {
+        return Err(CliError::input(
+            "--fps is the frame rate of a sequence: give its number of frames with --frames N",
+        ));
+    }
     let start = a.time.unwrap_or(0.0);
-    picture::check([a.width, a.height], a.exaggerate, start).map_err(CliError::input)?;
+    let fps = shown.anim_fps;
     let frames = match a.frames {
         None => vec![start],
         Some(n) => {
             in_range("--frames", f64::from(n), "", 1.0, f64::from(MAX_FRAMES))?;
-            if !(a.fps.is_finite() && a.fps > 0.0 && a.fps <= MAX_FPS) {
-                return Err(CliError::input(format!(
-                    "--fps = {} is out of range: it must be above 0 and at most {MAX_FPS}",
-                    format::short(a.fps)
-                )));
-            }
-            let end = start + f64::from(n - 1) / a.fps;
+            let end = start + f64::from(n - 1) / fps;
             if end > picture::MAX_TIME {
                 return Err(CliError::input(format!(
                     "the sequence ends at t = {} s, past the {} s allowed; use fewer frames, a higher --fps or an earlier --time",
@@ -139,7 +114,7 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
                     picture::MAX_TIME
                 )));
             }
-            (0..n).map(|k| start + f64::from(k) / a.fps).collect()
+            (0..n).map(|k| start + f64::from(k) / fps).collect()
         }
     };
     if a.frames.is_none() && VideoKind::of(&a.out).is_some() {
@@ -148,33 +123,15 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
             a.out.display()
         )));
     }
+    let picture = Picture::new(params, motions, &shown);
     // Say now, before any work, if a model does not apply (the linear one needs ω < k).
-    for k in a.model.kinds() {
-        if motions.is_some() && k == crate::physics::ModelKind::Linear {
-            return Err(CliError::input(
-                "the linear model is for a uniform slew; an operator's command track drives this run: use --model nonlinear",
-            ));
-        }
-        Simulation::new(k, &params).map_err(CliError::input)?;
-    }
+    picture.check(start).map_err(CliError::input)?;
     Ok(Job {
-        picture: Picture {
-            params,
-            motions,
-            models: a.model,
-            view: a.view,
-            size: [a.width, a.height],
-            trails: a.trails == OnOff::On,
-            paths: a.paths,
-            exaggeration: a.exaggerate,
-            crane: a.crane.or(scenario.crane).unwrap_or_default(),
-            payload_size: scenario.payload_size,
-            annotate: a.annotate,
-        },
+        picture,
         frames,
         sequence: a.frames.is_some(),
         video: VideoKind::of(&a.out),
-        fps: a.fps,
+        fps,
     })
 }
 

@@ -41,6 +41,11 @@ impl Axis {
             Axis::Trolley => "trolley",
         }
     }
+
+    /// Its place in [`Axis::ALL`] (and in deflections given as `[f64; 3]`).
+    pub fn index(self) -> usize {
+        self as usize
+    }
 }
 
 /// One entry of a command track: from `t` (s) on, the deflections it gives

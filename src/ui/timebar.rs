@@ -4,7 +4,7 @@
 
 use crate::choices::{Plot, PlotToggles};
 use crate::physics::operator::Axis;
-use crate::settings::SPEED_RANGE;
+use crate::settings::{SPEED_RANGE, SPEED_ROW};
 
 /// A single step, s.
 pub const STEP: f64 = 0.05;
@@ -30,17 +30,62 @@ pub struct TimeInput {
     pub view: Option<usize>,
 }
 
-/// The keys that operate each axis live, in [`Axis::ALL`]'s order: the key
-/// for a deflection of +1, the key for −1, and what the help says of them
-/// (in that order).
-pub const OPERATOR_KEYS: [(Axis, egui::Key, egui::Key, &str); 3] = [
-    (Axis::Slew, egui::Key::A, egui::Key::D, "slew left / right"),
-    (Axis::Hoist, egui::Key::S, egui::Key::W, "hoist down / up"),
+/// One way to move an axis live: its key, the deflection it holds, and
+/// what it does ("left").
+#[derive(Debug, Clone, Copy)]
+pub struct OperatorKey {
+    pub key: egui::Key,
+    pub deflection: f64,
+    pub does: &'static str,
+}
+
+/// The keys that operate each axis live, in [`Axis::ALL`]'s order, each
+/// axis's two in the order the help and the sidebar's buttons show them.
+pub const OPERATOR_KEYS: [(Axis, [OperatorKey; 2]); 3] = [
+    (
+        Axis::Slew,
+        [
+            OperatorKey {
+                key: egui::Key::A,
+                deflection: 1.0,
+                does: "left",
+            },
+            OperatorKey {
+                key: egui::Key::D,
+                deflection: -1.0,
+                does: "right",
+            },
+        ],
+    ),
+    (
+        Axis::Hoist,
+        [
+            OperatorKey {
+                key: egui::Key::W,
+                deflection: -1.0,
+                does: "up",
+            },
+            OperatorKey {
+                key: egui::Key::S,
+                deflection: 1.0,
+                does: "down",
+            },
+        ],
+    ),
     (
         Axis::Trolley,
-        egui::Key::E,
-        egui::Key::Q,
-        "trolley out / in",
+        [
+            OperatorKey {
+                key: egui::Key::Q,
+                deflection: -1.0,
+                does: "in",
+            },
+            OperatorKey {
+                key: egui::Key::E,
+                deflection: 1.0,
+                does: "out",
+            },
+        ],
     ),
 ];
 
@@ -131,8 +176,11 @@ pub fn operator_keys(ctx: &egui::Context) -> [f64; 3] {
         return [0.0; 3];
     }
     ctx.input(|i| {
-        OPERATOR_KEYS.map(|(_, plus, minus, _)| {
-            f64::from(u8::from(i.key_down(plus))) - f64::from(u8::from(i.key_down(minus)))
+        OPERATOR_KEYS.map(|(_, keys)| {
+            keys.iter()
+                .filter(|k| i.key_down(k.key))
+                .map(|k| k.deflection)
+                .sum()
         })
     })
 }
@@ -165,14 +213,14 @@ pub fn timebar_ui(
     ui.horizontal(|ui| {
         clock_buttons_ui(ui, clock.playing, &mut input);
         ui.separator();
-        ui.label("Speed");
+        ui.label(SPEED_ROW.label);
         ui.add(
             egui::Slider::new(speed, SPEED_RANGE)
                 .logarithmic(true)
                 .fixed_decimals(1)
                 .suffix("×"),
         )
-        .on_hover_text("Simulated seconds per second (Up / Down arrows)");
+        .on_hover_text(format!("{} (Up / Down arrows)", SPEED_ROW.help));
         ui.separator();
         let help_width = 26.0 + 60.0;
         // On a narrow window, a shorter readout leaves the timeline some room.
@@ -347,10 +395,15 @@ pub fn help_ui(ctx: &egui::Context, open: &mut bool) {
                         ui.label(*what);
                         ui.end_row();
                     }
-                    for (_, plus, minus, what) in OPERATOR_KEYS {
-                        let keys = format!("{} / {}", plus.name(), minus.name());
+                    for (axis, [a, b]) in OPERATOR_KEYS {
+                        let keys = format!("{} / {}", a.key.name(), b.key.name());
                         ui.label(egui::RichText::new(keys).strong());
-                        ui.label(format!("operating: {what}"));
+                        ui.label(format!(
+                            "operating: {} {} / {}",
+                            axis.name(),
+                            a.does,
+                            b.does
+                        ));
                         ui.end_row();
                     }
                 });
@@ -365,10 +418,16 @@ mod operator_key_tests {
     /// and no key serves two axes or a shortcut.
     #[test]
     fn the_operator_keys_follow_the_axes() {
-        assert_eq!(OPERATOR_KEYS.map(|(a, ..)| a), Axis::ALL);
+        assert_eq!(OPERATOR_KEYS.map(|(a, _)| a), Axis::ALL);
+        for (axis, [a, b]) in OPERATOR_KEYS {
+            assert_eq!(
+                a.deflection, -b.deflection,
+                "{axis:?}: its keys move it both ways"
+            );
+        }
         let mut keys: Vec<&str> = OPERATOR_KEYS
             .iter()
-            .flat_map(|(_, p, m, _)| [p.name(), m.name()])
+            .flat_map(|(_, k)| k.map(|k| k.key.name()))
             .collect();
         keys.sort_unstable();
         keys.dedup();

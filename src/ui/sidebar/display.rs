@@ -1,33 +1,30 @@
-//! The sidebar's display and plot toggles.
+//! The sidebar's display and plot toggles: labels and tooltips from the
+//! display table's rows ([`crate::settings::DISPLAY_ROWS`]).
 
 use super::*;
+use crate::settings::{
+    ANNOTATE_ROW, CRANE_ROW, EXAGGERATE_ROW, PATHS_ROW, TRAILS_ROW, TRAIL_ROW, VIEW_ROW,
+};
 
 pub(super) fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
     ui.horizontal_wrapped(|ui| {
-        ui.label("View");
+        ui.label(VIEW_ROW.label);
         for v in View::ALL {
             ui.selectable_value(&mut settings.view, v, v.label())
                 .on_hover_text(v.description());
         }
     });
     ui.horizontal(|ui| {
-        ui.label("Crane");
+        ui.label(CRANE_ROW.label);
         for m in CraneModel::ALL {
             ui.selectable_value(&mut settings.crane, m, m.name())
-                .on_hover_text(match m {
-                    CraneModel::Auto => "the lab crane below 5 m, the tower crane above",
-                    CraneModel::Lab => "the paper's experimental crane: a slewing beam on a post",
-                    CraneModel::Tower => "a tower crane: lattice mast and jib, counter-jib, cab, trolley, hook block, a container",
-                });
+                .on_hover_text(m.description());
         }
     });
-    ui.checkbox(&mut settings.annotate, "Fig. 1 on the view")
-        .on_hover_text(
-            "The paper's Fig. 1, live: R, l, φe, the cable angle α, the frames x1 y1 z1 and \
-             x2 y2 z2, A_st and A_dyn, tracking the motion",
-        );
+    ui.checkbox(&mut settings.annotate, ANNOTATE_ROW.label)
+        .on_hover_text(ANNOTATE_ROW.help);
     ui.horizontal(|ui| {
-        ui.label("Sway ×");
+        ui.label(EXAGGERATE_ROW.label);
         ui.add(
             egui::Slider::new(
                 &mut settings.exaggeration,
@@ -36,12 +33,10 @@ pub(super) fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
             .logarithmic(true)
             .fixed_decimals(0),
         )
-        .on_hover_text(
-            "Exaggerate the sway in the 3D view (1 = to scale); plots and readouts stay true",
-        );
+        .on_hover_text(EXAGGERATE_ROW.help);
     });
     ui.horizontal(|ui| {
-        ui.checkbox(&mut settings.trails, "Trails");
+        ui.checkbox(&mut settings.trails, TRAILS_ROW.label);
         ui.add_enabled(
             settings.trails,
             egui::Slider::new(&mut settings.trail_seconds, TRAIL_RANGE)
@@ -49,11 +44,11 @@ pub(super) fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
                 .fixed_decimals(0)
                 .suffix(" s"),
         )
-        .on_hover_text("How much of the payload's path to draw");
+        .on_hover_text(TRAIL_ROW.help);
     });
     ui.add_enabled_ui(settings.trails, |ui| {
         ui.horizontal(|ui| {
-            let label = ui.label("Paths");
+            let label = ui.label(PATHS_ROW.label);
             egui::ComboBox::from_id_salt("paths")
                 .selected_text(settings.paths.label())
                 .show_ui(ui, |ui| {
@@ -63,10 +58,7 @@ pub(super) fn display_ui(ui: &mut egui::Ui, settings: &mut Settings) {
                 })
                 .response
                 .labelled_by(label.id)
-                .on_hover_text(
-                    "Absolute: the path over the ground (Fig. 5); relative: the path seen \
-                     from the boom (Fig. 3), turning with it",
-                );
+                .on_hover_text(PATHS_ROW.help);
         });
     });
 }

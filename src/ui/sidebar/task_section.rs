@@ -1,6 +1,8 @@
 //! The sidebar's task and live-operating sections.
 
 use super::*;
+use crate::physics::operator::Axis;
+use crate::ui::timebar::OPERATOR_KEYS;
 
 /// Live driving: the switch, the keys, hold-to-move buttons, the deflections.
 /// The task mode: on or off, the zone's numbers, where the task stands,
@@ -99,27 +101,29 @@ pub(super) fn operator_ui(
         out.operating = Some(on);
     }
     let Some(now) = input.operating else {
-        ui.weak(
-            "Keys once on: A / D slew left / right, W / S hoist up / down, Q / E trolley in / out.",
-        );
+        let keys: Vec<String> = OPERATOR_KEYS
+            .iter()
+            .map(|(axis, [a, b])| {
+                let (ka, kb) = (a.key.name(), b.key.name());
+                format!("{ka} / {kb} {} {} / {}", axis.name(), a.does, b.does)
+            })
+            .collect();
+        ui.weak(format!("Keys once on: {}.", keys.join(", ")));
         return;
     };
     let p = &settings.params;
-    // (label, axis, direction, available)
-    let buttons = [
-        ("slew left (A)", 0, 1.0, true),
-        ("slew right (D)", 0, -1.0, true),
-        ("hoist up (W)", 1, -1.0, p.hoist.is_some()),
-        ("hoist down (S)", 1, 1.0, p.hoist.is_some()),
-        ("trolley in (Q)", 2, -1.0, p.trolley.is_some()),
-        ("trolley out (E)", 2, 1.0, p.trolley.is_some()),
-    ];
-    for pair in buttons.chunks(2) {
+    for (axis, keys) in OPERATOR_KEYS {
+        let available = match axis {
+            Axis::Slew => true,
+            Axis::Hoist => p.hoist.is_some(),
+            Axis::Trolley => p.trolley.is_some(),
+        };
         ui.horizontal(|ui| {
-            for &(label, axis, dir, available) in pair {
+            for k in keys {
+                let label = format!("{} {} ({})", axis.name(), k.does, k.key.name());
                 let r = ui.add_enabled(available, egui::Button::new(label));
                 if r.is_pointer_button_down_on() {
-                    out.held[axis] = dir;
+                    out.held[axis.index()] = k.deflection;
                 }
             }
         });
@@ -127,8 +131,9 @@ pub(super) fn operator_ui(
     if p.hoist.is_none() || p.trolley.is_none() {
         ui.weak("Switch Hoist or Trolley on to drive them (their speed and acceleration are the limits).");
     }
-    ui.label(format!(
-        "deflections: slew {:+.0}, hoist {:+.0}, trolley {:+.0}",
-        now[0], now[1], now[2]
-    ));
+    let each: Vec<String> = Axis::ALL
+        .iter()
+        .map(|a| format!("{} {:+.0}", a.name(), now[a.index()]))
+        .collect();
+    ui.label(format!("deflections: {}", each.join(", ")));
 }
