@@ -424,6 +424,16 @@ impl PlotToggles {
     }
 }
 
+/// Each side of the load drawn on a tower crane (a scenario's
+/// `payload_size = [length, width, height]`), m.
+pub const PAYLOAD_SIDE: Limits = Limits {
+    name: "payload size",
+    symbol: "",
+    unit: "m",
+    min: 0.01,
+    max: 50.0,
+};
+
 /// Sway exaggeration X in the 3D view and in rendered images (drawing only):
 /// the payload's horizontal offset from below the tip is drawn X times larger.
 pub const EXAGGERATION: Limits = Limits {

@@ -433,6 +433,33 @@ pub const FPS_ROW: DisplayRow = DisplayRow {
     },
 };
 
+/// The display settings of a scenario's `[display]` table, checked: each
+/// row's key and its text, in the table's order. Files hold what links
+/// hold; the error names the key and what it allows.
+pub fn scenario_display(
+    scenario: &crate::scenario::Scenario,
+) -> Result<Vec<(&'static str, String)>, String> {
+    let mut out = Vec::new();
+    for (key, text) in &scenario.display {
+        let Some(row) = display_row(key).filter(|r| r.in_links) else {
+            let keys: Vec<&str> = DISPLAY_ROWS
+                .iter()
+                .filter(|r| r.in_links)
+                .map(|r| r.key)
+                .collect();
+            return Err(format!(
+                "unknown key '[display] {key}'; the keys are {}",
+                keys.join(", ")
+            ));
+        };
+        row.read(text, &mut Settings::default())
+            .map_err(|why| format!("[display] {key} = {text}: {why}"))?;
+        out.push((row.key, text.clone()));
+    }
+    out.sort_by_key(|(k, _)| DISPLAY_ROWS.iter().position(|r| r.key == *k));
+    Ok(out)
+}
+
 /// The display setting named `key` or by one of its older spellings.
 pub fn display_row(key: &str) -> Option<&'static DisplayRow> {
     DISPLAY_ROWS
@@ -571,6 +598,35 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// Shows what `scenario` shows beside its parameters: its task (or
+    /// none), its load's size, its crane model and its `[display]`
+    /// settings (the rest stays). Nothing changes if one is refused.
+    pub fn show_scenario(&mut self, scenario: &crate::scenario::Scenario) -> Result<(), String> {
+        let display = scenario_display(scenario)?;
+        self.task = scenario.task;
+        self.payload_size = scenario.payload_size;
+        if let Some(crane) = scenario.crane {
+            self.crane = crane;
+        }
+        for (key, text) in &display {
+            if let Some(row) = display_row(key) {
+                row.read(text, self)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// The display settings that differ from the defaults, as a scenario's
+    /// `[display]` table holds them (those links carry).
+    pub fn display_changes(&self) -> BTreeMap<String, String> {
+        let d = Settings::default();
+        DISPLAY_ROWS
+            .iter()
+            .filter(|r| r.in_links && r.key != CRANE_ROW.key && r.text(self) != r.text(&d))
+            .map(|r| (r.key.to_string(), r.text(self)))
+            .collect()
+    }
+
     /// Brings every field into its range (a hand-edited or old store).
     /// Returns the reason when something had to be reset.
     pub fn sanitize(&mut self) -> Option<String> {

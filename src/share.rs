@@ -75,6 +75,7 @@ const START_KEYS: &[&str] = &["paused", "backend"];
 fn keys() -> Vec<&'static str> {
     let mut k = vec!["preset"];
     k.extend(table::ROWS.iter().map(|r| r.url));
+    k.extend(table::TASK_ROWS.iter().map(|r| r.url));
     k.push(MOTION_KEY);
     k.push(DRIVE_KEY);
     k.push(SHAPER_KEY);
@@ -231,6 +232,10 @@ impl Reading {
         }
         if let Some(row) = table::ROWS.iter().find(|r| r.url == k) {
             self.param(row, k, v);
+        } else if let Some(row) = table::TASK_ROWS.iter().find(|r| r.url == k) {
+            if let Some(x) = parse_limited(k, v, &row.limits, &mut self.errors) {
+                self.over.set_task(row, x);
+            }
         } else if !display_setting(k, v, &mut self.settings, &mut self.errors) {
             self.start_up(k, v);
         }
@@ -320,10 +325,13 @@ impl Reading {
         let base_name = self.preset.unwrap_or_else(|| "paper".to_string());
         let base = scenario::preset(&base_name).unwrap_or_default();
         let overridden = !self.over.is_empty();
-        match base.overridden_by(&self.over).params("the link") {
+        let scenario = base.overridden_by(&self.over);
+        match scenario.params("the link") {
             Ok(p) => {
                 self.settings.params = p;
                 self.settings.preset = (!overridden).then_some(base_name);
+                self.settings.task = scenario.task;
+                self.settings.payload_size = scenario.payload_size;
             }
             Err(e) => self
                 .errors
@@ -344,11 +352,13 @@ impl Reading {
 pub fn query_from_state(settings: &Settings) -> String {
     let mut parts: Vec<(&str, String)> = Vec::new();
     let p = &settings.params;
-    let preset_matches = settings.preset.as_deref().is_some_and(|name| {
-        scenario::preset(name)
-            .and_then(|s| s.params(name))
-            .is_ok_and(|q| q == *p)
+    let preset = settings.preset.as_deref().and_then(|name| {
+        let s = scenario::preset(name).ok()?;
+        let q = s.params(name).ok()?;
+        Some((q, s.task))
     });
+    let preset_matches = preset.is_some_and(|(q, _)| q == *p);
+    let preset_task = preset.and_then(|(_, task)| task);
     match settings.preset.as_deref() {
         Some(name) if preset_matches => parts.push(("preset", name.to_string())),
         _ => {
@@ -372,6 +382,17 @@ pub fn query_from_state(settings: &Settings) -> String {
                         parts.push((row.url, number_within(v, &row.limits)));
                     }
                 }
+            }
+        }
+    }
+    // The task, whole, unless it is the preset's own.
+    if let Some(task) = settings
+        .task
+        .filter(|t| !(preset_matches && preset_task == Some(*t)))
+    {
+        for row in table::TASK_ROWS {
+            if let Some(v) = (row.get)(&task) {
+                parts.push((row.url, number_within(v, &row.limits)));
             }
         }
     }

@@ -184,12 +184,12 @@ fn the_check_sees_a_broken_rule() {
 /// each other in a circle (ARCHITECTURE.md, "physics").
 const PHYSICS_LAYERS: &[&[&str]] = &[
     // Plain data and geometry.
-    &["kinematics", "frames", "sample", "task", "wind_field"],
+    &["kinematics", "frames", "sample", "wind_field"],
     // Input shapers as impulses and the LQR's design: pure formulas.
     &["shaper", "lqr"],
     // The crane and its validation, the trapezoidal move, the paper's
-    // analytic solution.
-    &["params", "moves", "linear"],
+    // analytic solution; the task's zone (its ranges are `Limits`).
+    &["params", "moves", "linear", "task"],
     // Operator command tracks through the rate limiter; the sway sensor.
     &["operator", "sensor"],
     // The motions a run follows, shaped, and the wind it blows in; the

@@ -652,6 +652,125 @@ fn every_display_flag_sets_its_setting() {
     }
 }
 
+/// Every display setting that links carry, set to a value other than the
+/// default, comes back the same through a scenario file's `[display]`
+/// table and through a link.
+#[test]
+fn every_display_setting_round_trips_through_files_and_links() {
+    use slewsway::settings::{DisplayValue, Settings, DISPLAY_ROWS};
+    let d = Settings::default();
+    let mut set = d.clone();
+    for row in DISPLAY_ROWS.iter().filter(|r| r.in_links) {
+        let v = match row.value {
+            DisplayValue::Number { max, .. } => slewsway::format::round_trip(max),
+            DisplayValue::Switch { get, .. } => if get(&d) { "off" } else { "on" }.into(),
+            DisplayValue::Choice { names, get, .. } => names()
+                .into_iter()
+                .rfind(|n| *n != get(&d))
+                .unwrap()
+                .to_string(),
+            DisplayValue::Plots => "tension,energy".into(),
+        };
+        row.read(&v, &mut set).unwrap();
+        assert_ne!(row.text(&set), row.text(&d), "{}", row.key);
+    }
+    // A file (the crane model is its top-level `crane`).
+    let mut scenario = slewsway::scenario::Scenario::default();
+    scenario.display = set.display_changes();
+    scenario.crane = Some(set.crane);
+    let back = slewsway::scenario::Scenario::parse(&scenario.to_toml(), "f.toml").unwrap();
+    let mut from_file = d.clone();
+    from_file.show_scenario(&back).unwrap();
+    // A link.
+    let (link, errors) =
+        slewsway::share::params_from_query(&slewsway::share::query_from_state(&set));
+    assert!(errors.is_empty(), "{errors:?}");
+    let from_link = link.start.settings.unwrap();
+    for row in DISPLAY_ROWS.iter().filter(|r| r.in_links) {
+        assert_eq!(
+            row.text(&from_file),
+            row.text(&set),
+            "{} through a file",
+            row.key
+        );
+        assert_eq!(
+            row.text(&from_link),
+            row.text(&set),
+            "{} through a link",
+            row.key
+        );
+    }
+}
+
+/// A scenario's `[display]` table is what `render` and `app` start from
+/// (the flags over it), and a bad key or value in it is refused with a
+/// sentence naming the file and the key.
+#[test]
+fn a_scenarios_display_table_is_checked_and_shown() {
+    use clap::Parser;
+    use slewsway::cli::{Cli, Command as Sub};
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("shown.toml");
+    std::fs::write(
+        &file,
+        "length = 0.6\n[display]\nview = \"top\"\nexaggerate = 8\ntrails = false\nplots = \"tension\"\n",
+    )
+    .unwrap();
+    let f = file.to_str().unwrap();
+    // The app starts with the file's display settings, the flags over them.
+    let cli =
+        Cli::try_parse_from(["slewsway", "app", "--scenario", f, "--exaggerate", "3"]).unwrap();
+    let Some(Sub::App(a)) = cli.command else {
+        unreachable!()
+    };
+    let s = a
+        .start_up()
+        .unwrap()
+        .settings_from(slewsway::settings::Settings::default());
+    assert_eq!(s.view, slewsway::choices::View::Top);
+    assert_eq!(
+        (s.exaggeration, s.trails, s.plots.tension, s.plots.sway),
+        (3.0, false, true, false)
+    );
+    // The file round-trips its table.
+    let scenario = slewsway::scenario::Scenario::load(&file).unwrap();
+    let back = slewsway::scenario::Scenario::parse(&scenario.to_toml(), "again").unwrap();
+    assert_eq!(back.display, scenario.display);
+    assert_eq!(scenario.display.len(), 4);
+    for (text, needle) in [
+        (
+            "[display]\nview = \"side\"\n",
+            "[display] view = side: it must be one of inertial",
+        ),
+        ("[display]\nwidth = 100\n", "unknown key '[display] width'"),
+        (
+            "[display]\nexaggerate = 0\n",
+            "[display] exaggerate = 0.0: it must be between 1 and 1000",
+        ),
+        (
+            "[display]\nview = [1]\n",
+            "[display] view must be a name, a number or true/false",
+        ),
+    ] {
+        let bad = dir.path().join("bad.toml");
+        std::fs::write(&bad, text).unwrap();
+        let b = bad.to_str().unwrap();
+        refused(&["app", "--scenario", b], needle);
+        refused(
+            &[
+                "render",
+                "--scenario",
+                b,
+                "--time",
+                "1",
+                "--out",
+                "/nonexistent/x.png",
+            ],
+            needle,
+        );
+    }
+}
+
 /// Links written with the display table's names read back, and links in
 /// the older spellings (`sway=`, `traces=`, `trace=`) still read.
 #[test]

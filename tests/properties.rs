@@ -810,6 +810,141 @@ fn every_row_made_invalid_is_refused_in_every_front_end() {
     }
 }
 
+/// Every number of the task made invalid, in every front end (the
+/// library, a scenario file's `[task]`, a link, the command line), is
+/// refused with a sentence naming it; over a task preset and over one
+/// without a task (where the crane's own zone takes the numbers).
+#[test]
+fn every_task_row_made_invalid_is_refused_in_every_front_end() {
+    use slewsway::scenario::table::TASK_ROWS;
+    for preset in ["task-tower", "paper"] {
+        let base = slewsway::scenario::preset(preset).unwrap();
+        for row in TASK_ROWS {
+            let l = row.limits;
+            let name = l.name;
+            for bad in [
+                l.min - 1.0 - l.min.abs(),
+                l.max + 1.0 + l.max.abs(),
+                f64::NAN,
+            ] {
+                let mut over = Scenario::default();
+                over.set_task(row, bad);
+                let e = base
+                    .clone()
+                    .overridden_by(&over)
+                    .params("f")
+                    .unwrap_err()
+                    .to_string();
+                assert!(e.contains(name), "{}: {e}", row.key);
+                let text = format!("[task]\n{} = {}\n", row.toml, toml_number(bad));
+                let e = Scenario::parse(&text, "f.toml").unwrap_err().to_string();
+                assert!(
+                    e.contains(&format!("[task] {}", row.toml)),
+                    "{}: {e}",
+                    row.key
+                );
+                let value = format::round_trip(bad);
+                let (_, errors) =
+                    share::params_from_query(&format!("preset={preset}&{}={value}", row.url));
+                assert!(
+                    errors.len() == 1 && errors[0].starts_with(&format!("{}=", row.url)),
+                    "{}: {errors:?}",
+                    row.key
+                );
+            }
+            let bad = l.max + 1.0 + l.max.abs();
+            let out = assert_cmd::Command::cargo_bin("slewsway")
+                .unwrap()
+                .args(["info", "--preset", preset])
+                .arg(format!("--{}={}", row.flag, format::round_trip(bad)))
+                .output()
+                .unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "--{}: {stderr}", row.flag);
+            assert!(
+                stderr.contains(name) && stderr.lines().count() == 1,
+                "--{}: {stderr}",
+                row.flag
+            );
+        }
+    }
+}
+
+/// The task's numbers round-trip, every one to the bit, through a
+/// scenario file and a link; given alone over a crane without a task they
+/// lie on [`Task::for_crane`]'s zone, over a task preset on its zone.
+#[test]
+fn the_task_round_trips_through_files_links_and_overrides() {
+    use slewsway::physics::task::Task;
+    use slewsway::scenario::table::TASK_ROWS;
+    use slewsway::settings::Settings;
+    let task = Task {
+        angle: 1.234_567_890_123,
+        radius: 17.25,
+        height: -31.5,
+        size: 0.75,
+        sway: 0.125,
+        hold: 3.5,
+    };
+    // A file.
+    let mut s = Scenario::default();
+    s.task = Some(task);
+    let back = Scenario::parse(&s.to_toml(), "f.toml").unwrap();
+    for row in TASK_ROWS {
+        let (a, b) = ((row.get)(&task), (row.get)(&back.task.unwrap()));
+        assert_eq!(a, b, "{} through a file", row.key);
+    }
+    // A link.
+    let settings = Settings {
+        task: Some(task),
+        ..Settings::default()
+    };
+    let (link, errors) = share::params_from_query(&share::query_from_state(&settings));
+    assert!(errors.is_empty(), "{errors:?}");
+    let got = link.start.settings.unwrap().task.unwrap();
+    for row in TASK_ROWS {
+        let (a, b) = ((row.get)(&task).unwrap(), (row.get)(&got).unwrap());
+        assert!(
+            (a - b).abs() <= 1e-11 * a.abs().max(1.0),
+            "{} through a link: {a} {b}",
+            row.key
+        );
+    }
+    // Alone over a crane without a task, and over a task preset.
+    for (preset, zone) in [
+        (
+            "paper",
+            Task::for_crane(Params::paper().radius, Params::paper().length),
+        ),
+        (
+            "task-tower",
+            slewsway::scenario::preset("task-tower")
+                .unwrap()
+                .task
+                .unwrap(),
+        ),
+    ] {
+        let mut over = Scenario::default();
+        over.set_task(
+            slewsway::scenario::table::task_row("task_sway").unwrap(),
+            0.0625,
+        );
+        let t = slewsway::scenario::preset(preset)
+            .unwrap()
+            .overridden_by(&over)
+            .task
+            .unwrap();
+        assert_eq!(
+            t,
+            Task {
+                sway: 0.0625,
+                ..zone
+            },
+            "{preset}"
+        );
+    }
+}
+
 /// Every display setting given a wrong value in a link is ignored with one
 /// sentence naming its key (the table's name or an older one).
 #[test]

@@ -105,32 +105,43 @@ fn request(
                     let names = ControllerKind::ALL.map(ControllerKind::name);
                     over.controller = Some(choice(&key, &v, ControllerKind::from_name, &names)?);
                 }
-                _ => match table::row(&key) {
-                    Some(row) => {
+                _ => {
+                    let number = || -> PyResult<f64> {
+                        let unit = table::row(&key)
+                            .map(|r| r.limits.unit)
+                            .or_else(|| table::task_row(&key).map(|r| r.limits.unit))
+                            .unwrap_or("");
                         if v.is_instance_of::<pyo3::types::PyBool>() {
                             return Err(PyTypeError::new_err(format!(
-                                "{key} must be a number ({}), not a bool",
-                                row.limits.unit
+                                "{key} must be a number ({unit}), not a bool"
                             )));
                         }
-                        let x: f64 = v.extract().map_err(|_| {
+                        v.extract().map_err(|_| {
                             PyTypeError::new_err(format!(
-                                "{key} must be a number ({}), not {}",
-                                row.limits.unit,
+                                "{key} must be a number ({unit}), not {}",
                                 v.get_type()
                                     .name()
                                     .map_or("that".to_string(), |n| n.to_string())
                             ))
-                        })?;
-                        over.set(row, x);
+                        })
+                    };
+                    if let Some(row) = table::row(&key) {
+                        over.set(row, number()?);
+                    } else if let Some(row) = table::task_row(&key) {
+                        over.set_task(row, number()?);
+                    } else {
+                        unknown.push(format!("'{key}'"));
                     }
-                    None => unknown.push(format!("'{key}'")),
-                },
+                }
             }
         }
     }
     if !unknown.is_empty() {
-        let keys: Vec<&str> = table::ROWS.iter().map(|r| r.key).collect();
+        let keys: Vec<&str> = table::ROWS
+            .iter()
+            .map(|r| r.key)
+            .chain(table::TASK_ROWS.iter().map(|r| r.key))
+            .collect();
         return Err(PyTypeError::new_err(format!(
             "{function}() got unexpected keyword argument{} {}: the crane's keywords are {}, {}",
             if unknown.len() > 1 { "s" } else { "" },
@@ -702,10 +713,11 @@ fn render<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let request = request("render", preset, scenario, params)?;
     let (params, motions) = request.run().map_err(value_error)?;
-    let (scenario, _) = request.scenario().map_err(value_error)?;
+    let (scenario, source) = request.scenario().map_err(value_error)?;
     let mut shown = picture::defaults();
-    shown.crane = scenario.crane.unwrap_or(shown.crane);
-    shown.payload_size = scenario.payload_size;
+    shown
+        .show_scenario(&scenario)
+        .map_err(|e| value_error(format!("{source}: {e}")))?;
     let on = |b: bool| if b { "on" } else { "off" }.to_string();
     let mut given = vec![
         ("view", view.to_string()),
@@ -841,7 +853,10 @@ type EnvStep<'py> = (
 #[pyclass(module = "slewsway._core")]
 struct Env {
     env: TaskEnv,
-    trails: bool,
+    /// How its frames are drawn: the scenario's crane model, load size and
+    /// `[display]` settings over [`picture::defaults`], both paths the
+    /// view suits.
+    shown: Settings,
 }
 
 #[pymethods]
@@ -860,7 +875,13 @@ impl Env {
         let (params, task) = task_crane(&request)?;
         let r = self::randomize(randomize)?;
         let env = TaskEnv::new(&params, task, r, time_limit, seed).map_err(value_error)?;
-        Ok(Env { env, trails: true })
+        let (scenario, source) = request.scenario().map_err(value_error)?;
+        let mut shown = picture::defaults();
+        shown.paths = Paths::Auto;
+        shown
+            .show_scenario(&scenario)
+            .map_err(|e| value_error(format!("{source}: {e}")))?;
+        Ok(Env { env, shown })
     }
 
     /// A new episode (the generator reseeded when `seed` is given); the
@@ -972,9 +993,7 @@ impl Env {
         let t = self.env.sample().t;
         let motions = Motions::operated(&params, self.env.run().commands())
             .map_err(|e| value_error(e.to_string()))?;
-        let mut shown = picture::defaults();
-        shown.paths = Paths::Auto;
-        shown.trails = self.trails;
+        let mut shown = self.shown.clone();
         let given = [
             ("view", view.to_string()),
             ("width", width.to_string()),
@@ -1180,7 +1199,7 @@ impl VecEnv {
             .ok_or_else(|| value_error(format!("no environment {i}")))?;
         Env {
             env: e.clone(),
-            trails: false,
+            shown: Settings::default(),
         }
         .episode_info(py)
     }

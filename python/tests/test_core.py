@@ -58,6 +58,12 @@ def test_info_shaping_and_sweep_are_the_commands(cli):
     got = slewsway.info("shaped-stop")
     want = json.loads(cli("info", "--preset", "shaped-stop", "--json").stdout)
     assert got == want
+    # The task's numbers are keywords too (task_sway = --task-sway).
+    got = slewsway.info("task-paper", task_sway=0.02, task_hold=1.5)
+    want = json.loads(cli("info", "--preset", "task-paper", "--task-sway", 0.02,
+                          "--task-hold", 1.5, "--json").stdout)
+    assert got == want and got["task_done"]
+    assert got != slewsway.info("task-paper")
     sh = slewsway.shaping("shaped-stop", shapers="zv,zvd", points=5)
     want = cli("shaping", "--preset", "shaped-stop", "--shapers", "zv,zvd", "--points", 5).stdout
     header = want.splitlines()[0].split(",")

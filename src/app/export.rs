@@ -268,8 +268,9 @@ fn download(_bytes: &[u8], _name: &str, _mime: &str) -> Result<(), String> {
 }
 
 /// The TOML text of a scenario of what `settings` show: the parameters,
-/// their preset's name, the task, the crane model and the load's size (and
-/// an operator's command track, for a run driven live).
+/// their preset's name, the task, the crane model, the load's size and the
+/// display settings that differ from the defaults (and an operator's
+/// command track, for a run driven live).
 pub fn scenario_text(
     settings: &crate::settings::Settings,
     commands: Option<&[crate::physics::operator::Command]>,
@@ -280,6 +281,7 @@ pub fn scenario_text(
     s.name = settings.preset.clone();
     s.crane = (settings.crane != crate::choices::CraneModel::Auto).then_some(settings.crane);
     s.payload_size = settings.payload_size;
+    s.display = settings.display_changes();
     s.to_toml()
 }
 
@@ -366,6 +368,10 @@ mod tests {
             task: Some(task),
             crane: crate::choices::CraneModel::Tower,
             payload_size: Some([6.0, 2.4, 2.6]),
+            view: crate::choices::View::Top,
+            exaggeration: 12.5,
+            trails: false,
+            annotate: true,
             ..crate::settings::Settings::default()
         };
         write_file(path, scenario_text(&settings, None).as_bytes()).unwrap();
@@ -375,6 +381,15 @@ mod tests {
         assert_eq!(s.task, Some(task));
         assert_eq!(s.crane, Some(crate::choices::CraneModel::Tower));
         assert_eq!(s.payload_size, Some([6.0, 2.4, 2.6]));
+        // The display settings that differ from the defaults come back as shown.
+        let mut shown = crate::settings::Settings::default();
+        shown.show_scenario(&s).unwrap();
+        assert_eq!(
+            (shown.view, shown.exaggeration, shown.trails, shown.annotate),
+            (crate::choices::View::Top, 12.5, false, true)
+        );
+        assert_eq!(shown.display_changes(), settings.display_changes());
+        assert_eq!(shown.display_changes().len(), 4);
         assert!(load_scenario("/nonexistent/x.toml")
             .unwrap_err()
             .contains("cannot read"));

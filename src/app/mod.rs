@@ -464,18 +464,22 @@ impl AppState {
             Export::LoadScenario => match export::load_scenario(&self.settings.scenario_path) {
                 Ok((s, p)) => {
                     let name = s.name.clone();
-                    self.fields = Fields::default();
-                    self.settings.payload_size = s.payload_size;
-                    if let Some(crane) = s.crane {
-                        self.settings.crane = crane;
+                    let path = self.settings.scenario_path.trim().to_string();
+                    match self.settings.show_scenario(&s) {
+                        Err(e) => Err(format!("{path}: {e}")),
+                        Ok(()) => {
+                            self.fields = Fields::default();
+                            self.set_task(s.task, name.as_deref().unwrap_or("custom"));
+                            self.set_params(
+                                p,
+                                name.filter(|n| {
+                                    crate::scenario::preset_names().contains(&n.as_str())
+                                }),
+                            )
+                            .map(|()| format!("Loaded {path}."))
+                            .map_err(|e| e.to_string())
+                        }
                     }
-                    self.set_task(s.task, name.as_deref().unwrap_or("custom"));
-                    self.set_params(
-                        p,
-                        name.filter(|n| crate::scenario::preset_names().contains(&n.as_str())),
-                    )
-                    .map(|()| format!("Loaded {}.", self.settings.scenario_path.trim()))
-                    .map_err(|e| e.to_string())
                 }
                 Err(e) => Err(e),
             },

@@ -68,19 +68,28 @@ impl AppArgs {
         } else {
             None
         };
-        let (task, crane, payload_size) = if s.names_parameters() {
-            let scenario = s.scenario()?.0;
-            (scenario.task, scenario.crane, scenario.payload_size)
+        // The scenario's own display settings, then the flags over them.
+        let (task, crane, payload_size, mut display) = if s.names_parameters() {
+            let (scenario, source) = s.scenario()?;
+            let display = crate::settings::scenario_display(&scenario)
+                .map_err(|e| CliError::input(format!("{source}: {e}")))?;
+            (
+                scenario.task,
+                scenario.crane,
+                scenario.payload_size,
+                display,
+            )
         } else {
-            (None, None, None)
+            (None, None, None, Vec::new())
         };
+        display.extend(self.display.checked()?);
         Ok(StartUp {
             settings: None,
             params,
             task,
             crane,
             payload_size,
-            display: self.display.checked()?,
+            display,
             paused: self.paused && self.fps.is_none(),
         })
     }

@@ -139,26 +139,35 @@ fn preset_help() -> String {
 }
 
 /// The flags of [`scenario::table::ROWS`] (`--radius M`, `--stop-angle DEG`,
-/// …): clap reads them from the table, so that a new row is a new flag.
+/// …) and of the task's [`scenario::table::TASK_ROWS`] (`--task-radius M`,
+/// …): clap reads them from the tables, so that a new row is a new flag.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ParamFlags {
     /// The flags given: row and value, in the row's unit.
     pub given: Vec<(&'static ParamRow, f64)>,
+    /// The task's flags given.
+    pub task: Vec<(&'static table::TaskRow, f64)>,
+}
+
+/// The flag of a row of either table.
+fn row_flag<T>(row: &table::Row<T>) -> clap::Arg {
+    clap::Arg::new(row.key)
+        .long(row.flag)
+        .value_name(row.value_name)
+        .value_parser(clap::value_parser!(f64))
+        .allow_negative_numbers(true)
+        .conflicts_with_all(row.excludes)
+        .help(row.help_line())
 }
 
 impl clap::Args for ParamFlags {
     fn augment_args(cmd: clap::Command) -> clap::Command {
-        table::ROWS.iter().fold(cmd, |cmd, row| {
-            cmd.arg(
-                clap::Arg::new(row.key)
-                    .long(row.flag)
-                    .value_name(row.value_name)
-                    .value_parser(clap::value_parser!(f64))
-                    .allow_negative_numbers(true)
-                    .conflicts_with_all(row.excludes)
-                    .help(row.help_line()),
-            )
-        })
+        let cmd = table::ROWS
+            .iter()
+            .fold(cmd, |cmd, row| cmd.arg(row_flag(row)));
+        table::TASK_ROWS
+            .iter()
+            .fold(cmd, |cmd, row| cmd.arg(row_flag(row)))
     }
 
     fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
@@ -178,6 +187,12 @@ impl clap::FromArgMatches for ParamFlags {
             if let Some(&v) = matches.get_one::<f64>(row.key) {
                 self.given.retain(|(r, _)| r.key != row.key);
                 self.given.push((row, v));
+            }
+        }
+        for row in table::TASK_ROWS {
+            if let Some(&v) = matches.get_one::<f64>(row.key) {
+                self.task.retain(|(r, _)| r.key != row.key);
+                self.task.push((row, v));
             }
         }
         Ok(())
@@ -353,6 +368,7 @@ impl ScenarioArgs {
             || self.shaper.is_some()
             || self.controller.is_some()
             || !self.params.given.is_empty()
+            || !self.params.task.is_empty()
     }
 
     /// The request these flags make: the base, then the overrides.
@@ -364,6 +380,9 @@ impl ScenarioArgs {
         over.controller = self.controller;
         for &(row, v) in &self.params.given {
             over.set(row, v);
+        }
+        for &(row, v) in &self.params.task {
+            over.set_task(row, v);
         }
         scenario::Request {
             preset: self.preset.clone(),

@@ -79,7 +79,7 @@ struct Job {
 /// Long: every flag of `render` checked in order, each with its own sentence.
 fn check(a: &RenderArgs) -> Result<Job, CliError> {
     let (params, motions) = a.scenario.run()?;
-    let (scenario, _) = a.scenario.scenario()?;
+    let (scenario, source) = a.scenario.scenario()?;
     let in_range = |name: &str, v: f64, unit: &str, min: f64, max: f64| {
         if v.is_finite() && (min..=max).contains(&v) {
             Ok(())
@@ -89,11 +89,11 @@ fn check(a: &RenderArgs) -> Result<Job, CliError> {
             )))
         }
     };
+    // What the scenario shows, then the flags over it.
     let mut shown = picture::defaults();
-    if let Some(crane) = scenario.crane {
-        shown.crane = crane;
-    }
-    shown.payload_size = scenario.payload_size;
+    shown
+        .show_scenario(&scenario)
+        .map_err(|e| CliError::input(format!("{source}: {e}")))?;
     a.display.apply(&mut shown)?;
     if a.display.has("fps") && a.frames.is_none() {
         return Err(CliError::input(

@@ -10,8 +10,8 @@
 //! is PHYSICS.md's: the horizontal distance between the payload and the
 //! tip's vertical.
 
+use super::params::{Limits, ParamError};
 use super::sample::Sample;
-use crate::format;
 use glam::DVec2;
 
 /// A target zone and what "still" means there.
@@ -31,82 +31,54 @@ pub struct Task {
     pub hold: f64,
 }
 
-/// One number of a [`Task`]: its key in a scenario's `[task]` table, its
-/// label, unit and range, and how it reads and sets the task (declared once,
-/// read by the scenario files and the sidebar).
-pub struct TaskField {
-    /// The key in `[task]`.
-    pub key: &'static str,
-    /// As the sidebar shows it.
-    pub label: &'static str,
-    /// The unit of the key's value (degrees for the angle).
-    pub unit: &'static str,
-    /// Allowed range, in `unit`.
-    pub min: f64,
-    pub max: f64,
-    /// The value in `unit`.
-    pub get: fn(&Task) -> f64,
-    /// Sets the value given in `unit`.
-    pub set: fn(&mut Task, f64),
-}
-
-/// Every number of a task, in the order files and the sidebar show them.
-pub const FIELDS: [TaskField; 6] = [
-    TaskField {
-        key: "angle_deg",
-        label: "zone angle φ",
-        unit: "°",
-        min: -3600.0,
-        max: 3600.0,
-        get: |t| t.angle.to_degrees(),
-        set: |t, v| t.angle = v.to_radians(),
-    },
-    TaskField {
-        key: "radius",
-        label: "zone radius from the axis",
-        unit: "m",
-        min: 0.0,
-        max: 200.0,
-        get: |t| t.radius,
-        set: |t, v| t.radius = v,
-    },
-    TaskField {
-        key: "height",
-        label: "zone height z2",
-        unit: "m",
-        min: -200.0,
-        max: 0.0,
-        get: |t| t.height,
-        set: |t, v| t.height = v,
-    },
-    TaskField {
-        key: "size",
-        label: "zone size (radius, half-height)",
-        unit: "m",
-        min: 1e-3,
-        max: 50.0,
-        get: |t| t.size,
-        set: |t, v| t.size = v,
-    },
-    TaskField {
-        key: "sway",
-        label: "sway threshold",
-        unit: "m",
-        min: 1e-4,
-        max: 10.0,
-        get: |t| t.sway,
-        set: |t, v| t.sway = v,
-    },
-    TaskField {
-        key: "hold",
-        label: "hold for",
-        unit: "s",
-        min: 0.1,
-        max: 60.0,
-        get: |t| t.hold,
-        set: |t, v| t.hold = v,
-    },
-];
+/// The zone's slew angle, degrees (as typed; stored in radians).
+pub const TASK_ANGLE: Limits = Limits {
+    name: "zone angle",
+    symbol: "φ_z",
+    unit: "°",
+    min: -3600.0,
+    max: 3600.0,
+};
+/// The zone's distance from the slewing axis, m.
+pub const TASK_RADIUS: Limits = Limits {
+    name: "zone radius from the axis",
+    symbol: "R_z",
+    unit: "m",
+    min: 0.0,
+    max: 200.0,
+};
+/// The zone's height z2, m (0 at the boom tip, −l hanging).
+pub const TASK_HEIGHT: Limits = Limits {
+    name: "zone height",
+    symbol: "z_z",
+    unit: "m",
+    min: -200.0,
+    max: 0.0,
+};
+/// The zone's size: its horizontal radius and vertical half-height, m.
+pub const TASK_SIZE: Limits = Limits {
+    name: "zone size",
+    symbol: "r_z",
+    unit: "m",
+    min: 1e-3,
+    max: 50.0,
+};
+/// The sway threshold, m.
+pub const TASK_SWAY: Limits = Limits {
+    name: "sway threshold",
+    symbol: "s_z",
+    unit: "m",
+    min: 1e-4,
+    max: 10.0,
+};
+/// How long the payload must stay inside and still, s.
+pub const TASK_HOLD: Limits = Limits {
+    name: "hold time",
+    symbol: "t_h",
+    unit: "s",
+    min: 0.1,
+    max: 60.0,
+};
 
 impl Default for Task {
     /// The paper's crane: the payload carried a quarter turn and lowered by
@@ -128,7 +100,7 @@ impl Task {
     /// the payload a quarter turn round, at its radius and height, within a
     /// zone of a twentieth of the cable, swaying under a third of that.
     pub fn for_crane(radius: f64, length: f64) -> Self {
-        let size = (0.05 * length).clamp(1e-3, 50.0);
+        let size = (0.05 * length).clamp(TASK_SIZE.min, TASK_SIZE.max);
         Task {
             angle: std::f64::consts::FRAC_PI_2,
             radius,
@@ -139,20 +111,17 @@ impl Task {
         }
     }
 
-    /// Checks every number against its field's range; the error names the
-    /// key and the range.
-    pub fn validate(&self) -> Result<(), String> {
-        for f in &FIELDS {
-            let v = (f.get)(self);
-            if !(v.is_finite() && (f.min..=f.max).contains(&v)) {
-                return Err(format::out_of_range(
-                    &format!("[task] {}", f.key),
-                    v,
-                    f.unit,
-                    f.min,
-                    f.max,
-                ));
-            }
+    /// Checks every number against its range; the error names it and the range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (limits, v) in [
+            (TASK_ANGLE, self.angle.to_degrees()),
+            (TASK_RADIUS, self.radius),
+            (TASK_HEIGHT, self.height),
+            (TASK_SIZE, self.size),
+            (TASK_SWAY, self.sway),
+            (TASK_HOLD, self.hold),
+        ] {
+            limits.check(v)?;
         }
         Ok(())
     }
@@ -355,7 +324,7 @@ mod tests {
             sway: 0.0,
             ..Task::default()
         };
-        let e = task.validate().unwrap_err();
-        assert!(e.contains("[task] sway"), "{e}");
+        let e = task.validate().unwrap_err().to_string();
+        assert!(e.contains("sway threshold") && e.contains("0.0001"), "{e}");
     }
 }

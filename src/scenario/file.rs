@@ -3,9 +3,9 @@
 
 use super::table::{self, Section};
 use super::{known_keys, Scenario, ScenarioError};
-use crate::choices::CraneModel;
+use crate::choices::{CraneModel, PAYLOAD_SIDE};
 use crate::physics::operator::{Axis, Command};
-use crate::physics::task::{self, Task};
+use crate::physics::task::Task;
 use crate::physics::{ControllerKind, DriveKind, MotionKind, ShaperKind};
 use std::path::Path;
 
@@ -35,11 +35,12 @@ impl Scenario {
                     s.crane = Some(m);
                 }
                 ("payload_size", v) => {
+                    let l = PAYLOAD_SIDE;
                     let bad = || {
-                        malformed(
-                            "payload_size must be [length, width, height] in m, each from 0.01 to 50"
-                                .to_string(),
-                        )
+                        malformed(format!(
+                            "payload_size must be [length, width, height] in {}, each from {} to {}",
+                            l.unit, l.min, l.max
+                        ))
                     };
                     let a = v.as_array().filter(|a| a.len() == 3).ok_or_else(bad)?;
                     let mut size = [0.0; 3];
@@ -48,7 +49,7 @@ impl Scenario {
                             .as_float()
                             .or_else(|| x.as_integer().map(|i| i as f64))
                             .ok_or_else(bad)?;
-                        if !(0.01..=50.0).contains(&x) {
+                        if l.check(x).is_err() {
                             return Err(bad());
                         }
                         size[i] = x;
@@ -60,6 +61,22 @@ impl Scenario {
                 }
                 ("task", toml::Value::Table(t)) => {
                     s.task = Some(read_task(t, &malformed)?);
+                }
+                ("display", toml::Value::Table(t)) => {
+                    for (k, v) in t {
+                        let text = match v {
+                            toml::Value::String(x) => x.clone(),
+                            toml::Value::Boolean(b) => if *b { "on" } else { "off" }.to_string(),
+                            toml::Value::Float(x) => crate::format::round_trip(*x),
+                            toml::Value::Integer(x) => crate::format::round_trip(*x as f64),
+                            _ => {
+                                return Err(malformed(format!(
+                                    "[display] {k} must be a name, a number or true/false"
+                                )))
+                            }
+                        };
+                        s.display.insert(k.clone(), text);
+                    }
                 }
                 (_, toml::Value::Table(t)) => {
                     let section = Section::ALL
@@ -205,8 +222,24 @@ impl Scenario {
             out.push_str(
                 "\n[task]   # the target zone: bring the payload there and hold it still\n",
             );
-            for f in &task::FIELDS {
-                out.push_str(&format!("{} = {}\n", f.key, toml_number((f.get)(task))));
+            for row in table::TASK_ROWS {
+                if let Some(v) = (row.get)(task) {
+                    out.push_str(&format!("{} = {}\n", row.toml, toml_number(v)));
+                }
+            }
+        }
+        if !self.display.is_empty() {
+            out.push_str("\n[display]   # how it is shown (the app's and render's defaults)\n");
+            for (k, v) in &self.display {
+                let value = match v.as_str() {
+                    "on" => "true".to_string(),
+                    "off" => "false".to_string(),
+                    _ => match v.parse::<f64>() {
+                        Ok(x) if x.is_finite() => toml_number(x),
+                        _ => toml::Value::from(v.as_str()).to_string(),
+                    },
+                };
+                out.push_str(&format!("{k} = {value}\n"));
             }
         }
         if let Some(commands) = &self.operator {
@@ -216,16 +249,16 @@ impl Scenario {
     }
 }
 
-/// The `[task]` table: every key of [`task::FIELDS`] (those left out keep
-/// [`Task::default`]'s), each checked against its range.
+/// The `[task]` table: every key of [`table::TASK_ROWS`] (those left out
+/// keep [`Task::default`]'s), each checked against its range.
 fn read_task(
     doc: &toml::Table,
     malformed: &impl Fn(String) -> ScenarioError,
 ) -> Result<Task, ScenarioError> {
     let mut task = Task::default();
     for (key, value) in doc {
-        let Some(field) = task::FIELDS.iter().find(|f| f.key == key) else {
-            let keys: Vec<_> = task::FIELDS.iter().map(|f| f.key).collect();
+        let Some(row) = table::TASK_ROWS.iter().find(|r| r.toml == key) else {
+            let keys: Vec<_> = table::TASK_ROWS.iter().map(|r| r.toml).collect();
             return Err(malformed(format!(
                 "unknown key '[task] {key}'; the keys are {}",
                 keys.join(", ")
@@ -236,9 +269,18 @@ fn read_task(
             toml::Value::Integer(x) => *x as f64,
             _ => return Err(malformed(format!("[task] {key} must be a number"))),
         };
-        (field.set)(&mut task, v);
+        let l = &row.limits;
+        l.check(v).map_err(|_| {
+            malformed(crate::format::out_of_range(
+                &format!("[task] {key}"),
+                v,
+                l.unit,
+                l.min,
+                l.max,
+            ))
+        })?;
+        (row.set)(&mut task, v);
     }
-    task.validate().map_err(malformed)?;
     Ok(task)
 }
 

@@ -108,8 +108,16 @@ pub struct Scenario {
     pub crane: Option<CraneModel>,
     /// The load's size on a tower crane, m (`payload_size = [l, w, h]`).
     pub payload_size: Option<[f64; 3]>,
+    /// How it is shown (`[display] view = "boom"`, …): each key of the
+    /// display table and its value as text, as written; the settings
+    /// check them (`settings::Settings::show_scenario`).
+    pub display: BTreeMap<String, String>,
     /// Row key → value, in the row's unit.
     values: BTreeMap<&'static str, f64>,
+    /// Task row key → value, given one by one (a flag, a link's key): laid
+    /// over the scenario's task, or the crane's own zone
+    /// ([`Task::for_crane`]) when it has none.
+    task_values: BTreeMap<&'static str, f64>,
 }
 
 /// Why a scenario cannot be used.
@@ -254,6 +262,18 @@ impl Scenario {
         self.values.insert(row.key, v);
     }
 
+    /// Gives the task's `row` the value `v` (in its unit).
+    pub fn set_task(&mut self, row: &'static table::TaskRow, v: f64) {
+        self.task_values.insert(row.key, v);
+    }
+
+    /// The task's numbers given one by one, in table order.
+    pub fn task_values(&self) -> impl Iterator<Item = (&'static table::TaskRow, f64)> + '_ {
+        table::TASK_ROWS
+            .iter()
+            .filter_map(|r| self.task_values.get(r.key).map(|&v| (r, v)))
+    }
+
     /// The values given, in table order.
     pub fn values(&self) -> impl Iterator<Item = (&'static ParamRow, f64)> + '_ {
         table::ROWS
@@ -271,7 +291,9 @@ impl Scenario {
             && self.task.is_none()
             && self.crane.is_none()
             && self.payload_size.is_none()
+            && self.display.is_empty()
             && self.values.is_empty()
+            && self.task_values.is_empty()
     }
 }
 

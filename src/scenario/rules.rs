@@ -3,6 +3,7 @@
 
 use super::table::{self, ParamRow, Section};
 use super::{Scenario, ScenarioError};
+use crate::physics::task::Task;
 use crate::physics::{Control, ControllerKind, Drive, MotionKind, Params, ShaperKind, Shaping};
 
 impl Scenario {
@@ -63,6 +64,9 @@ impl Scenario {
         if over.payload_size.is_some() {
             self.payload_size = over.payload_size;
         }
+        for (k, v) in &over.display {
+            self.display.insert(k.clone(), v.clone());
+        }
         if let Some(shaper) = over.shaper {
             self.shaper = Some(shaper);
             if shaper == ShaperKind::None {
@@ -80,6 +84,19 @@ impl Scenario {
         for (row, v) in over.values() {
             self.set(row, v);
         }
+        if over.task_values.is_empty() {
+            return self;
+        }
+        // Numbers of the task given alone: on the scenario's task, else on
+        // the zone that suits this crane (the paper's where it is refused).
+        let mut task = self.task.unwrap_or_else(|| {
+            let p = self.params("").unwrap_or_else(|_| Params::paper());
+            Task::for_crane(p.radius, p.length)
+        });
+        for (row, v) in over.task_values() {
+            (row.set)(&mut task, v);
+        }
+        self.task = Some(task);
         self
     }
 
@@ -187,6 +204,9 @@ impl Scenario {
             for (row, v) in self.values().filter(|(r, _)| r.drive_detail) {
                 (row.set)(&mut params, v);
             }
+        }
+        if let Some(task) = &self.task {
+            task.validate().map_err(param_error)?;
         }
         params.validated().map_err(param_error)
     }

@@ -25,6 +25,9 @@ use crate::physics::params::{
     STALL_TORQUE, STOP_ANGLE, TORQUE_LIMIT, TROLLEY, TURBULENCE, VISCOUS_FRICTION, WIND_AREA,
     WIND_CD, WIND_FROM, WIND_SEED, WIND_SPEED,
 };
+use crate::physics::task::{
+    Task, TASK_ANGLE, TASK_HEIGHT, TASK_HOLD, TASK_RADIUS, TASK_SIZE, TASK_SWAY,
+};
 use crate::physics::{Drive, DriveKind, Move, Params, ShaperKind, Shaping, SlewMotion};
 
 /// The key of the slewing motion's kind: `--motion`, `motion=`, `[motion] kind`,
@@ -61,6 +64,9 @@ pub enum Section {
     Wind,
     /// Feedback, its controller and its sensor: keys of the `[control]` table.
     Control,
+    /// The task mode's zone: keys of the `[task]` table ([`TASK_ROWS`], not
+    /// parameters of the crane, so not in [`Section::ALL`]).
+    Task,
 }
 
 impl Section {
@@ -89,6 +95,7 @@ impl Section {
             Section::Hook => "Hook block",
             Section::Wind => "Wind",
             Section::Control => "Feedback (sensor and controller)",
+            Section::Task => "Task",
         }
     }
 
@@ -104,6 +111,7 @@ impl Section {
             Section::Hook => Some("hook"),
             Section::Wind => Some("wind"),
             Section::Control => Some("control"),
+            Section::Task => Some("task"),
         }
     }
 
@@ -118,6 +126,7 @@ impl Section {
                 | Section::Hook
                 | Section::Wind
                 | Section::Control
+                | Section::Task
         )
     }
 
@@ -132,6 +141,8 @@ impl Section {
             Section::Wind => params.wind.is_set(),
             Section::Control => params.control.is_on(),
             Section::Crane | Section::Motion => true,
+            // The task is not the crane's: the settings hold it.
+            Section::Task => false,
         }
     }
 
@@ -194,14 +205,15 @@ impl Section {
                     Control::default()
                 }
             }
-            Section::Crane | Section::Motion => {}
+            Section::Crane | Section::Motion | Section::Task => {}
         }
     }
 }
 
-/// One parameter, as every front end sees it.
+/// One number a user can set on a `T` (the crane's [`Params`], or the
+/// task's [`Task`]), as every front end sees it.
 #[derive(Debug, Clone, Copy)]
-pub struct ParamRow {
+pub struct Row<T: 'static> {
     /// The key in `info --json` (snake_case); it also identifies the row.
     pub key: &'static str,
     /// The key in scenario files, inside its section's table.
@@ -231,27 +243,32 @@ pub struct ParamRow {
     /// stays short.
     pub omitted_at: Option<f64>,
     /// The value in the row's unit, where it applies to `params`.
-    pub get: fn(&Params) -> Option<f64>,
+    pub get: fn(&T) -> Option<f64>,
     /// Where the value [`ParamRow::get`] gives is derived from the others
     /// (a speed loop's default gains), not given: writers leave it out, so
     /// that it stays derived after a round trip.
-    pub derived: Option<fn(&Params) -> bool>,
+    pub derived: Option<fn(&T) -> bool>,
     /// Sets the value (in the row's unit); does nothing where it does not
     /// apply (a stop angle on a uniform slew).
-    pub set: fn(&mut Params, f64),
+    pub set: fn(&mut T, f64),
 }
 
+/// A row of the crane's parameters.
+pub type ParamRow = Row<Params>;
+/// A row of the task's numbers.
+pub type TaskRow = Row<Task>;
+
 /// Rows are the same row when their keys are.
-impl PartialEq for ParamRow {
+impl<T> PartialEq for Row<T> {
     fn eq(&self, other: &Self) -> bool {
         self.key == other.key
     }
 }
 
-impl ParamRow {
+impl<T> Row<T> {
     /// The value the writers (links, files) give for `params`: what
     /// [`ParamRow::shown`] gives, but nothing where it is derived.
-    pub fn written(&self, params: &Params) -> Option<f64> {
+    pub fn written(&self, params: &T) -> Option<f64> {
         if self.derived.is_some_and(|derived| derived(params)) {
             return None;
         }
@@ -260,7 +277,7 @@ impl ParamRow {
 
     /// The value `info` reports for `params`: [`ParamRow::get`] (derived
     /// ones included) but for the value the row is left out at.
-    pub fn shown(&self, params: &Params) -> Option<f64> {
+    pub fn shown(&self, params: &T) -> Option<f64> {
         (self.get)(params).filter(|v| Some(*v) != self.omitted_at)
     }
 
@@ -1114,6 +1131,110 @@ pub const ROWS: &[ParamRow] = &[
         |p, v| p.control.sensor.seed = v
     ),
 ];
+
+/// One number of the task (`$field` of [`Task`], in `$limits`' unit).
+macro_rules! task_row {
+    ($key:literal, $toml:literal, $flag:literal, $label:literal, $value_name:literal,
+     $limits:expr, $help:literal,
+     |$t:ident| $get:expr, |$u:ident, $v:ident| $set:expr) => {
+        TaskRow {
+            key: $key,
+            toml: $toml,
+            flag: $flag,
+            url: $flag,
+            label: $label,
+            value_name: $value_name,
+            help: $help,
+            limits: $limits,
+            section: Section::Task,
+            excludes: &[],
+            start_stop: false,
+            drive_detail: false,
+            omitted_at: None,
+            derived: None,
+            get: |$t| Some($get),
+            set: |$u, $v| $set,
+        }
+    };
+}
+
+/// Every number of the task mode's zone, in the order of files, links and
+/// the sidebar: keys `task-…` on the command line and in links (a crane
+/// whose scenario has no task gets [`Task::for_crane`]'s zone under
+/// them), `[task]` in files.
+pub const TASK_ROWS: &[TaskRow] = &[
+    task_row!(
+        "task_angle",
+        "angle_deg",
+        "task-angle",
+        "zone angle φ",
+        "DEG",
+        TASK_ANGLE,
+        "the zone's slew angle, counterclockwise from x2",
+        |t| t.angle.to_degrees(),
+        |t, v| t.angle = v.to_radians()
+    ),
+    task_row!(
+        "task_radius",
+        "radius",
+        "task-radius",
+        "zone radius from the axis",
+        "M",
+        TASK_RADIUS,
+        "the zone centre's distance from the slewing axis",
+        |t| t.radius,
+        |t, v| t.radius = v
+    ),
+    task_row!(
+        "task_height",
+        "height",
+        "task-height",
+        "zone height z2",
+        "M",
+        TASK_HEIGHT,
+        "the zone centre's height z2 (0 at the boom tip, −l hanging at rest)",
+        |t| t.height,
+        |t, v| t.height = v
+    ),
+    task_row!(
+        "task_size",
+        "size",
+        "task-size",
+        "zone size (radius, half-height)",
+        "M",
+        TASK_SIZE,
+        "the zone's horizontal radius and vertical half-height",
+        |t| t.size,
+        |t, v| t.size = v
+    ),
+    task_row!(
+        "task_sway",
+        "sway",
+        "task-sway",
+        "sway threshold",
+        "M",
+        TASK_SWAY,
+        "the sway the payload must stay under in the zone",
+        |t| t.sway,
+        |t, v| t.sway = v
+    ),
+    task_row!(
+        "task_hold",
+        "hold",
+        "task-hold",
+        "hold for",
+        "S",
+        TASK_HOLD,
+        "how long the payload must stay inside and still",
+        |t| t.hold,
+        |t, v| t.hold = v
+    ),
+];
+
+/// The task's row with this key.
+pub fn task_row(key: &str) -> Option<&'static TaskRow> {
+    TASK_ROWS.iter().find(|r| r.key == key)
+}
 
 /// The row with this key.
 pub fn row(key: &str) -> Option<&'static ParamRow> {

@@ -136,7 +136,7 @@ impl TaskEnv {
         time_limit: f64,
         seed: u64,
     ) -> Result<Self, String> {
-        task.validate()?;
+        task.validate().map_err(|e| e.to_string())?;
         randomize.check()?;
         if !(time_limit.is_finite() && time_limit > 0.0 && time_limit <= 1e5) {
             return Err(format!(

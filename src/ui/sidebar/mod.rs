@@ -5,7 +5,7 @@ use super::field::{param_field_ui, Commit, FieldState};
 use super::model_color;
 use crate::choices::{CraneModel, Paths, View, EXAGGERATION};
 use crate::format;
-use crate::physics::task::{self, Task, TaskStatus};
+use crate::physics::task::{Task, TaskStatus};
 use crate::physics::{Control, ControllerKind, ShaperKind, Shaping};
 use crate::physics::{Drive, DriveKind, ModelKind, Models, MotionKind, ParamError, Params};
 use crate::report::{Info, InfoGroup};

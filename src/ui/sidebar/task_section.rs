@@ -33,20 +33,23 @@ pub(super) fn task_ui(
         .num_columns(2)
         .spacing([6.0, 3.0])
         .show(ui, |ui| {
-            for f in &task::FIELDS {
-                ui.label(f.label);
-                let mut v = (f.get)(&task);
-                let speed = ((f.max - f.min) * 1e-4).min(0.01 * v.abs().max(f.min.abs()).max(1e-3));
+            for row in table::TASK_ROWS {
+                let l = &row.limits;
+                ui.label(row.label).on_hover_text(row.help_line());
+                let Some(mut v) = (row.get)(&task) else {
+                    continue;
+                };
+                let speed = ((l.max - l.min) * 1e-4).min(0.01 * v.abs().max(l.min.abs()).max(1e-3));
                 let r = ui.add(
                     egui::DragValue::new(&mut v)
-                        .range(f.min..=f.max)
+                        .range(l.min..=l.max)
                         .speed(speed)
                         .max_decimals(4)
-                        .suffix(format!(" {}", f.unit)),
+                        .suffix(format!(" {}", l.unit)),
                 );
                 if r.changed() {
                     let mut t = task;
-                    (f.set)(&mut t, v);
+                    (row.set)(&mut t, v);
                     if t.validate().is_ok() {
                         out.task = Some(Some(t));
                     }
