@@ -783,31 +783,37 @@ fn every_row_made_invalid_is_refused_in_every_front_end() {
                 Err(e) => assert!(e.to_string().contains(row.toml), "{}: {e}", row.key),
             }
             // A link: the value ignored, one sentence naming its key.
-            let value = format::round_trip(bad);
-            let (_, errors) =
-                share::params_from_query(&format!("preset={preset}&{}={value}", row.url));
-            assert!(
-                errors.len() == 1 && errors[0].starts_with(&format!("{}=", row.url)),
-                "{}: {errors:?}",
-                row.key
-            );
+            link_refuses(preset, row.url, bad);
         }
         // The command line (one value a row: a process each).
-        let bad = bad_values(row.limits)[1];
-        let out = assert_cmd::Command::cargo_bin("slewsway")
-            .unwrap()
-            .args(["info", "--preset", preset])
-            .arg(format!("--{}={}", row.flag, format::round_trip(bad)))
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "--{}: {stderr}", row.flag);
-        assert!(
-            stderr.contains(name) && stderr.lines().count() == 1,
-            "--{}: {stderr}",
-            row.flag
-        );
+        cli_refuses(preset, row.flag, name, bad_values(row.limits)[1]);
     }
+}
+
+/// A link over `preset` with `key=bad` ignores it with one sentence naming the key.
+fn link_refuses(preset: &str, key: &str, bad: f64) {
+    let value = format::round_trip(bad);
+    let (_, errors) = share::params_from_query(&format!("preset={preset}&{key}={value}"));
+    assert!(
+        errors.len() == 1 && errors[0].starts_with(&format!("{key}=")),
+        "{key}: {errors:?}"
+    );
+}
+
+/// `slewsway info --preset PRESET --FLAG=bad` exits 2 with one line naming `name`.
+fn cli_refuses(preset: &str, flag: &str, name: &str, bad: f64) {
+    let out = assert_cmd::Command::cargo_bin("slewsway")
+        .unwrap()
+        .args(["info", "--preset", preset])
+        .arg(format!("--{flag}={}", format::round_trip(bad)))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "--{flag}: {stderr}");
+    assert!(
+        stderr.contains(name) && stderr.lines().count() == 1,
+        "--{flag}: {stderr}"
+    );
 }
 
 /// Every number of the task made invalid, in every front end (the
@@ -843,29 +849,9 @@ fn every_task_row_made_invalid_is_refused_in_every_front_end() {
                     "{}: {e}",
                     row.key
                 );
-                let value = format::round_trip(bad);
-                let (_, errors) =
-                    share::params_from_query(&format!("preset={preset}&{}={value}", row.url));
-                assert!(
-                    errors.len() == 1 && errors[0].starts_with(&format!("{}=", row.url)),
-                    "{}: {errors:?}",
-                    row.key
-                );
+                link_refuses(preset, row.url, bad);
             }
-            let bad = l.max + 1.0 + l.max.abs();
-            let out = assert_cmd::Command::cargo_bin("slewsway")
-                .unwrap()
-                .args(["info", "--preset", preset])
-                .arg(format!("--{}={}", row.flag, format::round_trip(bad)))
-                .output()
-                .unwrap();
-            let stderr = String::from_utf8_lossy(&out.stderr);
-            assert_eq!(out.status.code(), Some(2), "--{}: {stderr}", row.flag);
-            assert!(
-                stderr.contains(name) && stderr.lines().count() == 1,
-                "--{}: {stderr}",
-                row.flag
-            );
+            cli_refuses(preset, row.flag, name, l.max + 1.0 + l.max.abs());
         }
     }
 }
