@@ -801,6 +801,7 @@ fn link_refuses(preset: &str, key: &str, bad: f64) {
 }
 
 /// `slewsway info --preset PRESET --FLAG=bad` exits 2 with one line naming `name`.
+#[allow(clippy::unwrap_used)] // a test's helper: an unwrap that fails is a failing test
 fn cli_refuses(preset: &str, flag: &str, name: &str, bad: f64) {
     let out = assert_cmd::Command::cargo_bin("slewsway")
         .unwrap()
