@@ -294,6 +294,14 @@ pub struct Diagonalised {
 }
 
 impl Diagonalised {
+    /// [`Diagonalised::new`], computed once per process (every stage
+    /// solver starts with it: a model made per episode would redo the root
+    /// finding each time).
+    pub fn shared() -> Self {
+        static SHARED: std::sync::OnceLock<Diagonalised> = std::sync::OnceLock::new();
+        *SHARED.get_or_init(Diagonalised::new)
+    }
+
     /// Computes the roots (Durand–Kerner) and eigenvectors in f64.
     pub fn new() -> Self {
         let c = Complex::new;

@@ -233,9 +233,7 @@ impl RateLimited {
     /// after `t` (the corners are `t` and that).
     pub fn push_within(&mut self, t: f64, d: f64, accel: f64) -> Option<f64> {
         let now = self.base_state(t);
-        // The segments are in time order: drop those from t on.
-        let keep = self.segments.partition_point(|s| s.t < t);
-        self.segments.truncate(keep);
+        self.drop_from(t);
         let target = d * self.max_rate;
         let accel_limit = accel.min(self.accel);
         if now.rate == target || self.accel <= 0.0 || accel_limit <= 0.0 {
@@ -298,8 +296,7 @@ impl RateLimited {
             self.push_within(t, d, accel);
             return;
         }
-        let keep = self.segments.partition_point(|s| s.t < t);
-        self.segments.truncate(keep);
+        self.drop_from(t);
         let a = (target - now.rate) / span;
         self.segments.push(Segment {
             t,
@@ -313,6 +310,25 @@ impl RateLimited {
             rate: target,
             accel: 0.0,
         });
+    }
+
+    /// Drops the segments from `t` (s) on. They are in time order and a
+    /// command comes at the run's head: look from the end (a search over
+    /// the whole track would touch memory a long run left behind).
+    fn drop_from(&mut self, t: f64) {
+        let keep = self.first_from(t);
+        self.segments.truncate(keep);
+    }
+
+    /// The index of the first segment from `t` (s) on (`partition_point`
+    /// of `s.t < t`), found from the end: the segments asked about are the
+    /// latest.
+    fn first_from(&self, t: f64) -> usize {
+        let mut i = self.segments.len();
+        while i > 0 && self.segments[i - 1].t.partial_cmp(&t) != Some(std::cmp::Ordering::Less) {
+            i -= 1;
+        }
+        i
     }
 
     /// The unshaped axis at time `t` (s; at rest at its start before 0).
@@ -424,7 +440,7 @@ impl RateLimited {
             self.value0
         };
         let (mut lo, mut hi) = (start, start);
-        let from = self.segments.partition_point(|s| s.t < t);
+        let from = self.first_from(t);
         for (i, s) in self.segments.iter().enumerate().skip(from) {
             let end = self.segments.get(i + 1).map_or(s.t, |n| n.t);
             let mut probe = |t: f64| {

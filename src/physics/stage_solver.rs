@@ -149,6 +149,12 @@ const STALLED_FULL: f64 = 1e-10;
 
 /// dᵀ = bᵀ A⁻¹: y1 = y0 + Σ d_i Z_i.
 fn update_weights() -> [f64; S] {
+    static WEIGHTS: std::sync::OnceLock<[f64; S]> = std::sync::OnceLock::new();
+    *WEIGHTS.get_or_init(solve_update_weights)
+}
+
+/// [`update_weights`]' solve.
+fn solve_update_weights() -> [f64; S] {
     let mut lu = Lu::new(S);
     for r in 0..S {
         for c in 0..S {
@@ -268,7 +274,7 @@ impl<const N: usize> Default for StageSolver<N> {
             have_jacobian: false,
             lu: [ComplexLu::default(); 2],
             lu_h: f64::NAN,
-            tableau: Diagonalised::new(),
+            tableau: Diagonalised::shared(),
             d: update_weights(),
             sweeps_hint: 0,
             since_probe: 0,
