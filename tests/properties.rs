@@ -758,13 +758,7 @@ fn every_row_made_invalid_is_refused_in_every_front_end() {
             // The library.
             let mut over = Scenario::default();
             over.set(row, bad);
-            let e = base
-                .clone()
-                .overridden_by(&over)
-                .params("f")
-                .unwrap_err()
-                .to_string();
-            assert!(e.contains(name), "{}: {e}", row.key);
+            library_refuses(&base, &over, name, row.key);
             // A scenario file.
             let mut text = format!("preset = \"{preset}\"\n");
             if let Some(t) = row.section.toml_table() {
@@ -787,6 +781,14 @@ fn every_row_made_invalid_is_refused_in_every_front_end() {
         }
         // The command line (one value a row: a process each).
         cli_refuses(preset, row.flag, name, bad_values(row.limits)[1]);
+    }
+}
+
+/// `over` laid on `base` is refused with a sentence naming `name`.
+fn library_refuses(base: &Scenario, over: &Scenario, name: &str, key: &str) {
+    match base.clone().overridden_by(over).params("f") {
+        Ok(_) => panic!("{key}: accepted"),
+        Err(e) => assert!(e.to_string().contains(name), "{key}: {e}"),
     }
 }
 
@@ -836,13 +838,7 @@ fn every_task_row_made_invalid_is_refused_in_every_front_end() {
             ] {
                 let mut over = Scenario::default();
                 over.set_task(row, bad);
-                let e = base
-                    .clone()
-                    .overridden_by(&over)
-                    .params("f")
-                    .unwrap_err()
-                    .to_string();
-                assert!(e.contains(name), "{}: {e}", row.key);
+                library_refuses(&base, &over, name, row.key);
                 let text = format!("[task]\n{} = {}\n", row.toml, toml_number(bad));
                 let e = Scenario::parse(&text, "f.toml").unwrap_err().to_string();
                 assert!(
