@@ -64,6 +64,13 @@ pub enum DisplayValue {
     },
     /// A comma-separated list of plots ([`PlotToggles::parse_list`]).
     Plots,
+    /// Three sides `l,w,h` in `limits` (or `auto`: `None`, the crane
+    /// model's own).
+    Sides {
+        limits: crate::physics::params::Limits,
+        get: fn(&Settings) -> Option<[f64; 3]>,
+        set: fn(&mut Settings, Option<[f64; 3]>),
+    },
 }
 
 /// The spellings of on and off a switch accepts (the first two are written).
@@ -86,6 +93,10 @@ impl DisplayRow {
             DisplayValue::Switch { get, .. } => if get(s) { "on" } else { "off" }.to_string(),
             DisplayValue::Choice { get, .. } => get(s).to_string(),
             DisplayValue::Plots => s.plots.list(),
+            DisplayValue::Sides { get, .. } => match get(s) {
+                None => "auto".to_string(),
+                Some(v) => v.map(|x| crate::format::sig(x, 12)).join(","),
+            },
         }
     }
 
@@ -101,6 +112,12 @@ impl DisplayRow {
             DisplayValue::Plots => format!(
                 "a comma-separated list of {}; or all, or none",
                 crate::choices::Plot::ALL.map(|p| p.name()).join(", ")
+            ),
+            DisplayValue::Sides { limits: l, .. } => format!(
+                "auto, or length,width,height in {}, each from {} to {}",
+                l.unit,
+                sig(l.min, 6),
+                sig(l.max, 6)
             ),
         }
     }
@@ -151,6 +168,25 @@ impl DisplayRow {
                 }
             }
             DisplayValue::Plots => s.plots = PlotToggles::parse_list(text)?,
+            DisplayValue::Sides { limits, set, .. } => {
+                if word == "auto" {
+                    set(s, None);
+                    return Ok(());
+                }
+                let sides: Vec<Option<f64>> = word
+                    .split(',')
+                    .map(|x| {
+                        x.trim()
+                            .parse::<f64>()
+                            .ok()
+                            .filter(|x| limits.check(*x).is_ok())
+                    })
+                    .collect();
+                match sides[..] {
+                    [Some(l), Some(w), Some(h)] => set(s, Some([l, w, h])),
+                    _ => return Err(format!("it must be {}", self.allowed())),
+                }
+            }
         }
         Ok(())
     }
@@ -204,6 +240,7 @@ pub const DISPLAY_ROWS: &[DisplayRow] = &[
     PATHS_ROW,
     SPEED_ROW,
     PLOTS_ROW,
+    PAYLOAD_SIZE_ROW,
     WIDTH_ROW,
     HEIGHT_ROW,
     FPS_ROW,
@@ -374,6 +411,23 @@ pub const PLOTS_ROW: DisplayRow = DisplayRow {
     value_name: "LIST",
     help: "Plots to open",
     value: DisplayValue::Plots,
+};
+
+/// The display setting `payload-size`.
+pub const PAYLOAD_SIZE_ROW: DisplayRow = DisplayRow {
+    key: "payload-size",
+    aliases: &["payload_size"],
+    flag_in: &["render", "app"],
+    in_links: true,
+    label: "Load size",
+    value_name: "L,W,H",
+    help: "The load's size on a tower crane (the scenario's payload_size unless given; auto: \
+           the crane model's own container)",
+    value: DisplayValue::Sides {
+        limits: crate::choices::PAYLOAD_SIDE,
+        get: |s| s.payload_size,
+        set: |s, v| s.payload_size = v,
+    },
 };
 
 /// The display setting `width`.
@@ -617,12 +671,16 @@ impl Settings {
     }
 
     /// The display settings that differ from the defaults, as a scenario's
-    /// `[display]` table holds them (those links carry).
+    /// `[display]` table holds them (those links carry; the crane model and
+    /// the load's size are the file's top-level `crane` and `payload_size`).
     pub fn display_changes(&self) -> BTreeMap<String, String> {
         let d = Settings::default();
         DISPLAY_ROWS
             .iter()
-            .filter(|r| r.in_links && r.key != CRANE_ROW.key && r.text(self) != r.text(&d))
+            .filter(|r| {
+                let top_level = [CRANE_ROW.key, PAYLOAD_SIZE_ROW.key].contains(&r.key);
+                r.in_links && !top_level && r.text(self) != r.text(&d)
+            })
             .map(|r| (r.key.to_string(), r.text(self)))
             .collect()
     }

@@ -331,7 +331,10 @@ impl Reading {
                 self.settings.params = p;
                 self.settings.preset = (!overridden).then_some(base_name);
                 self.settings.task = scenario.task;
-                self.settings.payload_size = scenario.payload_size;
+                // The load's size of a `payload-size=` key, else the scenario's.
+                if self.settings.payload_size.is_none() {
+                    self.settings.payload_size = scenario.payload_size;
+                }
             }
             Err(e) => self
                 .errors

@@ -573,6 +573,7 @@ fn every_display_flag_made_invalid_is_refused() {
                     DisplayValue::Switch { .. } => err.contains("it must be one of on, off"),
                     DisplayValue::Choice { .. } => err.contains(&allowed),
                     DisplayValue::Plots => err.contains("the plots are tension, sway"),
+                    DisplayValue::Sides { .. } => err.contains("length,width,height"),
                 };
                 assert!(
                     says,
@@ -608,6 +609,7 @@ fn every_display_flag_sets_its_setting() {
                 names().into_iter().find(|n| *n != now).unwrap().to_string()
             }
             DisplayValue::Plots => "tension,sway".into(),
+            DisplayValue::Sides { .. } => "6,2.4,2.6".into(),
         }
     };
     for sub in ["render", "app"] {
@@ -670,6 +672,7 @@ fn every_display_setting_round_trips_through_files_and_links() {
                 .unwrap()
                 .to_string(),
             DisplayValue::Plots => "tension,energy".into(),
+            DisplayValue::Sides { .. } => "12.5,2.5,2.75".into(),
         };
         row.read(&v, &mut set).unwrap();
         assert_ne!(row.text(&set), row.text(&d), "{}", row.key);
@@ -678,6 +681,7 @@ fn every_display_setting_round_trips_through_files_and_links() {
     let mut scenario = slewsway::scenario::Scenario::default();
     scenario.display = set.display_changes();
     scenario.crane = Some(set.crane);
+    scenario.payload_size = set.payload_size;
     let back = slewsway::scenario::Scenario::parse(&scenario.to_toml(), "f.toml").unwrap();
     let mut from_file = d.clone();
     from_file.show_scenario(&back).unwrap();

@@ -134,7 +134,9 @@ impl<F: FlagsOf> clap::Args for DisplayFlags<F> {
                     .num_args(0..=1)
                     .default_missing_value("on")
                     .value_parser(reader(row)),
-                DisplayValue::Choice { .. } | DisplayValue::Plots => arg.value_parser(reader(row)),
+                DisplayValue::Choice { .. } | DisplayValue::Plots | DisplayValue::Sides { .. } => {
+                    arg.value_parser(reader(row))
+                }
             };
             cmd.arg(arg)
         })
