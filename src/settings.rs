@@ -218,6 +218,18 @@ impl DisplayRow {
         Ok(x)
     }
 
+    /// Sets `text` on `s` as a front end's flag or keyword gives it: a
+    /// number out of the row's range refused with the flag's sentence
+    /// ([`DisplayRow::check`]), any other wrong value with `invalid value
+    /// 'text' for --KEY: …` ([`DisplayRow::read`]'s reason).
+    pub fn set_from(&self, text: &str, s: &mut Settings) -> Result<(), String> {
+        if let (Some(_), Ok(x)) = (self.range(), text.trim().parse::<f64>()) {
+            self.check(x)?;
+        }
+        self.read(text, s)
+            .map_err(|why| format!("invalid value '{text}' for --{}: {why}", self.key))
+    }
+
     /// The row's range, where it is a number.
     pub fn range(&self) -> Option<std::ops::RangeInclusive<f64>> {
         match self.value {
@@ -430,43 +442,34 @@ pub const PAYLOAD_SIZE_ROW: DisplayRow = DisplayRow {
     },
 };
 
+/// An image side (`$side` 0: the width, 1: the height), px.
+macro_rules! side_row {
+    ($key:literal, $label:literal, $help:literal, $side:literal) => {
+        DisplayRow {
+            key: $key,
+            aliases: &[],
+            flag_in: &["render"],
+            in_links: false,
+            label: $label,
+            value_name: "PX",
+            help: $help,
+            value: DisplayValue::Number {
+                min: *PNG_SIDE_RANGE.start() as f64,
+                max: *PNG_SIDE_RANGE.end() as f64,
+                unit: " px",
+                whole: true,
+                get: |s| f64::from(s.png_size[$side]),
+                set: |s, x| s.png_size[$side] = x.round() as u32,
+            },
+        }
+    };
+}
+
 /// The display setting `width`.
-pub const WIDTH_ROW: DisplayRow = DisplayRow {
-    key: "width",
-    aliases: &[],
-    flag_in: &["render"],
-    in_links: false,
-    label: "Width",
-    value_name: "PX",
-    help: "Image width, px",
-    value: DisplayValue::Number {
-        min: *PNG_SIDE_RANGE.start() as f64,
-        max: *PNG_SIDE_RANGE.end() as f64,
-        unit: " px",
-        whole: true,
-        get: |s| f64::from(s.png_size[0]),
-        set: |s, x| s.png_size[0] = x.round() as u32,
-    },
-};
+pub const WIDTH_ROW: DisplayRow = side_row!("width", "Width", "Image width, px", 0);
 
 /// The display setting `height`.
-pub const HEIGHT_ROW: DisplayRow = DisplayRow {
-    key: "height",
-    aliases: &[],
-    flag_in: &["render"],
-    in_links: false,
-    label: "Height",
-    value_name: "PX",
-    help: "Image height, px",
-    value: DisplayValue::Number {
-        min: *PNG_SIDE_RANGE.start() as f64,
-        max: *PNG_SIDE_RANGE.end() as f64,
-        unit: " px",
-        whole: true,
-        get: |s| f64::from(s.png_size[1]),
-        set: |s, x| s.png_size[1] = x.round() as u32,
-    },
-};
+pub const HEIGHT_ROW: DisplayRow = side_row!("height", "Height", "Image height, px", 1);
 
 /// The display setting `fps`.
 pub const FPS_ROW: DisplayRow = DisplayRow {

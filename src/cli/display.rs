@@ -29,6 +29,16 @@ enum Given {
     Text(String),
 }
 
+impl Given {
+    /// As its row reads it (a number's text reads back exactly).
+    fn text(&self) -> String {
+        match self {
+            Given::Number(x) => crate::format::round_trip(*x),
+            Given::Text(t) => t.clone(),
+        }
+    }
+}
+
 /// The display flags given to the subcommand `F`, in the table's order.
 pub struct DisplayFlags<F> {
     given: Vec<(&'static DisplayRow, Given)>,
@@ -78,15 +88,7 @@ impl<F: FlagsOf> DisplayFlags<F> {
     /// refused with a sentence naming the flag.
     pub fn apply(&self, s: &mut Settings) -> Result<(), CliError> {
         for (row, v) in &self.given {
-            let text = match v {
-                Given::Number(x) => {
-                    row.check(*x).map_err(CliError::input)?;
-                    crate::format::round_trip(*x)
-                }
-                Given::Text(t) => t.clone(),
-            };
-            row.read(&text, s)
-                .map_err(|why| CliError::input(format!("--{} {text}: {why}", row.key)))?;
+            row.set_from(&v.text(), s).map_err(CliError::input)?;
         }
         Ok(())
     }
@@ -99,13 +101,7 @@ impl<F: FlagsOf> DisplayFlags<F> {
         Ok(self
             .given
             .iter()
-            .map(|(row, v)| {
-                let text = match v {
-                    Given::Number(x) => crate::format::round_trip(*x),
-                    Given::Text(t) => t.clone(),
-                };
-                (row.key, text)
-            })
+            .map(|(row, v)| (row.key, v.text()))
             .collect())
     }
 }
