@@ -96,7 +96,7 @@ class SlewingCraneEnv(_Seeding, gym.Env):
         render_mode=None,
         width=640,
         height=360,
-        view="inertial",
+        view=None,
         **params,
     ):
         if preset is None and scenario is None:

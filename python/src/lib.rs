@@ -38,6 +38,18 @@ fn value_error(message: impl ToString) -> PyErr {
     PyValueError::new_err(message.to_string())
 }
 
+/// Whether `value` of the keyword `key` is the second of its two names
+/// (`names[0]`: false); another raises `ValueError` naming both.
+fn second_of(key: &str, value: &str, names: [&str; 2]) -> PyResult<bool> {
+    match names.iter().position(|n| *n == value) {
+        Some(i) => Ok(i == 1),
+        None => Err(value_error(format!(
+            "unknown {key} '{value}': it must be {} or {}",
+            names[0], names[1]
+        ))),
+    }
+}
+
 /// A name of one of `all`, for the keyword `key`.
 fn choice<T: Copy>(
     key: &str,
@@ -469,15 +481,11 @@ fn simulate<'py>(
     controller_mode: &str,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let correcting = match controller_mode {
-        "operator" => false,
-        "correction" => true,
-        _ => {
-            return Err(value_error(format!(
-                "unknown controller_mode '{controller_mode}': it must be operator or correction"
-            )))
-        }
-    };
+    let correcting = second_of(
+        "controller_mode",
+        controller_mode,
+        ["operator", "correction"],
+    )?;
     let mut request = request("simulate", preset, scenario, params)?;
     let header: Vec<&str> = SIMULATE_HEADER.split(',').collect();
     let mut columns = vec![Vec::new(); SIMULATE_COLUMNS];
@@ -668,16 +676,12 @@ fn draw(picture: &Picture, time: f64, deterministic: bool) -> Result<Vec<u8>, St
 
 /// Sets each display setting of `given` (a key of the display table and
 /// its value as text) on `shown`; a wrong value raises `ValueError` with
-/// the sentence the command line gives.
+/// the sentence the command line gives ([`DisplayRow::set_from`]).
 fn show(shown: &mut Settings, given: &[(&str, String)]) -> PyResult<()> {
     for (key, text) in given {
         let row =
             display_row(key).ok_or_else(|| value_error(format!("no display setting {key}")))?;
-        if let (Some(_), Ok(x)) = (row.range(), text.parse::<f64>()) {
-            row.check(x).map_err(value_error)?;
-        }
-        row.read(text, shown)
-            .map_err(|why| value_error(format!("invalid value '{text}' for {key}: {why}")))?;
+        row.set_from(text, shown).map_err(value_error)?;
     }
     Ok(())
 }
@@ -690,24 +694,27 @@ fn image_array<'py>(py: Python<'py>, rgb: Vec<u8>, size: [u32; 2]) -> PyResult<B
 }
 
 /// One frame of the headless renderer as an (H, W, 3) uint8 array: the
-/// PNG `slewsway render` writes for the same view and time.
+/// PNG `slewsway render` writes for the same view and time. A display
+/// keyword left out (`view`, `model`, `trails`, `paths`, `exaggerate`,
+/// `crane`, `annotate`) takes the scenario's `[display]` setting, else
+/// `render`'s default.
 #[pyfunction]
-#[pyo3(signature = (preset=None, scenario=None, *, time, view="inertial", width=640, height=360, model="nonlinear", trails=true, paths="both", exaggerate=1.0, crane=None, annotate=false, deterministic=false, **params))]
+#[pyo3(signature = (preset=None, scenario=None, *, time, view=None, width=640, height=360, model=None, trails=None, paths=None, exaggerate=None, crane=None, annotate=None, deterministic=false, **params))]
 #[allow(clippy::too_many_arguments)]
 fn render<'py>(
     py: Python<'py>,
     preset: Option<String>,
     scenario: Option<PathBuf>,
     time: f64,
-    view: &str,
+    view: Option<String>,
     width: u32,
     height: u32,
-    model: &str,
-    trails: bool,
-    paths: &str,
-    exaggerate: f64,
+    model: Option<String>,
+    trails: Option<bool>,
+    paths: Option<String>,
+    exaggerate: Option<f64>,
     crane: Option<Bound<'py, PyAny>>,
-    annotate: bool,
+    annotate: Option<bool>,
     deterministic: bool,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
@@ -718,17 +725,14 @@ fn render<'py>(
     shown
         .show_scenario(&scenario)
         .map_err(|e| value_error(format!("{source}: {e}")))?;
+    // The keywords given, over the scenario's display settings.
     let on = |b: bool| if b { "on" } else { "off" }.to_string();
-    let mut given = vec![
-        ("view", view.to_string()),
-        ("width", width.to_string()),
-        ("height", height.to_string()),
-        ("model", model.to_string()),
-        ("trails", on(trails)),
-        ("paths", paths.to_string()),
-        ("exaggerate", slewsway::format::round_trip(exaggerate)),
-        ("annotate", on(annotate)),
-    ];
+    let mut given = vec![("width", width.to_string()), ("height", height.to_string())];
+    let named = [("view", view), ("model", model), ("paths", paths)];
+    given.extend(named.into_iter().filter_map(|(k, v)| v.map(|v| (k, v))));
+    given.extend(trails.map(|b| ("trails", on(b))));
+    given.extend(annotate.map(|b| ("annotate", on(b))));
+    given.extend(exaggerate.map(|x| ("exaggerate", slewsway::format::round_trip(x))));
     if let Some(c) = crane {
         let name: String = c
             .extract()
@@ -881,6 +885,8 @@ impl Env {
         shown
             .show_scenario(&scenario)
             .map_err(|e| value_error(format!("{source}: {e}")))?;
+        // The episode is driven by its actions: the exact model only.
+        shown.models = Models::Exact;
         Ok(Env { env, shown })
     }
 
@@ -928,34 +934,13 @@ impl Env {
     /// (s inside and still), `done_time` (s, once done); `failure` when
     /// the exact model failed.
     fn info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        let s = self.env.sample();
-        let status = self.env.status();
-        d.set_item("t", s.t)?;
-        d.set_item(
-            "distance",
-            (self.env.task().centre() - s.payload_in_world).length(),
-        )?;
-        d.set_item("sway", slewsway::physics::task::sway(s))?;
-        d.set_item("inside", status.inside)?;
-        d.set_item("held", status.held)?;
-        d.set_item("done_time", status.outcome.map(|o| o.time))?;
-        if let Some(why) = self.env.failure() {
-            d.set_item("failure", why)?;
-        }
-        Ok(d)
+        step_info(py, &self.env)
     }
 
     /// The episode's crane as drawn, for `reset`'s info: `info` and the
     /// `mass` (kg), `length0` (m), `wind_speed` (m/s), `sensor_noise` (m).
     fn episode_info<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = self.info(py)?;
-        let p = self.env.params();
-        d.set_item("mass", p.mass)?;
-        d.set_item("length0", p.length)?;
-        d.set_item("wind_speed", p.wind.speed)?;
-        d.set_item("sensor_noise", p.control.sensor.noise)?;
-        Ok(d)
+        episode_info(py, &self.env)
     }
 
     /// The commands given so far, as the `[operator]` track's entries.
@@ -981,24 +966,21 @@ impl Env {
     }
 
     /// The episode so far drawn by the headless renderer, (H, W, 3) uint8.
-    #[pyo3(signature = (width=640, height=360, view="inertial"))]
+    #[pyo3(signature = (width=640, height=360, view=None))]
     fn render<'py>(
         &self,
         py: Python<'py>,
         width: u32,
         height: u32,
-        view: &str,
+        view: Option<String>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let params = *self.env.params();
         let t = self.env.sample().t;
         let motions = Motions::operated(&params, self.env.run().commands())
             .map_err(|e| value_error(e.to_string()))?;
         let mut shown = self.shown.clone();
-        let given = [
-            ("view", view.to_string()),
-            ("width", width.to_string()),
-            ("height", height.to_string()),
-        ];
+        let mut given = vec![("width", width.to_string()), ("height", height.to_string())];
+        given.extend(view.map(|v| ("view", v)));
         show(&mut shown, &given)?;
         let picture = Picture::new(params, Some(motions), &shown);
         picture.check(t).map_err(value_error)?;
@@ -1007,6 +989,37 @@ impl Env {
             .map_err(PyRuntimeError::new_err)?;
         image_array(py, rgb, picture.size)
     }
+}
+
+/// A step's info dict of `e` (see [`Env::info`]).
+fn step_info<'py>(py: Python<'py>, e: &TaskEnv) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let s = e.sample();
+    let status = e.status();
+    d.set_item("t", s.t)?;
+    d.set_item(
+        "distance",
+        (e.task().centre() - s.payload_in_world).length(),
+    )?;
+    d.set_item("sway", slewsway::physics::task::sway(s))?;
+    d.set_item("inside", status.inside)?;
+    d.set_item("held", status.held)?;
+    d.set_item("done_time", status.outcome.map(|o| o.time))?;
+    if let Some(why) = e.failure() {
+        d.set_item("failure", why)?;
+    }
+    Ok(d)
+}
+
+/// `reset`'s info dict of `e` (see [`Env::episode_info`]).
+fn episode_info<'py>(py: Python<'py>, e: &TaskEnv) -> PyResult<Bound<'py, PyDict>> {
+    let d = step_info(py, e)?;
+    let p = e.params();
+    d.set_item("mass", p.mass)?;
+    d.set_item("length0", p.length)?;
+    d.set_item("wind_speed", p.wind.speed)?;
+    d.set_item("sensor_noise", p.control.sensor.noise)?;
+    Ok(d)
 }
 
 /// N task environments stepped together inside Rust (threads across the
@@ -1048,15 +1061,7 @@ impl VecEnv {
         autoreset: &str,
         params: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
-        let same_step = match autoreset {
-            "next-step" => false,
-            "same-step" => true,
-            _ => {
-                return Err(value_error(format!(
-                    "unknown autoreset '{autoreset}': it must be next-step or same-step"
-                )))
-            }
-        };
+        let same_step = second_of("autoreset", autoreset, ["next-step", "same-step"])?;
         if !(1..=1_000_000).contains(&num_envs) {
             return Err(value_error(format!(
                 "num_envs = {num_envs} is out of range: it must be from 1 to 1000000"
@@ -1197,11 +1202,7 @@ impl VecEnv {
             .envs
             .get(i)
             .ok_or_else(|| value_error(format!("no environment {i}")))?;
-        Env {
-            env: e.clone(),
-            shown: Settings::default(),
-        }
-        .episode_info(py)
+        episode_info(py, e)
     }
 
     #[getter]

@@ -168,6 +168,18 @@ def test_a_rendered_frame_is_the_png_the_cli_writes(cli, tmp_path):
     assert np.array_equal(frame, read_png(png.read_bytes()))
     # Not a blank picture: the crane and the sky differ.
     assert frame.std() > 10
+    # A scenario's [display] table is what a keyword left out takes, as on
+    # the command line.
+    shown = tmp_path / "shown.toml"
+    shown.write_text('[display]\nview = "top"\nexaggerate = 5\n')
+    cli("render", "--scenario", shown, "--time", 12, "--width", 96, "--height", 64,
+        "--deterministic", "--out", png)
+    from_file = slewsway.render(scenario=str(shown), time=12, width=96, height=64,
+                                deterministic=True)
+    assert np.array_equal(from_file, read_png(png.read_bytes()))
+    given = slewsway.render(scenario=str(shown), time=12, view="inertial", exaggerate=1,
+                            width=96, height=64, deterministic=True)
+    assert not np.array_equal(from_file, given)
 
 
 def test_a_python_controller_is_its_commands_replayed_as_an_operator_track(cli, tmp_path):
