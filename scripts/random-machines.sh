@@ -5,8 +5,8 @@
 # through `slewsway simulate` for 600 s each; prints the failures, the runs
 # over a second, the median and the slowest.
 #
-#   bash scripts/random-machines.sh [COUNT] [SEED]
+#   bash scripts/random-machines.sh [COUNT] [SEED] [THREADS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --locked
-cargo run --release --locked --example random_machines -- "${1:-2000}" "${2:-19}"
+cargo run --release --locked --example random_machines -- "${1:-2000}" "${2:-19}" ${3:+"$3"}

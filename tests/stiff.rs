@@ -181,3 +181,52 @@ fn drawn_machines_simulate_without_a_failure() {
         );
     }
 }
+
+/// A light boom (357 kg·m² under 9.3 t at 40 m) held by a stiff speed loop
+/// at its torque limit, with heavy friction and a 40-minute trolley travel
+/// (found by `scripts/random-machines.sh`): at a large step its stage
+/// equations have spurious roots, one of which flung the boom from 0.02 to
+/// 7 rad/s in a step, and the exact shaper's design then failed ("could not
+/// converge"). The model now refuses a step that breaks the energy balance:
+/// the design converges, and the shaped run keeps its ledger.
+#[test]
+fn a_light_boom_at_its_torque_limit_gets_its_exact_shaper() {
+    let flags = [
+        ("length", "41.13370999462646"),
+        ("mass", "9330.306872305962"),
+        ("stop-angle", "13.313268648257514"),
+        ("accel", "0.1457410073592208"),
+        ("trolley-to", "2.336549576181292"),
+        ("trolley-speed", "0.016000417706933397"),
+        ("drive", "speed"),
+        ("boom-inertia", "356.597276326489"),
+        ("friction", "155810.5126797286"),
+    ];
+    let m = machines::Machine {
+        preset: "tower-crane-shaped",
+        flags: flags
+            .iter()
+            .map(|(f, v)| (f.to_string(), v.to_string()))
+            .collect(),
+    };
+    let p = m.scenario().params("the case").unwrap();
+    let design = antisway::exact_shaper(&p).unwrap();
+    let mut model = antisway::model(&p).unwrap();
+    let rest = model.motions().rest_time().unwrap();
+    model.advance_to(rest + 60.0).unwrap();
+    let s = model.sample();
+    let work = s.work.unwrap();
+    let scale = work
+        .as_array()
+        .iter()
+        .fold(p.mass * p.gravity * p.length, |m, w| m.max(w.abs()));
+    assert!(
+        s.energy_residual.unwrap().abs() <= 1e-9 * scale,
+        "residual {:e} of {scale:e}",
+        s.energy_residual.unwrap()
+    );
+    // At rest below the tip: the design's state is a millionth of a metre.
+    assert!(design.state_norm < 1e-6, "{design:?}");
+    let offset = s.payload_in_boom.x.hypot(s.payload_in_boom.y);
+    assert!(offset < 1e-5, "sway {offset} m after rest");
+}

@@ -288,11 +288,13 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
             let mut accepted = None;
             for _ in 0..8 {
                 let cand: [f64; 4] = std::array::from_fn(|i| x[i] + t * step[i]);
+                // A candidate the exact model cannot run is no better.
                 if feasible(&cand) {
-                    let fc = eval(&cand)?;
-                    if norm(&fc) < norm(&f) {
-                        accepted = Some((cand, fc));
-                        break;
+                    if let Ok(fc) = eval(&cand) {
+                        if norm(&fc) < norm(&f) {
+                            accepted = Some((cand, fc));
+                            break;
+                        }
                     }
                 }
                 t *= 0.5;
@@ -449,11 +451,13 @@ fn exact_double(params: &Params) -> Result<ExactShaper, ShapingError> {
             let mut accepted = None;
             for _ in 0..8 {
                 let cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
+                // A candidate the exact model cannot run is no better.
                 if feasible(&cand) {
-                    let fc = eval(&cand)?;
-                    if norm(&fc) < norm(&f) {
-                        accepted = Some((cand, fc));
-                        break;
+                    if let Ok(fc) = eval(&cand) {
+                        if norm(&fc) < norm(&f) {
+                            accepted = Some((cand, fc));
+                            break;
+                        }
                     }
                 }
                 t *= 0.5;

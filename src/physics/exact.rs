@@ -74,6 +74,10 @@ use std::sync::Arc;
 /// Most halvings of a step that does not converge.
 const MAX_SPLITS: u32 = 40;
 
+/// The largest miss of a general step's energy balance that is taken
+/// ([`ExactModel::balance_miss`]), relative to the energy's scale.
+const BALANCE_MISS: f64 = 1e-3;
+
 /// What [`ExactModel::checkpoint`] keeps: (u, Ω, rigging u2 and Ω2, boom,
 /// work, impulse, steps).
 type Checkpoint = (DVec3, DVec3, [DVec3; 2], [f64; 3], Work, f64, u64);
@@ -913,8 +917,49 @@ impl ExactModel {
         }
     }
 
-    /// One general step of size `h` from `t`, not yet taken.
+    /// One general step of size `h` from `t`, not yet taken; `None` where
+    /// its stage equations did not converge, or converged to a root that
+    /// breaks the energy balance ([`ExactModel::balance_miss`]).
     fn general_step(&mut self, t: f64, h: f64) -> Option<general_step::GeneralStepped> {
+        let s = self.general_candidate(t, h)?;
+        let miss = self.balance_miss(t, h, &s);
+        if miss > BALANCE_MISS {
+            return None;
+        }
+        Some(s)
+    }
+
+    /// How far the step `s` (of size `h` from `t`, the state now) misses the
+    /// energy balance: the system's energy change less the work its
+    /// quadrature gives, relative to the energy's scale (the larger of the
+    /// weight's work m g l over the cable and the energies at both ends, J).
+    /// A converged step keeps the balance to its truncation error: most
+    /// steps of 400 random machines of the table miss by 1e-16 to 1e-13,
+    /// the worst (a whirling payload hoisted to 25 cm) by 8e-5. A spurious
+    /// root of the stage equations misses by 0.1 to 1: a light boom under a
+    /// stiff speed loop at its torque limit has such roots at a large step
+    /// (one flung the boom from 0.02 to 7 rad/s in a step, and the run then
+    /// failed), so a step that misses by more than [`BALANCE_MISS`] is
+    /// halved instead.
+    fn balance_miss(&mut self, t: f64, h: f64, s: &general_step::GeneralStepped) -> f64 {
+        let (now, saved) = (self.t, self.checkpoint());
+        self.t = t;
+        let (e0, k0, _) = self.totals();
+        self.commit(s);
+        self.t = t + h;
+        let load = self.load_now();
+        let (e1, k1, _) = self.totals_of(&load);
+        let weight = self.params.mass * self.params.gravity * load.k.length.value;
+        self.restore(saved);
+        self.t = now;
+        let work = Work::from_array(s.work).net();
+        let scale = weight.max(e0.abs()).max(e1.abs()).max(k0).max(k1);
+        ((e1 - e0) - work).abs() / scale
+    }
+
+    /// One general step of size `h` from `t`, not yet taken, as the stage
+    /// solver gives it.
+    fn general_candidate(&mut self, t: f64, h: f64) -> Option<general_step::GeneralStepped> {
         let crane = general_step::Crane {
             params: &self.params,
             motions: &self.motions,
