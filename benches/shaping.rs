@@ -38,6 +38,19 @@ fn bench(c: &mut Criterion) {
             },
         ),
     ];
+    // The driven tower crane with a hook block and the container's drag,
+    // in still air (its exact two-mode design, issue 20).
+    let windy = slewsway::scenario::preset("tower-crane-wind")
+        .expect("a preset")
+        .params("tower-crane-wind")
+        .expect("valid");
+    let tower_hook = Params {
+        wind: windy.wind.still(),
+        ..windy
+    };
+    let cases = cases
+        .into_iter()
+        .chain([("tower_crane_hook_still_air", tower_hook)]);
     let mut g = c.benchmark_group("shaping");
     g.sample_size(10);
     for (name, p) in cases {

@@ -538,3 +538,39 @@ fn the_exact_shaper_stops_both_masses() {
         "{penalty} vs {zvd2_penalty}"
     );
 }
+
+/// On the driven tower crane with a hook block (tower-crane-wind in still
+/// air, where the container's drag still acts) the exact shaper leaves
+/// under 0.1 % of the unshaped residual too. Its time penalty is longer
+/// than two-mode ZVD's there: on a slewing tower crane the exact
+/// single-mode shaper itself is 12 % longer than ZVD, and positive
+/// impulses cannot be shorter. Designing in air without the drag, or the
+/// six impulses from ZVD ⊗ ZV directly, left 8.9 %.
+#[test]
+fn the_exact_shaper_stops_the_driven_tower_crane_with_a_hook() {
+    use slewsway::physics::shaper::ShaperKind;
+    let windy = slewsway::scenario::preset("tower-crane-wind")
+        .unwrap()
+        .params("tower-crane-wind")
+        .unwrap();
+    let base = Params {
+        wind: windy.wind.still(),
+        ..windy
+    };
+    assert!(base.drive.is_some() && base.has_hook() && base.wind.loads());
+    let rest = |p: &Params| {
+        let motions = antisway::planned(p).unwrap();
+        antisway::residual(p, &motions, 20.0).unwrap().unwrap()
+    };
+    let unshaped = rest(&base);
+    let exact = rest(&Params {
+        shaper: slewsway::physics::Shaping::new(ShaperKind::Exact),
+        ..base
+    });
+    let ratio = exact.sway / unshaped.sway;
+    eprintln!(
+        "exact on the driven tower crane with a hook: residual ratio {ratio:e}, penalty {} s",
+        exact.t_rest - unshaped.t_rest
+    );
+    assert!(ratio < 1e-3, "{ratio}");
+}

@@ -21,14 +21,26 @@
 //! *Why it converges*: for small slews the map is the linear theory's, where
 //! ZVD is already a root; the nonlinear terms move the root by an amount of
 //! the order of the centripetal share (Rφ̇²/g relative), so ZVD starts in the
-//! root's basin and the Newton iteration (Jacobian by forward differences on
-//! the exact model, a step-halving line search on |F|, Levenberg–Marquardt
-//! damping when the Jacobian is near singular) converges from there, about
-//! six digits an iteration. A design point the four unknowns cannot reach (a
-//! hoist that changes the sway's frequency during the slew) stalls; after
-//! three iterations that take less than a fifth off |F| the best impulses
-//! found stand. Times are kept increasing and the last no later than 1.5 T_d
-//! (ZVDD's penalty).
+//! root's basin and the Levenberg–Marquardt iteration ([`refine`]: Jacobian
+//! by forward differences on the exact model, light damping, a
+//! step-halving line search on |F|) converges from there, about six digits
+//! an iteration. A design point the four unknowns cannot reach (a hoist that
+//! changes the sway's frequency during the slew) stalls; after three
+//! iterations that take less than a fifth off |F| the best impulses found
+//! stand. Each candidate is moved onto the positive shapers ([`project`]):
+//! amplitudes in [0, 1], times increasing and the last no later than 1.5
+//! T_d (ZVDD's penalty).
+//!
+//! *With a hook block* the payload and the hook must both arrive at rest
+//! (eight residuals): the single-mode design at the first mode, convolved
+//! with ZV at the second, then, where that is not enough, all six
+//! convolved impulses refined together ([`exact_double`]).
+//!
+//! *At the design point*: the design length, and still air: the wind is a
+//! disturbance the design does not plan for, but the air's drag on the
+//! moving load (its area and force coefficient) is part of the crane's own
+//! motion and stays. (Designing without it left 8.9 % of the unshaped
+//! residual on tower-crane-wind in still air.)
 //!
 //! *On a driven boom* the state is taken when the boom has come to rest
 //! ([`Motions::rest_time`]: the speed loop's creep after its reference
@@ -184,153 +196,11 @@ pub struct ExactShaper {
     pub state_norm: f64,
 }
 
-/// The payload's state relative to the tip when the crane of `params`,
-/// its commands shaped by the candidate `impulses`, comes to rest: (x1,
-/// y1, ẋ1/ω_n, ẏ1/ω_n), m.
-fn state_at_rest(
-    params: &Params,
-    impulses: Impulses,
-    omega_n: f64,
-) -> Result<[f64; 4], ShapingError> {
-    let motions = Motions::new(params, impulses);
-    let t_rest = motions
-        .rest_time()
-        .ok_or(ShapingError::Params(ParamError::ShaperNeedsStartStop))?;
-    let mut m = ExactModel::new(params, motions)?;
-    m.advance_to(t_rest)?;
-    let s = m.sample();
-    let (p, v) = (s.payload_in_boom, s.velocity_in_boom);
-    Ok([p.x, p.y, v.x / omega_n, v.y / omega_n])
-}
-
-/// The exact shaper for `params` (its shaper's design length and ζ; the
-/// module doc says what is refined and why it converges).
-///
-/// Long: one Levenberg–Marquardt iteration (Jacobian on all cores, a damped
-/// step with a backtracking line search, the stall test) kept in one place so
-/// that its stopping rules read together.
-pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
-    if params.has_hook() {
-        return exact_double(params);
-    }
-    let spec = match params.shaper.kind {
-        ShaperKind::None => Shaping::new(ShaperKind::Exact),
-        _ => params.shaper,
-    };
-    let omega_n = spec.omega_n(params.gravity, params.length);
-    let start = design(ShaperKind::Zvd, omega_n, spec.zeta);
-    let td = start.duration();
-    // At the design point: the design length is the actual one.
-    // (The wind is a disturbance the design does not plan for.)
-    let design_params = Params {
-        length: spec.length(params.length),
-        wind: super::params::Wind::default(),
-        ..*params
-    };
-    let with = |x: &[f64; 4]| -> Impulses {
-        let [a2, a3, t2, t3] = *x;
-        Impulses::new(&[0.0, t2, t3], &[1.0 - a2 - a3, a2, a3])
-    };
-    let eval = |x: &[f64; 4]| state_at_rest(&design_params, with(x), omega_n);
-    let norm = |f: &[f64; 4]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let a = start.amps();
-    let mut x = [a[1], a[2], start.times()[1], start.times()[2]];
-    let mut f = eval(&x)?;
-    let unshaped_scale = { norm(&state_at_rest(&design_params, Impulses::UNIT, omega_n)?) };
-    let goal = 1e-5 * unshaped_scale.max(1e-12);
-    // A positive shaper: its impulses in order, within 1.5 ZVD durations,
-    // and every amplitude in [0, 1], so the shaped command is an average of
-    // delayed copies of the reference and never outruns its rate or its
-    // acceleration (a drive too weak to follow would otherwise pull the
-    // design to impulses of any size).
-    let feasible = |x: &[f64; 4]| {
-        x[2] > 0.0
-            && x[3] > x[2]
-            && x[3] <= 1.5 * td
-            && x[0] >= 0.0
-            && x[1] >= 0.0
-            && x[0] + x[1] <= 1.0
-    };
-    let mut iterations = 0;
-    let mut lambda = 0.0;
-    // |F| after each iteration: a design that stops improving ends.
-    let mut history = vec![norm(&f)];
-    while norm(&f) > goal && iterations < MAX_DESIGN_ITERATIONS {
-        iterations += 1;
-        // Jacobian by forward differences, its columns on all cores (one
-        // thread in the browser).
-        let columns: Vec<Result<[f64; 4], ShapingError>> = (0..4)
-            .into_par_iter()
-            .map(|c| {
-                let h = if c < 2 { 1e-6 } else { 1e-6 * td };
-                let mut xp = x;
-                xp[c] += h;
-                let fp = eval(&xp)?;
-                Ok(std::array::from_fn(|r| (fp[r] - f[r]) / h))
-            })
-            .collect();
-        let mut jac = [[0.0; 4]; 4];
-        for (c, column) in columns.into_iter().enumerate() {
-            let column = column?;
-            for r in 0..4 {
-                jac[r][c] = column[r];
-            }
-        }
-        // Scale the time columns to periods, so that λ treats the unknowns alike.
-        let scale = [1.0, 1.0, td, td];
-        let mut improved = false;
-        for _ in 0..12 {
-            let Some(step) = lm_step(&jac, &f, &scale, lambda) else {
-                lambda = lambda.max(1e-9) * 10.0;
-                continue;
-            };
-            let mut t = 1.0;
-            let mut accepted = None;
-            for _ in 0..8 {
-                let cand: [f64; 4] = std::array::from_fn(|i| x[i] + t * step[i]);
-                // A candidate the exact model cannot run is no better.
-                if feasible(&cand) {
-                    if let Ok(fc) = eval(&cand) {
-                        if norm(&fc) < norm(&f) {
-                            accepted = Some((cand, fc));
-                            break;
-                        }
-                    }
-                }
-                t *= 0.5;
-            }
-            if let Some((cand, fc)) = accepted {
-                x = cand;
-                f = fc;
-                lambda *= 0.1;
-                improved = true;
-                break;
-            }
-            lambda = lambda.max(1e-9) * 10.0;
-        }
-        if !improved {
-            break;
-        }
-        // Stalled: three iterations that took less than a fifth off |F| (a
-        // design point the four unknowns cannot reach, e.g. a hoist that
-        // changes the sway's frequency during the slew); the best so far
-        // stands.
-        history.push(norm(&f));
-        if history.len() > 3 && history[history.len() - 1] > 0.8 * history[history.len() - 4] {
-            break;
-        }
-    }
-    Ok(ExactShaper {
-        impulses: with(&x),
-        iterations,
-        state_norm: norm(&f),
-    })
-}
-
 /// The payload's and the hook's states relative to the tip when the crane
-/// of `params` (with a hook block), its commands shaped by `impulses`,
-/// comes to rest: each (x1, y1, ẋ1/ω1, ẏ1/ω1), m.
-fn double_state_at_rest(
+/// of `params`, its commands shaped by the candidate `impulses`, comes to
+/// rest: the payload's (x1, y1, ẋ1/ω, ẏ1/ω), then the hook's (zero without
+/// a hook block), m.
+fn state_at_rest(
     params: &Params,
     impulses: Impulses,
     omega: f64,
@@ -356,78 +226,193 @@ fn double_state_at_rest(
     ])
 }
 
-/// The exact shaper on a double pendulum (a hook block): ZVD at the first
-/// mode ω1 convolved with ZV at the second ω2 (six impulses, a period of
-/// ω1 and half of ω2 long: shorter than two-mode ZVD), refined by
-/// Levenberg–Marquardt over its ten amplitudes and times until the payload
-/// and the hook both arrive at rest relative to the tip (eight residuals),
-/// under the same positivity and length bounds as the single-mode design.
-/// (`tests/hook_wind.rs`: heavy-hook's residual 2e-7 of the unshaped, its
-/// time penalty 2.50 s against two-mode ZVD's 2.86 s.)
-///
-/// Long: the same iteration as [`exact_shaper`]'s, over vectors.
-fn exact_double(params: &Params) -> Result<ExactShaper, ShapingError> {
+/// The exact shaper for `params` (its shaper's design length and ζ; the
+/// module doc says what is refined and why it converges).
+pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let spec = match params.shaper.kind {
         ShaperKind::None => Shaping::new(ShaperKind::Exact),
         _ => params.shaper,
     };
-    let p = params;
-    let design_length = spec.length(p.length);
-    let (w1, w2) = super::shaper::pendulum_modes(
-        p.gravity,
-        design_length,
-        p.rigging_length,
-        p.hook_mass,
-        p.mass,
-    );
-    let start = design(ShaperKind::Zvd, w1, spec.zeta).then(&design(ShaperKind::Zv, w2, spec.zeta));
-    let n = start.len();
-    let unknowns = 2 * (n - 1);
-    let td = start.duration();
-    // The design is for the crane's own sway; the wind is a disturbance
-    // it does not plan for.
+    // At the design point: the design length is the actual one. The wind is
+    // a disturbance the design does not plan for; the air's drag on the
+    // moving load is the crane's own, and stays.
     let design_params = Params {
-        length: design_length,
-        wind: super::params::Wind::default(),
+        length: spec.length(params.length),
+        wind: params.wind.still(),
         ..*params
     };
-    // x = (A_2 … A_n, t_2 … t_n); A_1 = 1 − Σ.
-    let with = |x: &[f64]| -> Impulses {
-        let amps: Vec<f64> = std::iter::once(1.0 - x[..n - 1].iter().sum::<f64>())
-            .chain(x[..n - 1].iter().copied())
-            .collect();
-        let times: Vec<f64> = std::iter::once(0.0)
-            .chain(x[n - 1..].iter().copied())
-            .collect();
-        Impulses::new(&times, &amps)
+    if params.has_hook() {
+        return exact_double(&design_params, spec);
+    }
+    let omega_n = spec.omega_n(params.gravity, params.length);
+    let start = design(ShaperKind::Zvd, omega_n, spec.zeta);
+    // The payload's state alone: four unknowns, four residuals.
+    let state = |impulses: Impulses| -> Result<[f64; 4], ShapingError> {
+        let s = state_at_rest(&design_params, impulses, omega_n)?;
+        Ok([s[0], s[1], s[2], s[3]])
     };
-    let eval = |x: &[f64]| double_state_at_rest(&design_params, with(x), w1);
-    let norm = |f: &[f64; 8]| f.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut x: Vec<f64> = start.amps()[1..]
-        .iter()
-        .chain(start.times()[1..].iter())
-        .copied()
-        .collect();
-    let mut f = eval(&x)?;
-    let unshaped = norm(&double_state_at_rest(&design_params, Impulses::UNIT, w1)?);
+    let unshaped = norm(&state(Impulses::UNIT)?);
+    let eval = |x: &[f64]| state(with_unknowns(x));
+    let (x, f, iterations) = refine(
+        unknowns(&start),
+        &eval,
+        1.5 * start.duration(),
+        1e-5 * unshaped.max(1e-12),
+    )?;
+    Ok(ExactShaper {
+        impulses: with_unknowns(&x),
+        iterations,
+        state_norm: norm(&f),
+    })
+}
+
+/// The exact shaper on a double pendulum (a hook block) at its design
+/// point `design_params`, in two stages, until the payload and the hook
+/// both arrive at rest relative to the tip (eight residuals):
+///
+/// 1. ZVD at the first mode ω1, its four amplitudes and times refined on
+///    the exact model as the single-mode design's are, convolved with ZV at
+///    the second mode ω2 as it is. The second mode is fast and its sway
+///    small, so the linear ZV cancels it to the order of its own
+///    nonlinearity, whatever the first shaper; the four unknowns then meet
+///    the eight residuals in the least-squares sense;
+/// 2. where that leaves more than the goal, all ten amplitudes and times of
+///    the six convolved impulses refined together from there (the better
+///    of the two stands).
+///
+/// Refining the six impulses from ZVD ⊗ ZV directly stalls on a slewing
+/// tower crane (8.9 % of the unshaped residual on tower-crane-wind in still
+/// air): one amplitude runs into its bound at zero. (`tests/hook_wind.rs`:
+/// heavy-hook's and the tower crane's residuals, the time penalties.)
+fn exact_double(design_params: &Params, spec: Shaping) -> Result<ExactShaper, ShapingError> {
+    let p = design_params;
+    let (w1, w2) =
+        super::shaper::pendulum_modes(p.gravity, p.length, p.rigging_length, p.hook_mass, p.mass);
+    let first = design(ShaperKind::Zvd, w1, spec.zeta);
+    let second = design(ShaperKind::Zv, w2, spec.zeta);
+    let state = |impulses: Impulses| state_at_rest(p, impulses, w1);
+    let unshaped = norm(&state(Impulses::UNIT)?);
     let goal = 1e-5 * unshaped.max(1e-12);
-    let feasible = |x: &[f64]| {
-        let (amps, times) = x.split_at(n - 1);
-        amps.iter().all(|&a| a >= 0.0)
-            && amps.iter().sum::<f64>() <= 1.0
-            && times[0] > 0.0
-            && times.windows(2).all(|w| w[1] > w[0])
-            && times[n - 2] <= 1.5 * td
+    let nested = |x: &[f64]| state(with_unknowns(x).then(&second));
+    let (x, f, nested_iterations) =
+        refine(unknowns(&first), &nested, 1.5 * first.duration(), goal)?;
+    let mut best = ExactShaper {
+        impulses: with_unknowns(&x).then(&second),
+        iterations: nested_iterations,
+        state_norm: norm(&f),
     };
-    let scale: Vec<f64> = (0..unknowns)
-        .map(|c| if c < n - 1 { 1.0 } else { td })
+    if best.state_norm > goal {
+        let whole = |x: &[f64]| state(with_unknowns(x));
+        let top = 1.5 * first.then(&second).duration();
+        let (x, f, iterations) = refine(unknowns(&best.impulses), &whole, top, goal)?;
+        if norm(&f) < best.state_norm {
+            best = ExactShaper {
+                impulses: with_unknowns(&x),
+                iterations: nested_iterations + iterations,
+                state_norm: norm(&f),
+            };
+        }
+    }
+    Ok(best)
+}
+
+/// The unknowns of a shaper's design: (A_2 … A_n, t_2 … t_n) of its n
+/// impulses (A_1 = 1 − Σ, t_1 = 0).
+fn unknowns(impulses: &Impulses) -> Vec<f64> {
+    impulses.amps()[1..]
+        .iter()
+        .chain(&impulses.times()[1..])
+        .copied()
+        .collect()
+}
+
+/// The impulses of the [`unknowns`] `x`.
+fn with_unknowns(x: &[f64]) -> Impulses {
+    let n = x.len() / 2 + 1;
+    let amps: Vec<f64> = std::iter::once(1.0 - x[..n - 1].iter().sum::<f64>())
+        .chain(x[..n - 1].iter().copied())
+        .collect();
+    let times: Vec<f64> = std::iter::once(0.0)
+        .chain(x[n - 1..].iter().copied())
+        .collect();
+    Impulses::new(&times, &amps)
+}
+
+/// |F|.
+fn norm(f: &[f64]) -> f64 {
+    f.iter().map(|v| v * v).sum::<f64>().sqrt()
+}
+
+/// `x` ([`unknowns`]) moved onto the positive shapers no longer than `top`
+/// (s): every amplitude in [0, 1] and their sum at most 1, so the shaped
+/// command is an average of delayed copies of the reference and never
+/// outruns its rate or its acceleration (a drive too weak to follow would
+/// otherwise pull the design to impulses of any size); the times in
+/// order, after 0 and no later than `top`.
+fn project(x: &mut [f64], top: f64) {
+    let n = x.len() / 2 + 1;
+    let (amps, times) = x.split_at_mut(n - 1);
+    for a in amps.iter_mut() {
+        *a = a.clamp(0.0, 1.0);
+    }
+    let sum: f64 = amps.iter().sum();
+    if sum > 1.0 {
+        for a in amps.iter_mut() {
+            *a /= sum;
+        }
+    }
+    // Apart by at least a billionth of the length, so that no two merge.
+    let gap = 1e-9 * top;
+    let mut next = top + gap;
+    for t in times.iter_mut().rev() {
+        *t = t.min(next - gap);
+        next = *t;
+    }
+    let mut last = 0.0;
+    for t in times.iter_mut() {
+        *t = t.max(last + gap);
+        last = *t;
+    }
+}
+
+/// A design's residuals F(x) at the [`unknowns`] x, m.
+type Residuals<'a, const R: usize> = dyn Fn(&[f64]) -> Result<[f64; R], ShapingError> + Sync + 'a;
+
+/// Refines the shaper unknowns `x` (amplitudes, then times; [`unknowns`])
+/// until |F| = |`eval`(x)| (R residuals, m) is below `goal`, by
+/// Levenberg–Marquardt: the Jacobian by forward differences (its columns
+/// on all cores; one thread in the browser), a damped step with a
+/// backtracking line search on |F|, each candidate moved onto the
+/// feasible shapers ([`project`], times up to `top`), a candidate the
+/// exact model cannot run taken as no better. It ends at the goal, after
+/// [`MAX_DESIGN_ITERATIONS`], when no damping improves |F|, or when three
+/// iterations took less than a fifth off it (a design point the unknowns
+/// cannot reach, e.g. a hoist that changes the sway's frequency during the
+/// slew); the best point found stands. Returns it, F there and the
+/// iterations taken.
+///
+/// Long: one iteration kept in one place, so that its stopping rules read
+/// together.
+fn refine<const R: usize>(
+    mut x: Vec<f64>,
+    eval: &Residuals<'_, R>,
+    top: f64,
+    goal: f64,
+) -> Result<(Vec<f64>, [f64; R], usize), ShapingError> {
+    let n = x.len() / 2 + 1;
+    let mut f = eval(&x)?;
+    // The times in periods, so that λ treats the unknowns alike.
+    let scale: Vec<f64> = (0..x.len())
+        .map(|c| if c < n - 1 { 1.0 } else { top / 1.5 })
         .collect();
     let mut iterations = 0;
+    // Lightly damped from the start: undamped Gauss–Newton stalls on some
+    // cranes (shaped-stop's exact shaper at 0.8 % of the unshaped).
     let mut lambda = 1e-3;
     let mut history = vec![norm(&f)];
     while norm(&f) > goal && iterations < MAX_DESIGN_ITERATIONS {
         iterations += 1;
-        let columns: Vec<Result<[f64; 8], ShapingError>> = (0..unknowns)
+        let columns: Vec<Result<[f64; R], ShapingError>> = (0..x.len())
             .into_par_iter()
             .map(|c| {
                 let h = 1e-6 * scale[c];
@@ -437,27 +422,22 @@ fn exact_double(params: &Params) -> Result<ExactShaper, ShapingError> {
                 Ok(std::array::from_fn(|r| (fp[r] - f[r]) / h))
             })
             .collect();
-        let mut jac = vec![[0.0; 8]; unknowns];
-        for (c, column) in columns.into_iter().enumerate() {
-            jac[c] = column?;
-        }
+        let jac = columns.into_iter().collect::<Result<Vec<_>, _>>()?;
         let mut improved = false;
         for _ in 0..12 {
-            let Some(step) = lm_step_n(&jac, &f, &scale, lambda) else {
+            let Some(step) = lm_step(&jac, &f, &scale, lambda) else {
                 lambda = lambda.max(1e-9) * 10.0;
                 continue;
             };
             let mut t = 1.0;
             let mut accepted = None;
             for _ in 0..8 {
-                let cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
-                // A candidate the exact model cannot run is no better.
-                if feasible(&cand) {
-                    if let Ok(fc) = eval(&cand) {
-                        if norm(&fc) < norm(&f) {
-                            accepted = Some((cand, fc));
-                            break;
-                        }
+                let mut cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
+                project(&mut cand, top);
+                if let Ok(fc) = eval(&cand) {
+                    if norm(&fc) < norm(&f) {
+                        accepted = Some((cand, fc));
+                        break;
                     }
                 }
                 t *= 0.5;
@@ -479,24 +459,25 @@ fn exact_double(params: &Params) -> Result<ExactShaper, ShapingError> {
             break;
         }
     }
-    Ok(ExactShaper {
-        impulses: with(&x),
-        iterations,
-        state_norm: norm(&f),
-    })
+    Ok((x, f, iterations))
 }
 
-/// The Levenberg–Marquardt step for any number of unknowns (the columns
-/// of `jac`, eight residuals each), as [`lm_step`]: (JᵀJ + λ diag(JᵀJ)) δ
-/// = −Jᵀ F, the unknowns scaled by `scale`.
-fn lm_step_n(jac: &[[f64; 8]], f: &[f64; 8], scale: &[f64], lambda: f64) -> Option<Vec<f64>> {
+/// The Levenberg–Marquardt step δ of (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀ F for the
+/// columns of `jac` (R residuals each), the unknowns scaled by `scale`;
+/// `None` when the system is singular.
+fn lm_step<const R: usize>(
+    jac: &[[f64; R]],
+    f: &[f64; R],
+    scale: &[f64],
+    lambda: f64,
+) -> Option<Vec<f64>> {
     let n = jac.len();
-    let j: Vec<[f64; 8]> = jac
+    let j: Vec<[f64; R]> = jac
         .iter()
         .zip(scale)
         .map(|(col, s)| col.map(|v| v * s))
         .collect();
-    let dot = |a: &[f64; 8], b: &[f64; 8]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let dot = |a: &[f64; R], b: &[f64; R]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut lu = super::linalg::Lu::new(n);
     let m = lu.matrix_mut();
     for r in 0..n {
@@ -514,49 +495,6 @@ fn lm_step_n(jac: &[[f64; 8]], f: &[f64; 8], scale: &[f64], lambda: f64) -> Opti
         return None;
     }
     Some(b.iter().zip(scale).map(|(d, s)| d * s).collect())
-}
-
-/// The Levenberg–Marquardt step δ of (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀ F, with
-/// the unknowns scaled by `scale`; `None` when the system is singular.
-fn lm_step(jac: &[[f64; 4]; 4], f: &[f64; 4], scale: &[f64; 4], lambda: f64) -> Option<[f64; 4]> {
-    // J' = J diag(scale): unknowns in comparable units.
-    let j: [[f64; 4]; 4] = std::array::from_fn(|r| std::array::from_fn(|c| jac[r][c] * scale[c]));
-    let mut a = [[0.0; 5]; 4];
-    for r in 0..4 {
-        for c in 0..4 {
-            a[r][c] = (0..4).map(|k| j[k][r] * j[k][c]).sum();
-        }
-        a[r][4] = -(0..4).map(|k| j[k][r] * f[k]).sum::<f64>();
-    }
-    for (r, row) in a.iter_mut().enumerate() {
-        row[r] *= 1.0 + lambda;
-    }
-    let d = solve4(a)?;
-    Some(std::array::from_fn(|i| d[i] * scale[i]))
-}
-
-/// Gaussian elimination with partial pivoting on the augmented 4 × 5 matrix.
-fn solve4(mut a: [[f64; 5]; 4]) -> Option<[f64; 4]> {
-    for col in 0..4 {
-        let pivot = (col..4).max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))?;
-        if a[pivot][col].abs() <= 1e-300 || a[pivot][col].is_nan() {
-            return None;
-        }
-        a.swap(col, pivot);
-        let top = a[col];
-        for row in a.iter_mut().skip(col + 1) {
-            let k = row[col] / top[col];
-            for (x, t) in row.iter_mut().zip(top).skip(col) {
-                *x -= k * t;
-            }
-        }
-    }
-    let mut x = [0.0; 4];
-    for r in (0..4).rev() {
-        let s: f64 = (r + 1..4).map(|c| a[r][c] * x[c]).sum();
-        x[r] = (a[r][4] - s) / a[r][r];
-    }
-    x.iter().all(|v| v.is_finite()).then_some(x)
 }
 
 /// One point of a sensitivity curve: a shaper designed at `design_length`

@@ -828,6 +828,17 @@ impl Wind {
         self.area > 0.0 && self.cd > 0.0
     }
 
+    /// The same air at rest: its area and force coefficient (the quadratic
+    /// drag of a payload moving through still air), no mean wind, gust or
+    /// turbulence.
+    pub fn still(&self) -> Wind {
+        Wind {
+            area: self.area,
+            cd: self.cd,
+            ..Wind::default()
+        }
+    }
+
     /// Whether the air moves (a mean wind, a gust or turbulence).
     pub fn blows(&self) -> bool {
         self.speed > 0.0 || self.gust_speed > 0.0
