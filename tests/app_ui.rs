@@ -14,6 +14,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use slewsway::app::{AppOptions, SlewswayApp};
 use slewsway::choices::{PlotToggles, View};
+use slewsway::physics::antisway::SensitivityAxis;
 use slewsway::settings::StartUp;
 
 /// The window at 1280 × 720 on the paper preset, fresh settings, no MSAA.
@@ -509,7 +510,7 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
         .state_mut()
         .state
         .sensitivity
-        .wait(&params)
+        .wait(&(params, SensitivityAxis::Length))
         .unwrap()
         .points
         .clone()
@@ -521,6 +522,60 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
         .unwrap();
     assert!(at_design.residual_ratio < 0.05, "{at_design:?}");
     snapshot(&mut h, "app_anti_sway");
+}
+
+/// With a hook block the sensitivity curve can vary the rigging or the
+/// hook mass instead of the cable: "Vary" picks the axis, and the curve
+/// is the one `slewsway shaping --axis rigging-length` computes (the
+/// shaper designed for this crane, its own rigging at ratio 1).
+#[test]
+fn the_sensitivity_curve_varies_the_hook_block() {
+    let scenario = slewsway::scenario::preset("heavy-hook").unwrap();
+    let mut params = scenario.params("heavy-hook").unwrap();
+    params.shaper = slewsway::physics::Shaping::new(slewsway::physics::ShaperKind::Zvd);
+    let mut plots = PlotToggles::NONE;
+    plots.anti_sway = true;
+    let mut h = harness(AppOptions {
+        start: StartUp {
+            params: Some((params, Some("heavy-hook".to_string()))),
+            display: vec![("plots", plots.list())],
+            paused: true,
+            ..StartUp::default()
+        },
+        ..AppOptions::default()
+    });
+    h.run_steps(2);
+    h.get_by_label("rigging length").click();
+    h.run_steps(1);
+    assert_eq!(
+        h.state().state.sensitivity_axis,
+        SensitivityAxis::RiggingLength
+    );
+    let curve = h
+        .state_mut()
+        .state
+        .sensitivity
+        .wait(&(params, SensitivityAxis::RiggingLength))
+        .unwrap()
+        .points
+        .clone()
+        .unwrap();
+    h.state_mut().state.time = 10.0;
+    h.run_steps(3);
+    // The cable stays, the rigging varies; at ratio 1 the crane itself.
+    assert!(curve.iter().all(|c| c.length == params.length));
+    let own = curve
+        .iter()
+        .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
+        .unwrap();
+    assert!(
+        (own.rigging_length - params.rigging_length).abs() < 0.03 * params.rigging_length,
+        "{own:?}"
+    );
+    let first = curve.first().unwrap();
+    assert!((first.rigging_length / params.rigging_length - first.ratio).abs() < 1e-12);
+    h.get_by_label_contains("against l_r / l_r,d");
+    snapshot(&mut h, "app_anti_sway_rigging");
 }
 
 /// Driving live: keys held over some frames become commands at step
@@ -635,10 +690,12 @@ fn the_app_exports_an_animation() {
     h.run_steps(3);
     let message = h.state().state.message.clone().unwrap();
     assert!(message.0.starts_with("Saving"), "{message:?}");
-    let mut steps = 0;
-    while h.state().saving_animation() && steps < 100 {
+    // Frames are encoded off the UI thread: on a loaded machine they take
+    // longer than a hundred app frames.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while h.state().saving_animation() && std::time::Instant::now() < deadline {
         h.run_steps(1);
-        steps += 1;
+        std::thread::sleep(std::time::Duration::from_millis(5));
     }
     let message = h.state().state.message.clone().unwrap();
     assert!(message.0.starts_with("Wrote") && !message.1, "{message:?}");

@@ -5,6 +5,7 @@
 //! own; in the browser, where there is no thread to spare, a few points a
 //! frame within a time budget, so the page never stalls.
 
+use crate::physics::antisway::SensitivityAxis;
 use crate::physics::Params;
 use crate::sim::{amplitude, sensitivity};
 
@@ -15,6 +16,9 @@ const BUDGET_PER_FRAME_MS: f64 = 8.0;
 
 /// A curve that is computed for a key, all at once or a few points at a time.
 pub trait Job {
+    /// What the app asks for a curve with: a run's parameters, and what
+    /// else picks the curve.
+    type Input;
     /// What the curve is computed for.
     type Key: Copy + PartialEq + Send + 'static;
     /// The curve.
@@ -23,8 +27,8 @@ pub trait Job {
     type Progress;
     /// The thread's name.
     const NAME: &'static str;
-    /// The key for a run's parameters; `None` where they have no such curve.
-    fn key(params: &Params) -> Option<Self::Key>;
+    /// The key for `input`; `None` where its run has no such curve.
+    fn key(input: &Self::Input) -> Option<Self::Key>;
     /// The key `output` was computed for.
     fn key_of(output: &Self::Output) -> Self::Key;
     /// The whole curve, on the calling thread.
@@ -42,6 +46,7 @@ pub trait Job {
 pub struct Amplitude;
 
 impl Job for Amplitude {
+    type Input = Params;
     type Key = amplitude::CurveKey;
     type Output = amplitude::Curve;
     type Progress = amplitude::Progress;
@@ -71,12 +76,14 @@ impl Job for Amplitude {
 pub struct Sensitivity;
 
 impl Job for Sensitivity {
+    /// The run's parameters and the axis the curve varies.
+    type Input = (Params, SensitivityAxis);
     type Key = sensitivity::SensitivityKey;
     type Output = sensitivity::SensitivityCurve;
     type Progress = sensitivity::Progress;
     const NAME: &'static str = "sensitivity curve";
-    fn key(params: &Params) -> Option<Self::Key> {
-        sensitivity::SensitivityKey::new(params)
+    fn key((params, axis): &Self::Input) -> Option<Self::Key> {
+        sensitivity::SensitivityKey::new(params, *axis)
     }
     fn key_of(output: &Self::Output) -> Self::Key {
         output.key
@@ -128,12 +135,12 @@ impl<J: Job> std::fmt::Debug for Background<J> {
 }
 
 impl<J: Job> Background<J> {
-    /// The curve for `params` if it is ready (a stale one while a new one
+    /// The curve for `input` if it is ready (a stale one while a new one
     /// is computed), and whether one is being computed. Starts the
     /// computation when needed; `ctx` is asked to repaint when it is done.
-    /// Nothing where the parameters have no such curve.
-    pub fn get(&mut self, params: &Params, ctx: &egui::Context) -> (Option<&J::Output>, bool) {
-        let Some(key) = J::key(params) else {
+    /// Nothing where the run has no such curve.
+    pub fn get(&mut self, input: &J::Input, ctx: &egui::Context) -> (Option<&J::Output>, bool) {
+        let Some(key) = J::key(input) else {
             return (None, false);
         };
         self.poll(ctx);
@@ -144,18 +151,18 @@ impl<J: Job> Background<J> {
         (self.curve.as_ref(), computing)
     }
 
-    /// Whether the curve for `params` is ready (without starting anything).
-    pub fn is_ready(&self, params: &Params) -> bool {
-        J::key(params).is_some_and(|k| self.holds(k))
+    /// Whether the curve for `input` is ready (without starting anything).
+    pub fn is_ready(&self, input: &J::Input) -> bool {
+        J::key(input).is_some_and(|k| self.holds(k))
     }
 
     fn holds(&self, key: J::Key) -> bool {
         self.curve.as_ref().is_some_and(|c| J::key_of(c) == key)
     }
 
-    /// Waits until the curve for `params` is ready (tests, exports).
-    pub fn wait(&mut self, params: &Params) -> Option<&J::Output> {
-        let key = J::key(params)?;
+    /// Waits until the curve for `input` is ready (tests, exports).
+    pub fn wait(&mut self, input: &J::Input) -> Option<&J::Output> {
+        let key = J::key(input)?;
         #[cfg(not(target_arch = "wasm32"))]
         if let Some((k, rx)) = self.pending.take() {
             if let Ok(c) = rx.recv() {

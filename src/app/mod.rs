@@ -81,8 +81,10 @@ pub struct AppState {
     pub viewport: ViewportState,
     /// The amplitude–frequency curve, computed in the background.
     pub amplitude: AmplitudeCache,
-    /// The shaper's sensitivity curve, computed in the background.
+    /// The shaper's sensitivity curve, computed in the background, and
+    /// what it varies (the cable, or a hook block's rigging or mass).
     pub sensitivity: SensitivityCache,
+    pub sensitivity_axis: crate::physics::antisway::SensitivityAxis,
     /// The last message for the user, and whether it is an error.
     pub message: Option<(String, bool)>,
     pub help_open: bool,
@@ -130,6 +132,7 @@ impl AppState {
             viewport: ViewportState::default(),
             amplitude: AmplitudeCache::default(),
             sensitivity: SensitivityCache::default(),
+            sensitivity_axis: Default::default(),
             message,
             help_open: false,
             scrubbing: false,

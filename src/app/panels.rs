@@ -94,7 +94,14 @@ impl AppState {
         };
         let sensitivity = if self.settings.plots.anti_sway {
             let params = *self.history.params();
-            let (c, computing) = self.sensitivity.get(&params, ui.ctx());
+            let (c, computing) = self
+                .sensitivity
+                .get(&(params, self.sensitivity_axis), ui.ctx());
+            // A stale curve along another axis would be drawn against the
+            // wrong ratio.
+            let axis = crate::sim::sensitivity::SensitivityKey::new(&params, self.sensitivity_axis)
+                .map(|k| k.axis);
+            let c = c.filter(|c| Some(c.key.axis) == axis);
             (c.map(|c| c.points.clone()), computing)
         } else {
             (None, false)
@@ -108,7 +115,7 @@ impl AppState {
             .default_size(380.0)
             .size_range(200.0..=plots_max)
             .show(ui, |ui| {
-                plots::plots_ui(
+                let picked = plots::plots_ui(
                     ui,
                     &plots::PlotInput {
                         history: &self.history,
@@ -118,8 +125,12 @@ impl AppState {
                         time: self.time,
                         amplitude: (amplitude.0.as_ref(), amplitude.1),
                         sensitivity: (sensitivity.0.as_ref(), sensitivity.1),
+                        sensitivity_axis: self.sensitivity_axis,
                     },
                 );
+                if let Some(axis) = picked.sensitivity_axis {
+                    self.sensitivity_axis = axis;
+                }
             });
     }
 

@@ -53,7 +53,7 @@
 
 use super::exact::{ExactModel, IntegrationError};
 use super::motions::Motions;
-use super::params::{ParamError, Params};
+use super::params::{ParamError, Params, HOOK_MASS, LENGTH, RIGGING_LENGTH, RIGGING_MIN};
 use super::shaper::{design, Impulses, ShaperKind, Shaping};
 use rayon::prelude::*;
 use std::fmt;
@@ -554,6 +554,53 @@ impl SensitivityAxis {
     /// The axis called `name`.
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|a| a.name() == name)
+    }
+
+    /// What the axis varies, in words.
+    pub fn label(self) -> &'static str {
+        match self {
+            SensitivityAxis::Length => "cable length",
+            SensitivityAxis::RiggingLength => "rigging length",
+            SensitivityAxis::HookMass => "hook mass",
+        }
+    }
+
+    /// The ratio the axis plots, in symbols.
+    pub fn ratio_symbol(self) -> &'static str {
+        match self {
+            SensitivityAxis::Length => "ω / ω_d",
+            SensitivityAxis::RiggingLength => "l_r / l_r,d",
+            SensitivityAxis::HookMass => "m_h / m_h,d",
+        }
+    }
+
+    /// The axes a crane has: the cable's, and with a hook block the
+    /// rigging's and the hook's.
+    pub fn of(params: &Params) -> &'static [SensitivityAxis] {
+        if params.has_hook() {
+            &Self::ALL
+        } else {
+            &Self::ALL[..1]
+        }
+    }
+
+    /// The part of the ratios [`lo`, `hi`] whose cranes the parameter table
+    /// allows around `params`' design point: the cable l_d / ratio² within
+    /// its row, the rigging ratio · l_r,d from [`RIGGING_MIN`] to its row's
+    /// top, the hook mass ratio · m_h,d up to its row's top.
+    pub fn allowed(self, params: &Params, lo: f64, hi: f64) -> (f64, f64) {
+        let (min, max) = match self {
+            SensitivityAxis::Length => {
+                let l_d = params.shaper.length(params.length);
+                ((l_d / LENGTH.max).sqrt(), (l_d / LENGTH.min).sqrt())
+            }
+            SensitivityAxis::RiggingLength => {
+                let l_r = params.rigging_length;
+                (RIGGING_MIN / l_r, RIGGING_LENGTH.max / l_r)
+            }
+            SensitivityAxis::HookMass => (0.0, HOOK_MASS.max / params.hook_mass),
+        };
+        (lo.max(min), hi.min(max))
     }
 
     /// The crane of `params` at `ratio` along the axis, the cable's design

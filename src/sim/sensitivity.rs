@@ -1,46 +1,52 @@
 //! The input shaper's sensitivity curve as the app shows it: the residual
-//! sway of the shaped stop over the unshaped one against the frequency
-//! ratio ω/ω_d, for cable lengths around the design length
+//! sway of the shaped stop over the unshaped one against the ratio of the
+//! crane's cable, rigging or hook block to the shaper's design point
 //! ([`crate::physics::antisway::SensitivityPlan`]). Computed all at once
 //! ([`compute`], on all cores) or a few points at a time ([`Progress`], for
 //! a frame budget in the browser).
 
-use crate::physics::antisway::{SensitivityPlan, SensitivityPoint, RESIDUAL_WINDOW};
-use crate::physics::params::LENGTH;
+use crate::physics::antisway::{
+    SensitivityAxis, SensitivityPlan, SensitivityPoint, RESIDUAL_WINDOW,
+};
 use crate::physics::sweep::linspace;
 use crate::physics::Params;
 
 /// Points of the curve.
 pub const POINTS: usize = 41;
 
-/// What a curve is computed for: the run's parameters, its shaper on.
+/// What a curve is computed for: the run's parameters, its shaper on, and
+/// what the curve varies.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensitivityKey {
     pub params: Params,
+    pub axis: SensitivityAxis,
 }
 
 impl SensitivityKey {
-    /// The key for `params`; `None` without a shaper.
-    pub fn new(params: &Params) -> Option<Self> {
-        params
-            .shaper
-            .is_on()
-            .then_some(SensitivityKey { params: *params })
+    /// The key for `params` along `axis` (the cable's where the crane has
+    /// no such axis: no hook block); `None` without a shaper.
+    pub fn new(params: &Params, axis: SensitivityAxis) -> Option<Self> {
+        let axis = if SensitivityAxis::of(params).contains(&axis) {
+            axis
+        } else {
+            SensitivityAxis::Length
+        };
+        params.shaper.is_on().then_some(SensitivityKey {
+            params: *params,
+            axis,
+        })
     }
 
-    /// The frequency ratios: 0.5 to 1.5, narrowed where the cable length
-    /// l_d / ratio² would leave its row's range.
+    /// The ratios: 0.5 to 1.5, narrowed where the crane would leave the
+    /// parameter table ([`SensitivityAxis::allowed`]).
     pub fn ratios(&self) -> Vec<f64> {
-        let p = &self.params;
-        let l_d = p.shaper.length(p.length);
-        let lo = (l_d / LENGTH.max).sqrt().max(0.5);
-        let hi = (l_d / LENGTH.min).sqrt().min(1.5);
+        let (lo, hi) = self.axis.allowed(&self.params, 0.5, 1.5);
         linspace(lo, hi, POINTS)
     }
 
     fn plan(&self) -> Result<SensitivityPlan, String> {
         let p = &self.params;
-        SensitivityPlan::new(p, p.shaper.kind, &self.ratios(), RESIDUAL_WINDOW)
+        SensitivityPlan::along(p, p.shaper.kind, self.axis, &self.ratios(), RESIDUAL_WINDOW)
             .map_err(|e| e.to_string())
     }
 }
@@ -56,9 +62,14 @@ pub struct SensitivityCurve {
 /// Computes the curve for `key` (on the calling thread, on all cores).
 pub fn compute(key: SensitivityKey) -> SensitivityCurve {
     let p = &key.params;
-    let points =
-        crate::physics::antisway::sensitivity(p, p.shaper.kind, &key.ratios(), RESIDUAL_WINDOW)
-            .map_err(|e| e.to_string());
+    let points = crate::physics::antisway::sensitivity_along(
+        p,
+        p.shaper.kind,
+        key.axis,
+        &key.ratios(),
+        RESIDUAL_WINDOW,
+    )
+    .map_err(|e| e.to_string());
     SensitivityCurve { key, points }
 }
 
@@ -117,7 +128,7 @@ mod tests {
 
     #[test]
     fn no_curve_without_a_shaper() {
-        assert!(SensitivityKey::new(&Params::paper()).is_none());
+        assert!(SensitivityKey::new(&Params::paper(), SensitivityAxis::Length).is_none());
     }
 
     #[test]
@@ -131,7 +142,7 @@ mod tests {
             shaper: Shaping::new(ShaperKind::Zvd),
             ..Params::paper()
         };
-        let key = SensitivityKey::new(&p).unwrap();
+        let key = SensitivityKey::new(&p, SensitivityAxis::Length).unwrap();
         let mut progress = Progress::new(key);
         let mut frames = 0;
         let curve = loop {

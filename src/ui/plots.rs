@@ -5,7 +5,7 @@
 
 use super::{pinned_color, EXACT_COLOR, LINEAR_COLOR};
 use crate::choices::PlotToggles;
-use crate::physics::antisway::SensitivityPoint;
+use crate::physics::antisway::{SensitivityAxis, SensitivityPoint};
 use crate::physics::{Models, Sample};
 use crate::sim::amplitude::Curve;
 use crate::sim::history::{index_at, History};
@@ -30,6 +30,15 @@ pub struct PlotInput<'a> {
     /// The shaper's sensitivity curve (maybe stale) or why there is none,
     /// and whether a fresh one is being computed.
     pub sensitivity: (Option<&'a Result<Vec<SensitivityPoint>, String>>, bool),
+    /// What the sensitivity curve varies.
+    pub sensitivity_axis: SensitivityAxis,
+}
+
+/// What the user picked in the plots this frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PlotsPicked {
+    /// Another axis for the sensitivity curve.
+    pub sensitivity_axis: Option<SensitivityAxis>,
 }
 
 /// Every `stride`-th sample of `samples` up to `until`, always ending on the last one.
@@ -110,7 +119,8 @@ fn models_shown<'a>(input: &'a PlotInput<'_>) -> Vec<(String, Color32, f32, &'a 
 }
 
 /// The plots panel: the open plots, stacked, sharing the height.
-pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
+pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) -> PlotsPicked {
+    let mut picked = PlotsPicked::default();
     let t = input.toggles;
     let paths = t.relative_path || t.absolute_path;
     let rows = [
@@ -129,7 +139,7 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
     .count();
     if rows == 0 {
         ui.label("No plot open: tick one under Plots in the sidebar.");
-        return;
+        return picked;
     }
     legend_row_ui(ui, input);
     let title_h = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
@@ -173,9 +183,10 @@ pub fn plots_ui(ui: &mut egui::Ui, input: &PlotInput<'_>) {
                 wind_ui(ui, input, per_row, time_group);
             }
             if t.anti_sway {
-                anti_sway_ui(ui, input, per_row, time_group);
+                picked.sensitivity_axis = anti_sway_ui(ui, input, per_row, time_group);
             }
         });
+    picked
 }
 
 /// The plots of the crane as a machine (the exact model's columns).
@@ -407,24 +418,27 @@ const GHOST_COLOR: Color32 = Color32::from_rgb(
 /// Anti-sway: the slew's rate command shaped and unshaped, the residual sway
 /// (the payload's horizontal offset from the tip's vertical) of the shaped
 /// run and its unshaped ghost, and the shaper's sensitivity curve with the
-/// current frequency ratio marked.
-fn anti_sway_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, height: f32, group: egui::Id) {
+/// current frequency ratio marked; the axis the user picked for it.
+fn anti_sway_ui(
+    ui: &mut egui::Ui,
+    input: &PlotInput<'_>,
+    height: f32,
+    group: egui::Id,
+) -> Option<SensitivityAxis> {
     let (shaped, Some(unshaped)) = (input.history.motions(), input.history.ghost_motions()) else {
         title_ui(ui, "Anti-sway", "Input shaping of the start–stop slew");
         ui.weak(
             "No input shaper: switch one on under Anti-sway in the sidebar (on a start–stop slew).",
         );
-        return;
+        return None;
     };
     let part = (height / 3.0).max(MIN_PLOT_HEIGHT);
     // The command: the prescribed profile, or a speed drive's reference
     // (sampled by the run, not here).
-    let Some(command) = input.history.command_profile() else {
-        return;
-    };
+    let command = input.history.command_profile()?;
     command_ui(ui, input, &command, part, group);
     residual_sway_ui(ui, input, (shaped, unshaped), part, group);
-    sensitivity_ui(ui, input, part);
+    sensitivity_ui(ui, input, part)
 }
 
 /// The slew's rate command, shaped and unshaped (sampled by the run).
@@ -523,20 +537,54 @@ fn residual_sway_ui(
 }
 
 /// The shaper's sensitivity curve (computed in the background), the
-/// current frequency ratio marked.
-fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
+/// current ratio marked; with a hook block, a choice of what it varies
+/// (the one picked, if another).
+fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) -> Option<SensitivityAxis> {
     let p = *input.history.params();
-    let shaper = p.shaper;
-    let ratio_now = (shaper.length(p.length) / p.length).sqrt();
-    title_ui(
-        ui,
-        &format!(
-            "Sensitivity: residual sway / unshaped against ω/ω_d (now {})",
-            crate::format::sig(ratio_now, 3)
+    let axes = SensitivityAxis::of(&p);
+    let axis = if axes.contains(&input.sensitivity_axis) {
+        input.sensitivity_axis
+    } else {
+        SensitivityAxis::Length
+    };
+    // The crane is its own design point along the hook block's axes.
+    let ratio_now = match axis {
+        SensitivityAxis::Length => (p.shaper.length(p.length) / p.length).sqrt(),
+        _ => 1.0,
+    };
+    let symbol = axis.ratio_symbol();
+    let (title, tip) = match axis {
+        SensitivityAxis::Length => (
+            format!(
+                "Sensitivity: residual sway / unshaped against ω/ω_d (now {})",
+                crate::format::sig(ratio_now, 3)
+            ),
+            "Each point: the shaper designed at l_d on the same crane with the cable l = l_d/ratio², \
+             residual sways by the exact model; dashed: the linear theory's V(ω)"
+                .to_string(),
         ),
-        "Each point: the shaper designed at l_d on the same crane with the cable l = l_d/ratio², \
-         residual sways by the exact model; dashed: the linear theory's V(ω)",
-    );
+        _ => (
+            format!("Sensitivity: residual sway / unshaped against {symbol}"),
+            format!(
+                "Each point: the shaper designed for this crane, applied to the same crane with the {} \
+                 at ratio × its own, residual sways by the exact model; dashed: the linear theory's V \
+                 at the point's first mode",
+                axis.label()
+            ),
+        ),
+    };
+    title_ui(ui, &title, &tip);
+    let mut picked = None;
+    if axes.len() > 1 {
+        ui.horizontal(|ui| {
+            ui.label("Vary:");
+            for &a in axes {
+                if ui.selectable_label(a == axis, a.label()).clicked() && a != axis {
+                    picked = Some(a);
+                }
+            }
+        });
+    }
     let (curve, computing) = input.sensitivity;
     if computing {
         ui.weak("Computing the sensitivity curve…");
@@ -547,7 +595,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
                 .show_background(false)
                 .height(part)
                 .legend(legend())
-                .custom_x_axes(vec![x_axis("ω / ω_d")])
+                .custom_x_axes(vec![x_axis(symbol)])
                 .x_grid_spacer(nice_spacer())
                 .custom_y_axes(vec![y_axis("")])
                 .y_grid_spacer(nice_spacer())
@@ -583,6 +631,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) {
             ui.weak("The sensitivity curve is computed when this plot is open.");
         }
     }
+    picked
 }
 
 /// The colours of the models, once for every plot.
