@@ -475,24 +475,34 @@ fn energy_panel_books_every_power() {
     snapshot(&mut h, "app_energy");
 }
 
-/// The shaped stop: the anti-sway plots (the rate command shaped and
-/// unshaped, the sway of both runs, the sensitivity curve), the ghost of
-/// the unshaped payload in the view, and the residual readouts.
-#[test]
-fn anti_sway_shows_the_ghost_and_its_plots() {
-    let scenario = slewsway::scenario::preset("shaped-stop").unwrap();
-    let params = scenario.params("shaped-stop").unwrap();
+/// The app paused on `params` (from `preset`) with the anti-sway plots open.
+fn anti_sway_open(
+    params: slewsway::physics::Params,
+    preset: &str,
+) -> Harness<'static, SlewswayApp> {
     let mut plots = PlotToggles::NONE;
     plots.anti_sway = true;
-    let mut h = harness(AppOptions {
+    harness(AppOptions {
         start: StartUp {
-            params: Some((params, Some("shaped-stop".to_string()))),
+            params: Some((params, Some(preset.to_string()))),
             display: vec![("plots", plots.list())],
             paused: true,
             ..StartUp::default()
         },
         ..AppOptions::default()
-    });
+    })
+}
+
+/// The shaped stop: the anti-sway plots (the rate command shaped and
+/// unshaped, the sway of both runs, the sensitivity curve), the ghost of
+/// the unshaped payload in the view, and the residual readouts.
+#[test]
+fn anti_sway_shows_the_ghost_and_its_plots() {
+    let params = slewsway::scenario::preset("shaped-stop")
+        .unwrap()
+        .params("shaped-stop")
+        .unwrap();
+    let mut h = anti_sway_open(params, "shaped-stop");
     h.run_steps(1);
     h.state_mut().state.time = 22.0;
     h.run_steps(3);
@@ -530,20 +540,12 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
 /// shaper designed for this crane, its own rigging at ratio 1).
 #[test]
 fn the_sensitivity_curve_varies_the_hook_block() {
-    let scenario = slewsway::scenario::preset("heavy-hook").unwrap();
-    let mut params = scenario.params("heavy-hook").unwrap();
+    let mut params = slewsway::scenario::preset("heavy-hook")
+        .unwrap()
+        .params("heavy-hook")
+        .unwrap();
     params.shaper = slewsway::physics::Shaping::new(slewsway::physics::ShaperKind::Zvd);
-    let mut plots = PlotToggles::NONE;
-    plots.anti_sway = true;
-    let mut h = harness(AppOptions {
-        start: StartUp {
-            params: Some((params, Some("heavy-hook".to_string()))),
-            display: vec![("plots", plots.list())],
-            paused: true,
-            ..StartUp::default()
-        },
-        ..AppOptions::default()
-    });
+    let mut h = anti_sway_open(params, "heavy-hook");
     h.run_steps(2);
     h.get_by_label("rigging length").click();
     h.run_steps(1);
