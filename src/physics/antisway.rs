@@ -21,20 +21,20 @@
 //! *Why it converges*: for small slews the map is the linear theory's, where
 //! ZVD is already a root; the nonlinear terms move the root by an amount of
 //! the order of the centripetal share (Rφ̇²/g relative), so ZVD starts in the
-//! root's basin and the Levenberg–Marquardt iteration ([`refine`]: Jacobian
+//! root's basin and the Levenberg–Marquardt iteration (`refine`: Jacobian
 //! by forward differences on the exact model, light damping, a
 //! step-halving line search on |F|) converges from there, about six digits
 //! an iteration. A design point the four unknowns cannot reach (a hoist that
 //! changes the sway's frequency during the slew) stalls; after three
 //! iterations that take less than a fifth off |F| the best impulses found
-//! stand. Each candidate is moved onto the positive shapers ([`project`]):
+//! stand. Each candidate is moved onto the positive shapers (`project`):
 //! amplitudes in [0, 1], times increasing and the last no later than 1.5
 //! T_d (ZVDD's penalty).
 //!
 //! *With a hook block* the payload and the hook must both arrive at rest
 //! (eight residuals): the single-mode design at the first mode, convolved
 //! with ZV at the second, then, where that is not enough, all six
-//! convolved impulses refined together ([`exact_double`]).
+//! convolved impulses refined together (`exact_double`).
 //!
 //! *At the design point*: the design length, and still air: the wind is a
 //! disturbance the design does not plan for, but the air's drag on the
@@ -46,10 +46,12 @@
 //! ([`Motions::rest_time`]: the speed loop's creep after its reference
 //! included), so the design sees the whole driven run.
 //!
-//! *What it costs*: each iteration runs the exact model over the slew 5
-//! times (F and 4 differences, on all cores); 3 to 6 iterations, so a few
-//! tens of slews (`cargo bench --bench shaping` gives the time and its
-//! ratio to one slew).
+//! *What it costs*: each iteration runs the exact model over the slew once
+//! per unknown and once more (F and its differences, on all cores), and
+//! once per halving of its line search; 3 to 6 iterations for one mode, up
+//! to 10 over both stages with a hook block, so a few tens of slews
+//! (`cargo bench --bench shaping` gives the time and its ratio to one slew:
+//! 0.7–1.7 ms for one mode, 204 ms for the tower crane with a hook).
 
 use super::exact::{ExactModel, IntegrationError};
 use super::motions::Motions;
