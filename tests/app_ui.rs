@@ -14,7 +14,7 @@ use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use slewsway::app::{AppOptions, SlewswayApp};
 use slewsway::choices::{PlotToggles, View};
-use slewsway::physics::antisway::SensitivityAxis;
+use slewsway::physics::antisway::{SensitivityAxis, SensitivityPoint};
 use slewsway::settings::StartUp;
 
 /// The window at 1280 × 720 on the paper preset, fresh settings, no MSAA.
@@ -493,6 +493,29 @@ fn anti_sway_open(
     })
 }
 
+/// The app's sensitivity curve of `params` along `axis`, waited for, and
+/// its point nearest ratio 1.
+fn sensitivity_curve(
+    h: &mut Harness<'static, SlewswayApp>,
+    params: slewsway::physics::Params,
+    axis: SensitivityAxis,
+) -> (Vec<SensitivityPoint>, SensitivityPoint) {
+    let curve = h
+        .state_mut()
+        .state
+        .sensitivity
+        .wait(&(params, axis))
+        .expect("a shaper, so a curve")
+        .points
+        .clone()
+        .expect("the curve's points");
+    let near = *curve
+        .iter()
+        .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
+        .expect("a point");
+    (curve, near)
+}
+
 /// The shaped stop: the anti-sway plots (the rate command shaped and
 /// unshaped, the sway of both runs, the sensitivity curve), the ghost of
 /// the unshaped payload in the view, and the residual readouts.
@@ -516,20 +539,8 @@ fn anti_sway_shows_the_ghost_and_its_plots() {
         h.get_by_label_contains(label);
     }
     // Computed in the background: wait for it, then draw it.
-    let curve = h
-        .state_mut()
-        .state
-        .sensitivity
-        .wait(&(params, SensitivityAxis::Length))
-        .unwrap()
-        .points
-        .clone()
-        .unwrap();
+    let (_, at_design) = sensitivity_curve(&mut h, params, SensitivityAxis::Length);
     h.run_steps(1);
-    let at_design = curve
-        .iter()
-        .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
-        .unwrap();
     assert!(at_design.residual_ratio < 0.05, "{at_design:?}");
     snapshot(&mut h, "app_anti_sway");
 }
@@ -553,23 +564,11 @@ fn the_sensitivity_curve_varies_the_hook_block() {
         h.state().state.sensitivity_axis,
         SensitivityAxis::RiggingLength
     );
-    let curve = h
-        .state_mut()
-        .state
-        .sensitivity
-        .wait(&(params, SensitivityAxis::RiggingLength))
-        .unwrap()
-        .points
-        .clone()
-        .unwrap();
+    let (curve, own) = sensitivity_curve(&mut h, params, SensitivityAxis::RiggingLength);
     h.state_mut().state.time = 10.0;
     h.run_steps(3);
     // The cable stays, the rigging varies; at ratio 1 the crane itself.
     assert!(curve.iter().all(|c| c.length == params.length));
-    let own = curve
-        .iter()
-        .min_by(|a, b| (a.ratio - 1.0).abs().total_cmp(&(b.ratio - 1.0).abs()))
-        .unwrap();
     assert!(
         (own.rigging_length - params.rigging_length).abs() < 0.03 * params.rigging_length,
         "{own:?}"

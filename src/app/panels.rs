@@ -99,9 +99,8 @@ impl AppState {
                 .get(&(params, self.sensitivity_axis), ui.ctx());
             // A stale curve along another axis would be drawn against the
             // wrong ratio.
-            let axis = crate::sim::sensitivity::SensitivityKey::new(&params, self.sensitivity_axis)
-                .map(|k| k.axis);
-            let c = c.filter(|c| Some(c.key.axis) == axis);
+            let axis = self.sensitivity_axis.on(&params);
+            let c = c.filter(|c| c.key.axis == axis);
             (c.map(|c| c.points.clone()), computing)
         } else {
             (None, false)

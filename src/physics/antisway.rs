@@ -586,6 +586,16 @@ impl SensitivityAxis {
         }
     }
 
+    /// This axis on the crane of `params`, where it has it; else the
+    /// cable's (a crane without a hook block has no rigging or hook mass).
+    pub fn on(self, params: &Params) -> SensitivityAxis {
+        if Self::of(params).contains(&self) {
+            self
+        } else {
+            SensitivityAxis::Length
+        }
+    }
+
     /// The part of the ratios [`lo`, `hi`] whose cranes the parameter table
     /// allows around `params`' design point: the cable l_d / ratio² within
     /// its row, the rigging ratio · l_r,d from [`RIGGING_MIN`] to its row's

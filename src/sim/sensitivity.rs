@@ -26,14 +26,9 @@ impl SensitivityKey {
     /// The key for `params` along `axis` (the cable's where the crane has
     /// no such axis: no hook block); `None` without a shaper.
     pub fn new(params: &Params, axis: SensitivityAxis) -> Option<Self> {
-        let axis = if SensitivityAxis::of(params).contains(&axis) {
-            axis
-        } else {
-            SensitivityAxis::Length
-        };
         params.shaper.is_on().then_some(SensitivityKey {
             params: *params,
-            axis,
+            axis: axis.on(params),
         })
     }
 

@@ -542,11 +542,7 @@ fn residual_sway_ui(
 fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) -> Option<SensitivityAxis> {
     let p = *input.history.params();
     let axes = SensitivityAxis::of(&p);
-    let axis = if axes.contains(&input.sensitivity_axis) {
-        input.sensitivity_axis
-    } else {
-        SensitivityAxis::Length
-    };
+    let axis = input.sensitivity_axis.on(&p);
     // The crane is its own design point along the hook block's axes.
     let ratio_now = match axis {
         SensitivityAxis::Length => (p.shaper.length(p.length) / p.length).sqrt(),
@@ -576,7 +572,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, input: &PlotInput<'_>, part: f32) -> Option
     title_ui(ui, &title, &tip);
     let mut picked = None;
     if axes.len() > 1 {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.label("Vary:");
             for &a in axes {
                 if ui.selectable_label(a == axis, a.label()).clicked() && a != axis {
