@@ -858,29 +858,4 @@ mod tests {
             "{integral}"
         );
     }
-
-    #[test]
-    fn timing() {
-        let start = std::time::Instant::now();
-        let runs = 10;
-        let mut last = None;
-        for seed in 0..runs {
-            last = Some(Turbulence::new(0.15, 12.0, seed));
-        }
-        let build = start.elapsed().as_secs_f64() / runs as f64;
-        let turbulence = last.unwrap();
-        let calls = 20_000_000;
-        let start = std::time::Instant::now();
-        let mut sum = 0.0;
-        for i in 0..calls {
-            sum += turbulence.at(std::hint::black_box(i as f64 * 0.0137));
-        }
-        let per_call = start.elapsed().as_secs_f64() / calls as f64;
-        std::hint::black_box(sum);
-        println!(
-            "construction {:.2} ms, at() {:.2} ns per call",
-            build * 1e3,
-            per_call * 1e9
-        );
-    }
 }
