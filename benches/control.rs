@@ -4,12 +4,14 @@
 //! noise). The open-loop run of a rigid crane takes the paper's step, a
 //! controlled one the general step (its trolley may move): the open-loop
 //! run on the general step is here too, as the like-for-like baseline, and
-//! both sampled on simulate's default 0.01 s grid (as the app records).
+//! both sampled on simulate's default 0.01 s grid (as the app records);
+//! and ZVD open loop against ZVD under the LQR, which runs the plan's own
+//! sway alongside.
 //! `bash scripts/bench-ratios.sh` prints the ratios.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use slewsway::physics::params::SensorSpec;
-use slewsway::physics::{antisway, ControllerKind, ExactModel, Params};
+use slewsway::physics::{antisway, ControllerKind, ExactModel, Params, ShaperKind, Shaping};
 use slewsway::scenario;
 use std::hint::black_box;
 
@@ -70,6 +72,20 @@ fn bench(c: &mut Criterion) {
         let p = with(kind, sensor);
         g.bench_function(name, |b| b.iter(|| run(&p, false, t_end)));
     }
+    // On top of ZVD (its plan 11 s longer): the feedback follows the plan's
+    // own sway, a second model of the crane run alongside.
+    let zvd = |kind| {
+        let mut p = with(kind, SensorSpec::default());
+        p.shaper = Shaping::new(ShaperKind::Zvd);
+        p
+    };
+    let (zvd_open, zvd_lqr) = (zvd(ControllerKind::None), zvd(ControllerKind::Lqr));
+    g.bench_function("zvd_open_loop", |b| {
+        b.iter(|| run(&zvd_open, false, t_end + 11.0))
+    });
+    g.bench_function("zvd_lqr_20hz", |b| {
+        b.iter(|| run(&zvd_lqr, false, t_end + 11.0))
+    });
     // As a user sees it: the output grid of 0.01 s (simulate's default dt,
     // the app's recording).
     let lqr = with(ControllerKind::Lqr, SensorSpec::default());

@@ -47,4 +47,8 @@ grid_general = mean("control", "open_loop_general_step_grid_100hz")
 grid_lqr = mean("control", "lqr_20hz_grid_100hz")
 print(f"control on the 0.01 s grid: LQR {grid_lqr/1e6:.2f} ms -> {grid_lqr/grid_open:.2f}x the open loop "
       f"({grid_open/1e6:.2f} ms), {grid_lqr/grid_general:.2f}x it on the general step ({grid_general/1e6:.2f} ms)")
+zvd_open = mean("control", "zvd_open_loop")
+zvd_lqr = mean("control", "zvd_lqr_20hz")
+print(f"control on ZVD: LQR {zvd_lqr/1e6:.2f} ms per 51 s -> {zvd_lqr/zvd_open:.2f}x ZVD open loop "
+      f"({zvd_open/1e6:.2f} ms); unshaped LQR over unshaped open loop {mean('control', 'lqr_20hz')/open_loop:.2f}x")
 PY

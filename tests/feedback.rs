@@ -10,7 +10,9 @@
 use slewsway::physics::control::Track;
 use slewsway::physics::params::SensorSpec;
 use slewsway::physics::sensor::Sensor;
-use slewsway::physics::{antisway, ControllerKind, ExactModel, Motions, Params, Sample};
+use slewsway::physics::{
+    antisway, ControllerKind, ExactModel, Motions, Params, Sample, ShaperKind,
+};
 use slewsway::report::Measures;
 use slewsway::scenario;
 
@@ -60,20 +62,25 @@ fn camera() -> SensorSpec {
 
 #[test]
 fn a_controlled_run_equals_its_recorded_commands_replayed() {
-    let mut p = preset("feedback-stop");
-    p.control.sensor = camera();
-    let mut controlled = antisway::model(&p).unwrap();
-    let a = samples(&mut controlled, 10.0, 400);
-    let record = controlled.control().unwrap().record().to_vec();
-    assert_eq!(record.len(), 801, "one command per control instant to 40 s");
-    assert!(record.iter().any(|c| c.slew.unwrap() != 0.0));
-    // The same crane without its controller, played the recorded track.
-    let open = with(p, ControllerKind::None);
-    let mut replay = ExactModel::new(&open, antisway::planned(&open).unwrap())
-        .unwrap()
-        .with_controller(Box::new(Track::new(record)));
-    let b = samples(&mut replay, 10.0, 400);
-    same(&a, &b);
+    // Unshaped, and on top of ZVD (where the controller follows the plan's
+    // own sway, a second model run alongside).
+    for shaper in [ShaperKind::None, ShaperKind::Zvd] {
+        let mut p = preset("feedback-stop");
+        p.control.sensor = camera();
+        p.shaper = slewsway::physics::Shaping::new(shaper);
+        let mut controlled = antisway::model(&p).unwrap();
+        let a = samples(&mut controlled, 10.0, 400);
+        let record = controlled.control().unwrap().record().to_vec();
+        assert_eq!(record.len(), 801, "one command per control instant to 40 s");
+        assert!(record.iter().any(|c| c.slew.unwrap() != 0.0));
+        // The same crane without its controller, played the recorded track.
+        let open = with(p, ControllerKind::None);
+        let mut replay = ExactModel::new(&open, antisway::planned(&open).unwrap())
+            .unwrap()
+            .with_controller(Box::new(Track::new(record)));
+        let b = samples(&mut replay, 10.0, 400);
+        same(&a, &b);
+    }
 }
 
 #[test]
@@ -247,70 +254,100 @@ fn feedback_halves_a_gusts_excursion() {
     }
 }
 
-/// The sway a shaped plan gives the linear pendulum, which the feedback
-/// leaves to the shaper: solved exactly between the plan's corners it
-/// equals a fine RK4 integration of λ̈ = a − k²λ; under ZVD it ends at
-/// rest (the shaper's design), unshaped it does not; and it follows the
-/// exact model's trailing sway x1 of the open-loop shaped run.
+/// Shaper + feedback is never worse than either alone: on the tower
+/// crane's stop, with the ideal sensor and with a camera, every shaper
+/// under PD and under LQR settles no later than the shaper alone and than
+/// the controller alone (`None`, never settling, is the latest). With a
+/// gust in the middle of the move, which no shaper plans for, it settles
+/// where the shaper alone does not (ZV + LQR there settles 4 % later than
+/// LQR alone, whose move ends 5.5 s sooner).
 #[test]
-fn a_shaped_plans_reference_sway_is_the_linear_pendulums() {
-    use slewsway::physics::control::ReferenceSway;
-    use slewsway::physics::operator::Axis;
-    let mut p = preset("feedback-stop");
-    p.control.kind = ControllerKind::None;
-    let k = (p.gravity / p.length).sqrt();
-    let residual = |p: &Params| {
-        let motions = antisway::planned(p).unwrap();
-        let corners = [
-            motions.axis_breakpoints(Axis::Slew),
-            motions.axis_breakpoints(Axis::Trolley),
-        ];
-        let end = motions.rest_time().unwrap() + 5.0;
-        let mut r = ReferenceSway::new();
-        // RK4 of the same equation, 0.1 ms steps, the plan's acceleration
-        // taken at each step's middle (a corner inside a step costs under
-        // a h/2 of rate).
-        let accel = |t: f64| {
-            let m = motions.planned_at(t);
-            m.radius.value * m.slew.accel
-        };
-        let (mut x, mut v, h) = (0.0_f64, 0.0_f64, 1e-4);
-        let mut exact = ExactModel::new(p, motions.clone()).unwrap();
-        let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
-        for i in 1..=(end / 0.05).round() as u32 {
-            let t = f64::from(i) * 0.05;
-            r.advance(t, &motions, [&corners[0], &corners[1]], k);
-            for j in 0..500 {
-                let a = accel(t - 0.05 + (f64::from(j) + 0.5) * h);
-                let f = |x: f64| a - k * k * x;
-                let (k1x, k1v) = (v, f(x));
-                let (k2x, k2v) = (v + 0.5 * h * k1v, f(x + 0.5 * h * k1x));
-                let (k3x, k3v) = (v + 0.5 * h * k2v, f(x + 0.5 * h * k2x));
-                let (k4x, k4v) = (v + h * k3v, f(x + h * k3x));
-                x += h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
-                v += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
-            }
-            let (lag, rate) = r.lag[0];
-            assert!((lag - x).abs() < 1e-4, "t {t}: {lag} against {x}");
-            assert!((rate - v).abs() < 1e-4, "t {t}: {rate} against {v}");
-            exact.advance_to(t).unwrap();
-            let x1 = exact.sample().payload_in_boom.x;
-            worst = worst.max((lag - x1).abs());
-            largest = largest.max(x1.abs());
-        }
-        let (lag, rate) = r.lag[0];
-        (lag.hypot(rate / k), worst / largest)
+fn shaper_and_feedback_are_never_worse_than_either_alone() {
+    let settle = |p: &Params| {
+        Measures::measure(p, None, 20.0, 0.05)
+            .unwrap()
+            .settle_time
+            .unwrap_or(f64::INFINITY)
     };
-    let unshaped = residual(&p);
-    p.shaper.kind = slewsway::physics::ShaperKind::Zvd;
-    let shaped = residual(&p);
-    assert!(unshaped.0 > 0.5, "{unshaped:?}");
-    assert!(
-        shaped.0 < 1e-3 * unshaped.0,
-        "{shaped:?} against {unshaped:?}"
-    );
-    // The linear pendulum's trailing sway is the exact model's, within the
-    // slew's Coriolis and centrifugal coupling (28 % of the largest sway
-    // here; a sign wrong in either would give about 200 %).
-    assert!(shaped.1 < 0.4, "{shaped:?}");
+    let gusty = {
+        let mut p = preset("feedback-stop");
+        p.wind.area = 15.0;
+        p.wind.gust_speed = 10.0;
+        p.wind.gust_start = 12.0;
+        p.wind.gust_duration = 8.0;
+        p
+    };
+    let mut noisy = preset("feedback-stop");
+    noisy.control.sensor = camera();
+    for (case, base, against_feedback) in [
+        ("the stop", preset("feedback-stop"), true),
+        ("with a camera", noisy, true),
+        ("a gust in the move", gusty, false),
+    ] {
+        for shaper in [
+            ShaperKind::Zv,
+            ShaperKind::Zvd,
+            ShaperKind::Ei,
+            ShaperKind::Exact,
+        ] {
+            let mut shaped = with(base, ControllerKind::None);
+            shaped.shaper = slewsway::physics::Shaping::new(shaper);
+            let alone = settle(&shaped);
+            for kind in [ControllerKind::Pd, ControllerKind::Lqr] {
+                let fed = settle(&with(base, kind));
+                let both = settle(&with(shaped, kind));
+                assert!(
+                    both.is_finite() && both <= alone && (both <= fed || !against_feedback),
+                    "{case}, {shaper:?} + {kind:?}: settles in {both} s, \
+                     the shaper alone {alone} s, {kind:?} alone {fed} s"
+                );
+            }
+        }
+    }
+}
+
+/// On an undisturbed run the feedback leaves a shaper that cancels its sway
+/// alone: the exact shaper's stop under LQR is its open-loop stop (the
+/// correction a rounding of the prediction, the payload within a
+/// micrometre); under a gust the same controller acts.
+#[test]
+fn feedback_leaves_an_undisturbed_exact_shaper_alone() {
+    let mut p = with(preset("feedback-stop"), ControllerKind::None);
+    p.shaper = slewsway::physics::Shaping::new(slewsway::physics::ShaperKind::Exact);
+    let plan = antisway::planned(&p).unwrap();
+    let end = plan.rest_time().unwrap() + 10.0;
+    let n = (end * 20.0).ceil() as u32;
+    let open = samples(&mut ExactModel::new(&p, plan.clone()).unwrap(), 20.0, n);
+    let largest = |model: &ExactModel| {
+        model
+            .control()
+            .unwrap()
+            .record()
+            .iter()
+            .map(|c| {
+                c.slew
+                    .unwrap_or(0.0)
+                    .abs()
+                    .max(c.trolley.unwrap_or(0.0).abs())
+            })
+            .fold(0.0, f64::max)
+    };
+    let mut fed = ExactModel::new(&with(p, ControllerKind::Lqr), plan.clone()).unwrap();
+    let closed = samples(&mut fed, 20.0, n);
+    assert!(largest(&fed) < 1e-6, "largest deflection {}", largest(&fed));
+    let apart = open
+        .iter()
+        .zip(&closed)
+        .map(|(a, b)| (a.payload_in_world - b.payload_in_world).length())
+        .fold(0.0, f64::max);
+    assert!(apart < 1e-6, "{apart} m apart");
+    // A gust the plan does not know of: the feedback moves the axes.
+    let mut gusty = with(p, ControllerKind::Lqr);
+    gusty.wind.area = 15.0;
+    gusty.wind.gust_speed = 10.0;
+    gusty.wind.gust_start = 12.0;
+    gusty.wind.gust_duration = 8.0;
+    let mut fed = ExactModel::new(&gusty, antisway::planned(&gusty).unwrap()).unwrap();
+    samples(&mut fed, 20.0, n);
+    assert!(largest(&fed) > 0.05, "largest deflection {}", largest(&fed));
 }

@@ -46,10 +46,15 @@
 //! The equilibrium both damp about is where the load hangs still below the
 //! tip: under the mean wind, the slew's centrifugal pull (eq 21's y_dyn)
 //! and leaning back by u/g under the plan's own tip acceleration u. Under a
-//! shaped plan (without a hook block) the lean gives way to the sway the
-//! plan itself gives the linear pendulum ([`ReferenceSway`]): the shaper's
-//! sway, which ends at rest by design, is left to the shaper, and the
-//! feedback corrects what is left of it (shaper + feedback).
+//! shaped prescribed plan (without a hook block; not the operator's live
+//! assist, whose end is not known ahead) the lean gives way, until the plan
+//! ends, to the sway the plan itself gives the crane: the exact model of
+//! the same crane on the same plan without feedback, gust or turbulence,
+//! run alongside ([`ControlLoop::follows_reference`]). The shaper's own
+//! sway is left to the shaper, so an undisturbed run of a shaper that
+//! cancels its sway is that shaper's run; the feedback corrects what the
+//! shaper does not plan (a gust, a crane other than its design) during the
+//! move, and after it whatever sway is left (shaper + feedback).
 //!
 //! A sampled sensor's readings are turned into a sway and its rate by
 //! [`super::sensor::estimate`] over the last tenth of a sway period (at
@@ -71,6 +76,18 @@ use std::fmt;
 pub struct Measured {
     pub offset: [f64; 2],
     pub rate: [f64; 2],
+}
+
+impl Measured {
+    /// The lags λ (m) and their rates (m/s), slew and trolley, about the
+    /// equilibrium `eq` (boom axes, m): λ = x1 − x_eq for the slew (x1
+    /// trailing), λ = −(y1 − y_eq) for the trolley (y1 radial).
+    pub fn lags(&self, eq: [f64; 2]) -> [(f64, f64); 2] {
+        [
+            (self.offset[0] - eq[0], self.rate[0]),
+            (-(self.offset[1] - eq[1]), -self.rate[1]),
+        ]
+    }
 }
 
 /// One axis as a controller sees it: its state (plan plus correction), the
@@ -118,10 +135,11 @@ pub struct ControlInput<'a> {
     /// Where the tip holds the payload still against the wind's change from
     /// its mean: the tip offsets s* the correction aims at (slew, trolley), m.
     pub hold: [f64; 2],
-    /// Under a shaped plan, the sway the plan itself gives the linear
-    /// pendulum (the lag λ_ref, m, and its rate, m/s, per axis: see
-    /// [`ReferenceSway`]): the sway the shaper means, which the feedback
-    /// leaves alone (the equilibrium then has no lean of its own).
+    /// Under a shaped plan, until it ends: the sway the plan itself gives
+    /// the crane without feedback or disturbance (the lag λ_ref, m, and its
+    /// rate, m/s, per axis: see [`ControlLoop::follows_reference`]), which
+    /// the feedback leaves to the shaper (the equilibrium then has no lean
+    /// of its own). Zero otherwise.
     pub reference: [(f64, f64); 2],
 }
 
@@ -179,12 +197,12 @@ impl ControlInput<'_> {
     /// λ = x1 − x_eq for the slew, λ = −(y1 − y_eq) for the trolley.
     pub fn lags(&self) -> Lags {
         let (eq_m, eq_p) = self.equilibrium;
-        let [(rx, rx_rate), (ry, ry_rate)] = self.reference;
         let lag = |m: &Measured, eq: [f64; 2]| {
-            [
-                (m.offset[0] - eq[0] - rx, m.rate[0] - rx_rate),
-                (-(m.offset[1] - eq[1]) - ry, -m.rate[1] - ry_rate),
-            ]
+            let own = m.lags(eq);
+            [0, 1].map(|i| {
+                let (r, r_rate) = self.reference[i];
+                (own[i].0 - r, own[i].1 - r_rate)
+            })
         };
         match self.exact {
             Some((measured, payload)) => Lags {
@@ -550,70 +568,9 @@ pub struct ControlLoop {
     hoist: bool,
     /// The plan's corners per axis (slew, trolley, hoist).
     corners: [Vec<f64>; 3],
-    /// Under a shaped plan on a single pendulum: the sway the plan gives
-    /// the linear model, which the feedback leaves to the shaper.
-    reference: Option<ReferenceSway>,
-}
-
-/// The sway a shaped plan gives the linear pendulum (eq 15 without the
-/// frame's turning): per axis λ̈_ref = a − k² λ_ref, a the plan's tip
-/// acceleration (R φ̈ on the slew, R̈ on the trolley), k = √(g/l), from rest
-/// at t = 0; solved exactly between the plan's corners, where a is
-/// constant. A shaper plans it to end at rest, so the feedback that acts on
-/// the sway less λ_ref corrects only what the shaper leaves (the model's
-/// nonlinearity, a disturbance) and does not undo the shaper's own sway.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReferenceSway {
-    /// The time it is at, s.
-    pub t: f64,
-    /// λ_ref (m) and λ̇_ref (m/s), slew and trolley.
-    pub lag: [(f64, f64); 2],
-}
-
-impl ReferenceSway {
-    /// At rest at t = 0.
-    pub fn new() -> Self {
-        ReferenceSway {
-            t: 0.0,
-            lag: [(0.0, 0.0); 2],
-        }
-    }
-
-    /// Advances to `t` under `motions`' plan, whose accelerations change
-    /// only at `corners` (slew, trolley), at sway frequency `k` (rad/s).
-    pub fn advance(&mut self, t: f64, motions: &Motions, corners: [&[f64]; 2], k: f64) {
-        if !(t > self.t && k > 0.0) {
-            return;
-        }
-        let mut cuts: Vec<f64> = corners
-            .iter()
-            .flat_map(|c| c.iter().copied())
-            .filter(|&c| c > self.t && c < t)
-            .chain([t])
-            .collect();
-        cuts.sort_by(f64::total_cmp);
-        let mut from = self.t;
-        for to in cuts {
-            if to <= from {
-                continue;
-            }
-            let mid = motions.planned_at(0.5 * (from + to));
-            let accel = [mid.radius.value * mid.slew.accel, mid.radius.accel];
-            let (sin, cos) = (k * (to - from)).sin_cos();
-            for (lag, a) in self.lag.iter_mut().zip(accel) {
-                let (x, v) = (lag.0 - a / (k * k), lag.1);
-                *lag = (a / (k * k) + x * cos + v / k * sin, -x * k * sin + v * cos);
-            }
-            from = to;
-        }
-        self.t = t;
-    }
-}
-
-impl Default for ReferenceSway {
-    fn default() -> Self {
-        Self::new()
-    }
+    /// Whether the feedback leaves a shaped plan's own sway to the shaper
+    /// (a shaped plan on a single pendulum).
+    follows: bool,
 }
 
 /// The axes a correction acts on, in the order of [`Correction::new`]'s limits.
@@ -632,15 +589,31 @@ impl ControlLoop {
             record: Vec::new(),
             hoist: params.hoist.is_some(),
             corners: AXES.map(|a| motions.axis_breakpoints(a)),
-            reference: (params.shaper.is_on() && params.hook_mass == 0.0).then(ReferenceSway::new),
+            follows: Self::follows(params, motions),
         }
     }
 
-    /// Whether the feedback leaves a shaped plan's own sway to the shaper
-    /// ([`ReferenceSway`]); otherwise the equilibrium leans back by the
-    /// plan's acceleration over g.
+    /// Whether the feedback leaves a shaped plan's own sway to the shaper:
+    /// until the plan ends it acts on the sway less the sway the plan
+    /// gives the crane by itself (without feedback, gust or turbulence;
+    /// [`ControlInput::reference`], which the model runs alongside), so
+    /// that it corrects only what the shaper does not plan (a disturbance,
+    /// a crane other than the design's) and leaves what the shaper cancels
+    /// to the shaper; after the plan ends, whatever sway is left. Otherwise
+    /// the equilibrium leans back by the plan's acceleration over g.
     pub fn follows_reference(&self) -> bool {
-        self.reference.is_some()
+        self.follows
+    }
+
+    /// Whether a run of `params` on `motions` follows its plan's own sway
+    /// ([`ControlLoop::follows_reference`]): a shaped plan without a hook
+    /// block, prescribed rather than an operator's (whose end is not known
+    /// before the operator stops: a live run and its replay must give the
+    /// same commands).
+    pub fn follows(params: &Params, motions: &Motions) -> bool {
+        params.shaper.is_on()
+            && params.hook_mass == 0.0
+            && !matches!(motions.slew, super::motions::SlewProfile::Operated(_))
     }
 
     /// The correction `params`' axes allow: the slew at ω and its
@@ -725,18 +698,9 @@ impl ControlLoop {
             }
         };
         let exact = if spec.is_ideal() { input.exact } else { None };
-        let reference = match &mut self.reference {
-            Some(r) => {
-                let [slew, trolley, _] = &self.corners;
-                r.advance(t, motions, [slew, trolley], input.sway_frequency());
-                r.lag
-            }
-            None => input.reference,
-        };
         let input = ControlInput {
             readings: &readings,
             exact,
-            reference,
             ..input
         };
         let d = self.controller.command(&input);

@@ -64,7 +64,7 @@ use super::lqr::HookModel;
 use super::motions::{Motions, OperatorError, SlewProfile};
 use super::operator::{Axis, Command};
 use super::paper_step;
-use super::params::{ParamError, Params};
+use super::params::{Control, ControllerKind, ParamError, Params};
 use super::sample::{Sample, Work};
 use super::step_size::{default_step, transient_rate, RAMP_START};
 use glam::DVec3;
@@ -175,6 +175,10 @@ pub struct ExactModel {
     momentum0: f64,
     /// Feedback: the controller, its sensor and its record (`None`: open loop).
     control: Option<Box<ControlLoop>>,
+    /// Feedback following a shaped plan ([`ControlLoop::follows_reference`]):
+    /// the same crane on the plan without feedback, gust or turbulence, at
+    /// the last control instant, until the plan ends.
+    prediction: Option<Box<ExactModel>>,
 }
 
 impl ExactModel {
@@ -233,6 +237,7 @@ impl ExactModel {
             impulse: 0.0,
             momentum0: 0.0,
             control: None,
+            prediction: None,
         };
         (m.energy0, _, m.momentum0) = m.totals();
         if let Some(c) = controller {
@@ -256,7 +261,26 @@ impl ExactModel {
             &self.motions,
             controller,
         )));
+        self.prediction = self.predicted().map(Box::new);
         self
+    }
+
+    /// The run a controller following a shaped plan leaves the sway of to
+    /// the shaper: the same crane on the plan without feedback, gust or
+    /// turbulence (`None` where it does not follow one).
+    fn predicted(&self) -> Option<ExactModel> {
+        if !ControlLoop::follows(&self.params, &self.motions) {
+            return None;
+        }
+        let p = Params {
+            control: Control {
+                kind: ControllerKind::None,
+                ..self.params.control
+            },
+            wind: self.params.wind.mean(),
+            ..self.params
+        };
+        ExactModel::new(&p, self.motions.clone().with_correction(None)).ok()
     }
 
     /// The control loop, if the run has one (its sensor and the commands
@@ -290,6 +314,15 @@ impl ExactModel {
         if let Some(c) = &mut self.control {
             c.replanned(&motions);
         }
+        let now = self.t;
+        let followed = self.prediction.as_mut().is_some_and(|p| {
+            let ok = p.advance_to(now).is_ok();
+            p.set_motions(motions.clone().with_correction(None));
+            ok
+        });
+        if !followed {
+            self.prediction = None;
+        }
         self.breakpoints = breakpoints(&motions, &self.air);
         self.driven = self.driven.take().map(|d| d.following(&motions));
         self.motions = motions;
@@ -308,6 +341,7 @@ impl ExactModel {
             control.replanned(&self.motions);
         }
         let now = self.t;
+
         // The model only goes forward: the corners passed are dropped (but
         // the last, where the step stands), those ahead are the new motions'.
         let passed = self.breakpoints.partition_point(|&b| b <= now);
@@ -540,7 +574,8 @@ impl ExactModel {
         control.sample(t, measured.offset, tip);
         if control.is_instant(t) {
             let lean = !control.follows_reference();
-            let input = self.control_input(t, (control.period(), lean), measured, payload);
+            let mut input = self.control_input(t, (control.period(), lean), measured, payload);
+            input.reference = self.reference_sway(t, control.period());
             let corners = control.act(input, &mut self.motions);
             for c in corners {
                 let i = self.breakpoints.partition_point(|&b| b < c);
@@ -550,6 +585,28 @@ impl ExactModel {
             }
         }
         self.control = Some(control);
+    }
+
+    /// The lags of the plan's own sway at the control instant `t` (until
+    /// the plan ends; zero after, or without a prediction): the
+    /// prediction's, about its equilibrium without the plan's lean.
+    fn reference_sway(&mut self, t: f64, period: f64) -> [(f64, f64); 2] {
+        if self.motions.rest_time().is_some_and(|end| t >= end) {
+            self.prediction = None;
+        }
+        let Some(p) = self.prediction.as_mut() else {
+            return [(0.0, 0.0); 2];
+        };
+        if p.advance_to(t).is_err() {
+            self.prediction = None;
+            return [(0.0, 0.0); 2];
+        }
+        let (measured, _) = p.bodies();
+        let eq = p
+            .control_input(t, (period, false), measured, measured)
+            .equilibrium
+            .0;
+        measured.lags(eq)
     }
 
     /// The measured body (the hook, else the payload) and the payload now:

@@ -839,6 +839,18 @@ impl Wind {
         }
     }
 
+    /// The same air with its mean wind only: no gust, no turbulence.
+    pub fn mean(&self) -> Wind {
+        Wind {
+            gust_speed: 0.0,
+            gust_start: 0.0,
+            gust_duration: 0.0,
+            turbulence: 0.0,
+            seed: 0.0,
+            ..*self
+        }
+    }
+
     /// Whether the air moves (a mean wind, a gust or turbulence).
     pub fn blows(&self) -> bool {
         self.speed > 0.0 || self.gust_speed > 0.0
