@@ -2,6 +2,10 @@
 //! at its default step and at half of it (more accurate than scipy's DOP853 at
 //! rtol 1e-10, whose end point is about 4e-10 m off).
 //!
+//! Also: the driven boom with a hoist against the plain crane (`machine`),
+//! the compiled peer at equal accuracy (`peer`), and the hook block's and
+//! the wind's cost on the tower crane (`hook_wind`).
+//!
 //! Compare with scipy's solve_ivp DOP853 on the same problem in one run:
 //! `bash scripts/compare-scipy.sh` (runs this benchmark and
 //! `benches/scipy_reference.py`, prints the ratios).
@@ -489,12 +493,58 @@ fn peer_at_equal_error(c: &mut Criterion) {
     g.finish();
 }
 
+/// The hook block's and the wind's cost (issue 20): `tower-crane-wind`'s
+/// driven 90° slew with its container for 120 s (the gust at 60–70 s),
+/// each at its default step, with and without the hook block and in its
+/// wind or in still air (the same container's drag: every case takes the
+/// general step).
+fn hook_wind(c: &mut Criterion) {
+    let tower = slewsway::scenario::preset("tower-crane-wind")
+        .and_then(|s| s.params("tower-crane-wind"))
+        .expect("a preset");
+    let single = Params {
+        hook_mass: 0.0,
+        rigging_length: 0.0,
+        ..tower
+    };
+    let still = |p: Params| Params {
+        wind: p.wind.still(),
+        ..p
+    };
+    let mut g = c.benchmark_group("hook_wind");
+    g.sample_size(20);
+    for (name, p) in [
+        ("single_still_120s", still(single)),
+        ("single_wind_120s", single),
+        ("double_still_120s", still(tower)),
+        ("double_wind_120s", tower),
+    ] {
+        let m = antisway::model(&p).expect("valid");
+        let mut probe = m.clone();
+        probe.advance_to(120.0).expect("converges");
+        eprintln!(
+            "{name}: default step {:.6} s, {} steps",
+            m.max_step(),
+            probe.steps()
+        );
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut m = m.clone();
+                m.advance_to(black_box(120.0)).expect("converges");
+                black_box(m.sample())
+            })
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     nonlinear,
     sweep_256,
     compiled_peer,
     machine,
-    peer_at_equal_error
+    peer_at_equal_error,
+    hook_wind
 );
 criterion_main!(benches);

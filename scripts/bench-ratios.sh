@@ -2,11 +2,11 @@
 # The exact model's speed ratios, each from one run of `cargo bench --bench
 # nonlinear` (criterion means): slewsway against the compiled peer
 # (ode_solvers' Dop853 at the tolerance that gives slewsway's Jacobi drift),
-# and the driven boom with hoisting against the plain paper crane per
-# simulated second.
+# the driven boom with hoisting against the plain paper crane per simulated
+# second, and the hook block's and the wind's cost on tower-crane-wind.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo bench --bench nonlinear -- 'peer|machine' 2>&1 | grep -E "^(peer|machine|plain|driven)|time:|position error" || true
+cargo bench --bench nonlinear -- 'peer|machine|hook_wind' 2>&1 | grep -E "^(peer|machine|plain|driven|hook_wind|single|double)|time:|position error" || true
 cargo bench --bench shaping 2>&1 | grep -E "^(shaping|boom)|time:" || true
 cargo bench --bench control 2>&1 | grep -E "^(control|steps)|time:" || true
 python3 - <<'PY'
@@ -24,6 +24,11 @@ print(f"compiled peer: ode_solvers Dop853 at its drift floor {peer/1e6:.2f} ms, 
 print(f"               (Dop853 at rtol 1e-10, 100x slewsway's drift: {loose/1e6:.2f} ms, {loose/ours:.1f}x)")
 plain, driven = mean("machine", "plain_100s"), mean("machine", "driven_hoist_100s")
 general = mean("machine", "plain_general_step_100s")
+still, windy = mean("hook_wind", "single_still_120s"), mean("hook_wind", "single_wind_120s")
+double_still, double_windy = mean("hook_wind", "double_still_120s"), mean("hook_wind", "double_wind_120s")
+print(f"hook_wind (tower-crane-wind, 120 s): single {still/1e6:.2f} ms in still air, {windy/1e6:.2f} ms in the wind "
+      f"({windy/still:.2f}x); double {double_still/1e6:.2f} ms ({double_still/still:.2f}x the single), "
+      f"{double_windy/1e6:.2f} ms in the wind ({double_windy/double_still:.2f}x)")
 print(f"machine: plain {plain/1e6:.2f} ms, driven + hoist {driven/1e6:.2f} ms per 100 s -> {driven/plain:.2f}x the plain cost")
 print(f"         (the general step on the plain crane: {general/1e6:.2f} ms, {general/plain:.2f}x; "
       f"driven + hoist over that: {driven/general:.2f}x)")
