@@ -29,6 +29,10 @@ if [ "${#missing[@]}" -gt 0 ]; then
 fi
 rustup component add rustfmt clippy >/dev/null 2>&1 || true
 
+# A fresh machine builds each crate once: incremental state would only take
+# disk (1.9 GB on a clean clone), and CI's disk is what failed at stop 29.
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
+
 # lavapipe warns when no XDG runtime dir is set; harmless, but noisy.
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-/tmp}"
 
