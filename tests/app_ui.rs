@@ -55,14 +55,11 @@ fn paused() -> AppOptions {
     }
 }
 
-/// Pixels of a 1280 × 720 snapshot that may differ (0.03 %): room for the
-/// edge pixels whose coverage flips where lavapipe runs on another CPU
-/// (its JIT's vector width and reciprocal estimates differ between
-/// processors) or, here, as the tests share the machine (measured: at most
-/// 2). It is the headless renderer's allowance (64 of 480 × 270,
-/// `tests/render_snapshots.rs`) scaled to the 3D view's area in the window;
-/// a change of what is drawn moves more: a line of label text some 400.
-const EDGE_PIXELS: usize = 256;
+/// Pixels of a 1280 × 720 snapshot that may differ: lavapipe rasterises a
+/// few edge pixels of the 3D view differently from run to run as the
+/// tests share the machine (measured: at most 2), while any change of what
+/// is drawn moves hundreds.
+const EDGE_PIXELS: usize = 8;
 
 /// Compares the window with `tests/snapshots/{name}.png`.
 fn snapshot(h: &mut Harness<'_, SlewswayApp>, name: &str) {
