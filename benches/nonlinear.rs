@@ -283,23 +283,34 @@ fn machine(c: &mut Criterion) {
             antisway::model(&driven).expect("valid"),
         ),
     ] {
-        let mut probe = m.clone();
-        probe.advance_to(100.0).expect("converges");
-        eprintln!(
-            "{name}: default step {:.6} s, {} steps; energy residual at 100 s {:.2e} J",
-            m.max_step(),
-            probe.steps(),
-            probe.sample().energy_residual.unwrap_or(0.0)
-        );
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                let mut m = m.clone();
-                m.advance_to(black_box(100.0)).expect("converges");
-                black_box(m.sample())
-            })
-        });
+        bench_run(&mut g, name, m, 100.0);
     }
     g.finish();
+}
+
+/// Prints `m`'s default step, its steps to `t_end` (s) and its energy
+/// residual there, then benches the run of a copy of it to `t_end`.
+fn bench_run(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    m: ExactModel,
+    t_end: f64,
+) {
+    let mut probe = m.clone();
+    probe.advance_to(t_end).expect("converges");
+    eprintln!(
+        "{name}: default step {:.6} s, {} steps; energy residual at {t_end} s {:.2e} J",
+        m.max_step(),
+        probe.steps(),
+        probe.sample().energy_residual.unwrap_or(0.0)
+    );
+    g.bench_function(name, |b| {
+        b.iter(|| {
+            let mut m = m.clone();
+            m.advance_to(black_box(t_end)).expect("converges");
+            black_box(m.sample())
+        })
+    });
 }
 
 /// The crane of `params` following `motions` as a system for Dop853: the
@@ -519,21 +530,7 @@ fn hook_wind(c: &mut Criterion) {
         ("double_still_120s", still(tower)),
         ("double_wind_120s", tower),
     ] {
-        let m = antisway::model(&p).expect("valid");
-        let mut probe = m.clone();
-        probe.advance_to(120.0).expect("converges");
-        eprintln!(
-            "{name}: default step {:.6} s, {} steps",
-            m.max_step(),
-            probe.steps()
-        );
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                let mut m = m.clone();
-                m.advance_to(black_box(120.0)).expect("converges");
-                black_box(m.sample())
-            })
-        });
+        bench_run(&mut g, name, antisway::model(&p).expect("valid"), 120.0);
     }
     g.finish();
 }
