@@ -35,7 +35,7 @@
 //!   [s_x, ṡ_x, λ_x, λ̇_x, s_y, ṡ_y, λ_y, λ̇_y] at the current slew rate
 //!   (its Coriolis coupling 2φ̇), with one each axis's linearised double
 //!   pendulum [s, ṡ, λ_h, λ̇_h, λ_p, λ̇_p] at rest; redesigned when the
-//!   cable length or the radius has moved by 1 % or the slew rate by 5 % of
+//!   cable length has moved by 1 %, the radius by 5 % or the slew rate by 5 % of
 //!   k, and when the plan comes to its stop. Weights ([`LQR_WEIGHTS`]):
 //!   while the plan moves, the tip's offset from it, the sway and the
 //!   acceleration; once it has stopped, the payload's displacement from
@@ -297,9 +297,14 @@ impl Controller for Pd {
     }
 }
 
-/// How far the cable length or the radius may move before the LQR is
-/// redesigned (relative).
+/// How far the cable length may move before the LQR is redesigned
+/// (relative).
 pub const REDESIGN: f64 = 0.01;
+/// How far the radius may move before the LQR is redesigned (relative):
+/// it enters the design only through the slew's acceleration limit at the
+/// tip, a Bryson weight (the largest acceptable acceleration), which a few
+/// per cent do not change in any sense that matters.
+pub const REDESIGN_RADIUS: f64 = 0.05;
 /// How far the slew rate may move before the LQR is redesigned, as a
 /// fraction of the sway frequency k.
 pub const REDESIGN_RATE: f64 = 0.05;
@@ -318,7 +323,7 @@ struct DesignPoint {
 impl DesignPoint {
     fn near(&self, other: &DesignPoint, k: f64) -> bool {
         (self.length - other.length).abs() <= REDESIGN * other.length
-            && (self.radius - other.radius).abs() <= REDESIGN * other.radius
+            && (self.radius - other.radius).abs() <= REDESIGN_RADIUS * other.radius
             && (self.rate - other.rate).abs() <= REDESIGN_RATE * k
             && self.moving == other.moving
     }
@@ -679,7 +684,10 @@ impl ControlLoop {
 
     /// The controller's turn at the control instant `t`: `input` without
     /// its readings (filled in here), the plan `motions` with the
-    /// correction, to push to. Returns the new corners (s).
+    /// correction, to push to. Returns the new corners (s): `t` where an
+    /// axis's correction changes its acceleration there, else none (a
+    /// command that changes nothing leaves the run as it was, and the next
+    /// instant is a step boundary anyway).
     pub fn act(&mut self, input: ControlInput<'_>, motions: &mut Motions) -> Vec<f64> {
         let t = input.t;
         self.next += 1;
@@ -775,13 +783,21 @@ impl ControlLoop {
             pushes.push((axis, target / max_rate, room));
         }
         // Each axis's rate reaches its command at the next instant (or moves
-        // at its room all period): the corners are the instants.
+        // at its room all period): the corners are at the instants.
+        let mut corner = false;
         if let Some(c) = motions.correction_mut() {
             for (axis, d, accel) in pushes {
-                c.axis_mut(axis).push_by(t, t_end, d, accel);
+                let r = c.axis_mut(axis);
+                let before = r.accel_before(t);
+                r.push_by(t, t_end, d, accel);
+                corner |= r.state(t).accel != before;
             }
         }
-        vec![t, t_end]
+        if corner {
+            vec![t]
+        } else {
+            Vec::new()
+        }
     }
 }
 

@@ -148,6 +148,9 @@ pub struct ExactModel {
     /// the ramp started from.
     ramp: f64,
     ramp_from: Option<f64>,
+    /// The corner the stage predictors were last forgotten at (s): a step
+    /// from a corner starts without the history of the motion before it.
+    reset_at: Option<f64>,
     /// Sweeps the last step took: the next one runs all but the last two of
     /// them without testing for convergence.
     sweeps_hint: usize,
@@ -222,6 +225,7 @@ impl ExactModel {
             typical_surprise: f64::INFINITY,
             ramp: f64::INFINITY,
             ramp_from: None,
+            reset_at: None,
             sweeps_hint: 0,
             general: !(motions.is_rigid()
                 && params.drag == 0.0
@@ -348,6 +352,10 @@ impl ExactModel {
         self.breakpoints.truncate(passed);
         if passed > 64 {
             self.breakpoints.drain(..passed - 1);
+        }
+        // The command is a corner now (as in the whole track's corners).
+        if self.breakpoints.last() != Some(&now) {
+            self.breakpoints.push(now);
         }
         self.motions.forget_before(now);
         let start = self.breakpoints.len();
@@ -734,14 +742,21 @@ impl ExactModel {
                 .get(i)
                 .copied()
                 .map_or(t_end, |b| b.min(t_end));
+            let corner = t0 == 0.0
+                || self
+                    .breakpoints
+                    .binary_search_by(|b| b.total_cmp(&t0))
+                    .is_ok();
+            // A corner of the motions: stage derivatives do not carry over
+            // (whether the last call ended there or stepped through it).
+            if corner && t0 > 0.0 && self.reset_at != Some(t0) {
+                self.reset_at = Some(t0);
+                self.predictor.reset();
+                self.solver.reset_predictor();
+            }
             // A stiff drive's transient after t = 0 and each corner: steps
             // from half its time constant, doubling (`step_size`'s ramp).
             if let Some(rate) = self.transient {
-                let corner = t0 == 0.0
-                    || self
-                        .breakpoints
-                        .binary_search_by(|b| b.total_cmp(&t0))
-                        .is_ok();
                 if corner && self.ramp_from != Some(t0) {
                     self.ramp_from = Some(t0);
                     self.ramp = RAMP_START / rate;
@@ -775,11 +790,6 @@ impl ExactModel {
                 };
                 self.step_split(from, to - from, 0)?;
                 self.t = to;
-            }
-            if segment_end < t_end {
-                // A corner of the slewing motion: stage derivatives do not carry over.
-                self.predictor.reset();
-                self.solver.reset_predictor();
             }
         }
         Ok(())

@@ -262,19 +262,40 @@ impl Predictor {
 pub fn extrapolation_weights(h: f64) -> [[f64; 2 * S]; S] {
     static UNIT: std::sync::OnceLock<[[f64; 2 * S]; S]> = std::sync::OnceLock::new();
     let unit = UNIT.get_or_init(|| {
-        let nodes: [f64; 2 * S] =
-            std::array::from_fn(|j| if j < S { C[j] - 1.0 } else { C[j - S] });
-        let basis = |j: usize, x: f64| -> f64 {
-            (0..2 * S)
-                .filter(|&m| m != j)
-                .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
-                .product()
-        };
-        std::array::from_fn(|i| {
-            std::array::from_fn(|j| (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
-        })
+        unit_extrapolation(std::array::from_fn(|j| {
+            if j < S {
+                C[j] - 1.0
+            } else {
+                C[j - S]
+            }
+        }))
     });
     unit.map(|row| row.map(|w| h * w))
+}
+
+/// [`extrapolation_weights`] from the last step's nodes alone (the cubic
+/// through them): the guess of the second step after a corner, whose
+/// history has one step.
+pub fn one_step_extrapolation_weights(h: f64) -> [[f64; S]; S] {
+    static UNIT: std::sync::OnceLock<[[f64; S]; S]> = std::sync::OnceLock::new();
+    let unit = UNIT.get_or_init(|| unit_extrapolation(C));
+    unit.map(|row| row.map(|w| h * w))
+}
+
+/// The weights w_ij, for a step of unit size, that turn stage derivatives
+/// at `nodes` (step times, the last step on [0, 1]) into the next step's
+/// increments Z_i = Σ_j w_ij f_j: the Lagrange polynomial through them,
+/// integrated by the tableau (Σ_k a_ik p(1 + c_k)).
+fn unit_extrapolation<const M: usize>(nodes: [f64; M]) -> [[f64; M]; S] {
+    let basis = |j: usize, x: f64| -> f64 {
+        (0..M)
+            .filter(|&m| m != j)
+            .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
+            .product()
+    };
+    std::array::from_fn(|i| {
+        std::array::from_fn(|j| (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
+    })
 }
 
 /// The Gauss–Legendre matrix A diagonalised for the stage solver's Newton

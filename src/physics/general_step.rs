@@ -484,7 +484,34 @@ pub fn step(
     solver: &mut GeneralSolver,
 ) -> Option<GeneralStepped> {
     let p = crane.params;
-    let nodes: [Kinematics; S] = std::array::from_fn(|i| crane.motions.at(t + C[i] * h));
+    // Every prescribed motion's acceleration is piecewise constant, and a
+    // step never straddles one of its corners: the nodes' kinematics follow
+    // from the midpoint's (one evaluation of the motions, not one a node).
+    // (A sliver of a step, a rounding wide, whose midpoint is not inside
+    // it: each node's own.)
+    let t_mid = t + 0.5 * h;
+    let nodes: [Kinematics; S] = if t < t_mid && t_mid < t + h {
+        let mid = crane.motions.at(t_mid);
+        std::array::from_fn(|i| mid.after((C[i] - 0.5) * h))
+    } else {
+        std::array::from_fn(|i| crane.motions.at(t + C[i] * h))
+    };
+    debug_assert!(
+        h < 1e-9 * (1.0 + t.abs())
+            || nodes.iter().enumerate().all(|(i, k)| {
+                let direct = crane.motions.at(t + C[i] * h);
+                let near = |a: &MoveState, b: &MoveState| {
+                    let tol = |x: f64| 1e-9 * (1.0 + x.abs());
+                    (a.value - b.value).abs() <= tol(b.value)
+                        && (a.rate - b.rate).abs() <= tol(b.rate)
+                        && (a.accel - b.accel).abs() <= tol(b.accel)
+                };
+                near(&k.slew, &direct.slew)
+                    && near(&k.length, &direct.length)
+                    && near(&k.radius, &direct.radius)
+            }),
+        "a general step from {t} s over {h} s straddles a corner of the motions"
+    );
     let air: [Air; S] = std::array::from_fn(|i| crane.air.at(t + C[i] * h));
     let done = |state: GeneralState, extras: &[f64; EXTRAS], surprise| GeneralStepped {
         state,

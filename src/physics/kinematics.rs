@@ -24,6 +24,18 @@ impl MoveState {
             accel: 0.0,
         }
     }
+
+    /// The state `dt` (s) later at this constant acceleration: exact
+    /// between two corners of a motion whose acceleration is piecewise
+    /// constant (every prescribed motion's).
+    #[inline]
+    pub fn after(self, dt: f64) -> Self {
+        MoveState {
+            value: self.value + dt * (self.rate + 0.5 * dt * self.accel),
+            rate: self.rate + dt * self.accel,
+            accel: self.accel,
+        }
+    }
 }
 
 /// Where the pivot and the cable are at one instant: the slew (φ from +x2
@@ -37,4 +49,17 @@ pub struct Kinematics {
     pub length: MoveState,
     /// R, Ṙ, R̈ (m, m/s, m/s²).
     pub radius: MoveState,
+}
+
+impl Kinematics {
+    /// Every axis `dt` (s) later at its constant acceleration
+    /// ([`MoveState::after`]).
+    #[inline]
+    pub fn after(self, dt: f64) -> Self {
+        Kinematics {
+            slew: self.slew.after(dt),
+            length: self.length.after(dt),
+            radius: self.radius.after(dt),
+        }
+    }
 }

@@ -359,6 +359,13 @@ impl RateLimited {
         }
     }
 
+    /// The unshaped acceleration just before `t` (s): that of the last
+    /// segment from before `t` (0 before the first).
+    pub fn accel_before(&self, t: f64) -> f64 {
+        let i = self.first_from(t);
+        i.checked_sub(1).map_or(0.0, |i| self.segments[i].accel)
+    }
+
     /// Every corner (a command, a rate reaching its target), in order.
     pub fn breakpoints(&self) -> Vec<f64> {
         let mut v = Vec::new();

@@ -171,7 +171,9 @@ fn solve_update_weights() -> [f64; S] {
 /// The first guess of a step's increments from the last two steps' stage
 /// derivatives (of the same size h), on the degree-7 polynomial through
 /// their eight nodes, turned into increments Z_i = h Σ_k a_ik f(1 + c_k):
-/// the general form of [`super::gauss_legendre::Predictor`].
+/// the general form of [`super::gauss_legendre::Predictor`]. With one step
+/// of history (the second step after a corner), the cubic through its
+/// four nodes.
 #[derive(Debug, Clone)]
 pub struct StagePredictor<const N: usize> {
     /// Stage derivatives by component: the older step's nodes, then the last step's.
@@ -179,6 +181,7 @@ pub struct StagePredictor<const N: usize> {
     len: usize,
     h: f64,
     weights: [[f64; 2 * S]; S],
+    weights_one: [[f64; S]; S],
 }
 
 impl<const N: usize> Default for StagePredictor<N> {
@@ -188,8 +191,20 @@ impl<const N: usize> Default for StagePredictor<N> {
             len: 0,
             h: 0.0,
             weights: [[0.0; 2 * S]; S],
+            weights_one: [[0.0; S]; S],
         }
     }
+}
+
+/// What a step's first guess came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Guess {
+    /// The stage derivatives at y0 (no history of this step size).
+    Plain,
+    /// The last step's alone.
+    OneStep,
+    /// The last two steps'.
+    TwoSteps,
 }
 
 impl<const N: usize> StagePredictor<N> {
@@ -208,6 +223,7 @@ impl<const N: usize> StagePredictor<N> {
             self.len = 0;
             self.h = h;
             self.weights = super::gauss_legendre::extrapolation_weights(h);
+            self.weights_one = super::gauss_legendre::one_step_extrapolation_weights(h);
         }
         for (hist, new) in self.history.iter_mut().zip(f) {
             hist.copy_within(S..2 * S, 0);
@@ -216,17 +232,26 @@ impl<const N: usize> StagePredictor<N> {
         self.len = (self.len + 1).min(2);
     }
 
-    /// The increments for a step of size `h`, if two steps of that size came before.
-    fn guess(&self, h: f64, z: &mut Stages<N>) -> bool {
-        if self.len < 2 || !self.same_step(h) {
-            return false;
+    /// The increments for a step of size `h`, if a step of that size came
+    /// before ([`Guess::Plain`] otherwise, `z` untouched).
+    fn guess(&self, h: f64, z: &mut Stages<N>) -> Guess {
+        if self.len == 0 || !self.same_step(h) {
+            return Guess::Plain;
+        }
+        if self.len == 1 {
+            for (zc, hist) in z.iter_mut().zip(&self.history) {
+                for (zi, w) in zc.iter_mut().zip(&self.weights_one) {
+                    *zi = w.iter().zip(&hist[S..]).map(|(a, b)| a * b).sum();
+                }
+            }
+            return Guess::OneStep;
         }
         for (zc, hist) in z.iter_mut().zip(&self.history) {
             for (zi, w) in zc.iter_mut().zip(&self.weights) {
                 *zi = w.iter().zip(hist).map(|(a, b)| a * b).sum();
             }
         }
-        true
+        Guess::TwoSteps
     }
 }
 
@@ -353,7 +378,8 @@ impl<const N: usize> StageSolver<N> {
     ) -> Option<Stepped<N>> {
         let mut z: Stages<N> = [[0.0; S]; N];
         let mut f: Stages<N> = [[0.0; S]; N];
-        let predicted = self.predictor.guess(h, &mut z);
+        let guessed = self.predictor.guess(h, &mut z);
+        let predicted = guessed != Guess::Plain;
         if !predicted {
             self.plain_guess(sys, h, y0, &mut z);
         }
@@ -405,13 +431,16 @@ impl<const N: usize> StageSolver<N> {
         });
         let integrated: [f64; EXTRAS] =
             std::array::from_fn(|e| h * (0..S).map(|i| B[i] * extras[i][e]).sum::<f64>());
+        // Judged on the full predictor only (the cubic of one step misses
+        // more on any motion).
         let surprise =
-            (predicted && self.mode == Mode::FixedPoint && self.sweeps_hint > 0).then(|| {
-                let weights = Self::weights(sys, h, y0, &z);
-                let miss = Self::change(&weights, &guess, &z, 0, N);
-                let size = Self::change(&weights, &z, &[[0.0; S]; N], 0, N);
-                miss / size.max(f64::MIN_POSITIVE)
-            });
+            (guessed == Guess::TwoSteps && self.mode == Mode::FixedPoint && self.sweeps_hint > 0)
+                .then(|| {
+                    let weights = Self::weights(sys, h, y0, &z);
+                    let miss = Self::change(&weights, &guess, &z, 0, N);
+                    let size = Self::change(&weights, &z, &[[0.0; S]; N], 0, N);
+                    miss / size.max(f64::MIN_POSITIVE)
+                });
         if !(state.iter().all(|v| v.is_finite()) && integrated.iter().all(|v| v.is_finite())) {
             self.counters.failures += 1;
             self.predictor.reset();
