@@ -525,4 +525,29 @@ mod tests {
         predictor.reset();
         assert!(predictor.guess(h).is_none(), "after a reset");
     }
+    /// From one step alone: stage derivatives that are cubics in time are
+    /// extrapolated exactly (and a quartic is not: the weights use only
+    /// that step's four nodes).
+    #[test]
+    fn the_one_step_predictor_is_exact_for_cubics() {
+        let h = 0.07;
+        let weights = one_step_extrapolation_weights(h);
+        let increments = |f: &dyn Fn(f64) -> f64| -> ([f64; S], [f64; S]) {
+            let last: [f64; S] = std::array::from_fn(|j| f(C[j] * h));
+            let next: [f64; S] = std::array::from_fn(|k| f(h + C[k] * h));
+            let guessed = std::array::from_fn(|i| (0..S).map(|j| weights[i][j] * last[j]).sum());
+            let exact = std::array::from_fn(|i| h * (0..S).map(|k| A[i][k] * next[k]).sum::<f64>());
+            (guessed, exact)
+        };
+        let miss = |(g, e): ([f64; S], [f64; S])| {
+            g.iter()
+                .zip(&e)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        };
+        let cubic = |t: f64| 0.4 - 1.3 * t + 2.1 * t * t - 5.0 * t * t * t;
+        assert!(miss(increments(&cubic)) < 1e-15, "{:?}", increments(&cubic));
+        let quartic = |t: f64| cubic(t) + 300.0 * t.powi(4);
+        assert!(miss(increments(&quartic)) > 1e-9);
+    }
 }
