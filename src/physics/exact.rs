@@ -752,7 +752,7 @@ impl ExactModel {
             if corner && t0 > 0.0 && self.reset_at != Some(t0) {
                 self.reset_at = Some(t0);
                 self.predictor.reset();
-                self.solver.reset_predictor();
+                self.solver.corner();
             }
             // A stiff drive's transient after t = 0 and each corner: steps
             // from half its time constant, doubling (`step_size`'s ramp).

@@ -282,6 +282,21 @@ pub fn one_step_extrapolation_weights(h: f64) -> [[f64; S]; S] {
     unit.map(|row| row.map(|w| h * w))
 }
 
+/// The weights e_j that give the cubic through the last step's stage
+/// derivatives at its end (the next step's start): p(t0 + h) = Σ_j e_j f_j.
+/// At a corner, the old motion's rates continued to there.
+pub fn one_step_end_weights() -> [f64; S] {
+    static END: std::sync::OnceLock<[f64; S]> = std::sync::OnceLock::new();
+    *END.get_or_init(|| {
+        std::array::from_fn(|j| {
+            (0..S)
+                .filter(|&m| m != j)
+                .map(|m| (1.0 - C[m]) / (C[j] - C[m]))
+                .product()
+        })
+    })
+}
+
 /// The weights w_ij, for a step of unit size, that turn stage derivatives
 /// at `nodes` (step times, the last step on [0, 1]) into the next step's
 /// increments Z_i = Σ_j w_ij f_j: the Lagrange polynomial through them,

@@ -46,10 +46,12 @@ pub struct GeneralState {
     pub boom: [f64; 3],
 }
 
-/// The crane on a prescribed slew at a step's nodes.
+/// The crane on a prescribed slew at a step's nodes (and at its start,
+/// for a step from a corner).
 struct Prescribed {
     nodes: [Kinematics; S],
     air: [Air; S],
+    start: Option<(Kinematics, Air)>,
     gravity: f64,
     drag: f64,
     mass: f64,
@@ -115,6 +117,20 @@ impl StageSystem<6> for Prescribed {
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) {
         put(r, 0, vec3(y, 3).cross(vec3(y, 0)));
+    }
+
+    fn start_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) -> bool {
+        let Some((k, air)) = &self.start else {
+            return false;
+        };
+        let (u, w) = (vec3(y, 0), vec3(y, 3));
+        put(r, 0, w.cross(u));
+        put(
+            r,
+            3,
+            dynamics::spin_rate(k, self.gravity, self.drag, air, u, w),
+        );
+        true
     }
 }
 
@@ -254,6 +270,7 @@ impl StageSystem<9> for DrivenBoom<'_> {
 struct HookPrescribed {
     nodes: [Kinematics; S],
     air: [Air; S],
+    start: Option<(Kinematics, Air)>,
     rig: Rigging,
     gravity: f64,
     drag: f64,
@@ -321,6 +338,19 @@ impl StageSystem<12> for HookPrescribed {
     fn kinematic_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) {
         put(r, 0, vec3(y, 6).cross(vec3(y, 0)));
         put(r, 3, vec3(y, 9).cross(vec3(y, 3)));
+    }
+
+    fn start_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) -> bool {
+        let Some((k, air)) = &self.start else {
+            return false;
+        };
+        let s = hook_state(y, 6);
+        let d = hook::hook_dynamics(k, self.gravity, self.drag, air, &self.rig, &s, None);
+        put(r, 0, s.spin.cross(s.cable));
+        put(r, 3, s.rigging_spin.cross(s.rigging));
+        put(r, 6, d.spin_rate);
+        put(r, 9, d.rigging_spin_rate);
+        true
     }
 }
 
@@ -428,7 +458,29 @@ impl GeneralSolver {
         }
     }
 
-    /// Forgets the stage history (a corner of the motions).
+    /// The next step starts at a corner of the motions
+    /// ([`StageSolver::corner`]).
+    pub fn corner(&mut self) {
+        match self {
+            GeneralSolver::Prescribed(s) => s.corner(),
+            GeneralSolver::Driven(s) => s.corner(),
+            GeneralSolver::HookPrescribed(s) => s.corner(),
+            GeneralSolver::HookDriven(s) => s.corner(),
+        }
+    }
+
+    /// Whether the next step starts at a corner: its system is given the
+    /// rates at its start.
+    fn at_corner(&self) -> bool {
+        match self {
+            GeneralSolver::Prescribed(s) => s.at_corner(),
+            GeneralSolver::Driven(s) => s.at_corner(),
+            GeneralSolver::HookPrescribed(s) => s.at_corner(),
+            GeneralSolver::HookDriven(s) => s.at_corner(),
+        }
+    }
+
+    /// Forgets the stage history.
     pub fn reset_predictor(&mut self) {
         match self {
             GeneralSolver::Prescribed(s) => s.reset_predictor(),
@@ -490,12 +542,13 @@ pub fn step(
     // (A sliver of a step, a rounding wide, whose midpoint is not inside
     // it: each node's own.)
     let t_mid = t + 0.5 * h;
-    let nodes: [Kinematics; S] = if t < t_mid && t_mid < t + h {
-        let mid = crane.motions.at(t_mid);
-        std::array::from_fn(|i| mid.after((C[i] - 0.5) * h))
-    } else {
-        std::array::from_fn(|i| crane.motions.at(t + C[i] * h))
+    let mid = (t < t_mid && t_mid < t + h).then(|| crane.motions.at(t_mid));
+    // The kinematics at `time`, `from_mid` (s) after the midpoint.
+    let at = |from_mid: f64, time: f64| match mid {
+        Some(m) => m.after(from_mid),
+        None => crane.motions.at(time),
     };
+    let nodes: [Kinematics; S] = std::array::from_fn(|i| at((C[i] - 0.5) * h, t + C[i] * h));
     debug_assert!(
         h < 1e-9 * (1.0 + t.abs())
             || nodes.iter().enumerate().all(|(i, k)| {
@@ -513,6 +566,10 @@ pub fn step(
         "a general step from {t} s over {h} s straddles a corner of the motions"
     );
     let air: [Air; S] = std::array::from_fn(|i| crane.air.at(t + C[i] * h));
+    // A step from a corner: the rates' jump there is part of its guess.
+    let corner = solver
+        .at_corner()
+        .then(|| (at(-0.5 * h, t), crane.air.at(t)));
     let done = |state: GeneralState, extras: &[f64; EXTRAS], surprise| GeneralStepped {
         state,
         work: std::array::from_fn(|i| extras[i]),
@@ -546,6 +603,7 @@ pub fn step(
             let sys = Prescribed {
                 nodes,
                 air,
+                start: corner,
                 gravity: p.gravity,
                 drag: p.drag,
                 mass: p.mass,
@@ -563,6 +621,7 @@ pub fn step(
             let sys = HookPrescribed {
                 nodes,
                 air,
+                start: corner,
                 rig,
                 gravity: p.gravity,
                 drag: p.drag,

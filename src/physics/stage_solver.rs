@@ -47,7 +47,7 @@
 // components, tableau rows), as the formulas are written.
 #![allow(clippy::needless_range_loop)]
 
-use super::gauss_legendre::{Diagonalised, A, B, S};
+use super::gauss_legendre::{Diagonalised, A, B, C, S};
 use super::linalg::{Complex, ComplexLu, Lu};
 
 /// How many quantities a system integrates alongside its state (powers,
@@ -91,6 +91,13 @@ pub trait StageSystem<const N: usize> {
     /// The kinematic rates alone (the first [`StageSystem::KINEMATIC`] of
     /// `rates`).
     fn kinematic_rates(&self, y: &[f64; N], rates: &mut [f64; N]);
+
+    /// f at the step's start for the state `y` into `rates`, where the
+    /// system has it (a step from a corner, [`StageSolver::corner`]); false
+    /// where it has not.
+    fn start_rates(&self, _y: &[f64; N], _rates: &mut [f64; N]) -> bool {
+        false
+    }
 }
 
 /// What a run's stage solves cost.
@@ -182,6 +189,10 @@ pub struct StagePredictor<const N: usize> {
     h: f64,
     weights: [[f64; 2 * S]; S],
     weights_one: [[f64; S]; S],
+    /// Whether the next step starts at a corner of the motions: guessed
+    /// from the last step's cubic and the jump of the rates at its start,
+    /// after which the history before the corner is forgotten.
+    corner: bool,
 }
 
 impl<const N: usize> Default for StagePredictor<N> {
@@ -192,6 +203,7 @@ impl<const N: usize> Default for StagePredictor<N> {
             h: 0.0,
             weights: [[0.0; 2 * S]; S],
             weights_one: [[0.0; S]; S],
+            corner: false,
         }
     }
 }
@@ -205,12 +217,33 @@ enum Guess {
     OneStep,
     /// The last two steps'.
     TwoSteps,
+    /// The last step's cubic, continued across a corner: the caller adds
+    /// the rates' jump there.
+    Corner,
 }
 
 impl<const N: usize> StagePredictor<N> {
-    /// Forgets the history (a corner of the motions, a changed step).
+    /// Forgets the history (a changed step, a failed one).
     pub fn reset(&mut self) {
         self.len = 0;
+        self.corner = false;
+    }
+
+    /// The next step starts at a corner of the motions.
+    pub fn corner(&mut self) {
+        self.corner = true;
+    }
+
+    /// The last step's cubic at its end, per component: the rates the
+    /// motion before a corner would have had at the next step's start.
+    fn continued(&self) -> [f64; N] {
+        let e = super::gauss_legendre::one_step_end_weights();
+        std::array::from_fn(|c| {
+            e.iter()
+                .zip(&self.history[c][S..])
+                .map(|(a, b)| a * b)
+                .sum()
+        })
     }
 
     fn same_step(&self, h: f64) -> bool {
@@ -219,6 +252,10 @@ impl<const N: usize> StagePredictor<N> {
 
     /// Records the stage derivatives `f` of a step of size `h`.
     fn push(&mut self, h: f64, f: &Stages<N>) {
+        if std::mem::take(&mut self.corner) {
+            // What came before the corner extrapolates nothing after it.
+            self.len = 0;
+        }
         if !self.same_step(h) {
             self.len = 0;
             self.h = h;
@@ -238,13 +275,17 @@ impl<const N: usize> StagePredictor<N> {
         if self.len == 0 || !self.same_step(h) {
             return Guess::Plain;
         }
-        if self.len == 1 {
+        if self.len == 1 || self.corner {
             for (zc, hist) in z.iter_mut().zip(&self.history) {
                 for (zi, w) in zc.iter_mut().zip(&self.weights_one) {
                     *zi = w.iter().zip(&hist[S..]).map(|(a, b)| a * b).sum();
                 }
             }
-            return Guess::OneStep;
+            return if self.corner {
+                Guess::Corner
+            } else {
+                Guess::OneStep
+            };
         }
         for (zc, hist) in z.iter_mut().zip(&self.history) {
             for (zi, w) in zc.iter_mut().zip(&self.weights) {
@@ -326,9 +367,24 @@ impl<const N: usize> StageSolver<N> {
         self.counters
     }
 
-    /// Forgets the stage history (at a corner of the motions).
+    /// Forgets the stage history.
     pub fn reset_predictor(&mut self) {
         self.predictor.reset();
+    }
+
+    /// The next step starts at a corner of the motions (an acceleration
+    /// changes there): it is guessed from the last step's cubic continued
+    /// plus the jump of the rates at its start
+    /// ([`StageSystem::start_rates`]; Z_i += h c_i Δf, one evaluation
+    /// instead of a plain guess's four), and the history before the corner
+    /// is then forgotten.
+    pub fn corner(&mut self) {
+        self.predictor.corner();
+    }
+
+    /// Whether the next step starts at a corner ([`StageSolver::corner`]).
+    pub fn at_corner(&self) -> bool {
+        self.predictor.corner
     }
 
     /// The size of component `c`'s values over the step, for judging a
@@ -378,7 +434,22 @@ impl<const N: usize> StageSolver<N> {
     ) -> Option<Stepped<N>> {
         let mut z: Stages<N> = [[0.0; S]; N];
         let mut f: Stages<N> = [[0.0; S]; N];
-        let guessed = self.predictor.guess(h, &mut z);
+        let mut guessed = self.predictor.guess(h, &mut z);
+        if guessed == Guess::Corner {
+            let mut now = [0.0; N];
+            if sys.start_rates(y0, &mut now) {
+                self.counters.evaluations += 1;
+                let before = self.predictor.continued();
+                for (c, zc) in z.iter_mut().enumerate() {
+                    let jump = now[c] - before[c];
+                    for (zi, ci) in zc.iter_mut().zip(C) {
+                        *zi += h * ci * jump;
+                    }
+                }
+            } else {
+                guessed = Guess::Plain;
+            }
+        }
         let predicted = guessed != Guess::Plain;
         if !predicted {
             self.plain_guess(sys, h, y0, &mut z);
