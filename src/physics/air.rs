@@ -45,7 +45,12 @@ impl Air {
     /// axes, m/s): ½ ρ c_w A |w − v| (w − v) / m.
     #[inline]
     pub fn force(&self, slew_angle: f64, inertial_velocity: DVec3) -> DVec3 {
-        let relative = self.wind_in_boom(slew_angle) - inertial_velocity;
+        // Still air (drag alone) needs no turn into boom axes.
+        let relative = if self.wind == [0.0, 0.0] {
+            -inertial_velocity
+        } else {
+            self.wind_in_boom(slew_angle) - inertial_velocity
+        };
         self.coefficient * relative.length() * relative
     }
 }
