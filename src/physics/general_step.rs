@@ -21,7 +21,7 @@ use super::hook::{self, BoomLoad, HookState, Rigging};
 use super::kinematics::{Kinematics, MoveState};
 use super::motions::Motions;
 use super::params::Params;
-use super::stage_solver::{StageSolver, StageSystem, EXTRAS};
+use super::stage_solver::{StageSolver, StageSystem, Stages, EXTRAS};
 use glam::DVec3;
 
 /// The extras' slots: the powers in the order of [`super::Work`], then the
@@ -51,6 +51,9 @@ pub struct GeneralState {
 struct Prescribed {
     nodes: [Kinematics; S],
     air: [Air; S],
+    /// The wind at the nodes in boom axes (x1, y1), m/s, where it blows
+    /// on the payload: the same at every evaluation of the step.
+    wind: [Option<(f64, f64)>; S],
     start: Option<(Kinematics, Air)>,
     gravity: f64,
     drag: f64,
@@ -117,6 +120,66 @@ impl StageSystem<6> for Prescribed {
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) {
         put(r, 0, vec3(y, 3).cross(vec3(y, 0)));
+    }
+
+    /// [`dynamics::spin_rate`] at the four nodes side by side, written out
+    /// in scalars in the same order of operations (the same bits), with
+    /// the wind's turn into boom axes made once per step.
+    #[inline]
+    fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
+        let g = self.gravity;
+        let drag = self.drag;
+        for i in 0..S {
+            let k = &self.nodes[i];
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
+            let (l, r) = (k.length.value, k.radius.value);
+            let ldot = k.length.rate;
+            // u̇ = Ω × u
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            // from the axis (0, R, 0) + l u; velocity (0, Ṙ, 0) + l̇ u + l u̇
+            let (fx, fy) = (0.0 + l * ux, r + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (k.radius.rate + ldot * uy) + l * dy;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            // frames::applied_acceleration
+            let (rate, accel) = (k.slew.rate, k.slew.accel);
+            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
+            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
+            let az = -g;
+            let air = &self.air[i];
+            let (px, py, pz) = if drag == 0.0 && !air.loads() {
+                (ax, ay, az)
+            } else {
+                let ix = vx + rate * -fy;
+                let iy = vy + rate * fx;
+                let iz = vz + rate * 0.0;
+                // dynamics::wind_force (Air::force)
+                let (ex, ey, ez) = if air.loads() {
+                    let (rx, ry, rz) = match self.wind[i] {
+                        None => (-ix, -iy, -iz),
+                        Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
+                    };
+                    let c = air.coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
+                    (c * rx, c * ry, c * rz)
+                } else {
+                    (0.0, 0.0, 0.0)
+                };
+                (
+                    ax - drag * ix + ex,
+                    ay - drag * iy + ey,
+                    az - drag * iz + ez,
+                )
+            };
+            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
+            let two_ldot = 2.0 * ldot;
+            let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
+            f[3][i] = (uy * qz - qy * uz) / l;
+            f[4][i] = (uz * qx - qz * ux) / l;
+            f[5][i] = (ux * qy - qx * uy) / l;
+        }
     }
 
     fn start_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) -> bool {
@@ -600,9 +663,17 @@ pub fn step(
             Some(done(state, &s.extras, s.surprise))
         }
         (GeneralSolver::Prescribed(solver), None, None) => {
+            let wind = std::array::from_fn(|i| {
+                let a = &air[i];
+                (a.loads() && a.wind != [0.0, 0.0]).then(|| {
+                    let w = a.wind_in_boom(nodes[i].slew.value);
+                    (w.x, w.y)
+                })
+            });
             let sys = Prescribed {
                 nodes,
                 air,
+                wind,
                 start: corner,
                 gravity: p.gravity,
                 drag: p.drag,
@@ -669,5 +740,89 @@ pub fn step(
         }
         // A solver made for another kind of run: never, by construction.
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The node-parallel rates are [`dynamics::spin_rate`]'s, bit for bit:
+    /// in still air, with drag, and in a wind (with a hoist, a trolley and
+    /// a slew all moving).
+    #[test]
+    fn the_nodes_side_by_side_are_spin_rate_bit_for_bit() {
+        let state = |a: f64, b: f64, c: f64| MoveState {
+            value: a,
+            rate: b,
+            accel: c,
+        };
+        let nodes: [Kinematics; S] = std::array::from_fn(|i| {
+            let t = i as f64 * 0.3;
+            Kinematics {
+                slew: state(0.4 + t, 0.1 - 0.02 * t, -0.03),
+                length: state(12.0 - t, -0.2, 0.05 * t),
+                radius: state(20.0 + 0.5 * t, 0.3, -0.1),
+            }
+        });
+        let y0 = [0.1, -0.2, 0.97, 0.03, -0.05, 0.01];
+        let z: Stages<6> =
+            std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
+        for (drag, air) in [
+            (0.0, Air::STILL),
+            (
+                0.02,
+                Air {
+                    coefficient: 0.0,
+                    wind: [0.0, 0.0],
+                },
+            ),
+            (
+                0.0,
+                Air {
+                    coefficient: 3e-3,
+                    wind: [0.0, 0.0],
+                },
+            ),
+            (
+                0.01,
+                Air {
+                    coefficient: 3e-3,
+                    wind: [-7.0, 2.5],
+                },
+            ),
+        ] {
+            let airs = [air; S];
+            let wind = std::array::from_fn(|i| {
+                (air.loads() && air.wind != [0.0, 0.0]).then(|| {
+                    let w = air.wind_in_boom(nodes[i].slew.value);
+                    (w.x, w.y)
+                })
+            });
+            let sys = Prescribed {
+                nodes,
+                air: airs,
+                wind,
+                start: None,
+                gravity: 9.81,
+                drag,
+                mass: 1.0,
+            };
+            let mut together = [[0.0; S]; 6];
+            sys.dynamic_rates(&y0, &z, &mut together);
+            let mut alone = [[0.0; S]; 6];
+            crate::physics::stage_solver::node_by_node(&sys, &y0, &z, &mut alone);
+            for c in 3..6 {
+                for i in 0..S {
+                    assert_eq!(
+                        together[c][i].to_bits(),
+                        alone[c][i].to_bits(),
+                        "drag {drag}, {air:?}: component {c} at node {i}: {} against {}",
+                        together[c][i],
+                        alone[c][i]
+                    );
+                }
+            }
+        }
     }
 }

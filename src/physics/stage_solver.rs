@@ -92,11 +92,39 @@ pub trait StageSystem<const N: usize> {
     /// `rates`).
     fn kinematic_rates(&self, y: &[f64; N], rates: &mut [f64; N]);
 
+    /// The rates after the kinematic ones (components
+    /// [`StageSystem::KINEMATIC`]`..N`) at every node, for the stages
+    /// y0 + Z (node i: `y0[c] + z[c][i]`), into `f`. By default node by
+    /// node through [`StageSystem::rates`]; a system may evaluate the
+    /// nodes side by side.
+    #[inline]
+    fn dynamic_rates(&self, y0: &[f64; N], z: &Stages<N>, f: &mut Stages<N>) {
+        node_by_node(self, y0, z, f);
+    }
+
     /// f at the step's start for the state `y` into `rates`, where the
     /// system has it (a step from a corner, [`StageSolver::corner`]); false
     /// where it has not.
     fn start_rates(&self, _y: &[f64; N], _rates: &mut [f64; N]) -> bool {
         false
+    }
+}
+
+/// [`StageSystem::dynamic_rates`] node by node.
+#[inline]
+pub fn node_by_node<const N: usize, Sys: StageSystem<N> + ?Sized>(
+    sys: &Sys,
+    y0: &[f64; N],
+    z: &Stages<N>,
+    f: &mut Stages<N>,
+) {
+    let mut r = [0.0; N];
+    for i in 0..S {
+        let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+        sys.rates(i, &y, &mut r);
+        for c in Sys::KINEMATIC..N {
+            f[c][i] = r[c];
+        }
     }
 }
 
@@ -587,13 +615,7 @@ impl<const N: usize> StageSolver<N> {
             };
             z[..k].copy_from_slice(&next[..k]);
             // The rest from the new kinematic stages.
-            for i in 0..S {
-                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                sys.rates(i, &y, &mut r);
-                for c in k..N {
-                    f[c][i] = r[c];
-                }
-            }
+            sys.dynamic_rates(y0, z, f);
             self.counters.evaluations += S as u64;
             combine(h, f, &mut next, k, N);
             let change_d = if tested {
