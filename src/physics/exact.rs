@@ -345,7 +345,6 @@ impl ExactModel {
             control.replanned(&self.motions);
         }
         let now = self.t;
-
         // The model only goes forward: the corners passed are dropped (but
         // the last, where the step stands), those ahead are the new motions'.
         let passed = self.breakpoints.partition_point(|&b| b <= now);
@@ -583,7 +582,7 @@ impl ExactModel {
         if control.is_instant(t) {
             let lean = !control.follows_reference();
             let mut input = self.control_input(t, (control.period(), lean), measured, payload);
-            input.reference = self.reference_sway(t, control.period());
+            input.reference = self.reference_sway(t);
             let corners = control.act(input, &mut self.motions);
             for c in corners {
                 let i = self.breakpoints.partition_point(|&b| b < c);
@@ -598,7 +597,7 @@ impl ExactModel {
     /// The lags of the plan's own sway at the control instant `t` (until
     /// the plan ends; zero after, or without a prediction): the
     /// prediction's, about its equilibrium without the plan's lean.
-    fn reference_sway(&mut self, t: f64, period: f64) -> [(f64, f64); 2] {
+    fn reference_sway(&mut self, t: f64) -> [(f64, f64); 2] {
         if self.motions.rest_time().is_some_and(|end| t >= end) {
             self.prediction = None;
         }
@@ -610,11 +609,7 @@ impl ExactModel {
             return [(0.0, 0.0); 2];
         }
         let (measured, _) = p.bodies();
-        let eq = p
-            .control_input(t, (period, false), measured, measured)
-            .equilibrium
-            .0;
-        measured.lags(eq)
+        measured.lags(p.equilibrium(t, false).0 .0)
     }
 
     /// The measured body (the hook, else the payload) and the payload now:
@@ -638,31 +633,16 @@ impl ExactModel {
         }
     }
 
-    /// What the controller is given at the control instant `t` (now).
-    fn control_input(
-        &self,
-        t: f64,
-        (period, lean): (f64, bool),
-        measured: Measured,
-        payload: Measured,
-    ) -> ControlInput<'static> {
+    /// The static equilibrium below the tip at `t` (the hook's, the
+    /// payload's; boom axes, m): the wind's deflection now (inertial,
+    /// turned into boom axes; the crane's anemometer reads the wind at the
+    /// payload), the slew's centrifugal pull and, with `lean`, the plan's
+    /// own acceleration; and where the tip holds the payload still against
+    /// the wind's change from its mean ([`ControlInput::hold`]).
+    fn equilibrium(&self, t: f64, lean: bool) -> (([f64; 2], [f64; 2]), [f64; 2]) {
         let p = &self.params;
         let k = self.motions.at(t);
         let planned = self.motions.planned_at(t);
-        let correction = self.motions.correction();
-        let axis = |axis: Axis, now: MoveState, planned: MoveState| {
-            let r = correction.map(|c| c.axis(axis));
-            AxisState {
-                now,
-                planned,
-                correction: r.map_or(MoveState::default(), |r| r.state(t)),
-                max_rate: r.map_or(0.0, |r| r.max_rate()),
-                accel: r.map_or(0.0, |r| r.accel()),
-            }
-        };
-        // The static equilibrium below the tip: the wind's deflection now
-        // (inertial, turned into boom axes; the crane's anemometer reads
-        // the wind at the payload) and the slew's centrifugal pull.
         let ratio = self.rig.map_or(0.0, |r| r.hook_ratio);
         let l = k.length.value;
         let rigging_length = self.rig.map_or(0.0, |r| r.length);
@@ -710,6 +690,33 @@ impl ExactModel {
         let shift = payload_w - mean_w;
         let shift = [s * shift.x - c * shift.y, c * shift.x + s * shift.y];
         let hold = [shift[0], -shift[1]];
+        (equilibrium, hold)
+    }
+
+    /// What the controller is given at the control instant `t` (now).
+    fn control_input(
+        &self,
+        t: f64,
+        (period, lean): (f64, bool),
+        measured: Measured,
+        payload: Measured,
+    ) -> ControlInput<'static> {
+        let p = &self.params;
+        let k = self.motions.at(t);
+        let planned = self.motions.planned_at(t);
+        let correction = self.motions.correction();
+        let axis = |axis: Axis, now: MoveState, planned: MoveState| {
+            let r = correction.map(|c| c.axis(axis));
+            AxisState {
+                now,
+                planned,
+                correction: r.map_or(MoveState::default(), |r| r.state(t)),
+                max_rate: r.map_or(0.0, |r| r.max_rate()),
+                accel: r.map_or(0.0, |r| r.accel()),
+            }
+        };
+        let (equilibrium, hold) = self.equilibrium(t, lean);
+        let l = k.length.value;
         ControlInput {
             t,
             period,
