@@ -182,6 +182,70 @@ impl StageSystem<6> for Prescribed {
         }
     }
 
+    /// [`Prescribed::extras`] (the powers of [`dynamics::dynamics`]) at the
+    /// four nodes side by side, in scalars in the same order of operations
+    /// (the same bits).
+    #[inline]
+    fn node_extras(&self, y0: &[f64; 6], z: &Stages<6>) -> [[f64; EXTRAS]; S] {
+        let (g, drag, m) = (self.gravity, self.drag, self.mass);
+        std::array::from_fn(|i| {
+            let k = &self.nodes[i];
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
+            let (l, r) = (k.length.value, k.radius.value);
+            let (ldot, rdot) = (k.length.rate, k.radius.rate);
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            let (fx, fy) = (0.0 + l * ux, r + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (rdot + ldot * uy) + l * dy;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            let (rate, accel) = (k.slew.rate, k.slew.accel);
+            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
+            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
+            let az = -g;
+            let ix = vx + rate * -fy;
+            let iy = vy + rate * fx;
+            let iz = vz + rate * 0.0;
+            let air = &self.air[i];
+            let (px, py, pz, wind_power) = if air.loads() {
+                let (rx, ry, rz) = match self.wind[i] {
+                    None => (-ix, -iy, -iz),
+                    Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
+                };
+                let c = air.coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
+                let (ex, ey, ez) = (c * rx, c * ry, c * rz);
+                (
+                    ax - drag * ix + ex,
+                    ay - drag * iy + ey,
+                    az - drag * iz + ez,
+                    ex * ix + ey * iy + ez * iz,
+                )
+            } else {
+                // The zero wind's power: 0 · v_in, as dynamics books it.
+                (
+                    ax - drag * ix,
+                    ay - drag * iy,
+                    az - drag * iz,
+                    0.0 * ix + 0.0 * iy + 0.0 * iz,
+                )
+            };
+            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
+            let tension =
+                ux * px + uy * py + uz * pz + l * (dx * dx + dy * dy + dz * dz) - k.length.accel;
+            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
+            let cable_moment = -r * tension * ux;
+            let mut e = [0.0; EXTRAS];
+            e[0] = m * (-cable_moment * rate);
+            e[3] = -m * drag_power;
+            e[4] = m * (-tension * ldot);
+            e[5] = m * (-tension * rdot * uy);
+            e[WIND] = m * wind_power;
+            e
+        })
+    }
+
     fn start_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) -> bool {
         let Some((k, air)) = &self.start else {
             return false;
@@ -747,9 +811,10 @@ pub fn step(
 mod tests {
     use super::*;
 
-    /// The node-parallel rates are [`dynamics::spin_rate`]'s, bit for bit:
-    /// in still air, with drag, and in a wind (with a hoist, a trolley and
-    /// a slew all moving).
+    /// The node-parallel rates are [`dynamics::spin_rate`]'s and the
+    /// node-parallel extras [`dynamics::dynamics`]' powers, bit for bit: in
+    /// still air, with drag, and in a wind (with a hoist, a trolley and a
+    /// slew all moving).
     #[test]
     fn the_nodes_side_by_side_are_spin_rate_bit_for_bit() {
         let state = |a: f64, b: f64, c: f64| MoveState {
@@ -808,6 +873,16 @@ mod tests {
                 drag,
                 mass: 1.0,
             };
+            let extras = sys.node_extras(&y0, &z);
+            for (i, e) in extras.iter().enumerate() {
+                let y: [f64; 6] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                let alone = sys.extras(i, &y);
+                assert_eq!(
+                    e.map(f64::to_bits),
+                    alone.map(f64::to_bits),
+                    "drag {drag}, {air:?}: the extras at node {i}: {e:?} against {alone:?}"
+                );
+            }
             let mut together = [[0.0; S]; 6];
             sys.dynamic_rates(&y0, &z, &mut together);
             let mut alone = [[0.0; S]; 6];

@@ -102,6 +102,16 @@ pub trait StageSystem<const N: usize> {
         node_by_node(self, y0, z, f);
     }
 
+    /// [`StageSystem::extras`] at every node for the stages y0 + Z. By
+    /// default node by node; a system may evaluate the nodes side by side.
+    #[inline]
+    fn node_extras(&self, y0: &[f64; N], z: &Stages<N>) -> [[f64; EXTRAS]; S] {
+        std::array::from_fn(|i| {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            self.extras(i, &y)
+        })
+    }
+
     /// f at the step's start for the state `y` into `rates`, where the
     /// system has it (a step from a corner, [`StageSolver::corner`]); false
     /// where it has not.
@@ -524,10 +534,7 @@ impl<const N: usize> StageSolver<N> {
                 + self.d[2] * z[c][2]
                 + self.d[3] * z[c][3]
         });
-        let extras: [[f64; EXTRAS]; S] = std::array::from_fn(|i| {
-            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-            sys.extras(i, &y)
-        });
+        let extras = sys.node_extras(y0, &z);
         let integrated: [f64; EXTRAS] =
             std::array::from_fn(|e| h * (0..S).map(|i| B[i] * extras[i][e]).sum::<f64>());
         // Judged on the full predictor only (the cubic of one step misses
