@@ -27,11 +27,11 @@ impl MoveState {
 
     /// The state `dt` (s) later at this constant acceleration: exact
     /// between two corners of a motion whose acceleration is piecewise
-    /// constant (every prescribed motion's).
+    /// constant (every prescribed motion's; a rate limiter's segment).
     #[inline]
     pub fn after(self, dt: f64) -> Self {
         MoveState {
-            value: self.value + dt * (self.rate + 0.5 * dt * self.accel),
+            value: self.value + self.rate * dt + 0.5 * self.accel * dt * dt,
             rate: self.rate + dt * self.accel,
             accel: self.accel,
         }

@@ -351,12 +351,12 @@ impl RateLimited {
                 ..MoveState::default()
             };
         };
-        let dt = t - s.t;
         MoveState {
-            value: s.value + s.rate * dt + 0.5 * s.accel * dt * dt,
-            rate: s.rate + s.accel * dt,
+            value: s.value,
+            rate: s.rate,
             accel: s.accel,
         }
+        .after(t - s.t)
     }
 
     /// The unshaped acceleration just before `t` (s): that of the last
