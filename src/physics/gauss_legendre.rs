@@ -287,14 +287,15 @@ pub fn one_step_extrapolation_weights(h: f64) -> [[f64; S]; S] {
 /// At a corner, the old motion's rates continued to there.
 pub fn one_step_end_weights() -> [f64; S] {
     static END: std::sync::OnceLock<[f64; S]> = std::sync::OnceLock::new();
-    *END.get_or_init(|| {
-        std::array::from_fn(|j| {
-            (0..S)
-                .filter(|&m| m != j)
-                .map(|m| (1.0 - C[m]) / (C[j] - C[m]))
-                .product()
-        })
-    })
+    *END.get_or_init(|| std::array::from_fn(|j| lagrange(&C, j, 1.0)))
+}
+
+/// The j-th Lagrange basis polynomial through `nodes` at `x`.
+fn lagrange(nodes: &[f64], j: usize, x: f64) -> f64 {
+    (0..nodes.len())
+        .filter(|&m| m != j)
+        .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
+        .product()
 }
 
 /// The weights w_ij, for a step of unit size, that turn stage derivatives
@@ -302,14 +303,12 @@ pub fn one_step_end_weights() -> [f64; S] {
 /// increments Z_i = Σ_j w_ij f_j: the Lagrange polynomial through them,
 /// integrated by the tableau (Σ_k a_ik p(1 + c_k)).
 fn unit_extrapolation<const M: usize>(nodes: [f64; M]) -> [[f64; M]; S] {
-    let basis = |j: usize, x: f64| -> f64 {
-        (0..M)
-            .filter(|&m| m != j)
-            .map(|m| (x - nodes[m]) / (nodes[j] - nodes[m]))
-            .product()
-    };
     std::array::from_fn(|i| {
-        std::array::from_fn(|j| (0..S).map(|k| A[i][k] * basis(j, 1.0 + C[k])).sum::<f64>())
+        std::array::from_fn(|j| {
+            (0..S)
+                .map(|k| A[i][k] * lagrange(&nodes, j, 1.0 + C[k]))
+                .sum::<f64>()
+        })
     })
 }
 
