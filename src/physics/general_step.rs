@@ -72,6 +72,74 @@ fn put(out: &mut [f64], from: usize, v: DVec3) {
     out[from + 2] = v.z;
 }
 
+/// What [`dynamics::spin_rate`] and [`dynamics::dynamics`] share at one
+/// node, in scalars (boom axes): u, u̇ = Ω × u, the applied acceleration
+/// of [`super::frames::applied_acceleration`] and the inertial velocity.
+struct NodeTerms {
+    u: [f64; 3],
+    udot: [f64; 3],
+    applied: [f64; 3],
+    inertial: [f64; 3],
+}
+
+impl Prescribed {
+    /// The wind at each node in boom axes, made once per step (where it
+    /// blows on the payload; `None` in still air, where [`Air::force`]
+    /// takes the payload's velocity as is).
+    fn boom_wind(nodes: &[Kinematics; S], air: &[Air; S]) -> [Option<(f64, f64)>; S] {
+        std::array::from_fn(|i| {
+            let a = &air[i];
+            (a.loads() && a.wind != [0.0, 0.0]).then(|| {
+                let w = a.wind_in_boom(nodes[i].slew.value);
+                (w.x, w.y)
+            })
+        })
+    }
+
+    /// [`NodeTerms`] at node `i` for the stages y0 + Z, in the order of
+    /// operations of [`dynamics::dynamics`] (glam's cross product, sums
+    /// from the left).
+    #[inline(always)]
+    fn node(&self, i: usize, y0: &[f64; 6], z: &Stages<6>) -> NodeTerms {
+        let k = &self.nodes[i];
+        let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+        let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
+        let (l, ldot) = (k.length.value, k.length.rate);
+        // u̇ = Ω × u
+        let dx = wy * uz - uy * wz;
+        let dy = wz * ux - uz * wx;
+        let dz = wx * uy - ux * wy;
+        // from the axis (0, R, 0) + l u; velocity (0, Ṙ, 0) + l̇ u + l u̇
+        let (fx, fy) = (0.0 + l * ux, k.radius.value + l * uy);
+        let vx = (0.0 + ldot * ux) + l * dx;
+        let vy = (k.radius.rate + ldot * uy) + l * dy;
+        let vz = (0.0 + ldot * uz) + l * dz;
+        let (rate, accel) = (k.slew.rate, k.slew.accel);
+        NodeTerms {
+            u: [ux, uy, uz],
+            udot: [dx, dy, dz],
+            applied: [
+                rate * rate * fx + accel * fy + 2.0 * rate * vy,
+                rate * rate * fy - accel * fx - 2.0 * rate * vx,
+                -self.gravity,
+            ],
+            inertial: [vx + rate * -fy, vy + rate * fx, vz + rate * 0.0],
+        }
+    }
+
+    /// [`Air::force`] at node `i` (whose air loads the payload) on the
+    /// inertial velocity `[ix, iy, iz]`.
+    #[inline(always)]
+    fn wind_force(&self, i: usize, [ix, iy, iz]: [f64; 3]) -> [f64; 3] {
+        let (rx, ry, rz) = match self.wind[i] {
+            None => (-ix, -iy, -iz),
+            Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
+        };
+        let c = self.air[i].coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
+        [c * rx, c * ry, c * rz]
+    }
+}
+
 impl StageSystem<6> for Prescribed {
     const KINEMATIC: usize = 3;
 
@@ -127,55 +195,24 @@ impl StageSystem<6> for Prescribed {
     /// the wind's turn into boom axes made once per step.
     #[inline]
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
-        let g = self.gravity;
-        let drag = self.drag;
         for i in 0..S {
+            let n = self.node(i, y0, z);
+            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
             let k = &self.nodes[i];
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
-            let (l, r) = (k.length.value, k.radius.value);
-            let ldot = k.length.rate;
-            // u̇ = Ω × u
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            // from the axis (0, R, 0) + l u; velocity (0, Ṙ, 0) + l̇ u + l u̇
-            let (fx, fy) = (0.0 + l * ux, r + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (k.radius.rate + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
-            // frames::applied_acceleration
-            let (rate, accel) = (k.slew.rate, k.slew.accel);
-            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
-            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
-            let az = -g;
-            let air = &self.air[i];
-            let (px, py, pz) = if drag == 0.0 && !air.loads() {
+            let (px, py, pz) = if self.drag == 0.0 && !self.air[i].loads() {
                 (ax, ay, az)
             } else {
-                let ix = vx + rate * -fy;
-                let iy = vy + rate * fx;
-                let iz = vz + rate * 0.0;
-                // dynamics::wind_force (Air::force)
-                let (ex, ey, ez) = if air.loads() {
-                    let (rx, ry, rz) = match self.wind[i] {
-                        None => (-ix, -iy, -iz),
-                        Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
-                    };
-                    let c = air.coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
-                    (c * rx, c * ry, c * rz)
-                } else {
-                    (0.0, 0.0, 0.0)
-                };
+                let ([ix, iy, iz], [ex, ey, ez]) = (n.inertial, self.wind_force(i, n.inertial));
                 (
-                    ax - drag * ix + ex,
-                    ay - drag * iy + ey,
-                    az - drag * iz + ez,
+                    ax - self.drag * ix + ex,
+                    ay - self.drag * iy + ey,
+                    az - self.drag * iz + ez,
                 )
             };
             let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
-            let two_ldot = 2.0 * ldot;
+            let two_ldot = 2.0 * k.length.rate;
             let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
+            let l = k.length.value;
             f[3][i] = (uy * qz - qy * uz) / l;
             f[4][i] = (uz * qx - qz * ux) / l;
             f[5][i] = (ux * qy - qx * uy) / l;
@@ -187,35 +224,14 @@ impl StageSystem<6> for Prescribed {
     /// (the same bits).
     #[inline]
     fn node_extras(&self, y0: &[f64; 6], z: &Stages<6>) -> [[f64; EXTRAS]; S] {
-        let (g, drag, m) = (self.gravity, self.drag, self.mass);
+        let (drag, m) = (self.drag, self.mass);
         std::array::from_fn(|i| {
+            let n = self.node(i, y0, z);
+            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
+            let [ix, iy, iz] = n.inertial;
             let k = &self.nodes[i];
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
-            let (l, r) = (k.length.value, k.radius.value);
-            let (ldot, rdot) = (k.length.rate, k.radius.rate);
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            let (fx, fy) = (0.0 + l * ux, r + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (rdot + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
-            let (rate, accel) = (k.slew.rate, k.slew.accel);
-            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
-            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
-            let az = -g;
-            let ix = vx + rate * -fy;
-            let iy = vy + rate * fx;
-            let iz = vz + rate * 0.0;
-            let air = &self.air[i];
-            let (px, py, pz, wind_power) = if air.loads() {
-                let (rx, ry, rz) = match self.wind[i] {
-                    None => (-ix, -iy, -iz),
-                    Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
-                };
-                let c = air.coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
-                let (ex, ey, ez) = (c * rx, c * ry, c * rz);
+            let (px, py, pz, wind_power) = if self.air[i].loads() {
+                let [ex, ey, ez] = self.wind_force(i, n.inertial);
                 (
                     ax - drag * ix + ex,
                     ay - drag * iy + ey,
@@ -232,15 +248,16 @@ impl StageSystem<6> for Prescribed {
                 )
             };
             let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
+            let l = k.length.value;
             let tension =
                 ux * px + uy * py + uz * pz + l * (dx * dx + dy * dy + dz * dz) - k.length.accel;
             let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
-            let cable_moment = -r * tension * ux;
+            let cable_moment = -k.radius.value * tension * ux;
             let mut e = [0.0; EXTRAS];
-            e[0] = m * (-cable_moment * rate);
+            e[0] = m * (-cable_moment * k.slew.rate);
             e[3] = -m * drag_power;
-            e[4] = m * (-tension * ldot);
-            e[5] = m * (-tension * rdot * uy);
+            e[4] = m * (-tension * k.length.rate);
+            e[5] = m * (-tension * k.radius.rate * uy);
             e[WIND] = m * wind_power;
             e
         })
@@ -727,13 +744,7 @@ pub fn step(
             Some(done(state, &s.extras, s.surprise))
         }
         (GeneralSolver::Prescribed(solver), None, None) => {
-            let wind = std::array::from_fn(|i| {
-                let a = &air[i];
-                (a.loads() && a.wind != [0.0, 0.0]).then(|| {
-                    let w = a.wind_in_boom(nodes[i].slew.value);
-                    (w.x, w.y)
-                })
-            });
+            let wind = Prescribed::boom_wind(&nodes, &air);
             let sys = Prescribed {
                 nodes,
                 air,
@@ -858,12 +869,7 @@ mod tests {
             ),
         ] {
             let airs = [air; S];
-            let wind = std::array::from_fn(|i| {
-                (air.loads() && air.wind != [0.0, 0.0]).then(|| {
-                    let w = air.wind_in_boom(nodes[i].slew.value);
-                    (w.x, w.y)
-                })
-            });
+            let wind = Prescribed::boom_wind(&nodes, &airs);
             let sys = Prescribed {
                 nodes,
                 air: airs,
