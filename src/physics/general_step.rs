@@ -194,6 +194,7 @@ impl StageSystem<6> for Prescribed {
     /// in scalars in the same order of operations (the same bits), with
     /// the wind's turn into boom axes made once per step.
     #[inline]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
         for i in 0..S {
             let n = self.node(i, y0, z);
