@@ -230,3 +230,71 @@ fn a_light_boom_at_its_torque_limit_gets_its_exact_shaper() {
     let offset = s.payload_in_boom.x.hypot(s.payload_in_boom.y);
     assert!(offset < 1e-5, "sway {offset} m after rest");
 }
+
+/// A swinging load hoisted in: a 4 kg load left swinging by a tower
+/// crane's hard start (its speed drive at its torque limit), hoisted from
+/// 30 m to 0.2 m. Its angular momentum about the tip is kept as the cable
+/// shortens, so it ends up circling the tip at hundreds of rad/s, past the
+/// default step's a priori bound on the sway's rate (the slew's speed over
+/// the shortest cable): there the steps follow the sway
+/// (`step_size::SWAY_RADIANS_PER_STEP`). At the default step the energy
+/// ledger stays at round-off and the load's position agrees with a run at
+/// a quarter of the step to 1e-6 of the cable (before, the default step
+/// missed by 4e-7 of the ledger and 7.5e-3 of the cable).
+#[test]
+fn a_swinging_load_hoisted_in_is_resolved() {
+    let flags = [
+        ("radius", "50"),
+        ("omega", "0.35"),
+        ("mass", "4"),
+        ("stop-angle", "70"),
+        ("accel", "0.27"),
+        ("hoist-to", "0.2"),
+        ("hoist-speed", "0.5"),
+    ];
+    let m = machines::Machine {
+        preset: "tower-crane",
+        flags: flags
+            .iter()
+            .map(|(f, v)| (f.to_string(), v.to_string()))
+            .collect(),
+    };
+    let p = m.scenario().params("the case").unwrap();
+    let base = antisway::model(&p).unwrap();
+    let h = base.max_step();
+    let (mut a, mut b) = (base.clone(), base.with_max_step(h / 4.0));
+    a.advance_to(100.0).unwrap();
+    b.advance_to(100.0).unwrap();
+    let (sa, sb) = (a.sample(), b.sample());
+    // The load circles the tip far faster than the default step resolves:
+    // the steps followed it.
+    let turn = sa.velocity_in_boom.length() / sa.length;
+    let limit = slewsway::physics::step_size::SWAY_RADIANS_PER_STEP;
+    assert!(
+        turn * h > 3.0 * limit,
+        "the sway turns {turn} rad/s at a step of {h} s"
+    );
+    assert!(
+        a.steps() as f64 > 2.0 * 100.0 / h,
+        "{} steps at {h} s",
+        a.steps()
+    );
+    let scale = sa
+        .work
+        .unwrap()
+        .as_array()
+        .iter()
+        .fold(p.mass * p.gravity * sa.length, |m, w| m.max(w.abs()));
+    for s in [&sa, &sb] {
+        let residual = s.energy_residual.unwrap();
+        assert!(
+            residual.abs() <= 1e-9 * scale,
+            "residual {residual:e} of {scale:e}"
+        );
+    }
+    let miss = (sa.payload_in_boom - sb.payload_in_boom).length() / sa.length;
+    assert!(
+        miss <= 1e-6,
+        "position {miss:e} of l against a quarter step"
+    );
+}

@@ -66,7 +66,7 @@ use super::operator::{Axis, Command};
 use super::paper_step;
 use super::params::{Control, ControllerKind, ParamError, Params};
 use super::sample::{Sample, Work};
-use super::step_size::{default_step, transient_rate, RAMP_START};
+use super::step_size::{default_step, transient_rate, RAMP_START, SWAY_RADIANS_PER_STEP};
 use glam::DVec3;
 use std::fmt;
 use std::sync::Arc;
@@ -148,6 +148,14 @@ pub struct ExactModel {
     /// the ramp started from.
     ramp: f64,
     ramp_from: Option<f64>,
+    /// The most the sway may turn in one step, rad: [`SWAY_RADIANS_PER_STEP`]
+    /// (times the ratio of the step the caller set to the default, so that
+    /// a finer run is finer here too).
+    /// The default step bounds the sway's rate a priori; a sway pumped
+    /// beyond that bound (a swinging load hoisted in: its speed relative to
+    /// the tip grows as the cable shortens) shortens the steps to this
+    /// ([`ExactModel::sway_step`]).
+    sway_limit: f64,
     /// The corner the stage predictors were last forgotten at (s): a step
     /// from a corner starts without the history of the motion before it.
     reset_at: Option<f64>,
@@ -225,6 +233,7 @@ impl ExactModel {
             typical_surprise: f64::INFINITY,
             ramp: f64::INFINITY,
             ramp_from: None,
+            sway_limit: SWAY_RADIANS_PER_STEP,
             reset_at: None,
             sweeps_hint: 0,
             general: !(motions.is_rigid()
@@ -301,9 +310,13 @@ impl ExactModel {
     /// take the same steps.
     pub fn operated(params: &Params, motions: Motions) -> Result<Self, ParamError> {
         let step = default_step(params, &Motions::operator_bound(params));
-        Ok(Self::new(params, motions)?
+        let mut m = Self::new(params, motions)?
             .on_general_step()
-            .with_max_step(step))
+            .with_max_step(step);
+        // The bound's default step: the sway's limit at its default too,
+        // whatever the track so far.
+        m.sway_limit = SWAY_RADIANS_PER_STEP;
+        Ok(m)
     }
 
     /// Replaces the motions from now on (an operator's new command, taken at
@@ -493,9 +506,19 @@ impl ExactModel {
     /// Replaces the largest step (s); the default comes from the fastest natural motion.
     pub fn with_max_step(mut self, max_step: f64) -> Self {
         if max_step.is_finite() && max_step > 0.0 {
+            let default = default_step(&self.params, &self.motions);
+            self.sway_limit = SWAY_RADIANS_PER_STEP * (max_step / default);
             self.max_step = max_step;
             self.transient = transient_rate(&self.params, &self.motions, max_step);
         }
+        self
+    }
+
+    /// The same steps as `other` takes (its largest step and its sway's
+    /// limit), for a run of the same crane started again.
+    pub fn with_steps_of(mut self, other: &ExactModel) -> Self {
+        self = self.with_max_step(other.max_step);
+        self.sway_limit = other.sway_limit;
         self
     }
 
@@ -769,7 +792,15 @@ impl ExactModel {
                     self.ramp = RAMP_START / rate;
                 }
             }
-            if self.ramp < self.max_step {
+            // A sway faster than the default step resolves: steps that
+            // turn it by `sway_limit`, judged again after each.
+            let sway_step = self.sway_step(self.ramp.min(self.max_step));
+            if let Some(h) = sway_step.filter(|&h| h < segment_end - t0) {
+                self.step_split(t0, h, 0)?;
+                self.t = t0 + h;
+                continue;
+            }
+            if sway_step.is_none() && self.ramp < self.max_step {
                 let h = self.ramp.min(segment_end - t0);
                 let to = if h == segment_end - t0 {
                     segment_end
@@ -790,6 +821,9 @@ impl ExactModel {
             let n = n as u64;
             for i in 1..=n {
                 let from = if i == 1 { t0 } else { t0 + (i - 1) as f64 * h };
+                if i > 1 && self.sway_step(h).is_some() {
+                    break;
+                }
                 let to = if i == n {
                     segment_end
                 } else {
@@ -800,6 +834,25 @@ impl ExactModel {
             }
         }
         Ok(())
+    }
+
+    /// A shorter step than `h` (s) where the sway now turns faster than
+    /// [`ExactModel::sway_limit`] a step at `h`: its angular rate about
+    /// the tip (|Ω|; with a hook block the payload's speed relative to the
+    /// tip over l + l_r) into `sway_limit`. `None` where `h` resolves it,
+    /// as it does wherever the default step's a priori bound on the sway's
+    /// rate holds.
+    fn sway_step(&self, h: f64) -> Option<f64> {
+        let rate = match self.rig {
+            None => self.spin.length(),
+            Some(rig) => {
+                let l = self.motions.at(self.t).length.value;
+                let v = l * self.spin.cross(self.cable)
+                    + rig.length * self.rigging_spin.cross(self.rigging);
+                v.length() / (l + rig.length)
+            }
+        };
+        (rate * h > self.sway_limit).then(|| self.sway_limit / rate)
     }
 
     /// The state at the current time.

@@ -5,6 +5,13 @@
 //!   [`STEPS_PER_PERIOD`] steps per period of the fastest motion the
 //!   pendulum can have ([`sway_period`]: gravity, the slew's centrifugal
 //!   and Euler accelerations, the hoist and the trolley, drag).
+//! * **A sway pumped past that bound** (a swinging load hoisted in: its
+//!   angular momentum about the tip is kept as the cable shortens, so its
+//!   angular rate grows as 1/l², faster than the slew's speed bounds):
+//!   the steps follow the sway's angular rate as it is, at most
+//!   [`SWAY_RADIANS_PER_STEP`] a step, judged after each step
+//!   ([`super::ExactModel`]); the default step's equal steps resume where
+//!   the sway is slow again.
 //! * **A driven boom's own oscillation** (the light boom swinging against
 //!   the cable's horizontal stiffness, ω_b = √(g/l + m g R²/(l J)),
 //!   [`boom_rate`]) is resolved, at [`RADIANS_PER_STEP`], while it is at
@@ -63,6 +70,11 @@
 //!   with turbulence within 1e-4 (tower-crane-wind 5.0e-5 and 1.9e-5: the
 //!   wind's content above the step's Nyquist frequency is sampled at the
 //!   nodes, differently at a quarter step).
+//! * **A sway pumped past the bound** (`tests/stiff.rs`, a 4 kg load
+//!   hoisted from 30 m to 0.2 m under a tower crane's hard start, circling
+//!   the tip at 330 rad/s): the payload within 1e-6 of the cable length
+//!   (7e-7), the ledger at round-off (2e-11 of its largest entry; the
+//!   default step alone missed by 4e-7 and 7.5e-3 of l).
 //! * **At any step**: the cable length (|u| = 1) to round-off (1e-12),
 //!   for a uniform slew the Jacobi integral, and the energy ledger's
 //!   residual within 1e-9 of m g l or of the ledger's largest work term
@@ -74,6 +86,17 @@ use super::params::Params;
 /// Steps per period of the fastest motion of the sway when choosing the
 /// default step.
 pub const STEPS_PER_PERIOD: f64 = 10.0;
+
+/// The most the payload's sway turns in one step where it is faster than
+/// the default step's a priori bound ([`sway_period`]) allows, rad: a
+/// swinging load hoisted in, whose speed relative to the tip grows as the
+/// cable shortens (its angular momentum about the tip is kept, so its
+/// angular rate grows as 1/l², past what the slew's speed bounds). The
+/// steps then follow the sway's angular rate |Ω| (with a hook block, the
+/// payload's speed relative to the tip over l + l_r), judged after each
+/// step: 20 steps a turn, where the stage solver's sweeps still converge
+/// quickly.
+pub const SWAY_RADIANS_PER_STEP: f64 = std::f64::consts::TAU / 20.0;
 
 /// A driven boom's oscillation or decay up to this many times faster than
 /// the sway's step resolves is resolved ([`RADIANS_PER_STEP`]); a faster

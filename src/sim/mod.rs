@@ -201,10 +201,9 @@ impl Simulation {
             Simulation::Nonlinear(m) => {
                 if t < m.time() {
                     let (params, motions) = (*m.params(), m.motions().clone());
-                    let step = m.max_step();
                     **m = ExactModel::new(&params, motions)
                         .map_err(|_| IntegrationError { t })?
-                        .with_max_step(step);
+                        .with_steps_of(m);
                 }
                 m.advance_to(t)?;
                 Ok(m.sample())
