@@ -78,6 +78,8 @@ fn put(out: &mut [f64], from: usize, v: DVec3) {
 struct NodeTerms {
     u: [f64; 3],
     udot: [f64; 3],
+    /// (x, y) of the payload from the slewing axis (z is l u_z).
+    from_axis: [f64; 2],
     applied: [f64; 3],
     inertial: [f64; 3],
 }
@@ -89,55 +91,83 @@ impl Prescribed {
     fn boom_wind(nodes: &[Kinematics; S], air: &[Air; S]) -> [Option<(f64, f64)>; S] {
         std::array::from_fn(|i| {
             let a = &air[i];
-            (a.loads() && a.wind != [0.0, 0.0]).then(|| {
-                let w = a.wind_in_boom(nodes[i].slew.value);
-                (w.x, w.y)
-            })
+            a.loads()
+                .then(|| wind_in_boom(a, nodes[i].slew.value))
+                .flatten()
         })
     }
 
-    /// [`NodeTerms`] at node `i` for the stages y0 + Z, in the order of
-    /// operations of [`dynamics::dynamics`] (glam's cross product, sums
-    /// from the left).
+    /// [`NodeTerms`] at node `i` for the stages y0 + Z.
     #[inline(always)]
     fn node(&self, i: usize, y0: &[f64; 6], z: &Stages<6>) -> NodeTerms {
-        let k = &self.nodes[i];
-        let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-        let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
-        let (l, ldot) = (k.length.value, k.length.rate);
-        // u̇ = Ω × u
-        let dx = wy * uz - uy * wz;
-        let dy = wz * ux - uz * wx;
-        let dz = wx * uy - ux * wy;
-        // from the axis (0, R, 0) + l u; velocity (0, Ṙ, 0) + l̇ u + l u̇
-        let (fx, fy) = (0.0 + l * ux, k.radius.value + l * uy);
-        let vx = (0.0 + ldot * ux) + l * dx;
-        let vy = (k.radius.rate + ldot * uy) + l * dy;
-        let vz = (0.0 + ldot * uz) + l * dz;
-        let (rate, accel) = (k.slew.rate, k.slew.accel);
-        NodeTerms {
-            u: [ux, uy, uz],
-            udot: [dx, dy, dz],
-            applied: [
-                rate * rate * fx + accel * fy + 2.0 * rate * vy,
-                rate * rate * fy - accel * fx - 2.0 * rate * vx,
-                -self.gravity,
-            ],
-            inertial: [vx + rate * -fy, vy + rate * fx, vz + rate * 0.0],
-        }
+        let u = [y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]];
+        let w = [y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]];
+        node_terms(&self.nodes[i], self.gravity, u, w)
     }
 
     /// [`Air::force`] at node `i` (whose air loads the payload) on the
-    /// inertial velocity `[ix, iy, iz]`.
+    /// inertial velocity `v`.
     #[inline(always)]
-    fn wind_force(&self, i: usize, [ix, iy, iz]: [f64; 3]) -> [f64; 3] {
-        let (rx, ry, rz) = match self.wind[i] {
-            None => (-ix, -iy, -iz),
-            Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
-        };
-        let c = self.air[i].coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
-        [c * rx, c * ry, c * rz]
+    fn wind_force(&self, i: usize, v: [f64; 3]) -> [f64; 3] {
+        air_force(&self.air[i], self.wind[i], v)
     }
+}
+
+/// [`NodeTerms`] at the kinematics `k` (the slew's acceleration the one
+/// the applied acceleration takes) for u and Ω, in the order of operations
+/// of [`dynamics::dynamics`] (glam's cross product, sums from the left).
+#[inline(always)]
+fn node_terms(
+    k: &Kinematics,
+    gravity: f64,
+    [ux, uy, uz]: [f64; 3],
+    [wx, wy, wz]: [f64; 3],
+) -> NodeTerms {
+    let (l, ldot) = (k.length.value, k.length.rate);
+    // u̇ = Ω × u
+    let dx = wy * uz - uy * wz;
+    let dy = wz * ux - uz * wx;
+    let dz = wx * uy - ux * wy;
+    // from the axis (0, R, 0) + l u; velocity (0, Ṙ, 0) + l̇ u + l u̇
+    let (fx, fy) = (0.0 + l * ux, k.radius.value + l * uy);
+    let vx = (0.0 + ldot * ux) + l * dx;
+    let vy = (k.radius.rate + ldot * uy) + l * dy;
+    let vz = (0.0 + ldot * uz) + l * dz;
+    let (rate, accel) = (k.slew.rate, k.slew.accel);
+    NodeTerms {
+        u: [ux, uy, uz],
+        udot: [dx, dy, dz],
+        from_axis: [fx, fy],
+        applied: [
+            rate * rate * fx + accel * fy + 2.0 * rate * vy,
+            rate * rate * fy - accel * fx - 2.0 * rate * vx,
+            -gravity,
+        ],
+        inertial: [vx + rate * -fy, vy + rate * fx, vz + rate * 0.0],
+    }
+}
+
+/// [`Air::force`] of `air` (which loads the payload) on the inertial
+/// velocity `[ix, iy, iz]`, its wind in boom axes `wind` (x1, y1), m/s
+/// (`None` in still air, where the force takes the velocity as is).
+#[inline(always)]
+fn air_force(air: &Air, wind: Option<(f64, f64)>, [ix, iy, iz]: [f64; 3]) -> [f64; 3] {
+    let (rx, ry, rz) = match wind {
+        None => (-ix, -iy, -iz),
+        Some((bx, by)) => (bx - ix, by - iy, 0.0 - iz),
+    };
+    let c = air.coefficient * (rx * rx + ry * ry + rz * rz).sqrt();
+    [c * rx, c * ry, c * rz]
+}
+
+/// The wind of `air` in boom axes at the slew angle `angle` (rad), where
+/// it blows ([`air_force`]'s `wind`).
+#[inline(always)]
+fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
+    (air.wind != [0.0, 0.0]).then(|| {
+        let w = air.wind_in_boom(angle);
+        (w.x, w.y)
+    })
 }
 
 impl StageSystem<6> for Prescribed {
@@ -408,6 +438,57 @@ impl StageSystem<9> for DrivenBoom<'_> {
     fn kinematic_rates(&self, y: &[f64; 9], r: &mut [f64; 9]) {
         put(r, 0, vec3(y, 4).cross(vec3(y, 0)));
         r[3] = y[7];
+    }
+
+    /// [`dynamics::Driven::rates`] at the four nodes side by side, written
+    /// out in scalars in the same order of operations (the same bits),
+    /// with [`Prescribed`]'s node terms.
+    #[inline]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
+    fn dynamic_rates(&self, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
+        let dr = self.boom.driven;
+        for i in 0..S {
+            let y = |c: usize| y0[c] + z[c][i];
+            let (angle, rate, integral) = (y(3), y(7), y(8));
+            let (k, drive, friction) = self.boom.at(self.nodes[i], i, angle, rate, integral);
+            let n = node_terms(&k, self.gravity, [y(0), y(1), y(2)], [y(4), y(5), y(6)]);
+            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
+            let air = &self.air[i];
+            let (px, py, pz) = if self.drag == 0.0 && !air.loads() {
+                (ax, ay, az)
+            } else {
+                let [ix, iy, iz] = n.inertial;
+                let [ex, ey, ez] = if air.loads() {
+                    air_force(air, wind_in_boom(air, angle), n.inertial)
+                } else {
+                    [0.0; 3]
+                };
+                (
+                    ax - self.drag * ix + ex,
+                    ay - self.drag * iy + ey,
+                    az - self.drag * iz + ez,
+                )
+            };
+            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
+            let (l, r) = (k.length.value, k.radius.value);
+            let tension =
+                ux * px + uy * py + uz * pz + l * (dx * dx + dy * dy + dz * dz) - k.length.accel;
+            let m = dr.mass;
+            let accel = ((drive - friction) - m * r * ux * tension)
+                / (dr.drive.inertia + m * r * r * ux * ux);
+            // φ̈ (ρ_y, −ρ_x, 0)
+            let [fx, fy] = n.from_axis;
+            let (ex, ey, ez) = (accel * fy, accel * -fx, accel * 0.0);
+            let two_ldot = 2.0 * k.length.rate;
+            let qx = px - two_ldot * dx + ex;
+            let qy = py - two_ldot * dy + ey;
+            let qz = pz - two_ldot * dz + ez;
+            f[4][i] = (uy * qz - qy * uz) / l;
+            f[5][i] = (uz * qx - qz * ux) / l;
+            f[6][i] = (ux * qy - qx * uy) / l;
+            f[7][i] = accel;
+            f[8][i] = self.boom.reference[i] - rate;
+        }
     }
 }
 
@@ -822,6 +903,7 @@ pub fn step(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::physics::params::{Drive, DriveKind};
 
     /// The node-parallel rates are [`dynamics::spin_rate`]'s and the
     /// node-parallel extras [`dynamics::dynamics`]' powers, bit for bit: in
@@ -890,20 +972,63 @@ mod tests {
                     "drag {drag}, {air:?}: the extras at node {i}: {e:?} against {alone:?}"
                 );
             }
-            let mut together = [[0.0; S]; 6];
-            sys.dynamic_rates(&y0, &z, &mut together);
-            let mut alone = [[0.0; S]; 6];
-            crate::physics::stage_solver::node_by_node(&sys, &y0, &z, &mut alone);
-            for c in 3..6 {
-                for i in 0..S {
-                    assert_eq!(
-                        together[c][i].to_bits(),
-                        alone[c][i].to_bits(),
-                        "drag {drag}, {air:?}: component {c} at node {i}: {} against {}",
-                        together[c][i],
-                        alone[c][i]
-                    );
-                }
+            assert_side_by_side(&sys, &y0, &z, &format!("drag {drag}, {air:?}"));
+            // The boom driven through its inertia by a motor, a speed loop
+            // at and within its torque limit, with Coulomb friction.
+            for (kind, limit, coulomb) in [
+                (DriveKind::Motor, 0.0, 0.0),
+                (DriveKind::Speed, 1e9, 0.0),
+                (DriveKind::Speed, 2e3, 300.0),
+            ] {
+                let drive = Drive {
+                    friction: 50.0,
+                    coulomb,
+                    torque_limit: if limit > 0.0 { limit } else { 1e4 },
+                    ..Drive::new(kind, 3e4, 0.2)
+                };
+                let p = Params {
+                    drive: Some(drive),
+                    mass: 800.0,
+                    ..Params::paper()
+                };
+                let motions = Motions::new(&p, crate::physics::shaper::Impulses::UNIT);
+                let driven = Driven::new(&p, &motions).expect("a drive");
+                let sys = DrivenBoom {
+                    nodes,
+                    air: airs,
+                    boom: BoomNodes::new(&driven, &p, 0.7, 0.25),
+                    gravity: 9.81,
+                    drag,
+                    mass: p.mass,
+                };
+                let y0 = [0.1, -0.2, 0.97, 0.4, 0.03, -0.05, 0.01, 0.09, 0.02];
+                let z: Stages<9> =
+                    std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
+                assert_side_by_side(&sys, &y0, &z, &format!("{kind:?} drag {drag}, {air:?}"));
+            }
+        }
+    }
+
+    /// `sys`'s node-parallel rates are its rates node by node, bit for bit.
+    fn assert_side_by_side<const N: usize, Sys: StageSystem<N>>(
+        sys: &Sys,
+        y0: &[f64; N],
+        z: &Stages<N>,
+        case: &str,
+    ) {
+        let mut together = [[0.0; S]; N];
+        sys.dynamic_rates(y0, z, &mut together);
+        let mut alone = [[0.0; S]; N];
+        crate::physics::stage_solver::node_by_node(sys, y0, z, &mut alone);
+        for c in Sys::KINEMATIC..N {
+            for i in 0..S {
+                assert_eq!(
+                    together[c][i].to_bits(),
+                    alone[c][i].to_bits(),
+                    "{case}: component {c} at node {i}: {} against {}",
+                    together[c][i],
+                    alone[c][i]
+                );
             }
         }
     }
