@@ -170,6 +170,134 @@ fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
     })
 }
 
+/// A vector in scalars, boom axes: glam's [`DVec3`] arithmetic written out
+/// in its order of operations (the same bits), for the node-parallel rates.
+type V3 = [f64; 3];
+
+#[inline(always)]
+fn add(a: V3, b: V3) -> V3 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+#[inline(always)]
+fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+#[inline(always)]
+fn scale(s: f64, a: V3) -> V3 {
+    [s * a[0], s * a[1], s * a[2]]
+}
+
+#[inline(always)]
+fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+#[inline(always)]
+fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - b[1] * a[2],
+        a[2] * b[0] - b[2] * a[0],
+        a[0] * b[1] - b[0] * a[1],
+    ]
+}
+
+/// [`frames::applied_acceleration`] at ρ = `rho` moving at `v`.
+///
+/// [`frames::applied_acceleration`]: super::frames::applied_acceleration
+#[inline(always)]
+fn applied(gravity: f64, rate: f64, accel: f64, rho: V3, v: V3) -> V3 {
+    [
+        rate * rate * rho[0] + accel * rho[1] + 2.0 * rate * v[1],
+        rate * rate * rho[1] - accel * rho[0] - 2.0 * rate * v[0],
+        -gravity,
+    ]
+}
+
+/// What [`hook::hook_dynamics`] gives the stage solver, in scalars in its
+/// order of operations (the same bits): Ω̇1, Ω̇2 and the slew's
+/// acceleration, at the kinematics `k` for (u1, u2, Ω1, Ω2).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)] // hook_dynamics' whole input
+fn hook_rates(
+    k: &Kinematics,
+    gravity: f64,
+    drag: f64,
+    air: &Air,
+    rig: &Rigging,
+    [u1, u2, w1, w2]: [V3; 4],
+    boom: Option<BoomLoad>,
+) -> (V3, V3, f64) {
+    let (l, lr, mu) = (k.length.value, rig.length, rig.hook_ratio);
+    let (ldot, rate) = (k.length.rate, k.slew.rate);
+    let accel = if boom.is_some() { 0.0 } else { k.slew.accel };
+    let (u1dot, u2dot) = (cross(w1, u1), cross(w2, u2));
+    let hook = add([0.0, k.radius.value, 0.0], scale(l, u1));
+    let hook_velocity = add(
+        add([0.0, k.radius.rate, 0.0], scale(ldot, u1)),
+        scale(l, u1dot),
+    );
+    let from_axis = add(hook, scale(lr, u2));
+    let velocity = add(hook_velocity, scale(lr, u2dot));
+    let inertial_velocity = add(velocity, scale(rate, [-from_axis[1], from_axis[0], 0.0]));
+    let wind = if air.loads() {
+        air_force(air, wind_in_boom(air, k.slew.value), inertial_velocity)
+    } else {
+        [0.0; 3]
+    };
+    // The cable's own motion, shared by both masses.
+    let carried = sub(
+        add(
+            add([0.0, k.radius.accel, 0.0], scale(k.length.accel, u1)),
+            scale(2.0 * ldot, u1dot),
+        ),
+        scale(l * dot(u1dot, u1dot), u1),
+    );
+    let mut q_h = sub(applied(gravity, rate, accel, hook, hook_velocity), carried);
+    let mut q_p = add(
+        sub(
+            add(
+                sub(
+                    applied(gravity, rate, accel, from_axis, velocity),
+                    scale(drag, inertial_velocity),
+                ),
+                wind,
+            ),
+            carried,
+        ),
+        scale(lr * dot(u2dot, u2dot), u2),
+    );
+    let c12 = dot(u1, u2);
+    let det = 1.0 + mu - c12 * c12;
+    let tensions = |q_h: V3, q_p: V3| {
+        let (s1, s2) = (dot(q_h, u1), dot(sub(q_p, q_h), u2));
+        (((1.0 + mu) * s1 + c12 * s2) / det, (s2 + c12 * s1) / det)
+    };
+    let (mut n1, mut n2) = tensions(q_h, q_p);
+    let r = k.radius.value;
+    let slew_accel = match boom {
+        None => accel,
+        Some(b) => {
+            let (e_h, e_p) = ([hook[1], -hook[0], 0.0], [from_axis[1], -from_axis[0], 0.0]);
+            let (dn1, dn2) = tensions(e_h, e_p);
+            let phi_ddot = (b.torque - mu * r * u1[0] * n1) / (b.inertia + mu * r * u1[0] * dn1);
+            q_h = add(q_h, scale(phi_ddot, e_h));
+            q_p = add(q_p, scale(phi_ddot, e_p));
+            n1 += phi_ddot * dn1;
+            n2 += phi_ddot * dn2;
+            phi_ddot
+        }
+    };
+    let spin = cross(u1, add(q_h, scale(n2, u2)));
+    let rigging = cross(u2, add(sub(q_p, q_h), scale(n1, u1)));
+    (
+        [spin[0] / l, spin[1] / l, spin[2] / l],
+        [rigging[0] / lr, rigging[1] / lr, rigging[2] / lr],
+        slew_accel,
+    )
+}
+
 impl StageSystem<6> for Prescribed {
     const KINEMATIC: usize = 3;
 
@@ -566,6 +694,35 @@ impl StageSystem<12> for HookPrescribed {
         put(r, 3, vec3(y, 9).cross(vec3(y, 3)));
     }
 
+    /// [`hook::hook_dynamics`]' rates at the four nodes side by side
+    /// ([`hook_rates`], the same bits).
+    #[inline]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
+    fn dynamic_rates(&self, y0: &[f64; 12], z: &Stages<12>, f: &mut Stages<12>) {
+        for i in 0..S {
+            let v = |c: usize| {
+                [
+                    y0[c] + z[c][i],
+                    y0[c + 1] + z[c + 1][i],
+                    y0[c + 2] + z[c + 2][i],
+                ]
+            };
+            let (spin, rigging, _) = hook_rates(
+                &self.nodes[i],
+                self.gravity,
+                self.drag,
+                &self.air[i],
+                &self.rig,
+                [v(0), v(3), v(6), v(9)],
+                None,
+            );
+            for c in 0..3 {
+                f[6 + c][i] = spin[c];
+                f[9 + c][i] = rigging[c];
+            }
+        }
+    }
+
     fn start_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) -> bool {
         let Some((k, air)) = &self.start else {
             return false;
@@ -657,6 +814,38 @@ impl StageSystem<15> for HookDriven<'_> {
         put(r, 0, vec3(y, 7).cross(vec3(y, 0)));
         put(r, 3, vec3(y, 10).cross(vec3(y, 3)));
         r[6] = y[13];
+    }
+
+    /// [`HookDriven::evaluate`]'s rates at the four nodes side by side
+    /// ([`hook_rates`], the same bits).
+    #[inline]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
+    fn dynamic_rates(&self, y0: &[f64; 15], z: &Stages<15>, f: &mut Stages<15>) {
+        for i in 0..S {
+            let y = |c: usize| y0[c] + z[c][i];
+            let v = |c: usize| [y(c), y(c + 1), y(c + 2)];
+            let rate = y(13);
+            let (k, drive, friction) = self.boom.at(self.nodes[i], i, y(6), rate, y(14));
+            let boom = BoomLoad {
+                torque: (drive - friction) / self.mass,
+                inertia: self.boom.driven.drive.inertia / self.mass,
+            };
+            let (spin, rigging, slew_accel) = hook_rates(
+                &k,
+                self.gravity,
+                self.drag,
+                &self.air[i],
+                &self.rig,
+                [v(0), v(3), v(7), v(10)],
+                Some(boom),
+            );
+            for c in 0..3 {
+                f[7 + c][i] = spin[c];
+                f[10 + c][i] = rigging[c];
+            }
+            f[13][i] = slew_accel;
+            f[14][i] = self.boom.reference[i] - rate;
+        }
     }
 }
 
@@ -905,10 +1094,11 @@ mod tests {
     use super::*;
     use crate::physics::params::{Drive, DriveKind};
 
-    /// The node-parallel rates are [`dynamics::spin_rate`]'s and the
-    /// node-parallel extras [`dynamics::dynamics`]' powers, bit for bit: in
-    /// still air, with drag, and in a wind (with a hoist, a trolley and a
-    /// slew all moving).
+    /// The node-parallel rates are [`dynamics::spin_rate`]'s (a driven
+    /// boom's [`Driven::rates`], a hook block's [`hook::hook_dynamics`]')
+    /// and the node-parallel extras [`dynamics::dynamics`]' powers, bit for
+    /// bit: in still air, with drag, and in a wind (with a hoist, a trolley
+    /// and a slew all moving).
     #[test]
     fn the_nodes_side_by_side_are_spin_rate_bit_for_bit() {
         let state = |a: f64, b: f64, c: f64| MoveState {
@@ -1005,7 +1195,47 @@ mod tests {
                 let z: Stages<9> =
                     std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
                 assert_side_by_side(&sys, &y0, &z, &format!("{kind:?} drag {drag}, {air:?}"));
+                // And with a hook block.
+                let rig = Rigging {
+                    length: 4.0,
+                    hook_ratio: 0.3,
+                };
+                let sys = HookDriven {
+                    nodes,
+                    air: airs,
+                    rig,
+                    boom: BoomNodes::new(&driven, &p, 0.7, 0.25),
+                    gravity: 9.81,
+                    drag,
+                    mass: p.mass,
+                };
+                let y0 = [
+                    0.1, -0.2, 0.97, 0.05, 0.1, 0.99, 0.4, 0.03, -0.05, 0.01, -0.02, 0.04, 0.03,
+                    0.09, 0.02,
+                ];
+                let z: Stages<15> =
+                    std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
+                let case = format!("hook, {kind:?} drag {drag}, {air:?}");
+                assert_side_by_side(&sys, &y0, &z, &case);
             }
+            let sys = HookPrescribed {
+                nodes,
+                air: airs,
+                start: None,
+                rig: Rigging {
+                    length: 4.0,
+                    hook_ratio: 0.3,
+                },
+                gravity: 9.81,
+                drag,
+                mass: 1.0,
+            };
+            let y0 = [
+                0.1, -0.2, 0.97, 0.05, 0.1, 0.99, 0.03, -0.05, 0.01, -0.02, 0.04, 0.03,
+            ];
+            let z: Stages<12> =
+                std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
+            assert_side_by_side(&sys, &y0, &z, &format!("hook, drag {drag}, {air:?}"));
         }
     }
 
