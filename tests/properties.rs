@@ -30,7 +30,7 @@ const CLI_CASES: u32 = 500;
 /// are drawn from a fixed seed, so that a run is the same run everywhere
 /// (CI included); `PROPTEST_RNG_SEED=N` draws others (a long local run
 /// should: `valid_parameters_run_without_nan` then finds machines the
-/// integrator cannot step yet, issue 19, such as
+/// integrator could not step, issue 19, such as
 /// `the_stiffest_motor_drive_under_wind_steps`).
 fn config(floor: u32) -> ProptestConfig {
     let defaults = ProptestConfig::default();
@@ -50,12 +50,12 @@ fn config(floor: u32) -> ProptestConfig {
 /// The cases' seed where `PROPTEST_RNG_SEED` gives none.
 const SEED: u64 = 20_261_221;
 
-/// A machine the parameter table accepts and the integrator cannot step
-/// yet (found by `valid_parameters_run_without_nan` on a random seed): a
+/// A machine the parameter table accepts that the integrator could not
+/// step (found by `valid_parameters_run_without_nan` on a random seed): a
 /// 1 µkg·m² motor-driven boom under a 1000 t load on a 1 cm cable in a
-/// 60 m/s wind. Issue 19 asks that every such machine simulates.
+/// 60 m/s wind. It steps since a step that misses the energy balance by
+/// more than round-off's reach is halved (`ExactModel::balance_miss`).
 #[test]
-#[ignore = "issue 19: the stage solver does not converge on this machine yet"]
 fn the_stiffest_motor_drive_under_wind_steps() {
     let mut p = Params {
         radius: 100.0,

@@ -45,10 +45,11 @@ fn against_a_quarter_step(p: &Params, duration: f64) -> [f64; 5] {
 /// The runs the issue found slow or refused simulate, and fast enough that
 /// their step is the sway's, not their stiffness': the light boom under
 /// 25 t, the light motor boom under 17.8 t, the hoisted tower crane, a
-/// light boom with a strong motor, a stiff speed loop.
+/// light boom with a strong motor, a stiff speed loop, a light boom its
+/// load pulls to and fro against its speed loop's torque limit.
 #[test]
 fn the_slow_and_refused_cases_simulate() {
-    let cases: [&[(&str, &str)]; 5] = [
+    let cases: [&[(&str, &str)]; 6] = [
         &[
             ("length", "10.2775"),
             ("omega", "0.63573"),
@@ -75,6 +76,24 @@ fn the_slow_and_refused_cases_simulate() {
             ("gain-p", "1e8"),
             ("torque-limit", "1e7"),
         ],
+        // A 0.08 kg·m² boom under 5 t at 55 m, its speed loop at its torque
+        // limit in both directions, the payload's pull on it changing sign
+        // (scripts/random-machines.sh, 2026-12-24): spurious roots of its
+        // stage equations, taken while they missed the energy balance by
+        // less than 1e-3, left the ledger 1.3e3 J (8e-3 m g l) off.
+        &[
+            ("radius", "54.88974766533318"),
+            ("length", "3.45079814668606"),
+            ("omega", "0.1544017321619848"),
+            ("mass", "4979.511182188783"),
+            ("drag", "0.0036604450564278216"),
+            ("stop-angle", "24.2205642087236"),
+            ("accel", "0.048212676043673255"),
+            ("drive", "speed"),
+            ("boom-inertia", "0.08165837001291842"),
+            ("torque-limit", "5192.115670927742"),
+            ("friction", "0.14121149645605247"),
+        ],
     ];
     let presets = [
         "paper",
@@ -82,6 +101,7 @@ fn the_slow_and_refused_cases_simulate() {
         "tower-crane-shaped",
         "motor-start",
         "tower-crane",
+        "motor-start",
     ];
     for (preset, flags) in presets.into_iter().zip(cases) {
         let m = machines::Machine {

@@ -75,8 +75,11 @@ use std::sync::Arc;
 const MAX_SPLITS: u32 = 40;
 
 /// The largest miss of a general step's energy balance that is taken
-/// ([`ExactModel::balance_miss`]), relative to the energy's scale.
-const BALANCE_MISS: f64 = 1e-3;
+/// ([`ExactModel::balance_miss`]), relative to the energy's scale: a
+/// hundred times the misses of converged steps on smooth motion, five
+/// decades above the round-off of the energies, and small enough that the
+/// ledger of 600 s keeps to 1e-9 of m g l.
+const BALANCE_MISS: f64 = 1e-11;
 
 /// What [`ExactModel::checkpoint`] keeps: (u, Ω, rigging u2 and Ω2, boom,
 /// work, impulse, steps).
@@ -1061,13 +1064,16 @@ impl ExactModel {
     /// quadrature gives, relative to the energy's scale (the larger of the
     /// weight's work m g l over the cable and the energies at both ends, J).
     /// A converged step keeps the balance to its truncation error: most
-    /// steps of 400 random machines of the table miss by 1e-16 to 1e-13,
-    /// the worst (a whirling payload hoisted to 25 cm) by 8e-5. A spurious
-    /// root of the stage equations misses by 0.1 to 1: a light boom under a
-    /// stiff speed loop at its torque limit has such roots at a large step
-    /// (one flung the boom from 0.02 to 7 rad/s in a step, and the run then
-    /// failed), so a step that misses by more than [`BALANCE_MISS`] is
-    /// halved instead.
+    /// steps of 400 random machines of the table miss by 1e-16 to 1e-13
+    /// (a whirling payload hoisted to 25 cm missed by 8e-5 before its steps
+    /// followed the sway, [`ExactModel::sway_step`]). A spurious root of the
+    /// stage equations misses by far more: a light boom under a stiff speed
+    /// loop at its torque limit has such roots at a large step (one flung
+    /// the boom from 0.02 to 7 rad/s in a step, and the run then failed);
+    /// where the load pulls such a boom to and fro across the limit, the
+    /// roots missed by 1e-6 to 4e-4 and left the ledger 8e-3 m g l off over
+    /// 600 s (`tests/stiff.rs`). A step that misses by more than
+    /// [`BALANCE_MISS`] is halved instead; the halves resolve the turn.
     fn balance_miss(&mut self, t: f64, h: f64, s: &general_step::GeneralStepped) -> f64 {
         let (now, saved) = (self.t, self.checkpoint());
         self.t = t;
