@@ -15,6 +15,18 @@ mod machines;
 
 use slewsway::physics::{antisway, ExactModel, Params};
 
+/// The crane of `preset` with the command line's `flags` (name, value).
+fn case(preset: &'static str, flags: &[(&str, &str)]) -> Params {
+    let m = machines::Machine {
+        preset,
+        flags: flags
+            .iter()
+            .map(|(f, v)| (f.to_string(), v.to_string()))
+            .collect(),
+    };
+    m.scenario().params("the case").unwrap()
+}
+
 /// Runs `p` for `duration` s at its default step and at a quarter of it,
 /// compared every second: the largest payload offset (over the cable
 /// length), slew angle and tension differences, the largest energy
@@ -104,14 +116,7 @@ fn the_slow_and_refused_cases_simulate() {
         "motor-start",
     ];
     for (preset, flags) in presets.into_iter().zip(cases) {
-        let m = machines::Machine {
-            preset,
-            flags: flags
-                .iter()
-                .map(|(f, v)| (f.to_string(), v.to_string()))
-                .collect(),
-        };
-        let p = m.scenario().params("the case").unwrap();
+        let p = case(preset, flags);
         let mut model = antisway::model(&p).unwrap();
         // The step is the sway's (at most the default's rule), never the
         // drive's stiffness.
@@ -222,14 +227,7 @@ fn a_light_boom_at_its_torque_limit_gets_its_exact_shaper() {
         ("boom-inertia", "356.597276326489"),
         ("friction", "155810.5126797286"),
     ];
-    let m = machines::Machine {
-        preset: "tower-crane-shaped",
-        flags: flags
-            .iter()
-            .map(|(f, v)| (f.to_string(), v.to_string()))
-            .collect(),
-    };
-    let p = m.scenario().params("the case").unwrap();
+    let p = case("tower-crane-shaped", &flags);
     let design = antisway::exact_shaper(&p).unwrap();
     let mut model = antisway::model(&p).unwrap();
     let rest = model.motions().rest_time().unwrap();
@@ -272,14 +270,7 @@ fn a_swinging_load_hoisted_in_is_resolved() {
         ("hoist-to", "0.2"),
         ("hoist-speed", "0.5"),
     ];
-    let m = machines::Machine {
-        preset: "tower-crane",
-        flags: flags
-            .iter()
-            .map(|(f, v)| (f.to_string(), v.to_string()))
-            .collect(),
-    };
-    let p = m.scenario().params("the case").unwrap();
+    let p = case("tower-crane", &flags);
     let base = antisway::model(&p).unwrap();
     let h = base.max_step();
     let (mut a, mut b) = (base.clone(), base.with_max_step(h / 4.0));
