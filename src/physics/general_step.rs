@@ -147,6 +147,47 @@ fn node_terms(
     }
 }
 
+impl NodeTerms {
+    /// The payload's acceleration but the cable's pull, per unit mass
+    /// (boom axes, m/s²), as [`dynamics::dynamics`] forms it: the applied
+    /// acceleration less the drag's c v_in, plus the wind's force `wind`
+    /// where the air loads the payload, less the trolley's (0, R̈, 0).
+    #[inline(always)]
+    fn pushed(&self, k: &Kinematics, drag: f64, wind: Option<V3>) -> V3 {
+        let p = sub(self.applied, scale(drag, self.inertial));
+        let p = wind.map_or(p, |e| add(p, e));
+        sub(p, [0.0, k.radius.accel, 0.0])
+    }
+
+    /// [`NodeTerms::pushed`] as [`dynamics::spin_rate`] forms it: without
+    /// drag in still air the applied acceleration as it is, else the
+    /// wind's force (zero where the air does not load the payload) added.
+    #[inline(always)]
+    fn spin_pushed(&self, k: &Kinematics, drag: f64, air: &Air, wind: impl FnOnce() -> V3) -> V3 {
+        if drag == 0.0 && !air.loads() {
+            sub(self.applied, [0.0, k.radius.accel, 0.0])
+        } else {
+            let force = if air.loads() { wind() } else { [0.0; 3] };
+            self.pushed(k, drag, Some(force))
+        }
+    }
+
+    /// The cable's tension per unit mass, N/kg: u·p + l |u̇|² − l̈ for the
+    /// pushed acceleration `p`.
+    #[inline(always)]
+    fn tension(&self, k: &Kinematics, p: V3) -> f64 {
+        dot(self.u, p) + k.length.value * dot(self.udot, self.udot) - k.length.accel
+    }
+
+    /// Ω̇ = u × (p − 2 l̇ u̇ + `euler`) / l for the pushed acceleration `p`.
+    #[inline(always)]
+    fn spin_rate(&self, k: &Kinematics, p: V3, euler: Option<V3>) -> V3 {
+        let q = sub(p, scale(2.0 * k.length.rate, self.udot));
+        let q = euler.map_or(q, |e| add(q, e));
+        over(cross(self.u, q), k.length.value)
+    }
+}
+
 /// [`Air::force`] of `air` (which loads the payload) on the inertial
 /// velocity `[ix, iy, iz]`, its wind in boom axes `wind` (x1, y1), m/s
 /// (`None` in still air, where the force takes the velocity as is).
@@ -201,6 +242,11 @@ fn cross(a: V3, b: V3) -> V3 {
         a[2] * b[0] - b[2] * a[0],
         a[0] * b[1] - b[0] * a[1],
     ]
+}
+
+#[inline(always)]
+fn over(a: V3, s: f64) -> V3 {
+    [a[0] / s, a[1] / s, a[2] / s]
 }
 
 /// [`frames::applied_acceleration`] at ρ = `rho` moving at `v`.
@@ -291,11 +337,7 @@ fn hook_rates(
     };
     let spin = cross(u1, add(q_h, scale(n2, u2)));
     let rigging = cross(u2, add(sub(q_p, q_h), scale(n1, u1)));
-    (
-        [spin[0] / l, spin[1] / l, spin[2] / l],
-        [rigging[0] / lr, rigging[1] / lr, rigging[2] / lr],
-        slew_accel,
-    )
+    (over(spin, l), over(rigging, lr), slew_accel)
 }
 
 impl StageSystem<6> for Prescribed {
@@ -356,25 +398,14 @@ impl StageSystem<6> for Prescribed {
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
         for i in 0..S {
             let n = self.node(i, y0, z);
-            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
             let k = &self.nodes[i];
-            let (px, py, pz) = if self.drag == 0.0 && !self.air[i].loads() {
-                (ax, ay, az)
-            } else {
-                let ([ix, iy, iz], [ex, ey, ez]) = (n.inertial, self.wind_force(i, n.inertial));
-                (
-                    ax - self.drag * ix + ex,
-                    ay - self.drag * iy + ey,
-                    az - self.drag * iz + ez,
-                )
-            };
-            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
-            let two_ldot = 2.0 * k.length.rate;
-            let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
-            let l = k.length.value;
-            f[3][i] = (uy * qz - qy * uz) / l;
-            f[4][i] = (uz * qx - qz * ux) / l;
-            f[5][i] = (ux * qy - qx * uy) / l;
+            let p = n.spin_pushed(k, self.drag, &self.air[i], || {
+                self.wind_force(i, n.inertial)
+            });
+            let rate = n.spin_rate(k, p, None);
+            for c in 0..3 {
+                f[3 + c][i] = rate[c];
+            }
         }
     }
 
@@ -386,37 +417,20 @@ impl StageSystem<6> for Prescribed {
         let (drag, m) = (self.drag, self.mass);
         std::array::from_fn(|i| {
             let n = self.node(i, y0, z);
-            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
-            let [ix, iy, iz] = n.inertial;
             let k = &self.nodes[i];
-            let (px, py, pz, wind_power) = if self.air[i].loads() {
-                let [ex, ey, ez] = self.wind_force(i, n.inertial);
-                (
-                    ax - drag * ix + ex,
-                    ay - drag * iy + ey,
-                    az - drag * iz + ez,
-                    ex * ix + ey * iy + ez * iz,
-                )
-            } else {
-                // The zero wind's power: 0 · v_in, as dynamics books it.
-                (
-                    ax - drag * ix,
-                    ay - drag * iy,
-                    az - drag * iz,
-                    0.0 * ix + 0.0 * iy + 0.0 * iz,
-                )
-            };
-            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
-            let l = k.length.value;
-            let tension =
-                ux * px + uy * py + uz * pz + l * (dx * dx + dy * dy + dz * dz) - k.length.accel;
-            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
-            let cable_moment = -k.radius.value * tension * ux;
+            let v = n.inertial;
+            let wind = self.air[i].loads().then(|| self.wind_force(i, v));
+            let p = n.pushed(k, drag, wind);
+            let tension = n.tension(k, p);
+            // Without wind its power is 0 · v_in, as dynamics books it.
+            let wind_power = dot(wind.unwrap_or([0.0; 3]), v);
+            let drag_power = -drag * dot(v, v);
+            let cable_moment = -k.radius.value * tension * n.u[0];
             let mut e = [0.0; EXTRAS];
             e[0] = m * (-cable_moment * k.slew.rate);
             e[3] = -m * drag_power;
             e[4] = m * (-tension * k.length.rate);
-            e[5] = m * (-tension * k.radius.rate * uy);
+            e[5] = m * (-tension * k.radius.rate * n.u[1]);
             e[WIND] = m * wind_power;
             e
         })
@@ -580,40 +594,20 @@ impl StageSystem<9> for DrivenBoom<'_> {
             let (angle, rate, integral) = (y(3), y(7), y(8));
             let (k, drive, friction) = self.boom.at(self.nodes[i], i, angle, rate, integral);
             let n = node_terms(&k, self.gravity, [y(0), y(1), y(2)], [y(4), y(5), y(6)]);
-            let ([ux, uy, uz], [dx, dy, dz], [ax, ay, az]) = (n.u, n.udot, n.applied);
             let air = &self.air[i];
-            let (px, py, pz) = if self.drag == 0.0 && !air.loads() {
-                (ax, ay, az)
-            } else {
-                let [ix, iy, iz] = n.inertial;
-                let [ex, ey, ez] = if air.loads() {
-                    air_force(air, wind_in_boom(air, angle), n.inertial)
-                } else {
-                    [0.0; 3]
-                };
-                (
-                    ax - self.drag * ix + ex,
-                    ay - self.drag * iy + ey,
-                    az - self.drag * iz + ez,
-                )
-            };
-            let (px, py, pz) = (px - 0.0, py - k.radius.accel, pz - 0.0);
-            let (l, r) = (k.length.value, k.radius.value);
-            let tension =
-                ux * px + uy * py + uz * pz + l * (dx * dx + dy * dy + dz * dz) - k.length.accel;
-            let m = dr.mass;
-            let accel = ((drive - friction) - m * r * ux * tension)
+            let p = n.spin_pushed(&k, self.drag, air, || {
+                air_force(air, wind_in_boom(air, angle), n.inertial)
+            });
+            let (m, r, ux) = (dr.mass, k.radius.value, n.u[0]);
+            let accel = ((drive - friction) - m * r * ux * n.tension(&k, p))
                 / (dr.drive.inertia + m * r * r * ux * ux);
             // φ̈ (ρ_y, −ρ_x, 0)
             let [fx, fy] = n.from_axis;
-            let (ex, ey, ez) = (accel * fy, accel * -fx, accel * 0.0);
-            let two_ldot = 2.0 * k.length.rate;
-            let qx = px - two_ldot * dx + ex;
-            let qy = py - two_ldot * dy + ey;
-            let qz = pz - two_ldot * dz + ez;
-            f[4][i] = (uy * qz - qy * uz) / l;
-            f[5][i] = (uz * qx - qz * ux) / l;
-            f[6][i] = (ux * qy - qx * uy) / l;
+            let euler = scale(accel, [fy, -fx, 0.0]);
+            let spin = n.spin_rate(&k, p, Some(euler));
+            for c in 0..3 {
+                f[4 + c][i] = spin[c];
+            }
             f[7][i] = accel;
             f[8][i] = self.boom.reference[i] - rate;
         }
