@@ -193,6 +193,20 @@ pub struct ExactModel {
     /// the same crane on the plan without feedback, gust or turbulence, at
     /// the last control instant, until the plan ends.
     prediction: Option<Box<ExactModel>>,
+    /// The energy at the end of the last general step checked
+    /// ([`ExactModel::balance_miss`]): the next step's start where that
+    /// step was taken, whose check would form it again. Forgotten where
+    /// the motions change.
+    checked: Option<CheckedEnergy>,
+}
+
+/// The energy and its kinetic part (J) of the state `state`
+/// ([`ExactModel::state_bits`]) at `t` (s).
+#[derive(Debug, Clone, Copy)]
+struct CheckedEnergy {
+    t: f64,
+    state: [u64; 15],
+    energy: (f64, f64),
 }
 
 impl ExactModel {
@@ -254,6 +268,7 @@ impl ExactModel {
             momentum0: 0.0,
             control: None,
             prediction: None,
+            checked: None,
         };
         (m.energy0, _, m.momentum0) = m.totals();
         if let Some(c) = controller {
@@ -267,6 +282,7 @@ impl ExactModel {
     /// feedback"; [`super::control`]): a built-in one, a recorded track
     /// ([`control::Track`]) or one of the caller's own.
     pub fn with_controller(mut self, controller: Box<dyn Controller>) -> Self {
+        self.checked = None;
         if self.motions.correction().is_none() {
             let correction = Arc::new(ControlLoop::correction(&self.params));
             self.motions = self.motions.clone().with_correction(Some(correction));
@@ -346,6 +362,7 @@ impl ExactModel {
         self.breakpoints = breakpoints(&motions, &self.air);
         self.driven = self.driven.take().map(|d| d.following(&motions));
         self.motions = motions;
+        self.checked = None;
     }
 
     /// An operator's next command `c` at the model's current time, on an
@@ -357,6 +374,7 @@ impl ExactModel {
     /// before now (it only goes forward): its memory does not grow either.
     pub fn command(&mut self, c: &Command, index: usize) -> Result<(), OperatorError> {
         self.motions.push_command(&self.params, c, index)?;
+        self.checked = None;
         if let Some(control) = &mut self.control {
             control.replanned(&self.motions);
         }
@@ -610,6 +628,7 @@ impl ExactModel {
             let mut input = self.control_input(t, (control.period(), lean), measured, payload);
             input.reference = self.reference_sway(t);
             let corners = control.act(input, &mut self.motions);
+            self.checked = None;
             for c in corners {
                 let i = self.breakpoints.partition_point(|&b| b < c);
                 if self.breakpoints.get(i) != Some(&c) {
@@ -1077,11 +1096,23 @@ impl ExactModel {
     fn balance_miss(&mut self, t: f64, h: f64, s: &general_step::GeneralStepped) -> f64 {
         let (now, saved) = (self.t, self.checkpoint());
         self.t = t;
-        let (e0, k0, _) = self.totals();
+        let start = self.state_bits();
+        let (e0, k0) = match self.checked {
+            Some(c) if c.t == t && c.state == start => c.energy,
+            _ => {
+                let (e, k, _) = self.totals();
+                (e, k)
+            }
+        };
         self.commit(s);
         self.t = t + h;
         let load = self.load_now();
         let (e1, k1, _) = self.totals_of(&load);
+        self.checked = Some(CheckedEnergy {
+            t: self.t,
+            state: self.state_bits(),
+            energy: (e1, k1),
+        });
         let weight = self.params.mass * self.params.gravity * load.k.length.value;
         self.restore(saved);
         self.t = now;
@@ -1108,6 +1139,19 @@ impl ExactModel {
             boom: self.boom,
         };
         general_step::step(&crane, t, h, &start, &mut self.solver)
+    }
+
+    /// The state's bits (cable, spin, rigging, its spin, the boom): what
+    /// [`CheckedEnergy`] is of.
+    fn state_bits(&self) -> [u64; 15] {
+        let v = [self.cable, self.spin, self.rigging, self.rigging_spin];
+        std::array::from_fn(|i| {
+            if i < 12 {
+                v[i / 3][i % 3].to_bits()
+            } else {
+                self.boom[i - 12].to_bits()
+            }
+        })
     }
 
     /// Takes the general step `s`.
