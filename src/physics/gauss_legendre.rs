@@ -16,6 +16,14 @@ use glam::DVec3;
 
 /// Stages of the Gauss–Legendre method.
 pub const S: usize = 4;
+
+/// `[f(0), f(1), f(2), f(3)]`: one value a node, built in place
+/// (`std::array::from_fn`'s closure is not always inlined, and the step's
+/// node values are built in its hottest code).
+#[inline(always)]
+pub fn at_nodes<T>(mut f: impl FnMut(usize) -> T) -> [T; S] {
+    [f(0), f(1), f(2), f(3)]
+}
 // Its Butcher tableau. The nodes c are the roots of the shifted Legendre
 // polynomial P4(2c − 1), c = (1 ± √(3/7 ∓ (2/7)√(6/5)))/2; a_ij = ∫₀^{c_i} L_j
 // and b_j = ∫₀¹ L_j, with L_j the Lagrange basis over c. Computed in 40-digit

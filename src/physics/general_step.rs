@@ -16,7 +16,7 @@
 
 use super::air::{Air, AirField};
 use super::dynamics::{self, Driven};
-use super::gauss_legendre::{C, S};
+use super::gauss_legendre::{at_nodes, C, S};
 use super::hook::{self, BoomLoad, HookState, Rigging};
 use super::kinematics::{Kinematics, MoveState};
 use super::motions::Motions;
@@ -58,6 +58,39 @@ struct Prescribed {
     gravity: f64,
     drag: f64,
     mass: f64,
+    /// Without drag, in air that loads no node: the nodes' kinematics by
+    /// column, for [`Prescribed::still_rates`].
+    still: Option<Columns>,
+}
+
+/// The kinematics of a step's four nodes by column (what
+/// [`Prescribed::still_rates`] reads, node by node in one loop).
+#[derive(Debug, Clone, Copy)]
+struct Columns {
+    /// l, l̇, l̈ (m, m/s, m/s²), R, Ṙ, R̈ (m, m/s, m/s²), φ̇, φ̈ (rad/s, rad/s²).
+    length: [f64; S],
+    length_rate: [f64; S],
+    length_accel: [f64; S],
+    radius: [f64; S],
+    radius_rate: [f64; S],
+    radius_accel: [f64; S],
+    rate: [f64; S],
+    accel: [f64; S],
+}
+
+impl Columns {
+    fn of(nodes: &[Kinematics; S]) -> Self {
+        Columns {
+            length: at_nodes(|i| nodes[i].length.value),
+            length_rate: at_nodes(|i| nodes[i].length.rate),
+            length_accel: at_nodes(|i| nodes[i].length.accel),
+            radius: at_nodes(|i| nodes[i].radius.value),
+            radius_rate: at_nodes(|i| nodes[i].radius.rate),
+            radius_accel: at_nodes(|i| nodes[i].radius.accel),
+            rate: at_nodes(|i| nodes[i].slew.rate),
+            accel: at_nodes(|i| nodes[i].slew.accel),
+        }
+    }
 }
 
 #[inline(always)]
@@ -85,6 +118,27 @@ struct NodeTerms {
 }
 
 impl Prescribed {
+    /// The crane of `p` at a step's `nodes` in their `air` (and, for a
+    /// step from a corner, at its `start`).
+    fn new(
+        nodes: [Kinematics; S],
+        air: [Air; S],
+        start: Option<(Kinematics, Air)>,
+        p: &Params,
+    ) -> Self {
+        let still = p.drag == 0.0 && air.iter().all(|a| !a.loads());
+        Prescribed {
+            wind: Self::boom_wind(&nodes, &air),
+            still: still.then(|| Columns::of(&nodes)),
+            nodes,
+            air,
+            start,
+            gravity: p.gravity,
+            drag: p.drag,
+            mass: p.mass,
+        }
+    }
+
     /// The wind at each node in boom axes, made once per step (where it
     /// blows on the payload; `None` in still air, where [`Air::force`]
     /// takes the payload's velocity as is).
@@ -95,6 +149,83 @@ impl Prescribed {
                 .then(|| wind_in_boom(a, nodes[i].slew.value))
                 .flatten()
         })
+    }
+
+    /// [`StageSystem::dynamic_rates`] without drag in still air: the
+    /// kinematics by column and the arithmetic of [`node_terms`],
+    /// [`NodeTerms::spin_pushed`] and [`NodeTerms::spin_rate`] in one loop
+    /// over the nodes (the same bits; the compiler takes two nodes at a
+    /// time).
+    #[inline(always)]
+    fn still_rates(k: &Columns, gravity: f64, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
+        for i in 0..S {
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
+            let (l, ldot) = (k.length[i], k.length_rate[i]);
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            let (fx, fy) = (0.0 + l * ux, k.radius[i] + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
+            let (rate, accel) = (k.rate[i], k.accel[i]);
+            let px = (rate * rate * fx + accel * fy + 2.0 * rate * vy) - 0.0;
+            let py = (rate * rate * fy - accel * fx - 2.0 * rate * vx) - k.radius_accel[i];
+            let pz = -gravity - 0.0;
+            let two_ldot = 2.0 * ldot;
+            let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
+            f[3][i] = (uy * qz - qy * uz) / l;
+            f[4][i] = (uz * qx - qz * ux) / l;
+            f[5][i] = (ux * qy - qx * uy) / l;
+        }
+    }
+
+    /// [`StageSystem::node_extras`] without drag in still air, as
+    /// [`Prescribed::still_rates`] forms the rates: the kinematics by
+    /// column, the arithmetic of [`node_terms`], [`NodeTerms::pushed`]
+    /// and [`NodeTerms::tension`] in one loop over the nodes (the same
+    /// bits; the drag's zero and the still air's booked as they are there).
+    #[inline(always)]
+    fn still_extras(
+        k: &Columns,
+        gravity: f64,
+        drag: f64,
+        m: f64,
+        y0: &[f64; 6],
+        z: &Stages<6>,
+    ) -> [[f64; EXTRAS]; S] {
+        let mut e = [[0.0; EXTRAS]; S];
+        for i in 0..S {
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
+            let (l, ldot) = (k.length[i], k.length_rate[i]);
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            let (fx, fy) = (0.0 + l * ux, k.radius[i] + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            let (rate, accel) = (k.rate[i], k.accel[i]);
+            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
+            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
+            let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
+            // The drag's c v_in (c = 0 here), and the trolley's R̈.
+            let px = (ax - drag * ix) - 0.0;
+            let py = (ay - drag * iy) - k.radius_accel[i];
+            let pz = (-gravity - drag * iz) - 0.0;
+            let tension = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
+                - k.length_accel[i];
+            let wind_power = 0.0 * ix + 0.0 * iy + 0.0 * iz;
+            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
+            let cable_moment = -k.radius[i] * tension * ux;
+            e[i][0] = m * (-cable_moment * rate);
+            e[i][3] = -m * drag_power;
+            e[i][4] = m * (-tension * ldot);
+            e[i][5] = m * (-tension * k.radius_rate[i] * uy);
+            e[i][WIND] = m * wind_power;
+        }
+        e
     }
 
     /// [`NodeTerms`] at node `i` for the stages y0 + Z.
@@ -209,6 +340,49 @@ fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
         let w = air.wind_in_boom(angle);
         (w.x, w.y)
     })
+}
+
+/// u̇ = Ω × u at every node, into `f[u..u + 3]`, for the unit vector at
+/// components `u..u + 3` of the stages y0 + Z and its spin at `w..w + 3`
+/// (glam's cross product: the same bits as [`DVec3::cross`]).
+#[inline(always)]
+fn spin_columns<const N: usize>(
+    y0: &[f64; N],
+    z: &Stages<N>,
+    f: &mut Stages<N>,
+    u: usize,
+    w: usize,
+) {
+    for i in 0..S {
+        let (ux, uy, uz) = (
+            y0[u] + z[u][i],
+            y0[u + 1] + z[u + 1][i],
+            y0[u + 2] + z[u + 2][i],
+        );
+        let (wx, wy, wz) = (
+            y0[w] + z[w][i],
+            y0[w + 1] + z[w + 1][i],
+            y0[w + 2] + z[w + 2][i],
+        );
+        f[u][i] = wy * uz - wz * uy;
+        f[u + 1][i] = wz * ux - wx * uz;
+        f[u + 2][i] = wx * uy - wy * ux;
+    }
+}
+
+/// φ̇ at every node, into `f[angle]`, from the rate at component `rate` of
+/// the stages y0 + Z.
+#[inline(always)]
+fn turn_column<const N: usize>(
+    y0: &[f64; N],
+    z: &Stages<N>,
+    f: &mut Stages<N>,
+    angle: usize,
+    rate: usize,
+) {
+    for i in 0..S {
+        f[angle][i] = y0[rate] + z[rate][i];
+    }
 }
 
 /// A vector in scalars, boom axes: glam's [`DVec3`] arithmetic written out
@@ -390,12 +564,21 @@ impl StageSystem<6> for Prescribed {
         put(r, 0, vec3(y, 3).cross(vec3(y, 0)));
     }
 
+    #[inline]
+    fn kinematic_node_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
+        spin_columns(y0, z, f, 0, 3);
+    }
+
     /// [`dynamics::spin_rate`] at the four nodes side by side, written out
     /// in scalars in the same order of operations (the same bits), with
     /// the wind's turn into boom axes made once per step.
     #[inline]
     #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
+        if let Some(columns) = &self.still {
+            Self::still_rates(columns, self.gravity, y0, z, f);
+            return;
+        }
         for i in 0..S {
             let n = self.node(i, y0, z);
             let k = &self.nodes[i];
@@ -415,7 +598,10 @@ impl StageSystem<6> for Prescribed {
     #[inline]
     fn node_extras(&self, y0: &[f64; 6], z: &Stages<6>) -> [[f64; EXTRAS]; S] {
         let (drag, m) = (self.drag, self.mass);
-        std::array::from_fn(|i| {
+        if let Some(columns) = &self.still {
+            return Self::still_extras(columns, self.gravity, drag, m, y0, z);
+        }
+        at_nodes(|i| {
             let n = self.node(i, y0, z);
             let k = &self.nodes[i];
             let v = n.inertial;
@@ -582,6 +768,12 @@ impl StageSystem<9> for DrivenBoom<'_> {
         r[3] = y[7];
     }
 
+    #[inline]
+    fn kinematic_node_rates(&self, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
+        spin_columns(y0, z, f, 0, 4);
+        turn_column(y0, z, f, 3, 7);
+    }
+
     /// [`dynamics::Driven::rates`] at the four nodes side by side, written
     /// out in scalars in the same order of operations (the same bits),
     /// with [`Prescribed`]'s node terms.
@@ -686,6 +878,12 @@ impl StageSystem<12> for HookPrescribed {
     fn kinematic_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) {
         put(r, 0, vec3(y, 6).cross(vec3(y, 0)));
         put(r, 3, vec3(y, 9).cross(vec3(y, 3)));
+    }
+
+    #[inline]
+    fn kinematic_node_rates(&self, y0: &[f64; 12], z: &Stages<12>, f: &mut Stages<12>) {
+        spin_columns(y0, z, f, 0, 6);
+        spin_columns(y0, z, f, 3, 9);
     }
 
     /// [`hook::hook_dynamics`]' rates at the four nodes side by side
@@ -808,6 +1006,13 @@ impl StageSystem<15> for HookDriven<'_> {
         put(r, 0, vec3(y, 7).cross(vec3(y, 0)));
         put(r, 3, vec3(y, 10).cross(vec3(y, 3)));
         r[6] = y[13];
+    }
+
+    #[inline]
+    fn kinematic_node_rates(&self, y0: &[f64; 15], z: &Stages<15>, f: &mut Stages<15>) {
+        spin_columns(y0, z, f, 0, 7);
+        spin_columns(y0, z, f, 3, 10);
+        turn_column(y0, z, f, 6, 13);
     }
 
     /// [`HookDriven::evaluate`]'s rates at the four nodes side by side
@@ -957,7 +1162,7 @@ pub fn step(
         Some(m) => m.after(from_mid),
         None => crane.motions.at(time),
     };
-    let nodes: [Kinematics; S] = std::array::from_fn(|i| at((C[i] - 0.5) * h, t + C[i] * h));
+    let nodes: [Kinematics; S] = at_nodes(|i| at((C[i] - 0.5) * h, t + C[i] * h));
     debug_assert!(
         h < 1e-9 * (1.0 + t.abs())
             || nodes.iter().enumerate().all(|(i, k)| {
@@ -974,7 +1179,7 @@ pub fn step(
             }),
         "a general step from {t} s over {h} s straddles a corner of the motions"
     );
-    let air: [Air; S] = std::array::from_fn(|i| crane.air.at(t + C[i] * h));
+    let air: [Air; S] = at_nodes(|i| crane.air.at(t + C[i] * h));
     // A step from a corner: the rates' jump there is part of its guess.
     let corner = solver
         .at_corner()
@@ -1009,16 +1214,7 @@ pub fn step(
             Some(done(state, &s.extras, s.surprise))
         }
         (GeneralSolver::Prescribed(solver), None, None) => {
-            let wind = Prescribed::boom_wind(&nodes, &air);
-            let sys = Prescribed {
-                nodes,
-                air,
-                wind,
-                start: corner,
-                gravity: p.gravity,
-                drag: p.drag,
-                mass: p.mass,
-            };
+            let sys = Prescribed::new(nodes, air, corner, p);
             let y0 = [u0.x, u0.y, u0.z, w0.x, w0.y, w0.z];
             let s = solver.step(&sys, h, &y0)?;
             let state = GeneralState {
@@ -1135,17 +1331,15 @@ mod tests {
                 },
             ),
         ] {
-            let airs = [air; S];
-            let wind = Prescribed::boom_wind(&nodes, &airs);
-            let sys = Prescribed {
-                nodes,
-                air: airs,
-                wind,
-                start: None,
+            let crane = Params {
                 gravity: 9.81,
                 drag,
                 mass: 1.0,
+                ..Params::paper()
             };
+            let airs = [air; S];
+            let sys = Prescribed::new(nodes, airs, None, &crane);
+            assert_eq!(sys.still.is_some(), drag == 0.0 && !air.loads());
             let extras = sys.node_extras(&y0, &z);
             for (i, e) in extras.iter().enumerate() {
                 let y: [f64; 6] = std::array::from_fn(|c| y0[c] + z[c][i]);
@@ -1241,10 +1435,19 @@ mod tests {
         case: &str,
     ) {
         let mut together = [[0.0; S]; N];
+        sys.kinematic_node_rates(y0, z, &mut together);
         sys.dynamic_rates(y0, z, &mut together);
+        // Every component node by node, from the rates at one node.
         let mut alone = [[0.0; S]; N];
-        crate::physics::stage_solver::node_by_node(sys, y0, z, &mut alone);
-        for c in Sys::KINEMATIC..N {
+        for i in 0..S {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            let mut r = [0.0; N];
+            sys.rates(i, &y, &mut r);
+            for c in 0..N {
+                alone[c][i] = r[c];
+            }
+        }
+        for c in 0..N {
             for i in 0..S {
                 assert_eq!(
                     together[c][i].to_bits(),

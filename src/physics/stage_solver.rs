@@ -92,6 +92,23 @@ pub trait StageSystem<const N: usize> {
     /// `rates`).
     fn kinematic_rates(&self, y: &[f64; N], rates: &mut [f64; N]);
 
+    /// The kinematic rates at every node for the stages y0 + Z (node i:
+    /// `y0[c] + z[c][i]`), into the first [`StageSystem::KINEMATIC`]
+    /// components of `f`. By default node by node through
+    /// [`StageSystem::kinematic_rates`]; a system may evaluate the nodes
+    /// side by side.
+    #[inline]
+    fn kinematic_node_rates(&self, y0: &[f64; N], z: &Stages<N>, f: &mut Stages<N>) {
+        let mut r = [0.0; N];
+        for i in 0..S {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            self.kinematic_rates(&y, &mut r);
+            for c in 0..Self::KINEMATIC {
+                f[c][i] = r[c];
+            }
+        }
+    }
+
     /// The rates after the kinematic ones (components
     /// [`StageSystem::KINEMATIC`]`..N`) at every node, for the stages
     /// y0 + Z (node i: `y0[c] + z[c][i]`), into `f`. By default node by
@@ -451,15 +468,24 @@ impl<const N: usize> StageSolver<N> {
     fn change(weights: &[f64; N], a: &Stages<N>, b: &Stages<N>, from: usize, to: usize) -> f64 {
         // Not `f64::max`, which spends instructions on NaN: a NaN here shows
         // up in the step's result, which is checked.
-        let mut m: f64 = 0.0;
+        // A running maximum a node (independent lanes, taken side by side).
+        let mut m = [0.0f64; S];
         for c in from..to {
             let w = weights[c];
             for i in 0..S {
                 let d = (a[c][i] - b[c][i]).abs() * w;
-                m = if d > m { d } else { m };
+                m[i] = if d > m[i] { d } else { m[i] };
             }
         }
-        m
+        let (m01, m23) = (
+            if m[1] > m[0] { m[1] } else { m[0] },
+            if m[3] > m[2] { m[3] } else { m[2] },
+        );
+        if m23 > m01 {
+            m23
+        } else {
+            m01
+        }
     }
 
     /// One step of size `h` from `y0` of `sys` (whose node times are those
@@ -605,14 +631,7 @@ impl<const N: usize> StageSolver<N> {
         for sweep in 0..MAX_SWEEPS {
             self.counters.sweeps += 1;
             // The kinematic components from the current stages.
-            let mut r = [0.0; N];
-            for i in 0..S {
-                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                sys.kinematic_rates(&y, &mut r);
-                for c in 0..k {
-                    f[c][i] = r[c];
-                }
-            }
+            sys.kinematic_node_rates(y0, z, f);
             combine(h, f, &mut next, 0, k);
             let tested = sweep >= untested;
             let change_k = if tested {
