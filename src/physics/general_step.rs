@@ -700,9 +700,131 @@ struct DrivenBoom<'a> {
     gravity: f64,
     drag: f64,
     mass: f64,
+    /// Without drag, in air that loads no node: the nodes' kinematics by
+    /// column ([`DrivenBoom::still_rates`]).
+    still: Option<Columns>,
 }
 
-impl DrivenBoom<'_> {
+impl<'a> DrivenBoom<'a> {
+    /// The crane of `p` with its boom driven as `boom` says, at a step's
+    /// `nodes` in their `air`.
+    fn new(nodes: [Kinematics; S], air: [Air; S], boom: BoomNodes<'a>, p: &Params) -> Self {
+        let still = p.drag == 0.0 && air.iter().all(|a| !a.loads());
+        DrivenBoom {
+            still: still.then(|| Columns::of(&nodes)),
+            nodes,
+            air,
+            boom,
+            gravity: p.gravity,
+            drag: p.drag,
+            mass: p.mass,
+        }
+    }
+
+    /// The drive's and the friction's torques (N·m) at each node for the
+    /// stages y0 + Z.
+    #[inline(always)]
+    fn torques(&self, y0: &[f64; 9], z: &Stages<9>) -> [(f64, f64); S] {
+        let dr = self.boom.driven;
+        at_nodes(|i| {
+            let (rate, integral) = (y0[7] + z[7][i], y0[8] + z[8][i]);
+            let drive = dr.drive_torque_at(self.boom.reference[i], rate, integral);
+            (drive, dr.friction_torque(rate))
+        })
+    }
+
+    /// [`StageSystem::dynamic_rates`] without drag in still air: the
+    /// torques first, then the kinematics by column and the arithmetic of
+    /// the node-parallel rates (of [`node_terms`] at φ̈ = 0,
+    /// [`NodeTerms::tension`] and [`NodeTerms::spin_rate`] with the Euler
+    /// term) in one loop over the nodes (the same bits).
+    #[inline(always)]
+    fn still_rates(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
+        let dr = self.boom.driven;
+        let torques = self.torques(y0, z);
+        let (m, inertia, gravity) = (dr.mass, dr.drive.inertia, self.gravity);
+        for i in 0..S {
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[4] + z[4][i], y0[5] + z[5][i], y0[6] + z[6][i]);
+            let rate = y0[7] + z[7][i];
+            let (l, ldot, r) = (k.length[i], k.length_rate[i], k.radius[i]);
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            let (fx, fy) = (0.0 + l * ux, r + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
+            let px = (rate * rate * fx + 0.0 * fy + 2.0 * rate * vy) - 0.0;
+            let py = (rate * rate * fy - 0.0 * fx - 2.0 * rate * vx) - k.radius_accel[i];
+            let pz = -gravity - 0.0;
+            let tension = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
+                - k.length_accel[i];
+            let (drive, friction) = torques[i];
+            let accel =
+                ((drive - friction) - m * r * ux * tension) / (inertia + m * r * r * ux * ux);
+            // φ̈ (ρ_y, −ρ_x, 0)
+            let (ex, ey, ez) = (accel * fy, accel * -fx, accel * 0.0);
+            let two_ldot = 2.0 * ldot;
+            let qx = (px - two_ldot * dx) + ex;
+            let qy = (py - two_ldot * dy) + ey;
+            let qz = (pz - two_ldot * dz) + ez;
+            f[4][i] = (uy * qz - qy * uz) / l;
+            f[5][i] = (uz * qx - qz * ux) / l;
+            f[6][i] = (ux * qy - qx * uy) / l;
+            f[7][i] = accel;
+            f[8][i] = self.boom.reference[i] - rate;
+        }
+    }
+
+    /// [`StageSystem::extras`] without drag in still air, in one loop over
+    /// the nodes: [`dynamics::Driven::dynamics`]' tension and powers in its
+    /// order of operations (the same bits; the drag's zero and the still
+    /// air's booked as they are there).
+    #[inline(always)]
+    fn still_extras(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
+        let dr = self.boom.driven;
+        let torques = self.torques(y0, z);
+        let (m, drag, gravity) = (self.mass, self.drag, self.gravity);
+        let mut e = [[0.0; EXTRAS]; S];
+        for i in 0..S {
+            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
+            let (wx, wy, wz) = (y0[4] + z[4][i], y0[5] + z[5][i], y0[6] + z[6][i]);
+            let rate = y0[7] + z[7][i];
+            let (l, ldot) = (k.length[i], k.length_rate[i]);
+            let (r, rdot) = (k.radius[i], k.radius_rate[i]);
+            let dx = wy * uz - uy * wz;
+            let dy = wz * ux - uz * wx;
+            let dz = wx * uy - ux * wy;
+            let (fx, fy) = (0.0 + l * ux, r + l * uy);
+            let vx = (0.0 + ldot * ux) + l * dx;
+            let vy = (rdot + ldot * uy) + l * dy;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            let ax = rate * rate * fx + 0.0 * fy + 2.0 * rate * vy;
+            let ay = rate * rate * fy - 0.0 * fx - 2.0 * rate * vx;
+            let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
+            let px = (ax - drag * ix) - 0.0;
+            let py = (ay - drag * iy) - k.radius_accel[i];
+            let pz = (-gravity - drag * iz) - 0.0;
+            let tension0 = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
+                - k.length_accel[i];
+            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
+            let wind_power = 0.0 * ix + 0.0 * iy + 0.0 * iz;
+            let (drive, friction) = torques[i];
+            let torque = drive - friction;
+            let accel = (torque - dr.mass * r * ux * tension0)
+                / (dr.drive.inertia + dr.mass * r * r * ux * ux);
+            let tension = tension0 + accel * r * ux;
+            let air_moment = fx * (0.0 - drag * iy) - fy * (0.0 - drag * ix);
+            e[i][1] = drive * rate;
+            e[i][2] = friction * rate;
+            e[i][3] = -m * drag_power;
+            e[i][4] = m * (-tension * ldot);
+            e[i][5] = m * (-tension * rdot * uy);
+            e[i][WIND] = m * wind_power;
+            e[i][TORQUE] = torque + m * air_moment;
+        }
+        e
+    }
     /// The equations at `node` for the state `y`: the dynamics, φ̈, and
     /// the drive's and the friction's torques.
     #[inline]
@@ -763,6 +885,17 @@ impl StageSystem<9> for DrivenBoom<'_> {
     }
 
     #[inline]
+    fn node_extras(&self, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
+        match &self.still {
+            Some(columns) => self.still_extras(columns, y0, z),
+            None => at_nodes(|i| {
+                let y: [f64; 9] = std::array::from_fn(|c| y0[c] + z[c][i]);
+                self.extras(i, &y)
+            }),
+        }
+    }
+
+    #[inline]
     fn kinematic_rates(&self, y: &[f64; 9], r: &mut [f64; 9]) {
         put(r, 0, vec3(y, 4).cross(vec3(y, 0)));
         r[3] = y[7];
@@ -780,6 +913,10 @@ impl StageSystem<9> for DrivenBoom<'_> {
     #[inline]
     #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
+        if let Some(columns) = &self.still {
+            self.still_rates(columns, y0, z, f);
+            return;
+        }
         let dr = self.boom.driven;
         for i in 0..S {
             let y = |c: usize| y0[c] + z[c][i];
@@ -1194,14 +1331,7 @@ pub fn step(
     let (r0, v0) = (start.rigging, start.rigging_spin);
     match (solver, crane.driven, crane.rig) {
         (GeneralSolver::Driven(solver), Some(driven), None) => {
-            let sys = DrivenBoom {
-                nodes,
-                air,
-                boom: BoomNodes::new(driven, p, t, h),
-                gravity: p.gravity,
-                drag: p.drag,
-                mass: p.mass,
-            };
+            let sys = DrivenBoom::new(nodes, air, BoomNodes::new(driven, p, t, h), p);
             let y0 = [u0.x, u0.y, u0.z, b0[0], w0.x, w0.y, w0.z, b0[1], b0[2]];
             let s = solver.step(&sys, h, &y0)?;
             let y = &s.state;
@@ -1340,16 +1470,6 @@ mod tests {
             let airs = [air; S];
             let sys = Prescribed::new(nodes, airs, None, &crane);
             assert_eq!(sys.still.is_some(), drag == 0.0 && !air.loads());
-            let extras = sys.node_extras(&y0, &z);
-            for (i, e) in extras.iter().enumerate() {
-                let y: [f64; 6] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                let alone = sys.extras(i, &y);
-                assert_eq!(
-                    e.map(f64::to_bits),
-                    alone.map(f64::to_bits),
-                    "drag {drag}, {air:?}: the extras at node {i}: {e:?} against {alone:?}"
-                );
-            }
             assert_side_by_side(&sys, &y0, &z, &format!("drag {drag}, {air:?}"));
             // The boom driven through its inertia by a motor, a speed loop
             // at and within its torque limit, with Coulomb friction.
@@ -1371,14 +1491,14 @@ mod tests {
                 };
                 let motions = Motions::new(&p, crate::physics::shaper::Impulses::UNIT);
                 let driven = Driven::new(&p, &motions).expect("a drive");
-                let sys = DrivenBoom {
-                    nodes,
-                    air: airs,
-                    boom: BoomNodes::new(&driven, &p, 0.7, 0.25),
+                let crane = Params {
                     gravity: 9.81,
                     drag,
-                    mass: p.mass,
+                    ..p
                 };
+                let sys =
+                    DrivenBoom::new(nodes, airs, BoomNodes::new(&driven, &p, 0.7, 0.25), &crane);
+                assert_eq!(sys.still.is_some(), drag == 0.0 && !air.loads());
                 let y0 = [0.1, -0.2, 0.97, 0.4, 0.03, -0.05, 0.01, 0.09, 0.02];
                 let z: Stages<9> =
                     std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
@@ -1446,6 +1566,16 @@ mod tests {
             for c in 0..N {
                 alone[c][i] = r[c];
             }
+        }
+        let extras = sys.node_extras(y0, z);
+        for (i, e) in extras.iter().enumerate() {
+            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
+            let alone = sys.extras(i, &y);
+            assert_eq!(
+                e.map(f64::to_bits),
+                alone.map(f64::to_bits),
+                "{case}: the extras at node {i}: {e:?} against {alone:?}"
+            );
         }
         for c in 0..N {
             for i in 0..S {
