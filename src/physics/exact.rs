@@ -193,20 +193,20 @@ pub struct ExactModel {
     /// the same crane on the plan without feedback, gust or turbulence, at
     /// the last control instant, until the plan ends.
     prediction: Option<Box<ExactModel>>,
-    /// The energy at the end of the last general step checked
+    /// The load at the end of the last general step checked
     /// ([`ExactModel::balance_miss`]): the next step's start where that
-    /// step was taken, whose check would form it again. Forgotten where
-    /// the motions change.
-    checked: Option<CheckedEnergy>,
+    /// step was taken, which its check, a sample or a controller there
+    /// would form again ([`ExactModel::load_now`]). Forgotten where the
+    /// motions change.
+    checked: Option<LoadAt>,
 }
 
-/// The energy and its kinetic part (J) of the state `state`
-/// ([`ExactModel::state_bits`]) at `t` (s).
+/// The load of the state `state` ([`ExactModel::state_bits`]) at `t` (s).
 #[derive(Debug, Clone, Copy)]
-struct CheckedEnergy {
+struct LoadAt {
     t: f64,
     state: [u64; 15],
-    energy: (f64, f64),
+    load: Load,
 }
 
 impl ExactModel {
@@ -420,6 +420,14 @@ impl ExactModel {
     /// The load now: where the payload (and the hook) are and how they
     /// move, the tensions, and the energy and momentum per unit payload mass.
     fn load_now(&self) -> Load {
+        match &self.checked {
+            Some(c) if c.t == self.t && c.state == self.state_bits() => c.load,
+            _ => self.load_formed(),
+        }
+    }
+
+    /// [`ExactModel::load_now`] formed from the state and the motions.
+    fn load_formed(&self) -> Load {
         let p = &self.params;
         let (g, drag) = (p.gravity, p.drag);
         let mut k = self.motions.at(self.t);
@@ -1096,22 +1104,15 @@ impl ExactModel {
     fn balance_miss(&mut self, t: f64, h: f64, s: &general_step::GeneralStepped) -> f64 {
         let (now, saved) = (self.t, self.checkpoint());
         self.t = t;
-        let start = self.state_bits();
-        let (e0, k0) = match self.checked {
-            Some(c) if c.t == t && c.state == start => c.energy,
-            _ => {
-                let (e, k, _) = self.totals();
-                (e, k)
-            }
-        };
+        let (e0, k0, _) = self.totals();
         self.commit(s);
         self.t = t + h;
-        let load = self.load_now();
+        let load = self.load_formed();
         let (e1, k1, _) = self.totals_of(&load);
-        self.checked = Some(CheckedEnergy {
+        self.checked = Some(LoadAt {
             t: self.t,
             state: self.state_bits(),
-            energy: (e1, k1),
+            load,
         });
         let weight = self.params.mass * self.params.gravity * load.k.length.value;
         self.restore(saved);
@@ -1191,6 +1192,7 @@ impl ExactModel {
 
 /// The load's state at one instant ([`ExactModel::load_now`]), per unit
 /// payload mass where a force, an energy or a momentum is meant.
+#[derive(Debug, Clone, Copy)]
 struct Load {
     /// The kinematics, with a driven boom's slew.
     k: Kinematics,
