@@ -58,7 +58,7 @@ struct Prescribed {
     gravity: f64,
     drag: f64,
     mass: f64,
-    /// Without drag, in air that loads no node: the nodes' kinematics by
+    /// In air that loads no node (drag or none): the nodes' kinematics by
     /// column, for [`Prescribed::still_rates`].
     still: Option<Columns>,
 }
@@ -126,7 +126,7 @@ impl Prescribed {
         start: Option<(Kinematics, Air)>,
         p: &Params,
     ) -> Self {
-        let still = p.drag == 0.0 && air.iter().all(|a| !a.loads());
+        let still = air.iter().all(|a| !a.loads());
         Prescribed {
             wind: Self::boom_wind(&nodes, &air),
             still: still.then(|| Columns::of(&nodes)),
@@ -151,13 +151,19 @@ impl Prescribed {
         })
     }
 
-    /// [`StageSystem::dynamic_rates`] without drag in still air: the
+    /// [`StageSystem::dynamic_rates`] in air that loads no node: the
     /// kinematics by column and the arithmetic of [`node_terms`],
     /// [`NodeTerms::spin_pushed`] and [`NodeTerms::spin_rate`] in one loop
     /// over the nodes (the same bits; the compiler takes two nodes at a
-    /// time).
+    /// time). `DRAG`: the drag is not zero.
     #[inline(always)]
-    fn still_rates(k: &Columns, gravity: f64, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
+    fn still_rates<const DRAG: bool>(
+        k: &Columns,
+        (gravity, drag): (f64, f64),
+        y0: &[f64; 6],
+        z: &Stages<6>,
+        f: &mut Stages<6>,
+    ) {
         for i in 0..S {
             let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
             let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
@@ -165,13 +171,18 @@ impl Prescribed {
             let dx = wy * uz - uy * wz;
             let dy = wz * ux - uz * wx;
             let dz = wx * uy - ux * wy;
-            let (fx, fy) = (0.0 + l * ux, k.radius[i] + l * uy);
+            let from_axis = (0.0 + l * ux, k.radius[i] + l * uy);
             let vx = (0.0 + ldot * ux) + l * dx;
             let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
-            let (rate, accel) = (k.rate[i], k.accel[i]);
-            let px = (rate * rate * fx + accel * fy + 2.0 * rate * vy) - 0.0;
-            let py = (rate * rate * fy - accel * fx - 2.0 * rate * vx) - k.radius_accel[i];
-            let pz = -gravity - 0.0;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            let slew = (k.rate[i], k.accel[i]);
+            let (px, py, pz) = still_pushed::<DRAG>(
+                (gravity, drag),
+                slew,
+                from_axis,
+                (vx, vy, vz),
+                k.radius_accel[i],
+            );
             let two_ldot = 2.0 * ldot;
             let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
             f[3][i] = (uy * qz - qy * uz) / l;
@@ -180,11 +191,11 @@ impl Prescribed {
         }
     }
 
-    /// [`StageSystem::node_extras`] without drag in still air, as
+    /// [`StageSystem::node_extras`] in air that loads no node, as
     /// [`Prescribed::still_rates`] forms the rates: the kinematics by
     /// column, the arithmetic of [`node_terms`], [`NodeTerms::pushed`]
     /// and [`NodeTerms::tension`] in one loop over the nodes (the same
-    /// bits; the drag's zero and the still air's booked as they are there).
+    /// bits; the still air's zero force booked as there).
     #[inline(always)]
     fn still_extras(
         k: &Columns,
@@ -210,7 +221,7 @@ impl Prescribed {
             let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
             let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
             let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
-            // The drag's c v_in (c = 0 here), and the trolley's R̈.
+            // The drag's c v_in, and the trolley's R̈.
             let px = (ax - drag * ix) - 0.0;
             let py = (ay - drag * iy) - k.radius_accel[i];
             let pz = (-gravity - drag * iz) - 0.0;
@@ -340,6 +351,36 @@ fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
         let w = air.wind_in_boom(angle);
         (w.x, w.y)
     })
+}
+
+/// The payload's acceleration but the cable's pull, per unit mass (boom
+/// axes, m/s²), in air that loads it not, as [`NodeTerms::spin_pushed`]
+/// forms it from [`node_terms`]' parts: the applied acceleration at the
+/// slew's (φ̇, φ̈) = `slew` for the payload at `from_axis` (x, y) moving at
+/// `velocity` relative to the boom, less the drag's c v_in (`DRAG`: c =
+/// `drag` is not zero; the wind's zero force added then, as there) and the
+/// trolley's R̈ = `radius_accel`; `crane` is (g, c).
+#[inline(always)]
+fn still_pushed<const DRAG: bool>(
+    (gravity, drag): (f64, f64),
+    (rate, accel): (f64, f64),
+    (fx, fy): (f64, f64),
+    (vx, vy, vz): (f64, f64, f64),
+    radius_accel: f64,
+) -> (f64, f64, f64) {
+    let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
+    let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
+    let az = -gravity;
+    if DRAG {
+        let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
+        (
+            ((ax - drag * ix) + 0.0) - 0.0,
+            ((ay - drag * iy) + 0.0) - radius_accel,
+            ((az - drag * iz) + 0.0) - 0.0,
+        )
+    } else {
+        (ax - 0.0, ay - radius_accel, az - 0.0)
+    }
 }
 
 /// u̇ = Ω × u at every node, into `f[u..u + 3]`, for the unit vector at
@@ -576,7 +617,12 @@ impl StageSystem<6> for Prescribed {
     #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
         if let Some(columns) = &self.still {
-            Self::still_rates(columns, self.gravity, y0, z, f);
+            let crane = (self.gravity, self.drag);
+            if self.drag == 0.0 {
+                Self::still_rates::<false>(columns, crane, y0, z, f);
+            } else {
+                Self::still_rates::<true>(columns, crane, y0, z, f);
+            }
             return;
         }
         for i in 0..S {
@@ -700,7 +746,7 @@ struct DrivenBoom<'a> {
     gravity: f64,
     drag: f64,
     mass: f64,
-    /// Without drag, in air that loads no node: the nodes' kinematics by
+    /// In air that loads no node (drag or none): the nodes' kinematics by
     /// column ([`DrivenBoom::still_rates`]).
     still: Option<Columns>,
 }
@@ -709,7 +755,7 @@ impl<'a> DrivenBoom<'a> {
     /// The crane of `p` with its boom driven as `boom` says, at a step's
     /// `nodes` in their `air`.
     fn new(nodes: [Kinematics; S], air: [Air; S], boom: BoomNodes<'a>, p: &Params) -> Self {
-        let still = p.drag == 0.0 && air.iter().all(|a| !a.loads());
+        let still = air.iter().all(|a| !a.loads());
         DrivenBoom {
             still: still.then(|| Columns::of(&nodes)),
             nodes,
@@ -733,16 +779,24 @@ impl<'a> DrivenBoom<'a> {
         })
     }
 
-    /// [`StageSystem::dynamic_rates`] without drag in still air: the
+    /// [`StageSystem::dynamic_rates`] in air that loads no node: the
     /// torques first, then the kinematics by column and the arithmetic of
     /// the node-parallel rates (of [`node_terms`] at φ̈ = 0,
-    /// [`NodeTerms::tension`] and [`NodeTerms::spin_rate`] with the Euler
-    /// term) in one loop over the nodes (the same bits).
+    /// [`NodeTerms::spin_pushed`], [`NodeTerms::tension`] and
+    /// [`NodeTerms::spin_rate`] with the Euler term) in one loop over the
+    /// nodes (the same bits). `DRAG`: the drag is not zero.
     #[inline(always)]
-    fn still_rates(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
+    fn still_rates<const DRAG: bool>(
+        &self,
+        k: &Columns,
+        y0: &[f64; 9],
+        z: &Stages<9>,
+        f: &mut Stages<9>,
+    ) {
         let dr = self.boom.driven;
         let torques = self.torques(y0, z);
-        let (m, inertia, gravity) = (dr.mass, dr.drive.inertia, self.gravity);
+        let (m, inertia) = (dr.mass, dr.drive.inertia);
+        let crane = (self.gravity, self.drag);
         for i in 0..S {
             let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
             let (wx, wy, wz) = (y0[4] + z[4][i], y0[5] + z[5][i], y0[6] + z[6][i]);
@@ -754,9 +808,14 @@ impl<'a> DrivenBoom<'a> {
             let (fx, fy) = (0.0 + l * ux, r + l * uy);
             let vx = (0.0 + ldot * ux) + l * dx;
             let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
-            let px = (rate * rate * fx + 0.0 * fy + 2.0 * rate * vy) - 0.0;
-            let py = (rate * rate * fy - 0.0 * fx - 2.0 * rate * vx) - k.radius_accel[i];
-            let pz = -gravity - 0.0;
+            let vz = (0.0 + ldot * uz) + l * dz;
+            let (px, py, pz) = still_pushed::<DRAG>(
+                crane,
+                (rate, 0.0),
+                (fx, fy),
+                (vx, vy, vz),
+                k.radius_accel[i],
+            );
             let tension = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
                 - k.length_accel[i];
             let (drive, friction) = torques[i];
@@ -776,10 +835,10 @@ impl<'a> DrivenBoom<'a> {
         }
     }
 
-    /// [`StageSystem::extras`] without drag in still air, in one loop over
+    /// [`StageSystem::extras`] in air that loads no node, in one loop over
     /// the nodes: [`dynamics::Driven::dynamics`]' tension and powers in its
-    /// order of operations (the same bits; the drag's zero and the still
-    /// air's booked as they are there).
+    /// order of operations (the same bits; the still air's zero force
+    /// booked as there).
     #[inline(always)]
     fn still_extras(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
         let dr = self.boom.driven;
@@ -914,7 +973,11 @@ impl StageSystem<9> for DrivenBoom<'_> {
     #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
         if let Some(columns) = &self.still {
-            self.still_rates(columns, y0, z, f);
+            if self.drag == 0.0 {
+                self.still_rates::<false>(columns, y0, z, f);
+            } else {
+                self.still_rates::<true>(columns, y0, z, f);
+            }
             return;
         }
         let dr = self.boom.driven;
@@ -1469,7 +1532,7 @@ mod tests {
             };
             let airs = [air; S];
             let sys = Prescribed::new(nodes, airs, None, &crane);
-            assert_eq!(sys.still.is_some(), drag == 0.0 && !air.loads());
+            assert_eq!(sys.still.is_some(), !air.loads());
             assert_side_by_side(&sys, &y0, &z, &format!("drag {drag}, {air:?}"));
             // The boom driven through its inertia by a motor, a speed loop
             // at and within its torque limit, with Coulomb friction.
@@ -1498,7 +1561,7 @@ mod tests {
                 };
                 let sys =
                     DrivenBoom::new(nodes, airs, BoomNodes::new(&driven, &p, 0.7, 0.25), &crane);
-                assert_eq!(sys.still.is_some(), drag == 0.0 && !air.loads());
+                assert_eq!(sys.still.is_some(), !air.loads());
                 let y0 = [0.1, -0.2, 0.97, 0.4, 0.03, -0.05, 0.01, 0.09, 0.02];
                 let z: Stages<9> =
                     std::array::from_fn(|c| std::array::from_fn(|i| 1e-3 * (c as f64 - i as f64)));
