@@ -476,9 +476,57 @@ fn applied(gravity: f64, rate: f64, accel: f64, rho: V3, v: V3) -> V3 {
     ]
 }
 
+/// What [`hook_rates`] gives: the rates, and what the powers are made of.
+struct HookRates {
+    /// Ω̇1, Ω̇2 (rad/s²) and the slew's acceleration (rad/s²).
+    spin: V3,
+    rigging: V3,
+    slew_accel: f64,
+    /// The cable's tension per unit hook mass, m/s² (the hoist cable's per
+    /// unit payload mass is μ times it).
+    n1: f64,
+    /// The payload from the axis (m), its inertial velocity (m/s) and the
+    /// wind's force on it per unit mass (m/s²), boom axes.
+    from_axis: V3,
+    inertial_velocity: V3,
+    wind: V3,
+}
+
+/// [`hook::HookDynamics`]' powers per unit payload mass (W/kg) and the
+/// air's moment about the slewing axis per unit payload mass (m²/s²).
+struct HookPowers {
+    slew: f64,
+    drag: f64,
+    hoist: f64,
+    trolley: f64,
+    wind: f64,
+    air_moment: f64,
+}
+
+impl HookRates {
+    /// The powers of [`hook::hook_dynamics`] at the kinematics `k` (the
+    /// rates' own) for the cable `u1`, with the hook ratio `mu` and the drag
+    /// `drag` (1/s), in its order of operations (the same bits).
+    #[inline(always)]
+    fn powers(&self, k: &Kinematics, mu: f64, drag: f64, u1: V3) -> HookPowers {
+        let hoist_tension = mu * self.n1;
+        let cable_moment = -k.radius.value * hoist_tension * u1[0];
+        let (v, w, rho) = (self.inertial_velocity, self.wind, self.from_axis);
+        HookPowers {
+            slew: -cable_moment * k.slew.rate,
+            drag: -drag * dot(v, v),
+            hoist: -hoist_tension * k.length.rate,
+            trolley: -hoist_tension * k.radius.rate * u1[1],
+            wind: dot(w, v),
+            air_moment: rho[0] * (w[1] - drag * v[1]) - rho[1] * (w[0] - drag * v[0]),
+        }
+    }
+}
+
 /// What [`hook::hook_dynamics`] gives the stage solver, in scalars in its
-/// order of operations (the same bits): Ω̇1, Ω̇2 and the slew's
-/// acceleration, at the kinematics `k` for (u1, u2, Ω1, Ω2).
+/// order of operations (the same bits): Ω̇1, Ω̇2, the slew's acceleration
+/// and what the powers are made of ([`HookRates`]), at the kinematics `k`
+/// for (u1, u2, Ω1, Ω2).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)] // hook_dynamics' whole input
 fn hook_rates(
@@ -489,7 +537,7 @@ fn hook_rates(
     rig: &Rigging,
     [u1, u2, w1, w2]: [V3; 4],
     boom: Option<BoomLoad>,
-) -> (V3, V3, f64) {
+) -> HookRates {
     let (l, lr, mu) = (k.length.value, rig.length, rig.hook_ratio);
     let (ldot, rate) = (k.length.rate, k.slew.rate);
     let accel = if boom.is_some() { 0.0 } else { k.slew.accel };
@@ -552,7 +600,15 @@ fn hook_rates(
     };
     let spin = cross(u1, add(q_h, scale(n2, u2)));
     let rigging = cross(u2, add(sub(q_p, q_h), scale(n1, u1)));
-    (over(spin, l), over(rigging, lr), slew_accel)
+    HookRates {
+        spin: over(spin, l),
+        rigging: over(rigging, lr),
+        slew_accel,
+        n1,
+        from_axis,
+        inertial_velocity,
+        wind,
+    }
 }
 
 impl StageSystem<6> for Prescribed {
@@ -1017,6 +1073,15 @@ struct HookPrescribed {
     mass: f64,
 }
 
+impl HookPrescribed {
+    /// [`hook_rates`] at node `i` for (u1, u2, Ω1, Ω2).
+    #[inline(always)]
+    fn node_rates(&self, i: usize, state: [V3; 4]) -> HookRates {
+        let (k, air) = (&self.nodes[i], &self.air[i]);
+        hook_rates(k, self.gravity, self.drag, air, &self.rig, state, None)
+    }
+}
+
 /// The state (u1, u2, Ω1, Ω2) from a flat prescribed-hook array.
 #[inline(always)]
 fn hook_state(y: &[f64], spins: usize) -> HookState {
@@ -1074,6 +1139,31 @@ impl StageSystem<12> for HookPrescribed {
         e
     }
 
+    /// [`HookPrescribed::extras`] from [`hook_rates`] (the same bits).
+    #[inline]
+    fn node_extras(&self, y0: &[f64; 12], z: &Stages<12>) -> [[f64; EXTRAS]; S] {
+        let (m, mu, drag) = (self.mass, self.rig.hook_ratio, self.drag);
+        at_nodes(|i| {
+            let v = |c: usize| {
+                [
+                    y0[c] + z[c][i],
+                    y0[c + 1] + z[c + 1][i],
+                    y0[c + 2] + z[c + 2][i],
+                ]
+            };
+            let u1 = v(0);
+            let d = self.node_rates(i, [u1, v(3), v(6), v(9)]);
+            let p = d.powers(&self.nodes[i], mu, drag, u1);
+            let mut e = [0.0; EXTRAS];
+            e[0] = m * p.slew;
+            e[3] = -m * p.drag;
+            e[4] = m * p.hoist;
+            e[5] = m * p.trolley;
+            e[WIND] = m * p.wind;
+            e
+        })
+    }
+
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) {
         put(r, 0, vec3(y, 6).cross(vec3(y, 0)));
@@ -1099,18 +1189,10 @@ impl StageSystem<12> for HookPrescribed {
                     y0[c + 2] + z[c + 2][i],
                 ]
             };
-            let (spin, rigging, _) = hook_rates(
-                &self.nodes[i],
-                self.gravity,
-                self.drag,
-                &self.air[i],
-                &self.rig,
-                [v(0), v(3), v(6), v(9)],
-                None,
-            );
+            let d = self.node_rates(i, [v(0), v(3), v(6), v(9)]);
             for c in 0..3 {
-                f[6 + c][i] = spin[c];
-                f[9 + c][i] = rigging[c];
+                f[6 + c][i] = d.spin[c];
+                f[9 + c][i] = d.rigging[c];
             }
         }
     }
@@ -1165,6 +1247,36 @@ impl HookDriven<'_> {
     }
 }
 
+impl HookDriven<'_> {
+    /// [`hook_rates`] at node `i` for the boom's (φ, φ̇, ∫) = `boom` and
+    /// (u1, u2, Ω1, Ω2): the node's kinematics with the boom's slew, the
+    /// rates, and the drive's and the friction's torques (N·m).
+    #[inline(always)]
+    fn node_rates(
+        &self,
+        i: usize,
+        [angle, rate, integral]: [f64; 3],
+        state: [V3; 4],
+    ) -> (Kinematics, HookRates, (f64, f64)) {
+        let (k, drive, friction) = self.boom.at(self.nodes[i], i, angle, rate, integral);
+        let boom = BoomLoad {
+            torque: (drive - friction) / self.mass,
+            inertia: self.boom.driven.drive.inertia / self.mass,
+        };
+        let (gravity, drag) = (self.gravity, self.drag);
+        let d = hook_rates(
+            &k,
+            gravity,
+            drag,
+            &self.air[i],
+            &self.rig,
+            state,
+            Some(boom),
+        );
+        (k, d, (drive, friction))
+    }
+}
+
 impl StageSystem<15> for HookDriven<'_> {
     const KINEMATIC: usize = 7;
 
@@ -1201,6 +1313,29 @@ impl StageSystem<15> for HookDriven<'_> {
         e
     }
 
+    /// [`HookDriven::extras`] from [`hook_rates`] (the same bits).
+    #[inline]
+    fn node_extras(&self, y0: &[f64; 15], z: &Stages<15>) -> [[f64; EXTRAS]; S] {
+        let (m, mu, drag) = (self.mass, self.rig.hook_ratio, self.drag);
+        at_nodes(|i| {
+            let y = |c: usize| y0[c] + z[c][i];
+            let v = |c: usize| [y(c), y(c + 1), y(c + 2)];
+            let (u1, rate) = (v(0), y(13));
+            let state = [u1, v(3), v(7), v(10)];
+            let (k, d, (drive, friction)) = self.node_rates(i, [y(6), rate, y(14)], state);
+            let p = d.powers(&k, mu, drag, u1);
+            let mut e = [0.0; EXTRAS];
+            e[1] = drive * rate;
+            e[2] = friction * rate;
+            e[3] = -m * p.drag;
+            e[4] = m * p.hoist;
+            e[5] = m * p.trolley;
+            e[WIND] = m * p.wind;
+            e[TORQUE] = drive - friction + m * p.air_moment;
+            e
+        })
+    }
+
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 15], r: &mut [f64; 15]) {
         put(r, 0, vec3(y, 7).cross(vec3(y, 0)));
@@ -1224,25 +1359,12 @@ impl StageSystem<15> for HookDriven<'_> {
             let y = |c: usize| y0[c] + z[c][i];
             let v = |c: usize| [y(c), y(c + 1), y(c + 2)];
             let rate = y(13);
-            let (k, drive, friction) = self.boom.at(self.nodes[i], i, y(6), rate, y(14));
-            let boom = BoomLoad {
-                torque: (drive - friction) / self.mass,
-                inertia: self.boom.driven.drive.inertia / self.mass,
-            };
-            let (spin, rigging, slew_accel) = hook_rates(
-                &k,
-                self.gravity,
-                self.drag,
-                &self.air[i],
-                &self.rig,
-                [v(0), v(3), v(7), v(10)],
-                Some(boom),
-            );
+            let (_, d, _) = self.node_rates(i, [y(6), rate, y(14)], [v(0), v(3), v(7), v(10)]);
             for c in 0..3 {
-                f[7 + c][i] = spin[c];
-                f[10 + c][i] = rigging[c];
+                f[7 + c][i] = d.spin[c];
+                f[10 + c][i] = d.rigging[c];
             }
-            f[13][i] = slew_accel;
+            f[13][i] = d.slew_accel;
             f[14][i] = self.boom.reference[i] - rate;
         }
     }
