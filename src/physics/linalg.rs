@@ -273,6 +273,44 @@ impl<const N: usize> ComplexLu<N> {
         true
     }
 
+    /// [`ComplexLu::solve`] of two systems at once, `self` for `b` and
+    /// `other` for `c`: the same operations for each (the same bits), the
+    /// two substitutions side by side, whose sums do not wait on each other.
+    pub fn solve_with(
+        &self,
+        b: &mut [Complex; N],
+        other: &ComplexLu<N>,
+        c: &mut [Complex; N],
+    ) -> bool {
+        if !(self.factored && other.factored) {
+            return false;
+        }
+        let (a, o) = (&self.a, &other.a);
+        for k in 0..N {
+            b.swap(k, self.pivots[k]);
+            c.swap(k, other.pivots[k]);
+        }
+        for r in 1..N {
+            let (mut s, mut t) = (Complex::ZERO, Complex::ZERO);
+            for j in 0..r {
+                s = s + a[r][j] * b[j];
+                t = t + o[r][j] * c[j];
+            }
+            b[r] = b[r] - s;
+            c[r] = c[r] - t;
+        }
+        for r in (0..N).rev() {
+            let (mut s, mut t) = (Complex::ZERO, Complex::ZERO);
+            for j in r + 1..N {
+                s = s + a[r][j] * b[j];
+                t = t + o[r][j] * c[j];
+            }
+            b[r] = (b[r] - s) * self.inverse_diagonal[r];
+            c[r] = (c[r] - t) * other.inverse_diagonal[r];
+        }
+        b.iter().chain(c.iter()).all(|v| v.is_finite())
+    }
+
     /// Solves A x = b in place; false without factors or for a non-finite x.
     pub fn solve(&self, b: &mut [Complex; N]) -> bool {
         if !self.factored {
@@ -360,6 +398,19 @@ mod tests {
             assert!((*s - want).abs_max() < 1e-14, "{sol:?}");
         }
         assert_eq!(c(1.0, 2.0) / c(1.0, 2.0), c(1.0, 0.0));
+        // Two systems side by side: each exactly as alone.
+        let mut other = ComplexLu::<3>::default();
+        *other.matrix_mut() = [
+            [c(2.0, -1.0), c(0.5, 0.0), c(0.0, 1.0)],
+            [c(0.0, 0.0), c(1.0, 1.0), c(-3.0, 0.5)],
+            [c(1.5, 0.0), c(0.0, -2.0), c(1.0, 0.0)],
+        ];
+        assert!(other.factor());
+        let (mut first, mut second) = ([b[0], b[1], b[2]], [b[2], b[0], b[1]]);
+        let mut alone = second;
+        assert!(other.solve(&mut alone));
+        assert!(lu.solve_with(&mut first, &other, &mut second));
+        assert_eq!((first, second), (sol, alone));
     }
 
     #[test]

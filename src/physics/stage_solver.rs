@@ -155,6 +155,21 @@ pub fn node_by_node<const N: usize, Sys: StageSystem<N> + ?Sized>(
     }
 }
 
+/// f at every node for the stages y0 + Z into `f`, the nodes side by
+/// side ([`StageSystem::kinematic_node_rates`], then
+/// [`StageSystem::dynamic_rates`]: the same bits as
+/// [`StageSystem::rates`] node by node).
+#[inline(always)]
+fn all_rates<const N: usize, Sys: StageSystem<N>>(
+    sys: &Sys,
+    y0: &[f64; N],
+    z: &Stages<N>,
+    f: &mut Stages<N>,
+) {
+    sys.kinematic_node_rates(y0, z, f);
+    sys.dynamic_rates(y0, z, f);
+}
+
 /// What a run's stage solves cost.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Counters {
@@ -737,9 +752,10 @@ impl<const N: usize> StageSolver<N> {
                 }
                 v[k][c] = g * q;
             }
-            if !self.lu[k].solve(&mut v[k]) {
-                return false;
-            }
+        }
+        let [v0, v1] = &mut v;
+        if !self.lu[0].solve_with(v0, &self.lu[1], v1) {
+            return false;
         }
         for c in 0..N {
             for i in 0..S {
@@ -791,14 +807,7 @@ impl<const N: usize> StageSolver<N> {
                 continue;
             }
             self.counters.newton_iterations += 1;
-            let mut r = [0.0; N];
-            for i in 0..S {
-                let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-                sys.rates(i, &y, &mut r);
-                for c in 0..N {
-                    f[c][i] = r[c];
-                }
-            }
+            all_rates(sys, y0, z, f);
             self.counters.evaluations += S as u64;
             // R = −G = h (A ⊗ I) F − Z
             combine(h, f, &mut rhs, 0, N);
@@ -849,14 +858,7 @@ impl<const N: usize> StageSolver<N> {
         }
         // f at the converged stages themselves: the last
         // update may still be many ulp of a stiff rate.
-        let mut r = [0.0; N];
-        for i in 0..S {
-            let y: [f64; N] = std::array::from_fn(|c| y0[c] + z[c][i]);
-            sys.rates(i, &y, &mut r);
-            for c in 0..N {
-                f[c][i] = r[c];
-            }
-        }
+        all_rates(sys, y0, z, f);
         self.counters.evaluations += S as u64;
         self.jacobian_fresh = false;
         true
