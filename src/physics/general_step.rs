@@ -78,7 +78,58 @@ struct Columns {
     accel: [f64; S],
 }
 
+/// Node `i` of the stages y0 + Z: the vector at components `c..c + 3`.
+#[inline(always)]
+fn stage3<const N: usize>(y0: &[f64; N], z: &Stages<N>, c: usize, i: usize) -> V3 {
+    [
+        y0[c] + z[c][i],
+        y0[c + 1] + z[c + 1][i],
+        y0[c + 2] + z[c + 2][i],
+    ]
+}
+
+/// What [`node_terms`] forms at node `i` from the kinematics by column
+/// before the slew enters (the same bits): u̇ = Ω × u, the payload from the
+/// axis (x, y; m) and its velocity relative to the boom (m/s).
+struct ColumnTerms {
+    udot: V3,
+    from_axis: [f64; 2],
+    velocity: V3,
+}
+
 impl Columns {
+    /// [`ColumnTerms`] at node `i` for u and Ω.
+    #[inline(always)]
+    fn terms(&self, i: usize, [ux, uy, uz]: V3, [wx, wy, wz]: V3) -> ColumnTerms {
+        let (l, ldot) = (self.length[i], self.length_rate[i]);
+        let udot = [wy * uz - uy * wz, wz * ux - uz * wx, wx * uy - ux * wy];
+        ColumnTerms {
+            from_axis: [0.0 + l * ux, self.radius[i] + l * uy],
+            velocity: [
+                (0.0 + ldot * ux) + l * udot[0],
+                (self.radius_rate[i] + ldot * uy) + l * udot[1],
+                (0.0 + ldot * uz) + l * udot[2],
+            ],
+            udot,
+        }
+    }
+
+    /// [`NodeTerms::tension`] at node `i` for u, its `udot` and the pushed
+    /// acceleration `p`.
+    #[inline(always)]
+    fn tension(&self, i: usize, u: V3, udot: V3, p: V3) -> f64 {
+        dot(u, p) + self.length[i] * dot(udot, udot) - self.length_accel[i]
+    }
+
+    /// [`NodeTerms::spin_rate`] at node `i`: Ω̇ = u × (p − 2 l̇ u̇ + `euler`)
+    /// / l.
+    #[inline(always)]
+    fn spin_rate(&self, i: usize, u: V3, udot: V3, p: V3, euler: Option<V3>) -> V3 {
+        let q = sub(p, scale(2.0 * self.length_rate[i], udot));
+        let q = euler.map_or(q, |e| add(q, e));
+        over(cross(u, q), self.length[i])
+    }
+
     fn of(nodes: &[Kinematics; S]) -> Self {
         Columns {
             length: at_nodes(|i| nodes[i].length.value),
@@ -157,37 +208,23 @@ impl Prescribed {
     /// over the nodes (the same bits; the compiler takes two nodes at a
     /// time). `DRAG`: the drag is not zero.
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing the columns, z and f alike
     fn still_rates<const DRAG: bool>(
         k: &Columns,
-        (gravity, drag): (f64, f64),
+        crane: (f64, f64),
         y0: &[f64; 6],
         z: &Stages<6>,
         f: &mut Stages<6>,
     ) {
         for i in 0..S {
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
-            let (l, ldot) = (k.length[i], k.length_rate[i]);
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            let from_axis = (0.0 + l * ux, k.radius[i] + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
+            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 3, i));
+            let t = k.terms(i, u, w);
             let slew = (k.rate[i], k.accel[i]);
-            let (px, py, pz) = still_pushed::<DRAG>(
-                (gravity, drag),
-                slew,
-                from_axis,
-                (vx, vy, vz),
-                k.radius_accel[i],
-            );
-            let two_ldot = 2.0 * ldot;
-            let (qx, qy, qz) = (px - two_ldot * dx, py - two_ldot * dy, pz - two_ldot * dz);
-            f[3][i] = (uy * qz - qy * uz) / l;
-            f[4][i] = (uz * qx - qz * ux) / l;
-            f[5][i] = (ux * qy - qx * uy) / l;
+            let p = still_pushed::<DRAG>(crane, slew, &t, k.radius_accel[i]);
+            let spin = k.spin_rate(i, u, t.udot, p, None);
+            for c in 0..3 {
+                f[3 + c][i] = spin[c];
+            }
         }
     }
 
@@ -197,44 +234,28 @@ impl Prescribed {
     /// and [`NodeTerms::tension`] in one loop over the nodes (the same
     /// bits; the still air's zero force booked as there).
     #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // i: the node, indexing the columns, z and e alike
     fn still_extras(
         k: &Columns,
-        gravity: f64,
-        drag: f64,
+        crane: (f64, f64),
         m: f64,
         y0: &[f64; 6],
         z: &Stages<6>,
     ) -> [[f64; EXTRAS]; S] {
+        let drag = crane.1;
         let mut e = [[0.0; EXTRAS]; S];
         for i in 0..S {
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[3] + z[3][i], y0[4] + z[4][i], y0[5] + z[5][i]);
-            let (l, ldot) = (k.length[i], k.length_rate[i]);
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            let (fx, fy) = (0.0 + l * ux, k.radius[i] + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
-            let (rate, accel) = (k.rate[i], k.accel[i]);
-            let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
-            let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
-            let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
-            // The drag's c v_in, and the trolley's R̈.
-            let px = (ax - drag * ix) - 0.0;
-            let py = (ay - drag * iy) - k.radius_accel[i];
-            let pz = (-gravity - drag * iz) - 0.0;
-            let tension = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
-                - k.length_accel[i];
-            let wind_power = 0.0 * ix + 0.0 * iy + 0.0 * iz;
-            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
-            let cable_moment = -k.radius[i] * tension * ux;
+            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 3, i));
+            let t = k.terms(i, u, w);
+            let rate = k.rate[i];
+            let (v, p) = still_dynamics(crane, (rate, k.accel[i]), &t, k.radius_accel[i]);
+            let tension = k.tension(i, u, t.udot, p);
+            let cable_moment = -k.radius[i] * tension * u[0];
             e[i][0] = m * (-cable_moment * rate);
-            e[i][3] = -m * drag_power;
-            e[i][4] = m * (-tension * ldot);
-            e[i][5] = m * (-tension * k.radius_rate[i] * uy);
-            e[i][WIND] = m * wind_power;
+            e[i][3] = -m * (-drag * dot(v, v));
+            e[i][4] = m * (-tension * k.length_rate[i]);
+            e[i][5] = m * (-tension * k.radius_rate[i] * u[1]);
+            e[i][WIND] = m * dot([0.0; 3], v);
         }
         e
     }
@@ -356,31 +377,53 @@ fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
 /// The payload's acceleration but the cable's pull, per unit mass (boom
 /// axes, m/s²), in air that loads it not, as [`NodeTerms::spin_pushed`]
 /// forms it from [`node_terms`]' parts: the applied acceleration at the
-/// slew's (φ̇, φ̈) = `slew` for the payload at `from_axis` (x, y) moving at
-/// `velocity` relative to the boom, less the drag's c v_in (`DRAG`: c =
-/// `drag` is not zero; the wind's zero force added then, as there) and the
-/// trolley's R̈ = `radius_accel`; `crane` is (g, c).
+/// slew's (φ̇, φ̈) = `slew` for the payload of `t`, less the drag's c v_in
+/// (`DRAG`: c = `drag` is not zero; the wind's zero force added then, as
+/// there) and the trolley's R̈ = `radius_accel`; `crane` is (g, c).
 #[inline(always)]
 fn still_pushed<const DRAG: bool>(
     (gravity, drag): (f64, f64),
     (rate, accel): (f64, f64),
-    (fx, fy): (f64, f64),
-    (vx, vy, vz): (f64, f64, f64),
+    t: &ColumnTerms,
     radius_accel: f64,
-) -> (f64, f64, f64) {
+) -> V3 {
+    let ([fx, fy], [vx, vy, vz]) = (t.from_axis, t.velocity);
     let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
     let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
     let az = -gravity;
     if DRAG {
         let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
-        (
+        [
             ((ax - drag * ix) + 0.0) - 0.0,
             ((ay - drag * iy) + 0.0) - radius_accel,
             ((az - drag * iz) + 0.0) - 0.0,
-        )
+        ]
     } else {
-        (ax - 0.0, ay - radius_accel, az - 0.0)
+        [ax - 0.0, ay - radius_accel, az - 0.0]
     }
+}
+
+/// The applied acceleration, the inertial velocity and the pushed
+/// acceleration of [`dynamics::dynamics`] in air that loads the payload
+/// not (`a − c v_in − (0, R̈, 0)`, the same bits) at the slew's (φ̇, φ̈) =
+/// `slew` for the payload of `t`; `crane` is (g, c).
+#[inline(always)]
+fn still_dynamics(
+    (gravity, drag): (f64, f64),
+    (rate, accel): (f64, f64),
+    t: &ColumnTerms,
+    radius_accel: f64,
+) -> (V3, V3) {
+    let ([fx, fy], [vx, vy, vz]) = (t.from_axis, t.velocity);
+    let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
+    let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
+    let inertial = [vx + rate * -fy, vy + rate * fx, vz + rate * 0.0];
+    let pushed = [
+        (ax - drag * inertial[0]) - 0.0,
+        (ay - drag * inertial[1]) - radius_accel,
+        (-gravity - drag * inertial[2]) - 0.0,
+    ];
+    (inertial, pushed)
 }
 
 /// u̇ = Ω × u at every node, into `f[u..u + 3]`, for the unit vector at
@@ -701,7 +744,7 @@ impl StageSystem<6> for Prescribed {
     fn node_extras(&self, y0: &[f64; 6], z: &Stages<6>) -> [[f64; EXTRAS]; S] {
         let (drag, m) = (self.drag, self.mass);
         if let Some(columns) = &self.still {
-            return Self::still_extras(columns, self.gravity, drag, m, y0, z);
+            return Self::still_extras(columns, (self.gravity, drag), m, y0, z);
         }
         at_nodes(|i| {
             let n = self.node(i, y0, z);
@@ -854,38 +897,22 @@ impl<'a> DrivenBoom<'a> {
         let (m, inertia) = (dr.mass, dr.drive.inertia);
         let crane = (self.gravity, self.drag);
         for i in 0..S {
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[4] + z[4][i], y0[5] + z[5][i], y0[6] + z[6][i]);
+            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 4, i));
             let rate = y0[7] + z[7][i];
-            let (l, ldot, r) = (k.length[i], k.length_rate[i], k.radius[i]);
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            let (fx, fy) = (0.0 + l * ux, r + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (k.radius_rate[i] + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
-            let (px, py, pz) = still_pushed::<DRAG>(
-                crane,
-                (rate, 0.0),
-                (fx, fy),
-                (vx, vy, vz),
-                k.radius_accel[i],
-            );
-            let tension = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
-                - k.length_accel[i];
+            let t = k.terms(i, u, w);
+            let p = still_pushed::<DRAG>(crane, (rate, 0.0), &t, k.radius_accel[i]);
+            let tension = k.tension(i, u, t.udot, p);
+            let (r, ux) = (k.radius[i], u[0]);
             let (drive, friction) = torques[i];
             let accel =
                 ((drive - friction) - m * r * ux * tension) / (inertia + m * r * r * ux * ux);
             // φ̈ (ρ_y, −ρ_x, 0)
-            let (ex, ey, ez) = (accel * fy, accel * -fx, accel * 0.0);
-            let two_ldot = 2.0 * ldot;
-            let qx = (px - two_ldot * dx) + ex;
-            let qy = (py - two_ldot * dy) + ey;
-            let qz = (pz - two_ldot * dz) + ez;
-            f[4][i] = (uy * qz - qy * uz) / l;
-            f[5][i] = (uz * qx - qz * ux) / l;
-            f[6][i] = (ux * qy - qx * uy) / l;
+            let [fx, fy] = t.from_axis;
+            let euler = scale(accel, [fy, -fx, 0.0]);
+            let spin = k.spin_rate(i, u, t.udot, p, Some(euler));
+            for c in 0..3 {
+                f[4 + c][i] = spin[c];
+            }
             f[7][i] = accel;
             f[8][i] = self.boom.reference[i] - rate;
         }
@@ -899,43 +926,29 @@ impl<'a> DrivenBoom<'a> {
     fn still_extras(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
         let dr = self.boom.driven;
         let torques = self.torques(y0, z);
-        let (m, drag, gravity) = (self.mass, self.drag, self.gravity);
+        let (m, drag) = (self.mass, self.drag);
         let mut e = [[0.0; EXTRAS]; S];
         for i in 0..S {
-            let (ux, uy, uz) = (y0[0] + z[0][i], y0[1] + z[1][i], y0[2] + z[2][i]);
-            let (wx, wy, wz) = (y0[4] + z[4][i], y0[5] + z[5][i], y0[6] + z[6][i]);
+            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 4, i));
             let rate = y0[7] + z[7][i];
-            let (l, ldot) = (k.length[i], k.length_rate[i]);
-            let (r, rdot) = (k.radius[i], k.radius_rate[i]);
-            let dx = wy * uz - uy * wz;
-            let dy = wz * ux - uz * wx;
-            let dz = wx * uy - ux * wy;
-            let (fx, fy) = (0.0 + l * ux, r + l * uy);
-            let vx = (0.0 + ldot * ux) + l * dx;
-            let vy = (rdot + ldot * uy) + l * dy;
-            let vz = (0.0 + ldot * uz) + l * dz;
-            let ax = rate * rate * fx + 0.0 * fy + 2.0 * rate * vy;
-            let ay = rate * rate * fy - 0.0 * fx - 2.0 * rate * vx;
-            let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
-            let px = (ax - drag * ix) - 0.0;
-            let py = (ay - drag * iy) - k.radius_accel[i];
-            let pz = (-gravity - drag * iz) - 0.0;
-            let tension0 = (ux * px + uy * py + uz * pz) + l * (dx * dx + dy * dy + dz * dz)
-                - k.length_accel[i];
-            let drag_power = -drag * (ix * ix + iy * iy + iz * iz);
-            let wind_power = 0.0 * ix + 0.0 * iy + 0.0 * iz;
+            let t = k.terms(i, u, w);
+            let crane = (self.gravity, drag);
+            let (v, p) = still_dynamics(crane, (rate, 0.0), &t, k.radius_accel[i]);
+            let tension0 = k.tension(i, u, t.udot, p);
             let (drive, friction) = torques[i];
             let torque = drive - friction;
+            let (r, ux) = (k.radius[i], u[0]);
             let accel = (torque - dr.mass * r * ux * tension0)
                 / (dr.drive.inertia + dr.mass * r * r * ux * ux);
             let tension = tension0 + accel * r * ux;
-            let air_moment = fx * (0.0 - drag * iy) - fy * (0.0 - drag * ix);
+            let [fx, fy] = t.from_axis;
+            let air_moment = fx * (0.0 - drag * v[1]) - fy * (0.0 - drag * v[0]);
             e[i][1] = drive * rate;
             e[i][2] = friction * rate;
-            e[i][3] = -m * drag_power;
-            e[i][4] = m * (-tension * ldot);
-            e[i][5] = m * (-tension * rdot * uy);
-            e[i][WIND] = m * wind_power;
+            e[i][3] = -m * (-drag * dot(v, v));
+            e[i][4] = m * (-tension * k.length_rate[i]);
+            e[i][5] = m * (-tension * k.radius_rate[i] * u[1]);
+            e[i][WIND] = m * dot([0.0; 3], v);
             e[i][TORQUE] = torque + m * air_moment;
         }
         e
