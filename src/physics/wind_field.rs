@@ -60,7 +60,7 @@
 //! stream and the radix-2 FFT are written out here, and nothing iterates a
 //! hash map.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 /// Air density ρ, kg/m³ (EN 13001-2), for the wind's dynamic pressure
 /// ½ ρ V² (PHYSICS.md, "Beyond the paper: the hook block and the wind").
@@ -142,6 +142,27 @@ impl std::fmt::Debug for Turbulence {
     }
 }
 
+/// How many turbulent series [`Turbulence::new`] keeps (each 0.5 MB).
+pub const KEPT_SERIES: usize = 4;
+
+/// The value kept in `made` under `key`, else `make()`'s, kept there (the
+/// oldest of [`KEPT_SERIES`] dropped). A poisoned lock keeps nothing.
+fn kept<K: PartialEq, T: Clone>(made: &Mutex<Vec<(K, T)>>, key: K, make: impl FnOnce() -> T) -> T {
+    if let Ok(made) = made.lock() {
+        if let Some((_, t)) = made.iter().find(|(k, _)| *k == key) {
+            return t.clone();
+        }
+    }
+    let t = make();
+    if let Ok(mut made) = made.lock() {
+        if made.len() >= KEPT_SERIES {
+            made.remove(0);
+        }
+        made.push((key, t.clone()));
+    }
+    t
+}
+
 impl PartialEq for Turbulence {
     /// Equal when the same parameters made the same series (a shared buffer
     /// is not compared value by value).
@@ -161,8 +182,20 @@ impl Turbulence {
     /// phases from `seed`. The same arguments give the same series bit for
     /// bit on every platform. Callers validate; here I = 0, and anything
     /// that does not give a finite σ > 0 and a finite V0 > 0, gives the zero
-    /// series (σ = 0). Costs a few milliseconds (one FFT of N = 65536).
+    /// series (σ = 0). The series made last are kept ([`KEPT_SERIES`]): a
+    /// model built again for the same wind (a parameter changed elsewhere,
+    /// an environment reset) shares its series instead of synthesising it
+    /// again, which costs several milliseconds ([`Turbulence::synthesised`]).
     pub fn new(intensity: f64, mean_speed: f64, seed: u64) -> Self {
+        static MADE: Mutex<Vec<([u64; 3], Turbulence)>> = Mutex::new(Vec::new());
+        let key = [intensity.to_bits(), mean_speed.to_bits(), seed];
+        kept(&MADE, key, || {
+            Self::synthesised(intensity, mean_speed, seed)
+        })
+    }
+
+    /// [`Turbulence::new`] made afresh: one FFT of N = 65536.
+    pub fn synthesised(intensity: f64, mean_speed: f64, seed: u64) -> Self {
         let sigma = intensity * mean_speed;
         let samples_per_second = TURBULENCE_SAMPLES as f64 / TURBULENCE_PERIOD;
         let valid = sigma > 0.0 && sigma.is_finite() && mean_speed > 0.0 && mean_speed.is_finite();
@@ -513,10 +546,34 @@ mod tests {
     }
 
     #[test]
+    fn a_wind_made_again_shares_its_series() {
+        let made = Mutex::new(Vec::new());
+        let mut calls = 0;
+        let mut make = |key: u64| {
+            kept(&made, key, || {
+                calls += 1;
+                Arc::<[f64]>::from(vec![key as f64; 3])
+            })
+        };
+        let (a, b) = (make(1), make(1));
+        assert!(Arc::ptr_eq(&a, &b));
+        for key in 2..=KEPT_SERIES as u64 + 1 {
+            make(key);
+        }
+        // 1 was the oldest of KEPT_SERIES + 1: made again.
+        let again = make(1);
+        assert!(!Arc::ptr_eq(&a, &again) && a == again);
+        assert_eq!(calls, KEPT_SERIES + 2);
+        // And the turbulence itself: the kept series is the one synthesised.
+        let kept = Turbulence::new(0.11, 9.0, 31);
+        assert_eq!(kept, Turbulence::synthesised(0.11, 9.0, 31));
+    }
+
+    #[test]
     fn the_same_seed_repeats_bit_for_bit_and_another_differs() {
-        let a = Turbulence::new(0.15, 12.0, 7);
-        let b = Turbulence::new(0.15, 12.0, 7);
-        let c = Turbulence::new(0.15, 12.0, 8);
+        let a = Turbulence::synthesised(0.15, 12.0, 7);
+        let b = Turbulence::synthesised(0.15, 12.0, 7);
+        let c = Turbulence::synthesised(0.15, 12.0, 8);
         assert_eq!(a, b);
         assert_ne!(a, c);
         let mut differ = 0;
