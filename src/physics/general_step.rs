@@ -88,46 +88,17 @@ fn stage3<const N: usize>(y0: &[f64; N], z: &Stages<N>, c: usize, i: usize) -> V
     ]
 }
 
-/// What [`node_terms`] forms at node `i` from the kinematics by column
-/// before the slew enters (the same bits): u̇ = Ω × u, the payload from the
-/// axis (x, y; m) and its velocity relative to the boom (m/s).
-struct ColumnTerms {
-    udot: V3,
-    from_axis: [f64; 2],
-    velocity: V3,
-}
-
 impl Columns {
-    /// [`ColumnTerms`] at node `i` for u and Ω.
+    /// Node `i`'s kinematics, its slew's rate `rate` and acceleration
+    /// `accel` (its angle, which only the wind reads, 0).
     #[inline(always)]
-    fn terms(&self, i: usize, [ux, uy, uz]: V3, [wx, wy, wz]: V3) -> ColumnTerms {
-        let (l, ldot) = (self.length[i], self.length_rate[i]);
-        let udot = [wy * uz - uy * wz, wz * ux - uz * wx, wx * uy - ux * wy];
-        ColumnTerms {
-            from_axis: [0.0 + l * ux, self.radius[i] + l * uy],
-            velocity: [
-                (0.0 + ldot * ux) + l * udot[0],
-                (self.radius_rate[i] + ldot * uy) + l * udot[1],
-                (0.0 + ldot * uz) + l * udot[2],
-            ],
-            udot,
+    fn kinematics(&self, i: usize, rate: f64, accel: f64) -> Kinematics {
+        let state = |value, rate, accel| MoveState { value, rate, accel };
+        Kinematics {
+            slew: state(0.0, rate, accel),
+            length: state(self.length[i], self.length_rate[i], self.length_accel[i]),
+            radius: state(self.radius[i], self.radius_rate[i], self.radius_accel[i]),
         }
-    }
-
-    /// [`NodeTerms::tension`] at node `i` for u, its `udot` and the pushed
-    /// acceleration `p`.
-    #[inline(always)]
-    fn tension(&self, i: usize, u: V3, udot: V3, p: V3) -> f64 {
-        dot(u, p) + self.length[i] * dot(udot, udot) - self.length_accel[i]
-    }
-
-    /// [`NodeTerms::spin_rate`] at node `i`: Ω̇ = u × (p − 2 l̇ u̇ + `euler`)
-    /// / l.
-    #[inline(always)]
-    fn spin_rate(&self, i: usize, u: V3, udot: V3, p: V3, euler: Option<V3>) -> V3 {
-        let q = sub(p, scale(2.0 * self.length_rate[i], udot));
-        let q = euler.map_or(q, |e| add(q, e));
-        over(cross(u, q), self.length[i])
     }
 
     fn of(nodes: &[Kinematics; S]) -> Self {
@@ -203,60 +174,48 @@ impl Prescribed {
     }
 
     /// [`StageSystem::dynamic_rates`] in air that loads no node: the
-    /// kinematics by column and the arithmetic of [`node_terms`],
-    /// [`NodeTerms::spin_pushed`] and [`NodeTerms::spin_rate`] in one loop
-    /// over the nodes (the same bits; the compiler takes two nodes at a
-    /// time). `DRAG`: the drag is not zero.
+    /// kinematics by column, [`node_terms`], [`NodeTerms::still_pushed`] and
+    /// [`NodeTerms::spin_rate`] in one loop over the nodes without a branch
+    /// (the same bits; the compiler takes two nodes at a time). `DRAG`: the
+    /// drag is not zero.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // i: the node, indexing the columns, z and f alike
     fn still_rates<const DRAG: bool>(
-        k: &Columns,
-        crane: (f64, f64),
+        &self,
+        c: &Columns,
         y0: &[f64; 6],
         z: &Stages<6>,
         f: &mut Stages<6>,
     ) {
         for i in 0..S {
-            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 3, i));
-            let t = k.terms(i, u, w);
-            let slew = (k.rate[i], k.accel[i]);
-            let p = still_pushed::<DRAG>(crane, slew, &t, k.radius_accel[i]);
-            let spin = k.spin_rate(i, u, t.udot, p, None);
+            let k = c.kinematics(i, c.rate[i], c.accel[i]);
+            let n = node_terms(&k, self.gravity, stage3(y0, z, 0, i), stage3(y0, z, 3, i));
+            let spin = n.spin_rate(&k, n.still_pushed::<DRAG>(&k, self.drag), None);
             for c in 0..3 {
                 f[3 + c][i] = spin[c];
             }
         }
     }
 
-    /// [`StageSystem::node_extras`] in air that loads no node, as
-    /// [`Prescribed::still_rates`] forms the rates: the kinematics by
-    /// column, the arithmetic of [`node_terms`], [`NodeTerms::pushed`]
-    /// and [`NodeTerms::tension`] in one loop over the nodes (the same
-    /// bits; the still air's zero force booked as there).
+    /// The extras at a node of kinematics `k` from its [`NodeTerms`] `n`
+    /// and the wind's force `wind` where the air loads the payload: the
+    /// powers of [`dynamics::dynamics`] in its order of operations (the
+    /// same bits).
     #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // i: the node, indexing the columns, z and e alike
-    fn still_extras(
-        k: &Columns,
-        crane: (f64, f64),
-        m: f64,
-        y0: &[f64; 6],
-        z: &Stages<6>,
-    ) -> [[f64; EXTRAS]; S] {
-        let drag = crane.1;
-        let mut e = [[0.0; EXTRAS]; S];
-        for i in 0..S {
-            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 3, i));
-            let t = k.terms(i, u, w);
-            let rate = k.rate[i];
-            let (v, p) = still_dynamics(crane, (rate, k.accel[i]), &t, k.radius_accel[i]);
-            let tension = k.tension(i, u, t.udot, p);
-            let cable_moment = -k.radius[i] * tension * u[0];
-            e[i][0] = m * (-cable_moment * rate);
-            e[i][3] = -m * (-drag * dot(v, v));
-            e[i][4] = m * (-tension * k.length_rate[i]);
-            e[i][5] = m * (-tension * k.radius_rate[i] * u[1]);
-            e[i][WIND] = m * dot([0.0; 3], v);
-        }
+    fn extras_of(&self, n: &NodeTerms, k: &Kinematics, wind: Option<V3>) -> [f64; EXTRAS] {
+        let (drag, m, v) = (self.drag, self.mass, n.inertial);
+        let p = n.pushed(k, drag, wind);
+        let tension = n.tension(k, p);
+        // Without wind its power is 0 · v_in, as dynamics books it.
+        let wind_power = dot(wind.unwrap_or([0.0; 3]), v);
+        let drag_power = -drag * dot(v, v);
+        let cable_moment = -k.radius.value * tension * n.u[0];
+        let mut e = [0.0; EXTRAS];
+        e[0] = m * (-cable_moment * k.slew.rate);
+        e[3] = -m * drag_power;
+        e[4] = m * (-tension * k.length.rate);
+        e[5] = m * (-tension * k.radius.rate * n.u[1]);
+        e[WIND] = m * wind_power;
         e
     }
 
@@ -327,11 +286,22 @@ impl NodeTerms {
     /// wind's force (zero where the air does not load the payload) added.
     #[inline(always)]
     fn spin_pushed(&self, k: &Kinematics, drag: f64, air: &Air, wind: impl FnOnce() -> V3) -> V3 {
-        if drag == 0.0 && !air.loads() {
-            sub(self.applied, [0.0, k.radius.accel, 0.0])
+        match (drag == 0.0, air.loads()) {
+            (true, false) => self.still_pushed::<false>(k, drag),
+            (false, false) => self.still_pushed::<true>(k, drag),
+            (_, true) => self.pushed(k, drag, Some(wind())),
+        }
+    }
+
+    /// [`NodeTerms::spin_pushed`] in air that does not load the payload,
+    /// `DRAG` saying whether the drag `drag` is not zero (a loop over the
+    /// nodes then has no branch).
+    #[inline(always)]
+    fn still_pushed<const DRAG: bool>(&self, k: &Kinematics, drag: f64) -> V3 {
+        if DRAG {
+            self.pushed(k, drag, Some([0.0; 3]))
         } else {
-            let force = if air.loads() { wind() } else { [0.0; 3] };
-            self.pushed(k, drag, Some(force))
+            sub(self.applied, [0.0, k.radius.accel, 0.0])
         }
     }
 
@@ -374,56 +344,37 @@ fn wind_in_boom(air: &Air, angle: f64) -> Option<(f64, f64)> {
     })
 }
 
-/// The payload's acceleration but the cable's pull, per unit mass (boom
-/// axes, m/s²), in air that loads it not, as [`NodeTerms::spin_pushed`]
-/// forms it from [`node_terms`]' parts: the applied acceleration at the
-/// slew's (φ̇, φ̈) = `slew` for the payload of `t`, less the drag's c v_in
-/// (`DRAG`: c = `drag` is not zero; the wind's zero force added then, as
-/// there) and the trolley's R̈ = `radius_accel`; `crane` is (g, c).
-#[inline(always)]
-fn still_pushed<const DRAG: bool>(
-    (gravity, drag): (f64, f64),
-    (rate, accel): (f64, f64),
-    t: &ColumnTerms,
-    radius_accel: f64,
-) -> V3 {
-    let ([fx, fy], [vx, vy, vz]) = (t.from_axis, t.velocity);
-    let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
-    let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
-    let az = -gravity;
-    if DRAG {
-        let (ix, iy, iz) = (vx + rate * -fy, vy + rate * fx, vz + rate * 0.0);
-        [
-            ((ax - drag * ix) + 0.0) - 0.0,
-            ((ay - drag * iy) + 0.0) - radius_accel,
-            ((az - drag * iz) + 0.0) - 0.0,
-        ]
-    } else {
-        [ax - 0.0, ay - radius_accel, az - 0.0]
-    }
+/// Where a system's kinematic components are: each unit vector (its
+/// first component) with its spin's (u̇ = Ω × u), each angle with its
+/// rate's (φ̇): what [`StageSystem::kinematic_rates`] and
+/// [`StageSystem::kinematic_node_rates`] both read.
+struct KinematicLayout {
+    spins: &'static [(usize, usize)],
+    turns: &'static [(usize, usize)],
 }
 
-/// The applied acceleration, the inertial velocity and the pushed
-/// acceleration of [`dynamics::dynamics`] in air that loads the payload
-/// not (`a − c v_in − (0, R̈, 0)`, the same bits) at the slew's (φ̇, φ̈) =
-/// `slew` for the payload of `t`; `crane` is (g, c).
-#[inline(always)]
-fn still_dynamics(
-    (gravity, drag): (f64, f64),
-    (rate, accel): (f64, f64),
-    t: &ColumnTerms,
-    radius_accel: f64,
-) -> (V3, V3) {
-    let ([fx, fy], [vx, vy, vz]) = (t.from_axis, t.velocity);
-    let ax = rate * rate * fx + accel * fy + 2.0 * rate * vy;
-    let ay = rate * rate * fy - accel * fx - 2.0 * rate * vx;
-    let inertial = [vx + rate * -fy, vy + rate * fx, vz + rate * 0.0];
-    let pushed = [
-        (ax - drag * inertial[0]) - 0.0,
-        (ay - drag * inertial[1]) - radius_accel,
-        (-gravity - drag * inertial[2]) - 0.0,
-    ];
-    (inertial, pushed)
+impl KinematicLayout {
+    /// The kinematic rates for the state `y` into `r`.
+    #[inline(always)]
+    fn rates<const N: usize>(&self, y: &[f64; N], r: &mut [f64; N]) {
+        for &(u, w) in self.spins {
+            put(r, u, vec3(y, w).cross(vec3(y, u)));
+        }
+        for &(angle, rate) in self.turns {
+            r[angle] = y[rate];
+        }
+    }
+
+    /// The kinematic rates at every node for the stages y0 + Z into `f`.
+    #[inline(always)]
+    fn node_rates<const N: usize>(&self, y0: &[f64; N], z: &Stages<N>, f: &mut Stages<N>) {
+        for &(u, w) in self.spins {
+            spin_columns(y0, z, f, u, w);
+        }
+        for &(angle, rate) in self.turns {
+            turn_column(y0, z, f, angle, rate);
+        }
+    }
 }
 
 /// u̇ = Ω × u at every node, into `f[u..u + 3]`, for the unit vector at
@@ -654,6 +605,14 @@ fn hook_rates(
     }
 }
 
+impl Prescribed {
+    /// u̇ = Ω × u of the state's layout.
+    const LAYOUT: KinematicLayout = KinematicLayout {
+        spins: &[(0, 3)],
+        turns: &[],
+    };
+}
+
 impl StageSystem<6> for Prescribed {
     const KINEMATIC: usize = 3;
 
@@ -701,12 +660,12 @@ impl StageSystem<6> for Prescribed {
 
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) {
-        put(r, 0, vec3(y, 3).cross(vec3(y, 0)));
+        Self::LAYOUT.rates(y, r);
     }
 
     #[inline]
     fn kinematic_node_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
-        spin_columns(y0, z, f, 0, 3);
+        Self::LAYOUT.node_rates(y0, z, f);
     }
 
     /// [`dynamics::spin_rate`] at the four nodes side by side, written out
@@ -716,11 +675,10 @@ impl StageSystem<6> for Prescribed {
     #[allow(clippy::needless_range_loop)] // i: the node, indexing nodes, air and f alike
     fn dynamic_rates(&self, y0: &[f64; 6], z: &Stages<6>, f: &mut Stages<6>) {
         if let Some(columns) = &self.still {
-            let crane = (self.gravity, self.drag);
             if self.drag == 0.0 {
-                Self::still_rates::<false>(columns, crane, y0, z, f);
+                self.still_rates::<false>(columns, y0, z, f);
             } else {
-                Self::still_rates::<true>(columns, crane, y0, z, f);
+                self.still_rates::<true>(columns, y0, z, f);
             }
             return;
         }
@@ -742,29 +700,23 @@ impl StageSystem<6> for Prescribed {
     /// (the same bits).
     #[inline]
     fn node_extras(&self, y0: &[f64; 6], z: &Stages<6>) -> [[f64; EXTRAS]; S] {
-        let (drag, m) = (self.drag, self.mass);
-        if let Some(columns) = &self.still {
-            return Self::still_extras(columns, (self.gravity, drag), m, y0, z);
+        match &self.still {
+            // By column, in one loop over the nodes.
+            Some(c) => {
+                let mut e = [[0.0; EXTRAS]; S];
+                for (i, e) in e.iter_mut().enumerate() {
+                    let k = c.kinematics(i, c.rate[i], c.accel[i]);
+                    let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 3, i));
+                    *e = self.extras_of(&node_terms(&k, self.gravity, u, w), &k, None);
+                }
+                e
+            }
+            None => at_nodes(|i| {
+                let n = self.node(i, y0, z);
+                let wind = self.air[i].loads().then(|| self.wind_force(i, n.inertial));
+                self.extras_of(&n, &self.nodes[i], wind)
+            }),
         }
-        at_nodes(|i| {
-            let n = self.node(i, y0, z);
-            let k = &self.nodes[i];
-            let v = n.inertial;
-            let wind = self.air[i].loads().then(|| self.wind_force(i, v));
-            let p = n.pushed(k, drag, wind);
-            let tension = n.tension(k, p);
-            // Without wind its power is 0 · v_in, as dynamics books it.
-            let wind_power = dot(wind.unwrap_or([0.0; 3]), v);
-            let drag_power = -drag * dot(v, v);
-            let cable_moment = -k.radius.value * tension * n.u[0];
-            let mut e = [0.0; EXTRAS];
-            e[0] = m * (-cable_moment * k.slew.rate);
-            e[3] = -m * drag_power;
-            e[4] = m * (-tension * k.length.rate);
-            e[5] = m * (-tension * k.radius.rate * n.u[1]);
-            e[WIND] = m * wind_power;
-            e
-        })
     }
 
     fn start_rates(&self, y: &[f64; 6], r: &mut [f64; 6]) -> bool {
@@ -878,38 +830,43 @@ impl<'a> DrivenBoom<'a> {
         })
     }
 
+    /// Ω̇ and φ̈ at a node of kinematics `k` (with the boom's slew) from its
+    /// [`NodeTerms`] `n`, the pushed acceleration `p` and the net torque
+    /// M_d − M_f (N·m): [`dynamics::Driven::rates`] in its order of
+    /// operations (the same bits).
+    #[inline(always)]
+    fn boom_rates(&self, n: &NodeTerms, k: &Kinematics, p: V3, torque: f64) -> (V3, f64) {
+        let dr = self.boom.driven;
+        let (m, r, ux) = (dr.mass, k.radius.value, n.u[0]);
+        let accel =
+            (torque - m * r * ux * n.tension(k, p)) / (dr.drive.inertia + m * r * r * ux * ux);
+        // φ̈ (ρ_y, −ρ_x, 0)
+        let [fx, fy] = n.from_axis;
+        let euler = scale(accel, [fy, -fx, 0.0]);
+        (n.spin_rate(k, p, Some(euler)), accel)
+    }
+
     /// [`StageSystem::dynamic_rates`] in air that loads no node: the
-    /// torques first, then the kinematics by column and the arithmetic of
-    /// the node-parallel rates (of [`node_terms`] at φ̈ = 0,
-    /// [`NodeTerms::spin_pushed`], [`NodeTerms::tension`] and
-    /// [`NodeTerms::spin_rate`] with the Euler term) in one loop over the
-    /// nodes (the same bits). `DRAG`: the drag is not zero.
+    /// torques first, then the kinematics by column, [`node_terms`],
+    /// [`NodeTerms::still_pushed`] and [`DrivenBoom::boom_rates`] in one
+    /// loop over the nodes without a branch (the same bits). `DRAG`: the
+    /// drag is not zero.
     #[inline(always)]
     fn still_rates<const DRAG: bool>(
         &self,
-        k: &Columns,
+        c: &Columns,
         y0: &[f64; 9],
         z: &Stages<9>,
         f: &mut Stages<9>,
     ) {
-        let dr = self.boom.driven;
         let torques = self.torques(y0, z);
-        let (m, inertia) = (dr.mass, dr.drive.inertia);
-        let crane = (self.gravity, self.drag);
         for i in 0..S {
-            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 4, i));
             let rate = y0[7] + z[7][i];
-            let t = k.terms(i, u, w);
-            let p = still_pushed::<DRAG>(crane, (rate, 0.0), &t, k.radius_accel[i]);
-            let tension = k.tension(i, u, t.udot, p);
-            let (r, ux) = (k.radius[i], u[0]);
+            let k = c.kinematics(i, rate, 0.0);
+            let n = node_terms(&k, self.gravity, stage3(y0, z, 0, i), stage3(y0, z, 4, i));
+            let p = n.still_pushed::<DRAG>(&k, self.drag);
             let (drive, friction) = torques[i];
-            let accel =
-                ((drive - friction) - m * r * ux * tension) / (inertia + m * r * r * ux * ux);
-            // φ̈ (ρ_y, −ρ_x, 0)
-            let [fx, fy] = t.from_axis;
-            let euler = scale(accel, [fy, -fx, 0.0]);
-            let spin = k.spin_rate(i, u, t.udot, p, Some(euler));
+            let (spin, accel) = self.boom_rates(&n, &k, p, drive - friction);
             for c in 0..3 {
                 f[4 + c][i] = spin[c];
             }
@@ -923,35 +880,36 @@ impl<'a> DrivenBoom<'a> {
     /// order of operations (the same bits; the still air's zero force
     /// booked as there).
     #[inline(always)]
-    fn still_extras(&self, k: &Columns, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
+    fn still_extras(&self, c: &Columns, y0: &[f64; 9], z: &Stages<9>) -> [[f64; EXTRAS]; S] {
         let dr = self.boom.driven;
         let torques = self.torques(y0, z);
         let (m, drag) = (self.mass, self.drag);
-        let mut e = [[0.0; EXTRAS]; S];
-        for i in 0..S {
-            let (u, w) = (stage3(y0, z, 0, i), stage3(y0, z, 4, i));
+        let mut extras = [[0.0; EXTRAS]; S];
+        for (i, e) in extras.iter_mut().enumerate() {
             let rate = y0[7] + z[7][i];
-            let t = k.terms(i, u, w);
-            let crane = (self.gravity, drag);
-            let (v, p) = still_dynamics(crane, (rate, 0.0), &t, k.radius_accel[i]);
-            let tension0 = k.tension(i, u, t.udot, p);
+            let k = c.kinematics(i, rate, 0.0);
+            let u = stage3(y0, z, 0, i);
+            let n = node_terms(&k, self.gravity, u, stage3(y0, z, 4, i));
+            let v = n.inertial;
+            // Without the Euler term first, then φ̈'s share of the tension.
+            let tension0 = n.tension(&k, n.pushed(&k, drag, None));
             let (drive, friction) = torques[i];
             let torque = drive - friction;
-            let (r, ux) = (k.radius[i], u[0]);
+            let (r, ux) = (k.radius.value, u[0]);
             let accel = (torque - dr.mass * r * ux * tension0)
                 / (dr.drive.inertia + dr.mass * r * r * ux * ux);
             let tension = tension0 + accel * r * ux;
-            let [fx, fy] = t.from_axis;
+            let [fx, fy] = n.from_axis;
             let air_moment = fx * (0.0 - drag * v[1]) - fy * (0.0 - drag * v[0]);
-            e[i][1] = drive * rate;
-            e[i][2] = friction * rate;
-            e[i][3] = -m * (-drag * dot(v, v));
-            e[i][4] = m * (-tension * k.length_rate[i]);
-            e[i][5] = m * (-tension * k.radius_rate[i] * u[1]);
-            e[i][WIND] = m * dot([0.0; 3], v);
-            e[i][TORQUE] = torque + m * air_moment;
+            e[1] = drive * rate;
+            e[2] = friction * rate;
+            e[3] = -m * (-drag * dot(v, v));
+            e[4] = m * (-tension * k.length.rate);
+            e[5] = m * (-tension * k.radius.rate * u[1]);
+            e[WIND] = m * dot([0.0; 3], v);
+            e[TORQUE] = torque + m * air_moment;
         }
-        e
+        extras
     }
     /// The equations at `node` for the state `y`: the dynamics, φ̈, and
     /// the drive's and the friction's torques.
@@ -966,6 +924,14 @@ impl<'a> DrivenBoom<'a> {
                 .dynamics(drive - friction, &k, self.gravity, self.drag, air, u, w);
         (d, accel, drive, friction)
     }
+}
+
+impl DrivenBoom<'_> {
+    /// u̇ = Ω × u and φ̇ of the state's layout.
+    const LAYOUT: KinematicLayout = KinematicLayout {
+        spins: &[(0, 4)],
+        turns: &[(3, 7)],
+    };
 }
 
 impl StageSystem<9> for DrivenBoom<'_> {
@@ -1025,14 +991,12 @@ impl StageSystem<9> for DrivenBoom<'_> {
 
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 9], r: &mut [f64; 9]) {
-        put(r, 0, vec3(y, 4).cross(vec3(y, 0)));
-        r[3] = y[7];
+        Self::LAYOUT.rates(y, r);
     }
 
     #[inline]
     fn kinematic_node_rates(&self, y0: &[f64; 9], z: &Stages<9>, f: &mut Stages<9>) {
-        spin_columns(y0, z, f, 0, 4);
-        turn_column(y0, z, f, 3, 7);
+        Self::LAYOUT.node_rates(y0, z, f);
     }
 
     /// [`dynamics::Driven::rates`] at the four nodes side by side, written
@@ -1049,23 +1013,16 @@ impl StageSystem<9> for DrivenBoom<'_> {
             }
             return;
         }
-        let dr = self.boom.driven;
         for i in 0..S {
             let y = |c: usize| y0[c] + z[c][i];
             let (angle, rate, integral) = (y(3), y(7), y(8));
             let (k, drive, friction) = self.boom.at(self.nodes[i], i, angle, rate, integral);
-            let n = node_terms(&k, self.gravity, [y(0), y(1), y(2)], [y(4), y(5), y(6)]);
+            let n = node_terms(&k, self.gravity, stage3(y0, z, 0, i), stage3(y0, z, 4, i));
             let air = &self.air[i];
             let p = n.spin_pushed(&k, self.drag, air, || {
                 air_force(air, wind_in_boom(air, angle), n.inertial)
             });
-            let (m, r, ux) = (dr.mass, k.radius.value, n.u[0]);
-            let accel = ((drive - friction) - m * r * ux * n.tension(&k, p))
-                / (dr.drive.inertia + m * r * r * ux * ux);
-            // φ̈ (ρ_y, −ρ_x, 0)
-            let [fx, fy] = n.from_axis;
-            let euler = scale(accel, [fy, -fx, 0.0]);
-            let spin = n.spin_rate(&k, p, Some(euler));
+            let (spin, accel) = self.boom_rates(&n, &k, p, drive - friction);
             for c in 0..3 {
                 f[4 + c][i] = spin[c];
             }
@@ -1104,6 +1061,14 @@ fn hook_state(y: &[f64], spins: usize) -> HookState {
         spin: vec3(y, spins),
         rigging_spin: vec3(y, spins + 3),
     }
+}
+
+impl HookPrescribed {
+    /// u̇ = Ω × u of the state's layout.
+    const LAYOUT: KinematicLayout = KinematicLayout {
+        spins: &[(0, 6), (3, 9)],
+        turns: &[],
+    };
 }
 
 impl StageSystem<12> for HookPrescribed {
@@ -1179,14 +1144,12 @@ impl StageSystem<12> for HookPrescribed {
 
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 12], r: &mut [f64; 12]) {
-        put(r, 0, vec3(y, 6).cross(vec3(y, 0)));
-        put(r, 3, vec3(y, 9).cross(vec3(y, 3)));
+        Self::LAYOUT.rates(y, r);
     }
 
     #[inline]
     fn kinematic_node_rates(&self, y0: &[f64; 12], z: &Stages<12>, f: &mut Stages<12>) {
-        spin_columns(y0, z, f, 0, 6);
-        spin_columns(y0, z, f, 3, 9);
+        Self::LAYOUT.node_rates(y0, z, f);
     }
 
     /// [`hook::hook_dynamics`]' rates at the four nodes side by side
@@ -1290,6 +1253,14 @@ impl HookDriven<'_> {
     }
 }
 
+impl HookDriven<'_> {
+    /// u̇ = Ω × u and φ̇ of the state's layout.
+    const LAYOUT: KinematicLayout = KinematicLayout {
+        spins: &[(0, 7), (3, 10)],
+        turns: &[(6, 13)],
+    };
+}
+
 impl StageSystem<15> for HookDriven<'_> {
     const KINEMATIC: usize = 7;
 
@@ -1351,16 +1322,12 @@ impl StageSystem<15> for HookDriven<'_> {
 
     #[inline]
     fn kinematic_rates(&self, y: &[f64; 15], r: &mut [f64; 15]) {
-        put(r, 0, vec3(y, 7).cross(vec3(y, 0)));
-        put(r, 3, vec3(y, 10).cross(vec3(y, 3)));
-        r[6] = y[13];
+        Self::LAYOUT.rates(y, r);
     }
 
     #[inline]
     fn kinematic_node_rates(&self, y0: &[f64; 15], z: &Stages<15>, f: &mut Stages<15>) {
-        spin_columns(y0, z, f, 0, 7);
-        spin_columns(y0, z, f, 3, 10);
-        turn_column(y0, z, f, 6, 13);
+        Self::LAYOUT.node_rates(y0, z, f);
     }
 
     /// [`HookDriven::evaluate`]'s rates at the four nodes side by side
