@@ -1143,7 +1143,7 @@ impl ExactModel {
     }
 
     /// The state's bits (cable, spin, rigging, its spin, the boom): what
-    /// [`CheckedEnergy`] is of.
+    /// [`LoadAt`] is of.
     fn state_bits(&self) -> [u64; 15] {
         let v = [self.cable, self.spin, self.rigging, self.rigging_spin];
         std::array::from_fn(|i| {

@@ -282,60 +282,55 @@ impl<const N: usize> ComplexLu<N> {
         other: &ComplexLu<N>,
         c: &mut [Complex; N],
     ) -> bool {
-        if !(self.factored && other.factored) {
-            return false;
-        }
-        let (a, o) = (&self.a, &other.a);
-        for k in 0..N {
-            b.swap(k, self.pivots[k]);
-            c.swap(k, other.pivots[k]);
-        }
-        for r in 1..N {
-            let (mut s, mut t) = (Complex::ZERO, Complex::ZERO);
-            for j in 0..r {
-                s = s + a[r][j] * b[j];
-                t = t + o[r][j] * c[j];
-            }
-            b[r] = b[r] - s;
-            c[r] = c[r] - t;
-        }
-        for r in (0..N).rev() {
-            let (mut s, mut t) = (Complex::ZERO, Complex::ZERO);
-            for j in r + 1..N {
-                s = s + a[r][j] * b[j];
-                t = t + o[r][j] * c[j];
-            }
-            b[r] = (b[r] - s) * self.inverse_diagonal[r];
-            c[r] = (c[r] - t) * other.inverse_diagonal[r];
-        }
-        b.iter().chain(c.iter()).all(|v| v.is_finite())
+        solve_side_by_side([self, other], [b, c])
     }
 
     /// Solves A x = b in place; false without factors or for a non-finite x.
     pub fn solve(&self, b: &mut [Complex; N]) -> bool {
-        if !self.factored {
-            return false;
-        }
-        let a = &self.a;
-        for k in 0..N {
-            b.swap(k, self.pivots[k]);
-        }
-        for r in 1..N {
-            let mut s = Complex::ZERO;
-            for c in 0..r {
-                s = s + a[r][c] * b[c];
-            }
-            b[r] = b[r] - s;
-        }
-        for r in (0..N).rev() {
-            let mut s = Complex::ZERO;
-            for c in r + 1..N {
-                s = s + a[r][c] * b[c];
-            }
-            b[r] = (b[r] - s) * self.inverse_diagonal[r];
-        }
-        b.iter().all(|v| v.is_finite())
+        solve_side_by_side([self], [b])
     }
+}
+
+/// Solves `lus[q]` x = `bs[q]` in place for each q, the K substitutions
+/// side by side (the operations of each as if alone); false without
+/// factors or for a non-finite x.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // r, j: the matrix's row and column; q: the system
+fn solve_side_by_side<const N: usize, const K: usize>(
+    lus: [&ComplexLu<N>; K],
+    mut bs: [&mut [Complex; N]; K],
+) -> bool {
+    if !lus.iter().all(|lu| lu.factored) {
+        return false;
+    }
+    for (lu, b) in lus.iter().zip(bs.iter_mut()) {
+        for k in 0..N {
+            b.swap(k, lu.pivots[k]);
+        }
+    }
+    for r in 1..N {
+        let mut s = [Complex::ZERO; K];
+        for j in 0..r {
+            for q in 0..K {
+                s[q] = s[q] + lus[q].a[r][j] * bs[q][j];
+            }
+        }
+        for q in 0..K {
+            bs[q][r] = bs[q][r] - s[q];
+        }
+    }
+    for r in (0..N).rev() {
+        let mut s = [Complex::ZERO; K];
+        for j in r + 1..N {
+            for q in 0..K {
+                s[q] = s[q] + lus[q].a[r][j] * bs[q][j];
+            }
+        }
+        for q in 0..K {
+            bs[q][r] = (bs[q][r] - s[q]) * lus[q].inverse_diagonal[r];
+        }
+    }
+    bs.iter().all(|b| b.iter().all(|v| v.is_finite()))
 }
 
 #[cfg(test)]
