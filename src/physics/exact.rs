@@ -426,6 +426,17 @@ impl ExactModel {
         }
     }
 
+    /// The load now, formed and kept for [`ExactModel::load_now`].
+    fn keep_load(&mut self) -> Load {
+        let load = self.load_formed();
+        self.checked = Some(LoadAt {
+            t: self.t,
+            state: self.state_bits(),
+            load,
+        });
+        load
+    }
+
     /// [`ExactModel::load_now`] formed from the state and the motions.
     fn load_formed(&self) -> Load {
         let p = &self.params;
@@ -624,19 +635,31 @@ impl ExactModel {
 
     /// The sensor's sample and the controller's turn at `t` (now).
     fn control_event(&mut self, t: f64) {
-        let (measured, payload) = self.bodies();
         let Some(mut control) = self.control.take() else {
             return;
         };
+        // Where everything is now and was planned to be: the sensor's, the
+        // controller's and the equilibrium's kinematics, formed once.
         let k = self.motions.at(t);
+        let (measured, payload) = self.bodies_with(&k);
         let tip = [k.slew.value, k.radius.value];
         control.sample(t, measured.offset, tip);
         if control.is_instant(t) {
             let lean = !control.follows_reference();
-            let mut input = self.control_input(t, (control.period(), lean), measured, payload);
+            let planned = self.motions.planned_at(t);
+            let mut input = self.control_input(
+                t,
+                (control.period(), lean),
+                (&k, &planned),
+                measured,
+                payload,
+            );
             input.reference = self.reference_sway(t);
             let corners = control.act(input, &mut self.motions);
-            self.checked = None;
+            // The command changed the motions from now on: the load now
+            // (the accelerations jumped) is formed again, once, for the
+            // sample and the next step's check.
+            self.keep_load();
             for c in corners {
                 let i = self.breakpoints.partition_point(|&b| b < c);
                 if self.breakpoints.get(i) != Some(&c) {
@@ -668,7 +691,11 @@ impl ExactModel {
     /// The measured body (the hook, else the payload) and the payload now:
     /// their horizontal offsets from the tip and rates, boom axes.
     pub fn bodies(&self) -> (Measured, Measured) {
-        let k = self.motions.at(self.t);
+        self.bodies_with(&self.motions.at(self.t))
+    }
+
+    /// [`ExactModel::bodies`] with the kinematics now, `k`.
+    fn bodies_with(&self, k: &Kinematics) -> (Measured, Measured) {
         let (l, ldot) = (k.length.value, k.length.rate);
         let hook = l * self.cable;
         let hook_rate = ldot * self.cable + l * self.spin.cross(self.cable);
@@ -693,9 +720,19 @@ impl ExactModel {
     /// own acceleration; and where the tip holds the payload still against
     /// the wind's change from its mean ([`ControlInput::hold`]).
     fn equilibrium(&self, t: f64, lean: bool) -> (([f64; 2], [f64; 2]), [f64; 2]) {
+        let (k, planned) = (self.motions.at(t), self.motions.planned_at(t));
+        self.equilibrium_with(t, lean, (&k, &planned))
+    }
+
+    /// [`ExactModel::equilibrium`] with the kinematics at `t`, `k`, and the
+    /// planned ones.
+    fn equilibrium_with(
+        &self,
+        t: f64,
+        lean: bool,
+        (k, planned): (&Kinematics, &Kinematics),
+    ) -> (([f64; 2], [f64; 2]), [f64; 2]) {
         let p = &self.params;
-        let k = self.motions.at(t);
-        let planned = self.motions.planned_at(t);
         let ratio = self.rig.map_or(0.0, |r| r.hook_ratio);
         let l = k.length.value;
         let rigging_length = self.rig.map_or(0.0, |r| r.length);
@@ -746,17 +783,17 @@ impl ExactModel {
         (equilibrium, hold)
     }
 
-    /// What the controller is given at the control instant `t` (now).
+    /// What the controller is given at the control instant `t` (now), with
+    /// the kinematics then and the planned ones.
     fn control_input(
         &self,
         t: f64,
         (period, lean): (f64, bool),
+        (k, planned): (&Kinematics, &Kinematics),
         measured: Measured,
         payload: Measured,
     ) -> ControlInput<'static> {
         let p = &self.params;
-        let k = self.motions.at(t);
-        let planned = self.motions.planned_at(t);
         let correction = self.motions.correction();
         let axis = |axis: Axis, now: MoveState, planned: MoveState| {
             let r = correction.map(|c| c.axis(axis));
@@ -768,7 +805,7 @@ impl ExactModel {
                 accel: r.map_or(0.0, |r| r.accel()),
             }
         };
-        let (equilibrium, hold) = self.equilibrium(t, lean);
+        let (equilibrium, hold) = self.equilibrium_with(t, lean, (k, planned));
         let l = k.length.value;
         ControlInput {
             t,
@@ -1107,13 +1144,8 @@ impl ExactModel {
         let (e0, k0, _) = self.totals();
         self.commit(s);
         self.t = t + h;
-        let load = self.load_formed();
+        let load = self.keep_load();
         let (e1, k1, _) = self.totals_of(&load);
-        self.checked = Some(LoadAt {
-            t: self.t,
-            state: self.state_bits(),
-            load,
-        });
         let weight = self.params.mass * self.params.gravity * load.k.length.value;
         self.restore(saved);
         self.t = now;
