@@ -78,12 +78,24 @@ impl Mat {
     pub fn mul(&self, other: &Mat) -> Mat {
         assert_eq!(self.cols, other.rows);
         let mut m = Mat::zeros(self.rows, other.cols);
-        let n = other.cols;
-        if n == 0 {
-            return m;
+        // The designs' widths with the product's row held in registers.
+        match other.cols {
+            0 => {}
+            2 => self.mul_into::<2>(other, &mut m),
+            4 => self.mul_into::<4>(other, &mut m),
+            6 => self.mul_into::<6>(other, &mut m),
+            8 => self.mul_into::<8>(other, &mut m),
+            10 => self.mul_into::<10>(other, &mut m),
+            _ => self.mul_rows(other, &mut m),
         }
-        // Row by row over slices (row i of the product is Σ_k a_ik · row k
-        // of `other`): the same sums in the same order as by indices.
+        m
+    }
+
+    /// [`Mat::mul`] into the zeros `m`, row by row over slices (row i of
+    /// the product is Σ_k a_ik · row k of `other`, the k in order; a zero
+    /// a_ik skipped).
+    fn mul_rows(&self, other: &Mat, m: &mut Mat) {
+        let n = other.cols;
         for (row, a_row) in m
             .data
             .chunks_exact_mut(n)
@@ -98,7 +110,29 @@ impl Mat {
                 }
             }
         }
-        m
+    }
+
+    /// [`Mat::mul_rows`] for `other` N wide: each row of the product summed
+    /// in an array of N (the same sums in the same order, so the same
+    /// bits), which the compiler keeps in registers.
+    fn mul_into<const N: usize>(&self, other: &Mat, m: &mut Mat) {
+        debug_assert_eq!(other.cols, N);
+        for (row, a_row) in m
+            .data
+            .chunks_exact_mut(N)
+            .zip(self.data.chunks_exact(self.cols.max(1)))
+        {
+            let mut sum = [0.0; N];
+            for (&a, b_row) in a_row.iter().zip(other.data.chunks_exact(N)) {
+                if a == 0.0 {
+                    continue;
+                }
+                for (x, &b) in sum.iter_mut().zip(b_row) {
+                    *x += a * b;
+                }
+            }
+            row.copy_from_slice(&sum);
+        }
     }
 
     /// self + s · other.
@@ -122,37 +156,91 @@ impl Mat {
         self.data.iter().fold(0.0, |m, a| m.max(a.abs()))
     }
 
-    /// The inverse by Gauss–Jordan elimination with partial pivoting
-    /// (`None` when singular).
+    /// The inverse (`None` when singular): [`Mat::solve`] of the identity.
     pub fn inverse(&self) -> Option<Mat> {
-        let n = self.rows;
-        let mut a = self.clone();
-        let mut inv = Mat::eye(n);
+        self.solve(&Mat::eye(self.rows))
+    }
+
+    /// self⁻¹ · rhs, by Gauss–Jordan elimination with partial pivoting on
+    /// the rows of [self | rhs], one row operation a slice (`None` when
+    /// self is singular).
+    pub fn solve(&self, rhs: &Mat) -> Option<Mat> {
+        let (n, m) = (self.rows, rhs.cols);
+        assert_eq!(self.cols, n);
+        assert_eq!(rhs.rows, n);
+        let w = n + m;
+        let mut aug = vec![0.0; n * w];
+        for (row, (a, b)) in aug.chunks_exact_mut(w.max(1)).zip(
+            self.data
+                .chunks_exact(n.max(1))
+                .zip(rhs.data.chunks_exact(m.max(1))),
+        ) {
+            row[..n].copy_from_slice(a);
+            row[n..].copy_from_slice(b);
+        }
         for c in 0..n {
-            let p = (c..n).max_by(|&i, &j| a[(i, c)].abs().total_cmp(&a[(j, c)].abs()))?;
-            if a[(p, c)] == 0.0 || !a[(p, c)].is_finite() {
+            let p =
+                (c..n).max_by(|&i, &j| aug[i * w + c].abs().total_cmp(&aug[j * w + c].abs()))?;
+            let pivot = aug[p * w + c];
+            if pivot == 0.0 || !pivot.is_finite() {
                 return None;
             }
-            for j in 0..n {
-                a.data.swap(c * n + j, p * n + j);
-                inv.data.swap(c * n + j, p * n + j);
+            for j in c..w {
+                aug.swap(c * w + j, p * w + j);
             }
-            let d = 1.0 / a[(c, c)];
-            for j in 0..n {
-                a[(c, j)] *= d;
-                inv[(c, j)] *= d;
-            }
-            for i in (0..n).filter(|&i| i != c) {
-                let f = a[(i, c)];
+            let d = 1.0 / pivot;
+            // The columns left of c are zero in every row but their own.
+            aug[c * w + c..(c + 1) * w].iter_mut().for_each(|x| *x *= d);
+            let (before, rest) = aug.split_at_mut(c * w);
+            let (pivot_row, after) = rest.split_at_mut(w);
+            let pivot_row = &pivot_row[c..];
+            for row in before.chunks_exact_mut(w).chain(after.chunks_exact_mut(w)) {
+                let f = row[c];
                 if f != 0.0 {
-                    for j in 0..n {
-                        a[(i, j)] -= f * a[(c, j)];
-                        inv[(i, j)] -= f * inv[(c, j)];
+                    for (x, &y) in row[c..].iter_mut().zip(pivot_row) {
+                        *x -= f * y;
                     }
                 }
             }
         }
-        Some(inv)
+        let mut out = Mat::zeros(n, m);
+        for (row, a) in out
+            .data
+            .chunks_exact_mut(m.max(1))
+            .zip(aug.chunks_exact(w.max(1)))
+        {
+            row.copy_from_slice(&a[n..]);
+        }
+        Some(out)
+    }
+
+    /// The columns `from..to` of self.
+    pub fn columns(&self, from: usize, to: usize) -> Mat {
+        let mut out = Mat::zeros(self.rows, to - from);
+        for (row, a) in out
+            .data
+            .chunks_exact_mut((to - from).max(1))
+            .zip(self.data.chunks_exact(self.cols.max(1)))
+        {
+            row.copy_from_slice(&a[from..to]);
+        }
+        out
+    }
+
+    /// [self | other], side by side.
+    pub fn beside(&self, other: &Mat) -> Mat {
+        assert_eq!(self.rows, other.rows);
+        let w = self.cols + other.cols;
+        let mut out = Mat::zeros(self.rows, w);
+        for (row, (a, b)) in out.data.chunks_exact_mut(w.max(1)).zip(
+            self.data
+                .chunks_exact(self.cols.max(1))
+                .zip(other.data.chunks_exact(other.cols.max(1))),
+        ) {
+            row[..self.cols].copy_from_slice(a);
+            row[self.cols..].copy_from_slice(b);
+        }
+        out
     }
 
     /// The matrix exponential e^self, by scaling and squaring of a
@@ -311,10 +399,12 @@ pub fn dlqr(ad: &Mat, bd: &Mat, q: &Mat, r: &Mat) -> Option<Design> {
     let mut h = q.clone();
     let eye = Mat::eye(n);
     for _ in 0..100 {
-        let w = eye.add(1.0, &g.mul(&h)).inverse()?;
-        let wa = w.mul(&a);
-        let h_next = h.add(1.0, &a.t().mul(&h).mul(&wa));
-        let g_next = g.add(1.0, &a.mul(&w).mul(&g).mul(&a.t()));
+        // (I + G H)⁻¹ [A | G], one elimination for both.
+        let solved = eye.add(1.0, &g.mul(&h)).solve(&a.beside(&g))?;
+        let (wa, wg) = (solved.columns(0, n), solved.columns(n, 2 * n));
+        let at = a.t();
+        let h_next = h.add(1.0, &at.mul(&h).mul(&wa));
+        let g_next = g.add(1.0, &a.mul(&wg).mul(&at));
         a = a.mul(&wa);
         let change = h_next.add(-1.0, &h).max_abs();
         h = h_next;
@@ -325,7 +415,7 @@ pub fn dlqr(ad: &Mat, bd: &Mat, q: &Mat, r: &Mat) -> Option<Design> {
         if change <= 1e-14 * h.max_abs() {
             let p = h;
             let btp = bd.t().mul(&p);
-            let gain = r.add(1.0, &btp.mul(bd)).inverse()?.mul(&btp).mul(ad);
+            let gain = r.add(1.0, &btp.mul(bd)).solve(&btp.mul(ad))?;
             let closed_loop = ad.add(-1.0, &bd.mul(&gain));
             return Some(Design {
                 gain,
@@ -436,6 +526,27 @@ mod tests {
         let e = a.expm();
         assert!((e[(0, 0)] - 3f64.cos()).abs() < 1e-13);
         assert!((e[(0, 1)] - 3f64.sin()).abs() < 1e-13);
+    }
+
+    #[test]
+    fn a_solve_needing_pivots_gives_back_its_right_side() {
+        // A zero on the diagonal (a pivot must come from below), 3 × 3,
+        // with two right sides; and a singular matrix.
+        let mut a = Mat::zeros(3, 3);
+        a.data = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 4.0, -1.0, 3.0];
+        let mut b = Mat::zeros(3, 2);
+        b.data = vec![1.0, 0.0, 2.0, -1.0, 0.5, 3.0];
+        let x = a.solve(&b).expect("regular");
+        let back = a.mul(&x);
+        for (got, want) in back.data.iter().zip(&b.data) {
+            assert!((got - want).abs() < 1e-14, "{got} against {want}");
+        }
+        let inverse = a.inverse().expect("regular");
+        assert!(a.mul(&inverse).add(-1.0, &Mat::eye(3)).max_abs() < 1e-15);
+        let mut singular = a.clone();
+        singular.data[6..].copy_from_slice(&[1.0, 3.0, 1.0]); // row 0 + row 1
+        assert!(singular.solve(&b).is_none());
+        assert_eq!(a.beside(&b).columns(3, 5), b);
     }
 
     #[test]
