@@ -335,17 +335,18 @@ impl RateLimited {
     fn base_state(&self, t: f64) -> MoveState {
         // A run asks about its latest segments (a controller pushes at the
         // run's head): look there first, then search the rest.
-        let n = self.segments.len();
-        let recent = n.saturating_sub(3);
-        let i = match self.segments[recent..]
-            .iter()
-            .position(|s| s.t > t || t.is_nan())
-        {
-            Some(j) if j > 0 || recent == 0 => recent + j,
-            Some(_) => self.segments[..recent].partition_point(|s| s.t <= t),
-            None => n,
+        // The segment in effect is the last from at or before `t` (none
+        // for a NaN `t`).
+        let segments = &self.segments;
+        let recent = segments.len().saturating_sub(3);
+        let in_effect = match segments[recent..].iter().rposition(|s| s.t <= t) {
+            Some(j) => Some(&segments[recent + j]),
+            None => segments[..recent]
+                .partition_point(|s| s.t <= t)
+                .checked_sub(1)
+                .map(|i| &segments[i]),
         };
-        let Some(s) = i.checked_sub(1).map(|i| self.segments[i]) else {
+        let Some(s) = in_effect else {
             return MoveState {
                 value: self.value0,
                 ..MoveState::default()
