@@ -471,23 +471,27 @@ impl Controller for Lqr {
         let period = input.period;
         let hook = input.hook.is_some();
         let designs = self.designs(input);
+        // Axis i's state: [s, ṡ, λ, λ̇], and with a hook block the
+        // payload's [λ_p, λ̇_p] after.
         let state = |i: usize| {
             let (s, s_rate) = tip[i];
             let (lag, lag_rate) = lags.measured[i];
-            let mut z = vec![s, s_rate, lag, lag_rate];
-            if hook {
-                let (p, p_rate) = lags.payload[i];
-                z.extend([p, p_rate]);
-            }
-            z
+            let (p, p_rate) = lags.payload[i];
+            [s, s_rate, lag, lag_rate, p, p_rate]
         };
         let apply = |gain: &lqr::Mat, row: usize, z: &[f64]| -> f64 {
-            -(0..z.len()).map(|j| gain[(row, j)] * z[j]).sum::<f64>()
+            let n = gain.cols;
+            -gain.data[row * n..(row + 1) * n]
+                .iter()
+                .zip(z)
+                .map(|(k, z)| k * z)
+                .sum::<f64>()
         };
         let mut u = [0.0; 2];
         match designs {
             [(_, d)] if !hook => {
-                let z: Vec<f64> = state(0).into_iter().chain(state(1)).collect();
+                let (x, y) = (state(0), state(1));
+                let z = [x[0], x[1], x[2], x[3], y[0], y[1], y[2], y[3]];
                 u = [apply(&d.gain, 0, &z), apply(&d.gain, 1, &z)];
             }
             [(_, dx), (_, dy)] => {
@@ -684,11 +688,11 @@ impl ControlLoop {
 
     /// The controller's turn at the control instant `t`: `input` without
     /// its readings (filled in here), the plan `motions` with the
-    /// correction, to push to. Returns the new corners (s): `t` where an
+    /// correction, to push to. Returns the new corner (s): `t` where an
     /// axis's correction changes its acceleration there, else none (a
     /// command that changes nothing leaves the run as it was, and the next
     /// instant is a step boundary anyway).
-    pub fn act(&mut self, input: ControlInput<'_>, motions: &mut Motions) -> Vec<f64> {
+    pub fn act(&mut self, input: ControlInput<'_>, motions: &mut Motions) -> Option<f64> {
         let t = input.t;
         self.next += 1;
         let spec = *self.sensor.spec();
@@ -729,10 +733,8 @@ impl ControlLoop {
         }
         self.record.push(command);
         let t_end = self.instant(self.next);
-        let mut pushes = Vec::new();
-        let Some(correction) = motions.correction() else {
-            return Vec::new();
-        };
+        let mut pushes: [Option<(Axis, f64, f64)>; 3] = [None; 3];
+        let correction = motions.correction()?;
         for (i, (axis, v)) in AXES.into_iter().zip(d).enumerate() {
             if axis == Axis::Hoist && !self.hoist {
                 continue;
@@ -780,24 +782,20 @@ impl ControlLoop {
             } else {
                 accel + accel_lo
             };
-            pushes.push((axis, target / max_rate, room));
+            pushes[i] = Some((axis, target / max_rate, room));
         }
         // Each axis's rate reaches its command at the next instant (or moves
         // at its room all period): the corners are at the instants.
         let mut corner = false;
         if let Some(c) = motions.correction_mut() {
-            for (axis, d, accel) in pushes {
+            for (axis, d, accel) in pushes.into_iter().flatten() {
                 let r = c.axis_mut(axis);
                 let before = r.accel_before(t);
                 r.push_by(t, t_end, d, accel);
                 corner |= r.state(t).accel != before;
             }
         }
-        if corner {
-            vec![t]
-        } else {
-            Vec::new()
-        }
+        corner.then_some(t)
     }
 }
 

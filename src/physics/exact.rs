@@ -655,12 +655,12 @@ impl ExactModel {
                 payload,
             );
             input.reference = self.reference_sway(t);
-            let corners = control.act(input, &mut self.motions);
+            let corner = control.act(input, &mut self.motions);
             // The command changed the motions from now on: the load now
             // (the accelerations jumped) is formed again, once, for the
             // sample and the next step's check.
             self.keep_load();
-            for c in corners {
+            if let Some(c) = corner {
                 let i = self.breakpoints.partition_point(|&b| b < c);
                 if self.breakpoints.get(i) != Some(&c) {
                     self.breakpoints.insert(i, c);
