@@ -157,7 +157,7 @@ fn the_sensor_applies_its_latency_noise_and_resolution() {
         assert_eq!(t, f64::from(j) / 20.0, "sampled at j/f_s");
         sensor.take(t, truth(t), [0.0, 25.0]);
     }
-    let delivered: Vec<_> = sensor.delivered(3.0).copied().collect();
+    let delivered = sensor.delivered(3.0).to_vec();
     // Taken up to 2.9 s (58 samples from t = 0): the latency holds back the rest.
     assert_eq!(delivered.len(), 59);
     assert_eq!(delivered.last().unwrap().t, 2.9);
@@ -185,7 +185,7 @@ fn the_sensor_applies_its_latency_noise_and_resolution() {
     let again = |seed: f64| {
         let mut s = Sensor::new(SensorSpec { seed, ..spec }, 1e9);
         s.take(0.0, [0.0; 2], [0.0; 2]);
-        let first = s.delivered(1.0).next().unwrap().offset;
+        let first = s.delivered(1.0).first().unwrap().offset;
         first
     };
     assert_eq!(again(11.0), again(11.0));

@@ -696,22 +696,24 @@ impl ControlLoop {
         let t = input.t;
         self.next += 1;
         let spec = *self.sensor.spec();
-        let readings: Vec<Reading> = if spec.rate > 0.0 {
-            self.sensor.delivered(t).copied().collect()
+        let now: [Reading; 1];
+        let readings: &[Reading] = if spec.rate > 0.0 {
+            self.sensor.delivered(t)
         } else {
             match input.exact {
                 // A sensor without a rate of its own but with noise or a
                 // resolution: read now.
                 Some((m, _)) if !spec.is_ideal() => {
                     let tip = [input.slew.now.value, input.trolley.now.value];
-                    vec![self.sensor.read_now(t, m.offset, tip)]
+                    now = [self.sensor.read_now(t, m.offset, tip)];
+                    &now
                 }
-                _ => Vec::new(),
+                _ => &[],
             }
         };
         let exact = if spec.is_ideal() { input.exact } else { None };
         let input = ControlInput {
-            readings: &readings,
+            readings,
             exact,
             ..input
         };

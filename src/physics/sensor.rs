@@ -9,7 +9,10 @@
 //! one seed gives the same readings on every platform and in the browser.
 
 use super::params::SensorSpec;
-use std::collections::VecDeque;
+
+/// Readings past a sensor's memory are dropped once this many have
+/// gathered (the rest stay in place, in one slice).
+const FORGET_BATCH: usize = 64;
 
 /// One reading: when it was taken (s) and what it says (x1, y1), m, with
 /// where the tip was then along the slew and the boom (its slew angle φ and its
@@ -31,8 +34,9 @@ pub struct Sensor {
     rng: u64,
     /// A second normal deviate Box–Muller made and not yet used.
     spare: Option<f64>,
-    /// Taken, in time order (delivered once t ≥ t_j + τ).
-    readings: VecDeque<Reading>,
+    /// Taken, in time order (delivered once t ≥ t_j + τ); those older
+    /// than `memory` are dropped in batches of [`FORGET_BATCH`].
+    readings: Vec<Reading>,
     /// How far back delivered readings are kept, s.
     memory: f64,
 }
@@ -46,7 +50,7 @@ impl Sensor {
             // SplitMix64's state: the seed, mixed once so that seed 0 works.
             rng: (spec.seed as u64) ^ 0x5EED_5EED_5EED_5EED,
             spare: None,
-            readings: VecDeque::new(),
+            readings: Vec::new(),
             memory: memory + spec.latency,
         }
     }
@@ -72,20 +76,20 @@ impl Sensor {
             }
             *v = self.quantise(*v);
         }
-        self.readings.push_back(Reading {
+        self.readings.push(Reading {
             t,
             offset: out,
             tip,
         });
         self.next += 1;
-        // Forget what no estimator looks at any more.
-        while self
+        // Forget what no estimator looks at any more (the last three
+        // stay), a batch at a time.
+        let old = self
             .readings
-            .front()
-            .is_some_and(|r| r.t < t - self.memory - 1.0)
-            && self.readings.len() > 3
-        {
-            self.readings.pop_front();
+            .partition_point(|r| r.t < t - self.memory - 1.0)
+            .min(self.readings.len().saturating_sub(3));
+        if old >= FORGET_BATCH {
+            self.readings.drain(..old);
         }
     }
 
@@ -94,7 +98,7 @@ impl Sensor {
     /// at each control instant, without delay).
     pub fn read_now(&mut self, t: f64, offset: [f64; 2], tip: [f64; 2]) -> Reading {
         self.take(t, offset, tip);
-        *self.readings.back().expect("just taken")
+        *self.readings.last().expect("just taken")
     }
 
     /// `v` rounded to the resolution (half away from zero).
@@ -108,9 +112,9 @@ impl Sensor {
     }
 
     /// The readings delivered by `t` (taken at or before t − τ), oldest first.
-    pub fn delivered(&self, t: f64) -> impl Iterator<Item = &Reading> + '_ {
+    pub fn delivered(&self, t: f64) -> &[Reading] {
         let latency = self.spec.latency;
-        self.readings.iter().filter(move |r| r.t + latency <= t)
+        &self.readings[..self.readings.partition_point(|r| r.t + latency <= t)]
     }
 
     /// A standard normal deviate (Box–Muller).
@@ -155,27 +159,35 @@ pub fn estimate(
     tip_rate: [f64; 2],
 ) -> Option<([f64; 2], [f64; 2])> {
     let last = readings.last()?;
-    let used: Vec<&Reading> = readings.iter().filter(|r| r.t >= last.t - window).collect();
+    // Those from the window's start on: a suffix (oldest first).
+    let used = &readings[readings.partition_point(|r| r.t < last.t - window)..];
     let degree = (used.len() - 1).min(2);
     // The arc along the slew at the radius now.
     let scale = [tip[1], 1.0];
+    // Normal equations in τ = t_i − t (so the fit is evaluated at 0): the
+    // matrix is both axes' (the quadratic's sums, of which the fit takes
+    // the degree's), the right sides one an axis.
+    let mut m = [[0.0; 3]; 3];
+    let mut b = [[0.0; 3]; 2];
+    for r in used {
+        let tau = r.t - t;
+        let powers = [1.0, tau, tau * tau];
+        for (axis, b) in b.iter_mut().enumerate() {
+            let y = body(axis, scale[axis] * r.tip[axis], r.offset[axis]);
+            for (b, p) in b.iter_mut().zip(powers) {
+                *b += p * y;
+            }
+        }
+        for (row, p) in m.iter_mut().zip(powers) {
+            for (x, q) in row.iter_mut().zip(powers) {
+                *x += p * q;
+            }
+        }
+    }
     let mut value = [0.0; 2];
     let mut rate = [0.0; 2];
     for axis in 0..2 {
-        // Normal equations in τ = t_i − t (so the fit is evaluated at 0).
-        let mut m = [[0.0; 3]; 3];
-        let mut b = [0.0; 3];
-        for r in &used {
-            let tau = r.t - t;
-            let powers = [1.0, tau, tau * tau];
-            for i in 0..=degree {
-                b[i] += powers[i] * body(axis, scale[axis] * r.tip[axis], r.offset[axis]);
-                for j in 0..=degree {
-                    m[i][j] += powers[i] * powers[j];
-                }
-            }
-        }
-        let c = solve(&mut m, &mut b, degree + 1)?;
+        let c = solve(&mut m.clone(), &mut b[axis], degree + 1)?;
         // Back to the offset from the tip: x1 = R φ − P_x, y1 = P_y − R.
         let sign = if axis == 0 { -1.0 } else { 1.0 };
         value[axis] = sign * (c[0] - scale[axis] * tip[axis]);
