@@ -27,7 +27,9 @@
 //!   of f (a speed drive's tanh torque limit under a large gain).
 //!
 //! A step starts on the fixed point while the last steps converged there in
-//! a few sweeps, and on Newton after the sweeps were slow or diverged; in
+//! a few sweeps, and on Newton after the sweeps diverged or were slow from
+//! the predictor's guess (a plain guess, after the step size changed,
+//! starts far off: its many sweeps say nothing of the next step); in
 //! Newton mode every [`PROBE_EVERY`]th step tries the sweeps first again. Both start from the [`StagePredictor`]'s guess: the last two
 //! steps' stage derivatives extrapolated.
 //!
@@ -210,8 +212,11 @@ pub struct Stepped<const N: usize> {
 const MAX_SWEEPS: usize = 40;
 /// Most Newton iterations of one step (all its Jacobians together).
 const MAX_NEWTON: usize = 30;
-/// A converged fixed-point step that took more sweeps than this (about
-/// what a simplified Newton step costs) sends the next step to Newton.
+/// A converged fixed-point step from the predictor's guess that took more
+/// sweeps than this (about what a simplified Newton step costs) sends the
+/// next step to Newton. (From a plain guess, after a change of the step
+/// size, the sweeps start far off and take more; the next step, predicted,
+/// starts near.)
 const SLOW_SWEEPS: usize = 16;
 /// In Newton mode every this many steps try the sweeps first again: the
 /// problem may have become non-stiff (a hoist paid out, a drive let go).
@@ -541,8 +546,8 @@ impl<const N: usize> StageSolver<N> {
         } else {
             self.since_probe += 1;
         }
-        let mut done =
-            (self.mode == Mode::FixedPoint || probe) && self.sweeps(sys, h, y0, &mut z, &mut f);
+        let mut done = (self.mode == Mode::FixedPoint || probe)
+            && self.sweeps(sys, (h, predicted), y0, &mut z, &mut f);
         if !done {
             self.mode = Mode::Newton;
             self.counters.newton_steps += 1;
@@ -622,16 +627,17 @@ impl<const N: usize> StageSolver<N> {
         combine(h, &f, z, 0, N);
     }
 
-    /// Block Gauss–Seidel sweeps from `z`; true when converged (`f` then at
-    /// the converged stages). A converged step that
-    /// contracted slowly sends the next step to Newton.
+    /// Block Gauss–Seidel sweeps from `z` for a step of size `h`, `predicted`
+    /// where `z` is the predictor's guess; true when converged (`f` then at
+    /// the converged stages). A converged step from the predictor's guess
+    /// that took more than [`SLOW_SWEEPS`] sends the next step to Newton.
     ///
     /// Long: the block Gauss–Seidel sweep (kinematic components first, then the
     /// rest) and its convergence tests in one hot loop.
     fn sweeps<Sys: StageSystem<N>>(
         &mut self,
         sys: &Sys,
-        h: f64,
+        (h, predicted): (f64, bool),
         y0: &[f64; N],
         z: &mut Stages<N>,
         f: &mut Stages<N>,
@@ -679,7 +685,7 @@ impl<const N: usize> StageSolver<N> {
                 self.sweeps_hint = sweep + 1;
                 // Sweeps that cost more than a Newton iteration would:
                 // Newton takes the next steps.
-                self.mode = if sweep + 1 > SLOW_SWEEPS {
+                self.mode = if predicted && sweep + 1 > SLOW_SWEEPS {
                     Mode::Newton
                 } else {
                     Mode::FixedPoint
