@@ -517,6 +517,30 @@ impl HookRates {
     }
 }
 
+/// The extras of a boom driven through its inertia at the slew rate `rate`
+/// (rad/s): the drive's and the friction's work on the boom (their torques
+/// (N·m); the cable's work on the payload and on the boom cancel), the
+/// payload of mass `m` (kg)'s drag, hoist, trolley and wind powers per unit
+/// mass (W/kg), and the torque on the boom with the air's moment (m²/s² per
+/// unit mass): `[drag, hoist, trolley, wind, air_moment]`.
+#[inline(always)]
+fn driven_extras(
+    m: f64,
+    rate: f64,
+    (drive, friction): (f64, f64),
+    [drag, hoist, trolley, wind, air_moment]: [f64; 5],
+) -> [f64; EXTRAS] {
+    let mut e = [0.0; EXTRAS];
+    e[1] = drive * rate;
+    e[2] = friction * rate;
+    e[3] = -m * drag;
+    e[4] = m * hoist;
+    e[5] = m * trolley;
+    e[WIND] = m * wind;
+    e[TORQUE] = drive - friction + m * air_moment;
+    e
+}
+
 /// What [`hook::hook_dynamics`] gives the stage solver, in scalars in its
 /// order of operations (the same bits): Ω̇1, Ω̇2, the slew's acceleration
 /// and what the powers are made of ([`HookRates`]), at the kinematics `k`
@@ -901,13 +925,18 @@ impl<'a> DrivenBoom<'a> {
             let tension = tension0 + accel * r * ux;
             let [fx, fy] = n.from_axis;
             let air_moment = fx * (0.0 - drag * v[1]) - fy * (0.0 - drag * v[0]);
-            e[1] = drive * rate;
-            e[2] = friction * rate;
-            e[3] = -m * (-drag * dot(v, v));
-            e[4] = m * (-tension * k.length.rate);
-            e[5] = m * (-tension * k.radius.rate * u[1]);
-            e[WIND] = m * dot([0.0; 3], v);
-            e[TORQUE] = torque + m * air_moment;
+            *e = driven_extras(
+                m,
+                rate,
+                (drive, friction),
+                [
+                    -drag * dot(v, v),
+                    -tension * k.length.rate,
+                    -tension * k.radius.rate * u[1],
+                    dot([0.0; 3], v),
+                    air_moment,
+                ],
+            );
         }
         extras
     }
@@ -964,18 +993,14 @@ impl StageSystem<9> for DrivenBoom<'_> {
     fn extras(&self, node: usize, y: &[f64; 9]) -> [f64; EXTRAS] {
         let rate = y[7];
         let (d, _, drive, friction) = self.evaluate(node, y);
-        // The cable's work on the payload and on the boom cancel: the drive
-        // and the friction act on the system instead.
-        let m = self.mass;
-        let mut e = [0.0; EXTRAS];
-        e[1] = drive * rate;
-        e[2] = friction * rate;
-        e[3] = -m * d.drag_power;
-        e[4] = m * d.hoist_power;
-        e[5] = m * d.trolley_power;
-        e[WIND] = m * d.wind_power;
-        e[TORQUE] = drive - friction + m * d.air_moment(self.drag);
-        e
+        let powers = [
+            d.drag_power,
+            d.hoist_power,
+            d.trolley_power,
+            d.wind_power,
+            d.air_moment(self.drag),
+        ];
+        driven_extras(self.mass, rate, (drive, friction), powers)
     }
 
     #[inline]
@@ -1285,16 +1310,14 @@ impl StageSystem<15> for HookDriven<'_> {
     fn extras(&self, node: usize, y: &[f64; 15]) -> [f64; EXTRAS] {
         let rate = y[13];
         let (d, drive, friction) = self.evaluate(node, y);
-        let m = self.mass;
-        let mut e = [0.0; EXTRAS];
-        e[1] = drive * rate;
-        e[2] = friction * rate;
-        e[3] = -m * d.drag_power;
-        e[4] = m * d.hoist_power;
-        e[5] = m * d.trolley_power;
-        e[WIND] = m * d.wind_power;
-        e[TORQUE] = drive - friction + m * d.air_moment(self.drag);
-        e
+        let powers = [
+            d.drag_power,
+            d.hoist_power,
+            d.trolley_power,
+            d.wind_power,
+            d.air_moment(self.drag),
+        ];
+        driven_extras(self.mass, rate, (drive, friction), powers)
     }
 
     /// [`HookDriven::extras`] from [`hook_rates`] (the same bits).
@@ -1308,15 +1331,8 @@ impl StageSystem<15> for HookDriven<'_> {
             let state = [u1, v(3), v(7), v(10)];
             let (k, d, (drive, friction)) = self.node_rates(i, [y(6), rate, y(14)], state);
             let p = d.powers(&k, mu, drag, u1);
-            let mut e = [0.0; EXTRAS];
-            e[1] = drive * rate;
-            e[2] = friction * rate;
-            e[3] = -m * p.drag;
-            e[4] = m * p.hoist;
-            e[5] = m * p.trolley;
-            e[WIND] = m * p.wind;
-            e[TORQUE] = drive - friction + m * p.air_moment;
-            e
+            let powers = [p.drag, p.hoist, p.trolley, p.wind, p.air_moment];
+            driven_extras(m, rate, (drive, friction), powers)
         })
     }
 
