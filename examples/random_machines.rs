@@ -179,7 +179,8 @@ fn main() {
         over
     );
     println!("median {:.3} s", runs[runs.len() / 2].0);
-    for (secs, line, _) in runs.iter().rev().take(5) {
+    // Every run over a second (at least the five slowest).
+    for (secs, line, _) in runs.iter().rev().take(over.max(5)) {
         println!("slow: {secs:.3} s: {line}");
     }
     for (_, line, f) in &failures {

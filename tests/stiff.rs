@@ -13,7 +13,7 @@
 #[path = "common/machines.rs"]
 mod machines;
 
-use slewsway::physics::{antisway, ExactModel, Params};
+use slewsway::physics::{antisway, ExactModel, Params, ShaperKind};
 
 /// The crane of `preset` with the command line's `flags` (name, value).
 fn case(preset: &'static str, flags: &[(&str, &str)]) -> Params {
@@ -308,4 +308,72 @@ fn a_swinging_load_hoisted_in_is_resolved() {
         miss <= 1e-6,
         "position {miss:e} of l against a quarter step"
     );
+}
+
+/// The residual sway `p` leaves with `impulses`, m.
+fn residual_with(p: &Params, impulses: slewsway::physics::shaper::Impulses) -> f64 {
+    let motions = slewsway::physics::Motions::new(p, impulses);
+    antisway::residual(p, &motions, antisway::RESIDUAL_WINDOW)
+        .unwrap()
+        .unwrap()
+        .sway
+}
+
+/// A short cable hoisted in during a slew, with a long trolley travel
+/// (found by `scripts/random-machines.sh`): the design point is out of the
+/// impulses' reach, and on the way the design brings two impulses together.
+/// A forward difference across the later one put the times out of order, a
+/// command the exact model cannot follow ("could not converge"); the
+/// differences now stay among feasible shapers. The design stands and
+/// leaves less than the unshaped stop and less than ZVD (which leaves more
+/// than the unshaped here).
+#[test]
+fn a_design_that_merges_two_impulses_still_stands() {
+    let flags = [
+        ("length", "7.929877564395659e-1"),
+        ("omega", "5.0879521864487284e-2"),
+        ("mass", "2.1094642132019793e1"),
+        ("stop-angle", "2.224297571783762e1"),
+        ("accel", "9.860920927306688e-1"),
+        ("hoist-to", "5.652715525443663e0"),
+        ("hoist-speed", "6.568591621116209e-1"),
+        ("trolley-to", "1.773940712142917e1"),
+        ("trolley-speed", "3.485183895312738e-1"),
+    ];
+    let p = case("tower-crane-shaped", &flags);
+    let design = antisway::exact_shaper(&p).unwrap();
+    let times = design.impulses.times();
+    assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
+    let unshaped = residual_with(&p, slewsway::physics::shaper::Impulses::UNIT);
+    let omega_n = p.shaper.omega_n(p.gravity, p.length);
+    let zvd = slewsway::physics::shaper::design(ShaperKind::Zvd, omega_n, p.shaper.zeta);
+    let exact = residual_with(&p, design.impulses);
+    let zvd = residual_with(&p, zvd);
+    assert!(
+        exact < 0.7 * unshaped && exact < 0.5 * zvd,
+        "exact {exact:e}, ZVD {zvd:e}, unshaped {unshaped:e} m"
+    );
+}
+
+/// A stop that leaves only round-off unshaped (a slow hoist and trolley
+/// travel ending with the load at rest below the tip): nothing to cancel,
+/// and no iteration spent on it (each chased round-off for the whole
+/// iteration budget, 14 s on this machine).
+#[test]
+fn a_stop_already_at_rest_is_not_refined() {
+    let flags = [
+        ("omega", "3.1629636018481244e-1"),
+        ("mass", "4.170743031752239e3"),
+        ("drag", "3.288068210663433e-1"),
+        ("stop-angle", "1.405550096962832e2"),
+        ("accel", "6.525614397583416e-3"),
+        ("hoist-to", "5.084430141041699e-1"),
+        ("hoist-speed", "4.3976857399507206e-2"),
+        ("trolley-to", "2.403635262360112e1"),
+        ("trolley-speed", "6.702223967334815e-2"),
+    ];
+    let p = case("tower-crane-shaped", &flags);
+    let design = antisway::exact_shaper(&p).unwrap();
+    assert_eq!(design.iterations, 0, "{design:?}");
+    assert!(design.state_norm < 1e-12, "{design:?}");
 }

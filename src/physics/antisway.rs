@@ -13,23 +13,25 @@
 //!
 //! *What is refined*: starting from ZVD, the amplitudes A_2, A_3 (A_1 = 1 −
 //! A_2 − A_3) and the times t_2, t_3 — four unknowns — so that the payload's
-//! state relative to the tip is zero when the boom comes to rest: the boom
-//! frame offsets x1, y1 and the velocities ẋ1/ω_n, ẏ1/ω_n (m), four
-//! equations. At rest the tip is fixed, so a payload at rest below it stays
-//! there: zero state means zero residual sway, at any window.
+//! state relative to the tip is zero when the crane comes to rest: the boom
+//! frame offsets x1, y1 and the velocities ẋ1/ω, ẏ1/ω (m; ω the pendulum's
+//! at the length at rest, so that |F| is the amplitude of the sway left),
+//! four equations. At rest the tip is fixed, so a payload at rest below it
+//! stays there: zero state means zero residual sway, at any window.
 //!
 //! *Why it converges*: for small slews the map is the linear theory's, where
 //! ZVD is already a root; the nonlinear terms move the root by an amount of
 //! the order of the centripetal share (Rφ̇²/g relative), so ZVD starts in the
 //! root's basin and the Levenberg–Marquardt iteration (`refine`: Jacobian
-//! by forward differences on the exact model, light damping, a
-//! step-halving line search on |F|) converges from there, about six digits
-//! an iteration. A design point the four unknowns cannot reach (a hoist that
-//! changes the sway's frequency during the slew) stalls; after three
-//! iterations that take less than a fifth off |F| the best impulses found
-//! stand. Each candidate is moved onto the positive shapers (`project`):
-//! amplitudes in [0, 1], times increasing and the last no later than 1.5
-//! T_d (ZVDD's penalty).
+//! by one-sided differences on the exact model, light damping, a few step
+//! lengths on |F|, unknowns at a bound held) converges from there, about
+//! six digits an iteration, until |F| is a hundred-thousandth of the
+//! unshaped stop's or at round-off. A design point the four unknowns cannot
+//! reach (a hoist that changes the sway's frequency during the slew)
+//! stalls; after three iterations that take less than a fifth off |F| the
+//! best impulses found stand. Each candidate is moved onto the positive
+//! shapers (`project`): amplitudes in [0, 1], times increasing and the last
+//! no later than 1.5 T_d (ZVDD's penalty).
 //!
 //! *With a hook block* the payload and the hook must both arrive at rest
 //! (eight residuals): the single-mode design at the first mode, convolved
@@ -194,19 +196,17 @@ pub struct ExactShaper {
     /// Newton iterations taken.
     pub iterations: usize,
     /// |F| at the end: the payload's state relative to the tip at rest,
-    /// positions and velocities over ω_n, m.
+    /// positions and velocities over the pendulum's frequency at rest, m.
     pub state_norm: f64,
 }
 
 /// The payload's and the hook's states relative to the tip when the crane
 /// of `params`, its commands shaped by the candidate `impulses`, comes to
 /// rest: the payload's (x1, y1, ẋ1/ω, ẏ1/ω), then the hook's (zero without
-/// a hook block), m.
-fn state_at_rest(
-    params: &Params,
-    impulses: Impulses,
-    omega: f64,
-) -> Result<[f64; 8], ShapingError> {
+/// a hook block), m. ω is the pendulum's (first) frequency at the cable's
+/// length at rest, so that |F| is the amplitude of the sway left there (a
+/// hoist may have changed the length from the design length's).
+fn state_at_rest(params: &Params, impulses: Impulses) -> Result<[f64; 8], ShapingError> {
     let motions = Motions::new(params, impulses);
     let t_rest = motions
         .rest_time()
@@ -214,6 +214,12 @@ fn state_at_rest(
     let mut m = ExactModel::new(params, motions)?;
     m.advance_to(t_rest)?;
     let s = m.sample();
+    let omega = if params.has_hook() {
+        let p = params;
+        super::shaper::pendulum_modes(p.gravity, s.length, p.rigging_length, p.hook_mass, p.mass).0
+    } else {
+        (params.gravity / s.length).sqrt()
+    };
     let (p, v) = (s.payload_in_boom, s.velocity_in_boom);
     let (h, hv) = m.hook_in_boom().unwrap_or_default();
     Ok([
@@ -250,17 +256,15 @@ pub fn exact_shaper(params: &Params) -> Result<ExactShaper, ShapingError> {
     let start = design(ShaperKind::Zvd, omega_n, spec.zeta);
     // The payload's state alone: four unknowns, four residuals.
     let state = |impulses: Impulses| -> Result<[f64; 4], ShapingError> {
-        let s = state_at_rest(&design_params, impulses, omega_n)?;
+        let s = state_at_rest(&design_params, impulses)?;
         Ok([s[0], s[1], s[2], s[3]])
     };
-    let unshaped = norm(&state(Impulses::UNIT)?);
     let eval = |x: &[f64]| state(with_unknowns(x));
-    let (x, f, iterations) = refine(
-        unknowns(&start),
-        &eval,
-        1.5 * start.duration(),
-        1e-5 * unshaped.max(1e-12),
-    )?;
+    let x = unknowns(&start);
+    // The unshaped stop (for the goal) and ZVD's, side by side.
+    let (unshaped, f) = rayon::join(|| state(Impulses::UNIT), || eval(&x));
+    let goal = design_goal(norm(&unshaped?), &design_params);
+    let (x, f, iterations) = refine((x, f?), &eval, 1.5 * start.duration(), goal)?;
     Ok(ExactShaper {
         impulses: with_unknowns(&x),
         iterations,
@@ -292,12 +296,12 @@ fn exact_double(design_params: &Params, spec: Shaping) -> Result<ExactShaper, Sh
         super::shaper::pendulum_modes(p.gravity, p.length, p.rigging_length, p.hook_mass, p.mass);
     let first = design(ShaperKind::Zvd, w1, spec.zeta);
     let second = design(ShaperKind::Zv, w2, spec.zeta);
-    let state = |impulses: Impulses| state_at_rest(p, impulses, w1);
-    let unshaped = norm(&state(Impulses::UNIT)?);
-    let goal = 1e-5 * unshaped.max(1e-12);
+    let state = |impulses: Impulses| state_at_rest(p, impulses);
     let nested = |x: &[f64]| state(with_unknowns(x).then(&second));
-    let (x, f, nested_iterations) =
-        refine(unknowns(&first), &nested, 1.5 * first.duration(), goal)?;
+    let x = unknowns(&first);
+    let (unshaped, f) = rayon::join(|| state(Impulses::UNIT), || nested(&x));
+    let goal = design_goal(norm(&unshaped?), p);
+    let (x, f, nested_iterations) = refine((x, f?), &nested, 1.5 * first.duration(), goal)?;
     let mut best = ExactShaper {
         impulses: with_unknowns(&x).then(&second),
         iterations: nested_iterations,
@@ -306,7 +310,8 @@ fn exact_double(design_params: &Params, spec: Shaping) -> Result<ExactShaper, Sh
     if best.state_norm > goal {
         let whole = |x: &[f64]| state(with_unknowns(x));
         let top = 1.5 * first.then(&second).duration();
-        let (x, f, iterations) = refine(unknowns(&best.impulses), &whole, top, goal)?;
+        // Its F is the first stage's: the same impulses.
+        let (x, f, iterations) = refine((unknowns(&best.impulses), f), &whole, top, goal)?;
         if norm(&f) < best.state_norm {
             best = ExactShaper {
                 impulses: with_unknowns(&x),
@@ -380,14 +385,40 @@ fn project(x: &mut [f64], top: f64) {
 /// A design's residuals F(x) at the [`unknowns`] x, m.
 type Residuals<'a, const R: usize> = dyn Fn(&[f64]) -> Result<[f64; R], ShapingError> + Sync + 'a;
 
-/// Refines the shaper unknowns `x` (amplitudes, then times; [`unknowns`])
-/// until |F| = |`eval`(x)| (R residuals, m) is below `goal`, by
-/// Levenberg–Marquardt: the Jacobian by forward differences (its columns
-/// on all cores; one thread in the browser), a damped step with a
-/// backtracking line search on |F|, each candidate moved onto the
-/// feasible shapers ([`project`], times up to `top`), a candidate the
-/// exact model cannot run taken as no better. It ends at the goal, after
-/// [`MAX_DESIGN_ITERATIONS`], when no damping improves |F|, or when three
+/// |F| a design need not go below, over the size of its crane (the boom's
+/// radius plus the cable's and the rigging's lengths): about the round-off
+/// a long run leaves in the payload's position relative to the tip. A
+/// stop whose unshaped residual is at that level already has nothing to
+/// cancel; refining it chased round-off for the whole iteration budget.
+const ROUND_OFF: f64 = 1e-11;
+
+/// The goal of a design on `params`' crane whose unshaped stop leaves
+/// |F| = `unshaped` (m): a hundred-thousandth of that, or the round-off
+/// level ([`ROUND_OFF`]), whichever is larger.
+fn design_goal(unshaped: f64, params: &Params) -> f64 {
+    let size = params.radius + params.length + params.rigging_length;
+    (1e-5 * unshaped).max(ROUND_OFF * size)
+}
+
+/// Damping increases tried in one iteration of [`refine`] before it gives up.
+const DAMPING_TRIES: usize = 12;
+
+/// Step lengths tried along each damped step of [`refine`].
+const STEP_LENGTHS: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// Refines the shaper unknowns (amplitudes, then times; [`unknowns`]) from
+/// `start`, x and F(x), until |F| = |`eval`(x)| (R residuals, m) is below
+/// `goal`, by Levenberg–Marquardt: the Jacobian by forward differences
+/// (its columns on all cores; one thread in the browser), a damped step
+/// ([`lm_step`]) that holds an unknown at a bound it would leave
+/// ([`held_at_bounds`]), tried at a few lengths ([`STEP_LENGTHS`]) and,
+/// where none lowers |F|, at ten times the damping ([`DAMPING_TRIES`]).
+/// The candidates are evaluated as many at a time as there are cores and
+/// the first in that order that lowers |F| is taken, so the result is the
+/// same on any number of cores. Each candidate is moved onto the feasible
+/// shapers ([`project`], times up to `top`); one the exact model cannot
+/// run is taken as no better. It ends at the goal, after
+/// [`MAX_DESIGN_ITERATIONS`], when no damping lowers |F|, or when three
 /// iterations took less than a fifth off it (a design point the unknowns
 /// cannot reach, e.g. a hoist that changes the sway's frequency during the
 /// slew); the best point found stands. Returns it, F there and the
@@ -396,13 +427,13 @@ type Residuals<'a, const R: usize> = dyn Fn(&[f64]) -> Result<[f64; R], ShapingE
 /// Long: one iteration kept in one place, so that its stopping rules read
 /// together.
 fn refine<const R: usize>(
-    mut x: Vec<f64>,
+    start: (Vec<f64>, [f64; R]),
     eval: &Residuals<'_, R>,
     top: f64,
     goal: f64,
 ) -> Result<(Vec<f64>, [f64; R], usize), ShapingError> {
+    let (mut x, mut f) = start;
     let n = x.len() / 2 + 1;
-    let mut f = eval(&x)?;
     // The times in periods, so that λ treats the unknowns alike.
     let scale: Vec<f64> = (0..x.len())
         .map(|c| if c < n - 1 { 1.0 } else { top / 1.5 })
@@ -412,50 +443,54 @@ fn refine<const R: usize>(
     // cranes (shaped-stop's exact shaper at 0.8 % of the unshaped).
     let mut lambda = 1e-3;
     let mut history = vec![norm(&f)];
+    let at_once = rayon::current_num_threads().max(1);
     while norm(&f) > goal && iterations < MAX_DESIGN_ITERATIONS {
         iterations += 1;
         let columns: Vec<Result<[f64; R], ShapingError>> = (0..x.len())
             .into_par_iter()
             .map(|c| {
                 let h = 1e-6 * scale[c];
-                let mut xp = x.clone();
-                xp[c] += h;
+                let Some((xp, h)) =
+                    difference_point(&x, c, h, top).or_else(|| difference_point(&x, c, -h, top))
+                else {
+                    // Pinned between its neighbours: held ([`lm_step`]).
+                    return Ok([0.0; R]);
+                };
                 let fp = eval(&xp)?;
                 Ok(std::array::from_fn(|r| (fp[r] - f[r]) / h))
             })
             .collect();
         let jac = columns.into_iter().collect::<Result<Vec<_>, _>>()?;
-        let mut improved = false;
-        for _ in 0..12 {
-            let Some(step) = lm_step(&jac, &f, &scale, lambda) else {
-                lambda = lambda.max(1e-9) * 10.0;
-                continue;
-            };
-            let mut t = 1.0;
-            let mut accepted = None;
-            for _ in 0..8 {
-                let mut cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
-                project(&mut cand, top);
-                if let Ok(fc) = eval(&cand) {
-                    if norm(&fc) < norm(&f) {
-                        accepted = Some((cand, fc));
-                        break;
-                    }
+        // The candidates in the order they are tried, each with its damping.
+        let mut candidates = Vec::new();
+        let mut damping = lambda;
+        for _ in 0..DAMPING_TRIES {
+            if let Some(step) = bounded_step(&jac, &f, &scale, damping, &x, top) {
+                for t in STEP_LENGTHS {
+                    let mut cand: Vec<f64> = x.iter().zip(&step).map(|(a, d)| a + t * d).collect();
+                    project(&mut cand, top);
+                    candidates.push((damping, cand));
                 }
-                t *= 0.5;
             }
-            if let Some((cand, fc)) = accepted {
-                x = cand;
-                f = fc;
-                lambda *= 0.1;
-                improved = true;
+            damping = damping.max(1e-9) * 10.0;
+        }
+        let mut accepted = None;
+        for group in candidates.chunks(at_once) {
+            let tried: Vec<Option<[f64; R]>> = group
+                .par_iter()
+                .map(|(_, cand)| eval(cand).ok().filter(|fc| norm(fc) < norm(&f)))
+                .collect();
+            if let Some((i, fc)) = tried.iter().enumerate().find_map(|(i, t)| Some((i, (*t)?))) {
+                accepted = Some((group[i].clone(), fc));
                 break;
             }
-            lambda = lambda.max(1e-9) * 10.0;
         }
-        if !improved {
+        let Some(((damping, cand), fc)) = accepted else {
             break;
-        }
+        };
+        x = cand;
+        f = fc;
+        lambda = damping * 0.1;
         history.push(norm(&f));
         if history.len() > 3 && history[history.len() - 1] > 0.8 * history[history.len() - 4] {
             break;
@@ -464,20 +499,75 @@ fn refine<const R: usize>(
     Ok((x, f, iterations))
 }
 
+/// `x` with unknown `c` moved by `h`, where that is a feasible shaper
+/// ([`project`] leaves it as it is): a forward difference must not cross a
+/// bound (times out of order make no motion at all).
+fn difference_point(x: &[f64], c: usize, h: f64, top: f64) -> Option<(Vec<f64>, f64)> {
+    let mut moved = x.to_vec();
+    moved[c] += h;
+    let mut projected = moved.clone();
+    project(&mut projected, top);
+    (projected == moved).then_some((moved, h))
+}
+
+/// Which unknowns `x` ([`unknowns`]) are at a bound of [`project`] that
+/// `step` would take them past: an amplitude at 0 or 1, the first time at
+/// 0, the last at `top`. Projecting such a step moves those unknowns back
+/// and leaves the others where the unbounded step put them, which need
+/// not lower |F| at any length: the step is taken again without them.
+fn held_at_bounds(x: &[f64], step: &[f64], top: f64) -> Vec<bool> {
+    let n = x.len() / 2 + 1;
+    let edge = 2e-9 * top;
+    (0..x.len())
+        .map(|c| {
+            let (v, d) = (x[c], step[c]);
+            if c < n - 1 {
+                (v <= 0.0 && d < 0.0) || (v >= 1.0 && d > 0.0)
+            } else {
+                (c == n - 1 && v <= edge && d < 0.0)
+                    || (c == x.len() - 1 && v >= top - edge && d > 0.0)
+            }
+        })
+        .collect()
+}
+
+/// The damped step of [`lm_step`] with the unknowns it would take past
+/// their bounds held ([`held_at_bounds`]).
+fn bounded_step<const R: usize>(
+    jac: &[[f64; R]],
+    f: &[f64; R],
+    scale: &[f64],
+    lambda: f64,
+    x: &[f64],
+    top: f64,
+) -> Option<Vec<f64>> {
+    let free = vec![false; x.len()];
+    let step = lm_step(jac, f, scale, lambda, &free)?;
+    let held = held_at_bounds(x, &step, top);
+    if held.iter().any(|&h| h) {
+        lm_step(jac, f, scale, lambda, &held)
+    } else {
+        Some(step)
+    }
+}
+
 /// The Levenberg–Marquardt step δ of (JᵀJ + λ diag(JᵀJ)) δ = −Jᵀ F for the
-/// columns of `jac` (R residuals each), the unknowns scaled by `scale`;
-/// `None` when the system is singular.
+/// columns of `jac` (R residuals each), the unknowns scaled by `scale`,
+/// those `held` kept where they are (δ = 0); `None` when the system is
+/// singular.
 fn lm_step<const R: usize>(
     jac: &[[f64; R]],
     f: &[f64; R],
     scale: &[f64],
     lambda: f64,
+    held: &[bool],
 ) -> Option<Vec<f64>> {
     let n = jac.len();
     let j: Vec<[f64; R]> = jac
         .iter()
         .zip(scale)
-        .map(|(col, s)| col.map(|v| v * s))
+        .zip(held)
+        .map(|((col, s), &h)| if h { [0.0; R] } else { col.map(|v| v * s) })
         .collect();
     let dot = |a: &[f64; R], b: &[f64; R]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
     let mut lu = super::linalg::Lu::new(n);
@@ -486,7 +576,8 @@ fn lm_step<const R: usize>(
         for c in 0..n {
             m[r * n + c] = dot(&j[r], &j[c]);
         }
-        // A floor under the damping, for unknowns the residuals barely see.
+        // A floor under the damping, for unknowns the residuals barely see
+        // (and those held, whose rows are then δ = 0).
         m[r * n + r] = m[r * n + r] * (1.0 + lambda) + 1e-14 * lambda;
     }
     if !lu.factor() {
@@ -851,4 +942,60 @@ pub fn robust_band(curve: &[SensitivityPoint], limit: f64) -> Option<(f64, f64)>
         curve[hi].ratio
     };
     Some((r_lo, r_hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ZVD's unknowns with its last two impulses run together, as a
+    /// design that merges them leaves them: A_3 = 0, t_3 a gap after t_2.
+    fn merged() -> (Vec<f64>, f64) {
+        let top = 2.68;
+        let t2 = 1.616_128_258_6;
+        (vec![0.62, 0.0, t2, t2 + 1e-9 * top], top)
+    }
+
+    #[test]
+    fn a_difference_never_crosses_a_bound() {
+        let (x, top) = merged();
+        let h = 1e-6;
+        // t_2 forward would pass t_3; backward it stays in order.
+        assert!(difference_point(&x, 2, h, top).is_none());
+        let (back, step) = difference_point(&x, 2, -h, top).unwrap();
+        assert_eq!(step, -h);
+        assert!(back[2] < back[3]);
+        // t_3 backward would pass t_2; forward it is free.
+        assert!(difference_point(&x, 3, -h, top).is_none());
+        assert!(difference_point(&x, 3, h, top).is_some());
+        // A_3 at 0: up, not down.
+        assert!(difference_point(&x, 1, -h, top).is_none());
+        assert!(difference_point(&x, 1, h, top).is_some());
+    }
+
+    #[test]
+    fn a_step_out_through_a_bound_holds_that_unknown() {
+        let (x, top) = merged();
+        // A_3 pushed below 0 and t_2 later: A_3 held, t_2 free (its bound
+        // is t_3, which moves as well).
+        let held = held_at_bounds(&x, &[0.1, -0.2, 0.3, 0.3], top);
+        assert_eq!(held, [false, true, false, false]);
+        // The first time pushed below 0 and the last past the top.
+        let held = held_at_bounds(&[0.5, 0.25, 0.0, top], &[0.0, 0.0, -1.0, 1.0], top);
+        assert_eq!(held, [false, false, true, true]);
+        // A held unknown's step is zero; the others' solve the rest.
+        let jac = [[1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [0.5, -0.5]];
+        let f = [0.3, -0.2];
+        let step = lm_step(&jac, &f, &[1.0; 4], 1e-3, &[false, true, false, false]).unwrap();
+        assert_eq!(step[1], 0.0);
+        assert!(step.iter().all(|d| d.is_finite()));
+    }
+
+    #[test]
+    fn the_goal_is_never_below_round_off() {
+        let p = Params::paper();
+        let size = p.radius + p.length;
+        assert_eq!(design_goal(1.0, &p), 1e-5);
+        assert_eq!(design_goal(1e-15, &p), ROUND_OFF * size);
+    }
 }
