@@ -377,3 +377,28 @@ fn a_stop_already_at_rest_is_not_refined() {
     assert_eq!(design.iterations, 0, "{design:?}");
     assert!(design.state_norm < 1e-12, "{design:?}");
 }
+
+/// A 1.2 t payload on motor-start's light boom (found slow by
+/// `scripts/random-machines.sh`: 1.7 s for 600 s): its fast mode is stepped
+/// over by Newton, whose start from the predictor's guess fails on nearly
+/// every step while Z = 0 serves. A failed factorisation was kept for its
+/// step size and the Jacobian of a failed iteration (taken at stages far
+/// off) kept for the next steps, so each step went through two failing
+/// simplified Newton solves to full Newton: eight Jacobians a step. Newton
+/// now starts where it last served, and a failed solve leaves no Jacobian
+/// behind: the Jacobian is reused over many steps.
+#[test]
+fn a_heavy_payload_on_a_light_boom_reuses_its_jacobian() {
+    let flags = [
+        ("radius", "3.228095263435283e1"),
+        ("mass", "1.2042375302813227e3"),
+        ("drag", "6.177794394099865e-3"),
+    ];
+    let p = case("motor-start", &flags);
+    let mut m = antisway::model(&p).unwrap();
+    m.advance_to(600.0).unwrap();
+    let c = m.counters();
+    assert!(c.newton_steps > c.steps / 2, "{c:?}");
+    assert!(c.jacobians * 4 < c.steps, "{c:?}");
+    assert_eq!(c.failures, 0, "{c:?}");
+}

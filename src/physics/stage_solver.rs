@@ -30,8 +30,13 @@
 //! a few sweeps, and on Newton after the sweeps diverged or were slow from
 //! the predictor's guess (a plain guess, after the step size changed,
 //! starts far off: its many sweeps say nothing of the next step); in
-//! Newton mode every [`PROBE_EVERY`]th step tries the sweeps first again. Both start from the [`StagePredictor`]'s guess: the last two
-//! steps' stage derivatives extrapolated.
+//! Newton mode every [`PROBE_EVERY`]th step tries the sweeps first again.
+//! Both start from the [`StagePredictor`]'s guess: the last two steps'
+//! stage derivatives extrapolated. Where Newton fails from it (a fast mode
+//! stepped over, whose stage derivatives are not smooth) it starts again
+//! from Z = 0, and starts there on the next steps while that serves (until
+//! the next probe). A failed Newton solve leaves no Jacobian or LU for the
+//! next step: one taken at stages far off served no step.
 //!
 //! The update y1 = y0 + Σ d_i Z_i (instead of h Σ b_i f_i, the same in
 //! exact arithmetic) keeps a stiff component exact to round-off: it uses the
@@ -398,6 +403,9 @@ pub struct StageSolver<const N: usize> {
     sweeps_hint: usize,
     /// Newton steps since the sweeps were last tried.
     since_probe: u64,
+    /// Whether Newton starts from Z = 0 rather than the predictor's guess
+    /// (the guess failed and Z = 0 served on the last step that tried both).
+    zero_start: bool,
     /// The full Newton fallback's 4N × 4N matrix, its four per-node
     /// Jacobians (row-major, node after node) and its right-hand side, made
     /// on its first use.
@@ -419,6 +427,7 @@ impl<const N: usize> Default for StageSolver<N> {
             d: update_weights(),
             sweeps_hint: 0,
             since_probe: 0,
+            zero_start: false,
             full: None,
             counters: Counters::default(),
         }
@@ -543,6 +552,8 @@ impl<const N: usize> StageSolver<N> {
         let probe = self.mode == Mode::Newton && self.since_probe >= PROBE_EVERY;
         if probe || self.mode == Mode::FixedPoint {
             self.since_probe = 0;
+            // The predictor's guess tried first again too.
+            self.zero_start = false;
         } else {
             self.since_probe += 1;
         }
@@ -551,14 +562,18 @@ impl<const N: usize> StageSolver<N> {
         if !done {
             self.mode = Mode::Newton;
             self.counters.newton_steps += 1;
-            z = guess;
-            done = self.newton(sys, h, y0, &mut z, &mut f);
             // The predictor extrapolates smooth stage derivatives; those of
-            // a fast mode stepped over are not: once more from the stages at
-            // y0 (Z = 0, where a stiff mode's stages are near).
+            // a fast mode stepped over are not: where its guess fails, once
+            // more from the stages at y0 (Z = 0, where a stiff mode's stages
+            // are near), and the next steps start there while that serves.
+            let zero = [[0.0; S]; N];
+            let from_zero = predicted && self.zero_start;
+            z = if from_zero { zero } else { guess };
+            done = self.newton(sys, h, y0, &mut z, &mut f);
             if !done && predicted {
-                z = [[0.0; S]; N];
+                z = if from_zero { guess } else { zero };
                 done = self.newton(sys, h, y0, &mut z, &mut f);
+                self.zero_start = done != from_zero;
             }
             // The stages straddle a sharp turn of the rates (a drive's
             // torque limit under a large gain): one Jacobian cannot serve
@@ -725,10 +740,14 @@ impl<const N: usize> StageSolver<N> {
         self.lu_h = f64::NAN;
     }
 
-    /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular.
+    /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular. Only a
+    /// factorisation that succeeded is reused for the next steps of the same
+    /// size: after a failed one (a Jacobian taken at stages far off, whose
+    /// entries reach 1e45) each later step refactors, and the failure sends
+    /// it to a fresh Jacobian at its start. (Kept for the step size, the
+    /// failed one had every later step of that size go to full Newton.)
     fn factor(&mut self, h: f64) -> bool {
         self.counters.factorisations += 1;
-        self.lu_h = h;
         let mut ok = true;
         for (lu, gamma) in self.lu.iter_mut().zip(self.tableau.gamma) {
             let g = gamma.scale(1.0 / h);
@@ -741,6 +760,7 @@ impl<const N: usize> StageSolver<N> {
             }
             ok &= lu.factor();
         }
+        self.lu_h = if ok { h } else { f64::NAN };
         ok
     }
 
@@ -860,6 +880,10 @@ impl<const N: usize> StageSolver<N> {
             prev = change;
         }
         if !converged {
+            // Its Jacobian may have been taken at stages far off: the next
+            // step starts from a fresh one.
+            self.have_jacobian = false;
+            self.lu_h = f64::NAN;
             return false;
         }
         // f at the converged stages themselves: the last
