@@ -193,7 +193,7 @@ pub fn residual(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExactShaper {
     pub impulses: Impulses,
-    /// Newton iterations taken.
+    /// Levenberg–Marquardt iterations taken.
     pub iterations: usize,
     /// |F| at the end: the payload's state relative to the tip at rest,
     /// positions and velocities over the pendulum's frequency at rest, m.
@@ -215,8 +215,8 @@ fn state_at_rest(params: &Params, impulses: Impulses) -> Result<[f64; 8], Shapin
     m.advance_to(t_rest)?;
     let s = m.sample();
     let omega = if params.has_hook() {
-        let p = params;
-        super::shaper::pendulum_modes(p.gravity, s.length, p.rigging_length, p.hook_mass, p.mass).0
+        let (g, l_r) = (params.gravity, params.rigging_length);
+        super::shaper::pendulum_modes(g, s.length, l_r, params.hook_mass, params.mass).0
     } else {
         (params.gravity / s.length).sqrt()
     };
@@ -408,8 +408,9 @@ const STEP_LENGTHS: [f64; 3] = [1.0, 0.5, 0.25];
 
 /// Refines the shaper unknowns (amplitudes, then times; [`unknowns`]) from
 /// `start`, x and F(x), until |F| = |`eval`(x)| (R residuals, m) is below
-/// `goal`, by Levenberg–Marquardt: the Jacobian by forward differences
-/// (its columns on all cores; one thread in the browser), a damped step
+/// `goal`, by Levenberg–Marquardt: the Jacobian by one-sided differences
+/// that stay feasible ([`difference_point`]; its columns on all cores, one
+/// thread in the browser), a damped step
 /// ([`lm_step`]) that holds an unknown at a bound it would leave
 /// ([`held_at_bounds`]), tried at a few lengths ([`STEP_LENGTHS`]) and,
 /// where none lowers |F|, at ten times the damping ([`DAMPING_TRIES`]).
@@ -480,8 +481,11 @@ fn refine<const R: usize>(
                 .par_iter()
                 .map(|(_, cand)| eval(cand).ok().filter(|fc| norm(fc) < norm(&f)))
                 .collect();
-            if let Some((i, fc)) = tried.iter().enumerate().find_map(|(i, t)| Some((i, (*t)?))) {
-                accepted = Some((group[i].clone(), fc));
+            accepted = group
+                .iter()
+                .zip(tried)
+                .find_map(|(c, t)| Some((c.clone(), t?)));
+            if accepted.is_some() {
                 break;
             }
         }

@@ -740,12 +740,9 @@ impl<const N: usize> StageSolver<N> {
         self.lu_h = f64::NAN;
     }
 
-    /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular. Only a
-    /// factorisation that succeeded is reused for the next steps of the same
-    /// size: after a failed one (a Jacobian taken at stages far off, whose
-    /// entries reach 1e45) each later step refactors, and the failure sends
-    /// it to a fresh Jacobian at its start. (Kept for the step size, the
-    /// failed one had every later step of that size go to full Newton.)
+    /// Factors γ_k/h − J for `h` (k = 0, 2); false when singular. `lu_h`
+    /// names only a factorisation that succeeded (a failed one, kept for
+    /// its step size, had every later step of that size fail its solve).
     fn factor(&mut self, h: f64) -> bool {
         self.counters.factorisations += 1;
         let mut ok = true;
@@ -881,9 +878,8 @@ impl<const N: usize> StageSolver<N> {
         }
         if !converged {
             // Its Jacobian may have been taken at stages far off: the next
-            // step starts from a fresh one.
+            // solve starts from a fresh one (and its LU).
             self.have_jacobian = false;
-            self.lu_h = f64::NAN;
             return false;
         }
         // f at the converged stages themselves: the last
